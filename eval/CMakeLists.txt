@@ -1,0 +1,8 @@
+sylva_library(eval
+  SOURCES yaml_config.cpp scenario.cpp progress.cpp tum.cpp run.cpp cli/commands.cpp
+  LIBS sylva::sim sylva::scenes sylva::system yaml-cpp
+  PRIVATE_LIBS fmt::fmt nlohmann_json::nlohmann_json)
+
+add_executable(sylva cli/main.cpp)
+target_link_libraries(sylva PRIVATE sylva::eval CLI11::CLI11)
+sylva_target_options(sylva)

@@ -1,0 +1,53 @@
+#include "eval/cli/commands.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <regex>
+
+#include "eval/config_error.hpp"
+#include "eval/run.hpp"
+#include "eval/scenario.hpp"
+#include "scenes/mjcf.hpp"
+#include "scenes/scene_file.hpp"
+#include "scenes/topdown.hpp"
+
+namespace sylva::eval::cli {
+
+int Run(const RunArgs& a) {
+  const Scenario s = a.scenario.empty() ? DefaultScenario(a.overrides) : LoadScenario(a.scenario, a.overrides);
+  const std::string out = a.out.empty() ? "runs/" + s.name : a.out;
+  const RunSummary r = RunScenario(s, out, a.quiet ? nullptr : stderr);
+  std::printf("%s: %.0f m %s flight, %.1f s simulated in %.1f s (%.0fx real time); ground truth in %s/gt.tum\n",
+              s.name.c_str(), r.plan_length_m, s.flight.plan.c_str(), r.flight.sim_seconds, r.flight.wall_seconds,
+              r.flight.realtime_factor, out.c_str());
+  return 0;
+}
+
+int Scene(const SceneArgs& a) {
+  std::smatch m;
+  static const std::regex kSize(R"(^\s*([0-9]+(?:\.[0-9]+)?)\s*[xX]\s*([0-9]+(?:\.[0-9]+)?)\s*$)");
+  if (!std::regex_match(a.size, m, kSize)) throw ConfigError("--size " + a.size + ": expected WxH in metres, e.g. 100x100");
+  std::vector<std::string> overrides = {"scene.stand=" + a.stand, "scene.size_m=[" + m[1].str() + ", " + m[2].str() + "]",
+                                        "seed=" + std::to_string(a.seed)};
+  overrides.insert(overrides.end(), a.overrides.begin(), a.overrides.end());
+  const Scenario s = DefaultScenario(overrides);
+
+  const auto t0 = std::chrono::steady_clock::now();
+  const scenes::Forest forest = MakeForest(s);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  namespace fs = std::filesystem;
+  fs::create_directories(a.out);
+  const fs::path dir(a.out);
+  scenes::SaveScene(forest, (dir / "scene.json").string());
+  scenes::WriteMjcf(forest, a.out);
+  scenes::WriteTopdownPng(forest, {}, (dir / "topdown.png").string());
+  std::printf("%s %gx%g m seed %llu: %zu trees, %zu objects, %zu parts, generated in %.2f s -> %s/{scene.json, scene.xml, terrain.hfield, topdown.png}\n",
+              forest.stand.c_str(), forest.size_x, forest.size_y, static_cast<unsigned long long>(forest.seed),
+              forest.trees.size(), forest.objects.size(), forest.PartCount(), seconds, a.out.c_str());
+  return 0;
+}
+
+}  // namespace sylva::eval::cli

@@ -1,0 +1,76 @@
+// sylva: the command-line front end. Bad input prints one line and exits 2.
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+
+#include "eval/cli/commands.hpp"
+#include "eval/config_error.hpp"
+#include "scenes/scene_file.hpp"
+#include "scenes/stand.hpp"
+#include "sim/flight_plan.hpp"
+#include "sim/mujoco_support.hpp"
+
+namespace {
+
+int Fail(const std::string& what) {
+  std::fprintf(stderr, "sylva: error: %s\n", what.c_str());
+  return 2;
+}
+
+std::string OneLine(std::string s) {
+  for (char& c : s) if (c == '\n') c = ' ';
+  while (!s.empty() && s.back() == ' ') s.pop_back();
+  return s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace sylva::eval::cli;
+  CLI::App app{"Sylva: simulation-backed test and evaluation of multi-sensor SLAM in forests", "sylva"};
+  app.set_version_flag("--version", "sylva 0.1.0");
+  app.require_subcommand(1);
+
+  RunArgs run;
+  auto* run_cmd = app.add_subcommand("run", "Run a scenario end to end into a run folder (no file: the built-in default)");
+  run_cmd->add_option("scenario", run.scenario, "Scenario YAML file")->check(CLI::ExistingFile);
+  run_cmd->add_option("--out,-o", run.out, "Run folder (default: runs/<scenario name>)");
+  run_cmd->add_option("--set", run.overrides, "Override a scenario key: key.path=value (repeatable)")->take_all();
+  run_cmd->add_flag("--quiet,-q", run.quiet, "No progress or log on stderr");
+
+  SceneArgs scene;
+  auto* scene_cmd = app.add_subcommand("scene", "Generate a forest: scene.json, scene.xml (MJCF) and topdown.png");
+  scene_cmd->add_option("--stand", scene.stand, "Stand type")->check(CLI::IsMember(sylva::scenes::StandTypes()));
+  scene_cmd->add_option("--size", scene.size, "Size WxH in metres (default 100x100)");
+  scene_cmd->add_option("--seed", scene.seed, "Random seed");
+  scene_cmd->add_option("--out,-o", scene.out, "Output folder")->required();
+  scene_cmd->add_option("--set", scene.overrides, "Override a stand parameter: scene.params.KEY=value (repeatable)")->take_all();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    return Fail(OneLine(e.what()) + " (see sylva --help)");
+  }
+
+  try {
+    sylva::sim::InstallMujocoHandlers();
+    if (app.got_subcommand(run_cmd)) return Run(run);
+    if (app.got_subcommand(scene_cmd)) return Scene(scene);
+  } catch (const sylva::eval::ConfigError& e) {
+    return Fail(OneLine(e.what()));
+  } catch (const sylva::scenes::SceneFileError& e) {
+    return Fail(OneLine(e.what()));
+  } catch (const sylva::sim::PlanError& e) {
+    return Fail(OneLine(e.what()));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "sylva: failed: %s\n", OneLine(e.what()).c_str());
+    return 1;
+  }
+  return 2;
+}

@@ -1,0 +1,140 @@
+#include "eval/run.hpp"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "eval/progress.hpp"
+#include "eval/tum.hpp"
+#include "scenes/generator.hpp"
+#include "scenes/scene_file.hpp"
+#include "scenes/topdown.hpp"
+
+namespace sylva::eval {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+class RunLog {
+ public:
+  RunLog(const std::string& path, std::FILE* echo) : out_(path), echo_(echo) {
+    if (!out_) throw std::runtime_error("cannot write " + path);
+  }
+  void Line(const std::string& s) {
+    out_ << s << "\n";
+    out_.flush();
+    if (echo_) std::fprintf(echo_, "%s\n", s.c_str());
+  }
+
+ private:
+  std::ofstream out_;
+  std::FILE* echo_;
+};
+
+double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+void WriteText(const fs::path& path, const std::string& text) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error("cannot write " + path.string());
+  out << text;
+}
+
+nlohmann::json SummaryJson(const Scenario& s, const RunSummary& r) {
+  const auto& f = r.flight;
+  return {{"scenario", s.name},
+          {"seed", s.seed},
+          {"stage_seconds", r.stage_seconds},
+          {"forest", {{"trees", r.trees}, {"objects", r.objects}, {"parts", r.parts}, {"triangles", r.triangles}}},
+          {"plan", {{"type", s.flight.plan}, {"length_m", r.plan_length_m}, {"duration_s", r.plan_duration_s}}},
+          {"flight",
+           {{"steps", f.steps}, {"sim_seconds", f.sim_seconds}, {"wall_seconds", f.wall_seconds},
+            {"realtime_factor", f.realtime_factor}, {"tracking_rms_m", f.tracking_rms_m},
+            {"tracking_max_m", f.tracking_max_m}, {"tilt_limited_steps", f.tilt_limited_steps},
+            {"thrust_limited_steps", f.thrust_limited_steps}, {"proximity_violations", f.proximity_violations},
+            {"first_violation", f.first_violation}, {"non_finite_states", f.non_finite_states}}}};
+}
+
+}  // namespace
+
+scenes::Forest MakeForest(const Scenario& s) {
+  if (!s.scene.file.empty()) return scenes::LoadScene(s.scene.file);
+  return scenes::GenerateForest(s.scene.params, s.scene.size_m[0], s.scene.size_m[1], s.seed);
+}
+
+RunSummary RunScenario(const Scenario& s, const std::string& out_dir, std::FILE* log_out) {
+  fs::create_directories(out_dir);
+  const fs::path dir(out_dir);
+  WriteText(dir / "scenario.yaml", ScenarioToYaml(s));
+  RunLog log((dir / "run.log").string(), log_out);
+  RunSummary r;
+  log.Line(fmt::format("sylva run: scenario '{}', seed {}, into {}", s.name, s.seed, out_dir));
+
+  auto t0 = Clock::now();
+  scenes::Forest forest = MakeForest(s);
+  r.stage_seconds["scene"] = Since(t0);
+  r.trees = forest.trees.size(), r.objects = forest.objects.size(), r.parts = forest.PartCount();
+  log.Line(fmt::format("scene    {:7.2f} s  {} {:g} x {:g} m: {} trees, {} objects, {} parts", r.stage_seconds["scene"],
+                       forest.stand, forest.size_x, forest.size_y, r.trees, r.objects, r.parts));
+
+  t0 = Clock::now();
+  sim::WorldConfig wc;
+  wc.uav = s.uav;
+  wc.payload_pitch_deg = s.payload.mount_pitch_deg;
+  const sim::World world(std::move(forest), wc);
+  r.stage_seconds["world"] = Since(t0);
+  const auto& ws = world.build_stats();
+  r.triangles = ws.triangles;
+  log.Line(fmt::format("world    {:7.2f} s  Embree {:.2f} s ({} triangles), MuJoCo render model {:.2f} s ({} geoms), physics {:.3f} s",
+                       r.stage_seconds["world"], ws.embree_seconds, ws.triangles, ws.render_model_seconds, ws.render_geoms,
+                       ws.physics_model_seconds));
+
+  t0 = Clock::now();
+  const sim::ReferenceTrajectory ref = sim::PlanFlight(world, s.flight);
+  r.stage_seconds["plan"] = Since(t0);
+  r.plan_length_m = ref.length_m(), r.plan_duration_s = ref.duration_s();
+  log.Line(fmt::format("plan     {:7.2f} s  {}: {:.0f} m, {:.1f} s of flight, clear of every surface by {:.2f} m",
+                       r.stage_seconds["plan"], s.flight.plan, ref.length_m(), ref.duration_s(),
+                       s.uav.radius_m + s.flight.clearance_m));
+
+  t0 = Clock::now();
+  Progress bar("flight", log_out);
+  sim::FlightConfig fc;
+  fc.gains = s.controller;
+  fc.max_duration_s = s.duration_s;
+  const double duration = s.duration_s > 0 ? std::min(s.duration_s, ref.duration_s()) : ref.duration_s();
+  const sim::FlightResult flight = sim::Fly(world, ref, fc, [&](double f) {
+    bar.Update(f, fmt::format("{:.0f}/{:.0f} s", f * duration, duration));
+  });
+  r.stage_seconds["flight"] = Since(t0);
+  r.flight = flight.stats;
+  bar.Done();
+  const auto& fs_ = flight.stats;
+  log.Line(fmt::format("flight   {:7.2f} s  {:.1f} s simulated at 1 kHz, {:.0f}x real time; tracking RMS {:.3f} m, max {:.3f} m",
+                       r.stage_seconds["flight"], fs_.sim_seconds, fs_.realtime_factor, fs_.tracking_rms_m, fs_.tracking_max_m));
+  if (fs_.proximity_violations) log.Line("warning: UAV came closer than its radius to a surface " + std::to_string(fs_.proximity_violations) + " times; first " + fs_.first_violation);
+  if (fs_.non_finite_states) log.Line("warning: the physics produced a non-finite state; the flight stopped there");
+  if (fs_.tilt_limited_steps || fs_.thrust_limited_steps)
+    log.Line(fmt::format("note: tilt limit active {} steps, thrust limit {} steps", fs_.tilt_limited_steps, fs_.thrust_limited_steps));
+
+  t0 = Clock::now();
+  const int stride = std::max(1, static_cast<int>(std::lround(1.0 / (s.output.gt_rate_hz * world.config().physics_dt_s))));
+  WriteTum(Decimate(flight.truth, stride), (dir / "gt.tum").string());
+  scenes::TopdownOptions opt;
+  for (std::size_t i = 0; i < flight.truth.size(); i += 100) opt.path.push_back(flight.truth[i].p_world_body);
+  if (!flight.truth.empty()) opt.path.push_back(flight.truth.back().p_world_body);
+  opt.title = fmt::format("{}: {} over {} {:g} x {:g} m, seed {}", s.name, s.flight.plan, world.forest().stand,
+                          world.forest().size_x, world.forest().size_y, s.seed);
+  scenes::WriteTopdownPng(world.forest(), opt, (dir / "topdown.png").string());
+  r.stage_seconds["write"] = Since(t0);
+  log.Line(fmt::format("write    {:7.2f} s  gt.tum ({:g} Hz), topdown.png", r.stage_seconds["write"], s.output.gt_rate_hz));
+  WriteText(dir / "run.json", SummaryJson(s, r).dump(2) + "\n");
+  return r;
+}
+
+}  // namespace sylva::eval

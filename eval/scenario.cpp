@@ -1,0 +1,203 @@
+#include "eval/scenario.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "eval/yaml_config.hpp"
+#include "scenes/generator.hpp"
+
+namespace sylva::eval {
+namespace {
+
+const std::vector<std::string> kLayouts = {"random", "rows"};
+
+template <class V>
+void VisitStand(V& v, scenes::StandConfig& c) {
+  v("stems_per_ha", c.stems_per_ha);
+  v.List("species", &c.species, [](auto& s, scenes::SpeciesShare& share) {
+    s.Choice("species", share.species, scenes::SpeciesNames());
+    s("fraction", share.fraction);
+  });
+  v("dbh_mean_cm", c.dbh_mean_cm);
+  v("dbh_sd_cm", c.dbh_sd_cm);
+  v("dbh_min_cm", c.dbh_min_cm);
+  v("dbh_max_cm", c.dbh_max_cm);
+  v("dead_fraction", c.dead_fraction);
+  std::string layout = kLayouts[static_cast<int>(c.layout)];
+  v.Choice("layout", layout, kLayouts);
+  c.layout = layout == "rows" ? scenes::Layout::kRows : scenes::Layout::kRandom;
+  v("min_spacing_m", c.min_spacing_m);
+  v("row_spacing_m", c.row_spacing_m);
+  v("tree_spacing_m", c.tree_spacing_m);
+  v("row_jitter_m", c.row_jitter_m);
+  v("row_angle_deg", c.row_angle_deg);
+  v("missing_fraction", c.missing_fraction);
+  v("stand_fraction", c.stand_fraction);
+  v("shrubs_per_ha", c.shrubs_per_ha);
+  v("grass_tufts_per_ha", c.grass_tufts_per_ha);
+  v("logs_per_ha", c.logs_per_ha);
+  v("rocks_per_ha", c.rocks_per_ha);
+  v("open_grass_tufts_per_ha", c.open_grass_tufts_per_ha);
+  v("shrub_height_max_m", c.shrub_height_max_m);
+  v("ground_material", c.ground_material);
+  v("slope_pct", c.slope_pct);
+  v("relief_m", c.relief_m);
+  v("relief_wavelength_m", c.relief_wavelength_m);
+  v("terrain_resolution_m", c.terrain_resolution_m);
+}
+
+template <class V>
+void VisitScene(V& v, SceneSource& s) {
+  v.Choice("stand", s.stand, scenes::StandTypes());
+  v("size_m", s.size_m);
+  v("file", s.file);
+  if constexpr (V::kReading) s.params = scenes::StandPreset(s.stand);  // overrides apply to the preset
+  v.Section("params", [&](auto& p) { VisitStand(p, s.params); });
+}
+
+template <class V>
+void VisitFlight(V& v, sim::FlightPlanConfig& f, sim::ControllerGains& g) {
+  v.Choice("plan", f.plan, {"lawnmower", "loop", "waypoints"});
+  v.Section("lawnmower", [&](auto& s) {
+    s("altitude_m", f.lawnmower.altitude_m);
+    s("speed_mps", f.lawnmower.speed_mps);
+    s("line_spacing_m", f.lawnmower.line_spacing_m);
+    s("margin_m", f.lawnmower.margin_m);
+    s("heading_deg", f.lawnmower.heading_deg);
+    s("area", f.lawnmower.area);
+  });
+  v.Section("loop", [&](auto& s) {
+    s("height_m", f.loop.height_m);
+    s("speed_mps", f.loop.speed_mps);
+    s("length_m", f.loop.length_m);
+    s("centre", f.loop.centre);
+    s("waypoints", f.loop.waypoints);
+    s("grid_m", f.loop.grid_m);
+  });
+  v.Section("waypoints", [&](auto& s) {
+    s("speed_mps", f.waypoints.speed_mps);
+    s("points", f.waypoints.points);
+    s("z_above_ground", f.waypoints.z_above_ground);
+    s("closed", f.waypoints.closed);
+  });
+  v("max_accel_mps2", f.max_accel_mps2);
+  v("max_lateral_accel_mps2", f.max_lateral_accel_mps2);
+  v("corner_radius_m", f.corner_radius_m);
+  v("hover_s", f.hover_s);
+  v("clearance_m", f.clearance_m);
+  v.Section("controller", [&](auto& s) {
+    s("kp_pos", g.kp_pos);
+    s("kd_pos", g.kd_pos);
+    s("ki_pos", g.ki_pos);
+    s("k_att", g.k_att);
+    s("k_rate", g.k_rate);
+  });
+}
+
+template <class V>
+void VisitUav(V& v, sim::UavConfig& u) {
+  v("mass_kg", u.mass_kg);
+  v("inertia_kgm2", u.inertia_kgm2);
+  v("max_thrust_to_weight", u.max_thrust_to_weight);
+  v("max_tilt_deg", u.max_tilt_deg);
+  v("max_speed_mps", u.max_speed_mps);
+  v("drag_linear", u.drag_linear);
+  v("drag_quadratic", u.drag_quadratic);
+  v("thrust_time_constant_s", u.thrust_time_constant_s);
+  v("max_torque_nm", u.max_torque_nm);
+  v("radius_m", u.radius_m);
+}
+
+template <class V>
+void VisitScenario(V& v, Scenario& s) {
+  v("name", s.name);
+  v("seed", s.seed);
+  v("duration_s", s.duration_s);
+  v.Section("scene", [&](auto& x) { VisitScene(x, s.scene); });
+  v.Section("flight", [&](auto& x) { VisitFlight(x, s.flight, s.controller); });
+  v.Section("uav", [&](auto& x) { VisitUav(x, s.uav); });
+  v.Section("payload", [&](auto& x) { x("mount_pitch_deg", s.payload.mount_pitch_deg); });
+  v.Section("output", [&](auto& x) { x("gt_rate_hz", s.output.gt_rate_hz); });
+}
+
+// "field.sub: rule" from a module's Validate() -> ConfigError at prefix.field.sub.
+void Check(const ConfigSource& src, const std::string& prefix, const std::string& error) {
+  if (error.empty()) return;
+  const auto colon = error.find(':');
+  std::string field = colon == std::string::npos ? "" : error.substr(0, colon);
+  if (const auto comma = field.find(','); comma != std::string::npos) field = field.substr(0, comma);
+  const std::string rule = colon == std::string::npos ? error : error.substr(colon + 2);
+  src.Fail(field.empty() ? prefix : prefix + "." + field, rule);
+}
+
+void Validate(const Scenario& s, const ConfigSource& src) {
+  if (s.name.empty() || s.name.find('/') != std::string::npos) src.Fail("name", "must be a non-empty name without '/'");
+  if (!(s.duration_s >= 0 && s.duration_s <= 36000)) src.Fail("duration_s", "must be in [0, 36000] (0: whole plan)");
+  for (int i = 0; i < 2; ++i) {
+    if (!(s.scene.size_m[i] >= 10 && s.scene.size_m[i] <= 2000)) src.Fail("scene.size_m", "each side must be in [10, 2000] m");
+  }
+  Check(src, "scene.params", scenes::ValidateStand(s.scene.params));
+  Check(src, "flight", sim::ValidatePlan(s.flight));
+  Check(src, "flight.controller", s.controller.Validate());
+  Check(src, "uav", s.uav.Validate());
+  if (!(s.payload.mount_pitch_deg >= -90 && s.payload.mount_pitch_deg <= 90))
+    src.Fail("payload.mount_pitch_deg", "must be in [-90, 90] (0 level, 90 nadir)");
+  if (!(s.output.gt_rate_hz > 0 && s.output.gt_rate_hz <= 1000)) src.Fail("output.gt_rate_hz", "must be in (0, 1000]");
+}
+
+Scenario FromNode(YAML::Node root, const std::string& source_name, const std::vector<std::string>& overrides) {
+  ConfigSource src(source_name);
+  if (!root || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  if (!root.IsMap()) throw ConfigError(source_name + ": a scenario is a map of keys (name, seed, scene, flight, ...)");
+  for (const auto& o : overrides) ApplyOverride(o, &root, &src);
+  Scenario s;
+  YamlIn in(root, "", &src);
+  VisitScenario(in, s);
+  in.Finish();
+  Validate(s, src);
+  if (!s.scene.file.empty() && std::filesystem::path(s.scene.file).is_relative() && source_name.find('/') != std::string::npos &&
+      !std::filesystem::exists(s.scene.file)) {
+    // A scene file is looked up next to the scenario when it is not found as given.
+    s.scene.file = (std::filesystem::path(source_name).parent_path() / s.scene.file).string();
+  }
+  return s;
+}
+
+}  // namespace
+
+Scenario DefaultScenario(const std::vector<std::string>& overrides) {
+  return FromNode(YAML::Node(YAML::NodeType::Map), "(built-in default scenario)", overrides);
+}
+
+Scenario ParseScenario(const std::string& text, const std::string& source_name, const std::vector<std::string>& overrides) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(source_name + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
+  }
+  return FromNode(root, source_name, overrides);
+}
+
+Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path + ": cannot open scenario file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  Scenario s = ParseScenario(ss.str(), path, overrides);
+  if (ss.str().find("name:") == std::string::npos) s.name = std::filesystem::path(path).stem().string();
+  return s;
+}
+
+std::string ScenarioToYaml(const Scenario& scenario) {
+  Scenario copy = scenario;
+  YAML::Emitter e;
+  e << YAML::BeginMap;
+  YamlOut out(&e);
+  VisitScenario(out, copy);
+  e << YAML::EndMap;
+  return std::string(e.c_str()) + "\n";
+}
+
+}  // namespace sylva::eval

@@ -1,0 +1,56 @@
+#include "eval/tum.hpp"
+
+#include <fstream>
+#include <sstream>
+
+#include "eval/config_error.hpp"
+
+namespace sylva::eval {
+
+std::vector<TumPose> Decimate(const sim::Trajectory& truth, int stride) {
+  std::vector<TumPose> out;
+  if (truth.empty()) return out;
+  stride = std::max(stride, 1);
+  for (std::size_t i = 0; i < truth.size(); i += stride) {
+    out.push_back({msgs::NsToSeconds(truth[i].t_ns), truth[i].p_world_body, truth[i].q_world_body});
+  }
+  if ((truth.size() - 1) % stride != 0) {
+    const auto& b = truth.back();
+    out.push_back({msgs::NsToSeconds(b.t_ns), b.p_world_body, b.q_world_body});
+  }
+  return out;
+}
+
+void WriteTum(const std::vector<TumPose>& poses, const std::string& path) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error("cannot write " + path);
+  char line[256];
+  for (const auto& p : poses) {
+    const Eigen::Quaterniond q = p.q.normalized();
+    std::snprintf(line, sizeof(line), "%.6f %.6f %.6f %.6f %.9f %.9f %.9f %.9f\n", p.t_s, p.p.x(), p.p.y(), p.p.z(),
+                  q.x(), q.y(), q.z(), q.w());
+    out << line;
+  }
+  if (!out) throw std::runtime_error("failed writing " + path);
+}
+
+std::vector<TumPose> ReadTum(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path + ": cannot open trajectory file");
+  std::vector<TumPose> poses;
+  std::string line;
+  for (int n = 1; std::getline(in, line); ++n) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ss(line);
+    TumPose p;
+    double qx, qy, qz, qw;
+    if (!(ss >> p.t_s >> p.p.x() >> p.p.y() >> p.p.z() >> qx >> qy >> qz >> qw))
+      throw ConfigError(path + ":" + std::to_string(n) + ": expected 't x y z qx qy qz qw'");
+    p.q = Eigen::Quaterniond(qw, qx, qy, qz);
+    if (std::abs(p.q.norm() - 1.0) > 1e-3) throw ConfigError(path + ":" + std::to_string(n) + ": quaternion is not unit length");
+    poses.push_back(p);
+  }
+  return poses;
+}
+
+}  // namespace sylva::eval

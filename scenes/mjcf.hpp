@@ -1,0 +1,32 @@
+#pragma once
+// MJCF export: the forest as a MuJoCo model (static geoms on the world body plus an hfield
+// terrain), loadable by MuJoCo's own viewer (`simulate scene.xml`) and by sim::World.
+
+#include <string>
+
+#include "scenes/forest.hpp"
+
+namespace sylva::scenes {
+
+struct MjcfOptions {
+  std::string model_name = "sylva_forest";
+  // Extra MJCF placed inside <worldbody> after the forest (for example a mocap UAV body).
+  std::string extra_worldbody;
+  int offscreen_width = 1280;    // offscreen framebuffer (cameras render into it)
+  int offscreen_height = 960;
+  std::string hfield_file = "terrain.hfield";  // the terrain, written by TerrainHfield()
+};
+
+// MuJoCo's custom binary heightfield file: int32 nrow, int32 ncol, then nrow*ncol float32
+// elevations normalised to [0, 1] (MuJoCo 2.2 has no inline elevation attribute).
+std::string TerrainHfield(const Terrain& terrain);
+
+// Writes DIR/scene.xml and DIR/terrain.hfield (what MuJoCo's viewer needs).
+void WriteMjcf(const Forest& forest, const std::string& dir, const MjcfOptions& options = {});
+
+// Geom order: geom 0 is the terrain, then every part of every object in forest order, so
+// geom id g >= 1 maps to the (g-1)-th part. Canopy geoms are in geom group 1 (so a viewer can
+// hide the canopy to look under it), everything else in group 0 (shown by default).
+std::string ForestToMjcf(const Forest& forest, const MjcfOptions& options = {});
+
+}  // namespace sylva::scenes

@@ -1,0 +1,170 @@
+#include "scenes/scene_file.hpp"
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace sylva::scenes {
+namespace {
+
+using nlohmann::json;
+
+constexpr const char* kFormat = "sylva.scene";
+constexpr int kVersion = 1;
+
+json PartToJson(const Part& p) {
+  return json::array({ShapeName(p.shape), p.material, p.pos.x(), p.pos.y(), p.pos.z(), p.quat.w(),
+                      p.quat.x(), p.quat.y(), p.quat.z(), p.size.x(), p.size.y(), p.size.z()});
+}
+
+Eigen::Vector3d Vec3(const json& j) { return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()}; }
+
+Part PartFromJson(const json& j) {
+  Part p;
+  const auto shape = ParseShape(j.at(0).get<std::string>());
+  if (!shape) throw std::invalid_argument("unknown shape '" + j.at(0).get<std::string>() + "'");
+  if (j.size() != 12) throw std::invalid_argument("a part has 12 fields");
+  p.shape = *shape;
+  p.material = j.at(1).get<std::uint16_t>();
+  p.pos = {j.at(2).get<double>(), j.at(3).get<double>(), j.at(4).get<double>()};
+  p.quat = Eigen::Quaterniond(j.at(5).get<double>(), j.at(6).get<double>(), j.at(7).get<double>(), j.at(8).get<double>());
+  p.size = {j.at(9).get<double>(), j.at(10).get<double>(), j.at(11).get<double>()};
+  return p;
+}
+
+// Reads `key` of `j`, naming the JSON path in the error.
+const json& At(const json& j, const std::string& key, const std::string& path) {
+  if (!j.is_object() || !j.contains(key)) throw std::invalid_argument("missing key '" + path + key + "'");
+  return j.at(key);
+}
+
+}  // namespace
+
+std::string SceneToJson(const Forest& f) {
+  json j;
+  j["format"] = kFormat;
+  j["version"] = kVersion;
+  j["stand"] = f.stand;
+  j["seed"] = f.seed;
+  j["size_m"] = {f.size_x, f.size_y};
+  json mats = json::array();
+  for (const auto& m : f.materials) {
+    mats.push_back({{"name", m.name}, {"rgb", m.rgb}, {"nir", m.nir}, {"lidar_903", m.lidar_903}});
+  }
+  j["materials"] = mats;
+  const Terrain& t = f.terrain;
+  j["terrain"] = {{"nx", t.nx}, {"ny", t.ny}, {"x0", t.x0}, {"y0", t.y0}, {"dx", t.dx},
+                  {"dy", t.dy}, {"material", t.material}, {"heights", t.heights}};
+  json trees = json::array();
+  for (const auto& tr : f.trees) {
+    trees.push_back({{"trunk_id", tr.trunk_id}, {"crown_id", tr.crown_id}, {"species", tr.species},
+                     {"base", {tr.base.x(), tr.base.y(), tr.base.z()}}, {"dbh_m", tr.dbh_m},
+                     {"height_m", tr.height_m}, {"crown_base_m", tr.crown_base_m},
+                     {"crown_radius_m", tr.crown_radius_m}, {"dead", tr.dead}});
+  }
+  j["trees"] = trees;
+  json objects = json::array();
+  for (const auto& o : f.objects) {
+    json parts = json::array();
+    for (const auto& p : o.parts) parts.push_back(PartToJson(p));
+    objects.push_back({{"id", o.id}, {"class", ClassName(o.cls)}, {"kind", o.kind},
+                       {"tree", o.tree}, {"parts", parts}});
+  }
+  j["objects"] = objects;
+  return j.dump() + "\n";
+}
+
+Forest SceneFromJson(const std::string& text, const std::string& source) {
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw SceneFileError(source + ": not valid JSON at byte " + std::to_string(e.byte) + ": " + e.what());
+  }
+  std::string where;
+  try {
+    if (At(j, "format", "") != kFormat) throw std::invalid_argument("'format' is not \"sylva.scene\"");
+    if (At(j, "version", "").get<int>() != kVersion)
+      throw std::invalid_argument("'version' " + j["version"].dump() + " is not supported (expected 1)");
+    Forest f;
+    f.stand = At(j, "stand", "").get<std::string>();
+    f.seed = At(j, "seed", "").get<std::uint64_t>();
+    f.size_x = At(j, "size_m", "").at(0).get<double>();
+    f.size_y = j["size_m"].at(1).get<double>();
+    for (const auto& m : At(j, "materials", "")) {
+      Material mat;
+      mat.name = At(m, "name", "materials[].").get<std::string>();
+      mat.rgb = At(m, "rgb", "materials[].").get<std::array<double, 3>>();
+      mat.nir = At(m, "nir", "materials[].").get<double>();
+      mat.lidar_903 = At(m, "lidar_903", "materials[].").get<double>();
+      f.materials.push_back(mat);
+    }
+    const json& t = At(j, "terrain", "");
+    f.terrain.nx = At(t, "nx", "terrain.").get<int>();
+    f.terrain.ny = At(t, "ny", "terrain.").get<int>();
+    f.terrain.x0 = At(t, "x0", "terrain.").get<double>();
+    f.terrain.y0 = At(t, "y0", "terrain.").get<double>();
+    f.terrain.dx = At(t, "dx", "terrain.").get<double>();
+    f.terrain.dy = At(t, "dy", "terrain.").get<double>();
+    f.terrain.material = At(t, "material", "terrain.").get<std::uint16_t>();
+    f.terrain.heights = At(t, "heights", "terrain.").get<std::vector<double>>();
+    if (f.terrain.nx < 2 || f.terrain.ny < 2 ||
+        f.terrain.heights.size() != static_cast<std::size_t>(f.terrain.nx) * f.terrain.ny)
+      throw std::invalid_argument("'terrain.heights' must hold nx * ny >= 4 values");
+    for (const auto& tr : At(j, "trees", "")) {
+      Tree rec;
+      rec.trunk_id = At(tr, "trunk_id", "trees[].").get<std::uint32_t>();
+      rec.crown_id = At(tr, "crown_id", "trees[].").get<std::uint32_t>();
+      rec.species = At(tr, "species", "trees[].").get<std::string>();
+      rec.base = Vec3(At(tr, "base", "trees[]."));
+      rec.dbh_m = At(tr, "dbh_m", "trees[].").get<double>();
+      rec.height_m = At(tr, "height_m", "trees[].").get<double>();
+      rec.crown_base_m = At(tr, "crown_base_m", "trees[].").get<double>();
+      rec.crown_radius_m = At(tr, "crown_radius_m", "trees[].").get<double>();
+      rec.dead = At(tr, "dead", "trees[].").get<bool>();
+      f.trees.push_back(rec);
+    }
+    std::uint32_t last_id = 0;
+    const json& objects = At(j, "objects", "");
+    for (std::size_t i = 0; i < objects.size(); ++i) {
+      where = " (objects[" + std::to_string(i) + "])";
+      const json& o = objects[i];
+      Object obj;
+      obj.id = At(o, "id", "objects[].").get<std::uint32_t>();
+      if (obj.id <= last_id) throw std::invalid_argument("object ids must be increasing and > 0");
+      last_id = obj.id;
+      const std::string cls = At(o, "class", "objects[].").get<std::string>();
+      const auto parsed = ParseClass(cls);
+      if (!parsed) throw std::invalid_argument("unknown class '" + cls + "'");
+      obj.cls = *parsed;
+      obj.kind = At(o, "kind", "objects[].").get<std::string>();
+      obj.tree = At(o, "tree", "objects[].").get<std::int32_t>();
+      for (const auto& p : At(o, "parts", "objects[].")) {
+        obj.parts.push_back(PartFromJson(p));
+        if (obj.parts.back().material >= f.materials.size())
+          throw std::invalid_argument("part material index out of range");
+      }
+      f.objects.push_back(std::move(obj));
+    }
+    return f;
+  } catch (const std::exception& e) {  // nlohmann type errors and our own schema errors
+    throw SceneFileError(source + ": " + e.what() + where);
+  }
+}
+
+void SaveScene(const Forest& forest, const std::string& path) {
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throw std::runtime_error("cannot write " + path);
+  out << SceneToJson(forest);
+  if (!out) throw std::runtime_error("failed writing " + path);
+}
+
+Forest LoadScene(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw SceneFileError(path + ": cannot open scene file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return SceneFromJson(ss.str(), path);
+}
+
+}  // namespace sylva::scenes

@@ -1,0 +1,226 @@
+#include "sim/ray_caster.hpp"
+
+#include <embree3/rtcore.h>
+
+#include <algorithm>
+#include <chrono>
+#include <stdexcept>
+#include <string>
+
+namespace sylva::sim {
+namespace {
+
+constexpr unsigned kTerrainGeom = 0;
+constexpr unsigned kObjectsGeom = 1;
+
+// Closest point on triangle abc to p (Ericson, Real-Time Collision Detection, 5.1.5).
+Eigen::Vector3f ClosestOnTriangle(const Eigen::Vector3f& p, const Eigen::Vector3f& a,
+                                  const Eigen::Vector3f& b, const Eigen::Vector3f& c) {
+  const Eigen::Vector3f ab = b - a, ac = c - a, ap = p - a;
+  const float d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return a;
+  const Eigen::Vector3f bp = p - b;
+  const float d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return b;
+  const float vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + ab * (d1 / (d1 - d3));
+  const Eigen::Vector3f cp = p - c;
+  const float d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return c;
+  const float vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + ac * (d2 / (d2 - d6));
+  const float va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
+  const float denom = 1.0f / (va + vb + vc);
+  return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
+struct QueryState {
+  const TriangleMesh* meshes[2];
+  Eigen::Vector3f point;
+  NearestSurface* result;
+  unsigned geom = 0;
+  unsigned prim = 0;
+};
+
+bool PointQueryCallback(RTCPointQueryFunctionArguments* args) {
+  auto* s = static_cast<QueryState*>(args->userPtr);
+  const TriangleMesh& m = *s->meshes[args->geomID];
+  const std::uint32_t* idx = &m.indices[3 * args->primID];
+  auto vtx = [&](std::uint32_t i) { return Eigen::Vector3f(m.vertices[3 * i], m.vertices[3 * i + 1], m.vertices[3 * i + 2]); };
+  const Eigen::Vector3f q = ClosestOnTriangle(s->point, vtx(idx[0]), vtx(idx[1]), vtx(idx[2]));
+  const float d = (q - s->point).norm();
+  if (d < args->query->radius) {
+    args->query->radius = d;
+    s->result->found = true;
+    s->result->distance = d;
+    s->result->point = q.cast<double>();
+    s->geom = args->geomID;
+    s->prim = args->primID;
+    return true;
+  }
+  return false;
+}
+
+void InitRay(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_min, double t_max, RTCRay* r) {
+  r->org_x = static_cast<float>(o.x());
+  r->org_y = static_cast<float>(o.y());
+  r->org_z = static_cast<float>(o.z());
+  r->dir_x = static_cast<float>(d.x());
+  r->dir_y = static_cast<float>(d.y());
+  r->dir_z = static_cast<float>(d.z());
+  r->tnear = static_cast<float>(t_min);
+  r->tfar = t_max >= std::numeric_limits<float>::max() ? std::numeric_limits<float>::infinity() : static_cast<float>(t_max);
+  r->time = 0;
+  r->mask = 0xFFFFFFFF;
+  r->id = 0;
+  r->flags = 0;
+}
+
+}  // namespace
+
+struct RayCaster::Impl {
+  RTCDevice device = nullptr;
+  RTCScene scene = nullptr;
+  TriangleMesh terrain, objects;
+  ~Impl() {
+    if (scene) rtcReleaseScene(scene);
+    if (device) rtcReleaseDevice(device);
+  }
+  void Attach(TriangleMesh* mesh, unsigned expected_id) {
+    RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, mesh->vertices.data(), 0,
+                               3 * sizeof(float), mesh->num_vertices());
+    rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, mesh->indices.data(), 0,
+                               3 * sizeof(std::uint32_t), mesh->num_triangles());
+    rtcCommitGeometry(g);
+    rtcAttachGeometryByID(scene, g, expected_id);
+    rtcReleaseGeometry(g);
+  }
+  RayHit ToHit(const RTCRayHit& rh, const std::vector<std::uint32_t>& part_object) const {
+    RayHit h;
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return h;
+    h.hit = true;
+    h.distance = rh.ray.tfar;
+    Eigen::Vector3d n(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z);
+    const Eigen::Vector3d dir(rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z);
+    n.normalize();
+    if (n.dot(dir) > 0) n = -n;
+    h.normal = n;
+    if (rh.hit.geomID == kObjectsGeom) {
+      h.part = static_cast<std::int32_t>(objects.tri_part[rh.hit.primID]);
+      h.object_id = part_object[h.part];
+    }
+    return h;
+  }
+};
+
+RayCaster::RayCaster(const scenes::Forest& forest, const TessellationConfig& config)
+    : impl_(std::make_unique<Impl>()) {
+  const auto t0 = std::chrono::steady_clock::now();
+  for (const auto& o : forest.objects) part_object_.insert(part_object_.end(), o.parts.size(), o.id);
+  impl_->terrain = TessellateTerrain(forest.terrain);
+  impl_->objects = TessellateObjects(forest, config);
+  impl_->device = rtcNewDevice(nullptr);
+  if (!impl_->device) throw std::runtime_error("Embree: cannot create a device");
+  impl_->scene = rtcNewScene(impl_->device);
+  rtcSetSceneBuildQuality(impl_->scene, RTC_BUILD_QUALITY_HIGH);
+  rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST);
+  impl_->Attach(&impl_->terrain, kTerrainGeom);
+  impl_->Attach(&impl_->objects, kObjectsGeom);
+  rtcCommitScene(impl_->scene);
+  stats_.triangles = impl_->terrain.num_triangles() + impl_->objects.num_triangles();
+  stats_.vertices = impl_->terrain.num_vertices() + impl_->objects.num_vertices();
+  stats_.build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+RayCaster::~RayCaster() = default;
+
+RayHit RayCaster::Cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double t_min,
+                       double t_max) const {
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  RTCRayHit rh;
+  InitRay(origin, direction, t_min, t_max, &rh.ray);
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(impl_->scene, &ctx, &rh);
+  return impl_->ToHit(rh, part_object_);
+}
+
+bool RayCaster::Occluded(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double t_max) const {
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  RTCRay ray;
+  InitRay(origin, direction, 0.0, t_max, &ray);
+  rtcOccluded1(impl_->scene, &ctx, &ray);
+  return ray.tfar < 0;  // Embree sets tfar to -inf when occluded
+}
+
+void RayCaster::CastBatch(const std::vector<Eigen::Vector3d>& origins,
+                          const std::vector<Eigen::Vector3d>& directions, double t_max,
+                          std::vector<RayHit>* hits) const {
+  const std::size_t n = origins.size();
+  hits->resize(n);
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+  for (std::size_t base = 0; base < n; base += 8) {
+    alignas(32) RTCRayHit8 packet;
+    alignas(32) int valid[8];
+    for (int k = 0; k < 8; ++k) {
+      const std::size_t i = base + k;
+      valid[k] = i < n ? -1 : 0;
+      const Eigen::Vector3d o = i < n ? origins[i] : Eigen::Vector3d::Zero();
+      const Eigen::Vector3d d = i < n ? directions[i] : Eigen::Vector3d::UnitZ();
+      packet.ray.org_x[k] = static_cast<float>(o.x());
+      packet.ray.org_y[k] = static_cast<float>(o.y());
+      packet.ray.org_z[k] = static_cast<float>(o.z());
+      packet.ray.dir_x[k] = static_cast<float>(d.x());
+      packet.ray.dir_y[k] = static_cast<float>(d.y());
+      packet.ray.dir_z[k] = static_cast<float>(d.z());
+      packet.ray.tnear[k] = 0.0f;
+      packet.ray.tfar[k] = static_cast<float>(std::min(t_max, 1e30));
+      packet.ray.time[k] = 0;
+      packet.ray.mask[k] = 0xFFFFFFFF;
+      packet.ray.id[k] = k;
+      packet.ray.flags[k] = 0;
+      packet.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+      packet.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+    }
+    rtcIntersect8(valid, impl_->scene, &ctx, &packet);
+    for (int k = 0; k < 8 && base + k < n; ++k) {
+      RTCRayHit one;
+      one.ray.dir_x = packet.ray.dir_x[k];
+      one.ray.dir_y = packet.ray.dir_y[k];
+      one.ray.dir_z = packet.ray.dir_z[k];
+      one.ray.tfar = packet.ray.tfar[k];
+      one.hit.geomID = packet.hit.geomID[k];
+      one.hit.primID = packet.hit.primID[k];
+      one.hit.Ng_x = packet.hit.Ng_x[k];
+      one.hit.Ng_y = packet.hit.Ng_y[k];
+      one.hit.Ng_z = packet.hit.Ng_z[k];
+      (*hits)[base + k] = impl_->ToHit(one, part_object_);
+    }
+  }
+}
+
+NearestSurface RayCaster::Nearest(const Eigen::Vector3d& point, double radius) const {
+  NearestSurface result;
+  QueryState state{{&impl_->terrain, &impl_->objects}, point.cast<float>(), &result};
+  RTCPointQuery query;
+  query.x = state.point.x();
+  query.y = state.point.y();
+  query.z = state.point.z();
+  query.time = 0;
+  query.radius = static_cast<float>(radius);
+  RTCPointQueryContext ctx;
+  rtcInitPointQueryContext(&ctx);
+  rtcPointQuery(impl_->scene, &query, &ctx, PointQueryCallback, &state);
+  if (result.found && state.geom == kObjectsGeom) {
+    result.object_id = part_object_[impl_->objects.tri_part[state.prim]];
+  }
+  return result;
+}
+
+}  // namespace sylva::sim

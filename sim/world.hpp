@@ -1,0 +1,58 @@
+#pragma once
+// The world: built once from a forest, immutable afterwards. It holds the forest (with its
+// material table), the Embree scene (LiDAR, lines of sight, clearance), the MuJoCo render model
+// (forest geoms + a mocap UAV, for cameras) and the MuJoCo physics model (the UAV alone).
+
+#include <memory>
+
+#include "scenes/forest.hpp"
+#include "sim/mujoco_support.hpp"
+#include "sim/ray_caster.hpp"
+#include "sim/uav.hpp"
+
+namespace sylva::sim {
+
+struct WorldConfig {
+  TessellationConfig tessellation;
+  UavConfig uav;
+  double physics_dt_s = 0.001;      // 1 kHz physics and ground truth
+  double payload_pitch_deg = 30;    // SPEC.md: payload pitched 30 degrees for all flights
+  bool build_render_model = true;   // the MuJoCo forest model (needed by cameras)
+};
+
+struct WorldBuildStats {
+  double embree_seconds = 0;
+  double render_model_seconds = 0;
+  double physics_model_seconds = 0;
+  std::size_t triangles = 0;
+  int render_geoms = 0;
+};
+
+class World {
+ public:
+  // Throws MujocoError / std::runtime_error when a part cannot be built.
+  World(scenes::Forest forest, const WorldConfig& config);
+
+  const scenes::Forest& forest() const { return forest_; }
+  const std::vector<scenes::Material>& materials() const { return forest_.materials; }
+  const RayCaster& rays() const { return *rays_; }
+  const mjModel* render_model() const { return render_model_.get(); }   // may be null
+  const mjModel* physics_model() const { return physics_model_.get(); }
+  const WorldConfig& config() const { return config_; }
+  const WorldBuildStats& build_stats() const { return stats_; }
+
+  double GroundHeight(double x, double y) const { return forest_.terrain.Height(x, y); }
+  // Instance id of a render-model geom (0 = terrain, -1 = not part of the forest).
+  std::int64_t ObjectOfRenderGeom(int geom) const;
+
+ private:
+  scenes::Forest forest_;
+  WorldConfig config_;
+  std::unique_ptr<RayCaster> rays_;
+  MjModelPtr render_model_;
+  MjModelPtr physics_model_;
+  std::vector<std::uint32_t> geom_object_;  // render geom id -> instance id
+  WorldBuildStats stats_;
+};
+
+}  // namespace sylva::sim

@@ -1,0 +1,54 @@
+// The ground-truth firewall (DESIGN.md): nothing under system/ may include a header from sim/,
+// scenes/, eval/ or hil/, and system/CMakeLists.txt may link no library of ours.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::vector<std::string> ForbiddenIncludes(const fs::path& root) {
+  const std::regex include(R"re(^\s*#\s*include\s*[<"]\s*(sim|scenes|eval|hil)/)re");
+  std::vector<std::string> bad;
+  for (const auto& entry : fs::recursive_directory_iterator(root / "system")) {
+    if (!entry.is_regular_file()) continue;
+    const auto ext = entry.path().extension().string();
+    if (ext != ".hpp" && ext != ".cpp" && ext != ".h") continue;
+    std::ifstream in(entry.path());
+    std::string line;
+    for (int n = 1; std::getline(in, line); ++n) {
+      if (std::regex_search(line, include)) bad.push_back(entry.path().string() + ":" + std::to_string(n));
+    }
+  }
+  return bad;
+}
+
+TEST(Firewall, SystemIncludesNothingFromTheSimulatorSide) {
+  const fs::path root(SYLVA_SOURCE_DIR);
+  ASSERT_TRUE(fs::exists(root / "system")) << root;
+  const auto bad = ForbiddenIncludes(root);
+  EXPECT_TRUE(bad.empty()) << "forbidden include at " << (bad.empty() ? "" : bad.front());
+}
+
+TEST(Firewall, TheCheckCatchesAForbiddenInclude) {
+  // The scanner itself must find a violation when there is one.
+  const fs::path tmp = fs::temp_directory_path() / "sylva_firewall_probe";
+  fs::create_directories(tmp / "system");
+  std::ofstream(tmp / "system" / "bad.cpp") << "#include \"sim/world.hpp\"\n";
+  EXPECT_EQ(ForbiddenIncludes(tmp).size(), 1u);
+  fs::remove_all(tmp);
+}
+
+TEST(Firewall, SystemLibraryLinksNothingOfOurs) {
+  std::ifstream in(fs::path(SYLVA_SOURCE_DIR) / "system" / "CMakeLists.txt");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(text.find("sylva::"), std::string::npos) << "system/ must not link sylva libraries";
+}
+
+}  // namespace
