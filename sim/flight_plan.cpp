@@ -136,8 +136,15 @@ ReferenceTrajectory PlanFlight(const World& w, const FlightPlanConfig& c) {
   } else {
     path = WaypointPath(w, c.waypoints), speed = c.waypoints.speed_mps;
   }
-  ReferenceTrajectory ref(path, Profile(c, speed));
-  const PlanConflict conflict = CheckPlan(w, ref, required);
+  ProfileConfig profile = Profile(c, speed);
+  ReferenceTrajectory ref(path, profile);
+  PlanConflict conflict = CheckPlan(w, ref, required);
+  // A routed loop hugs obstacles: rounding its corners less may be what it takes.
+  while (conflict.found && c.plan == "loop" && profile.corner_radius_m > 0.3) {
+    profile.corner_radius_m *= 0.5;
+    ref = ReferenceTrajectory(path, profile);
+    conflict = CheckPlan(w, ref, required);
+  }
   if (conflict.found) throw PlanError(fmt::format("flight plan '{}' refused: it {}", c.plan, conflict.Describe(w, required)));
   return ref;
 }

@@ -23,12 +23,13 @@ struct LawnmowerConfig {
 };
 
 struct LoopConfig {
-  double height_m = 10;            // above ground (thesis: ~10 m under the Porto canopy)
+  double height_m = 4;             // above ground (thesis: ~10 m under a tall eucalyptus canopy;
+                                   // our stands carry crowns from ~4 m, so 4 m is under them)
   double speed_mps = 1;
   double length_m = 50;            // approximate loop length (thesis: ~50 m)
   Eigen::Vector2d centre = Eigen::Vector2d::Zero();
   int waypoints = 8;               // points on the initial circle that the router connects
-  double grid_m = 0.5;             // routing grid resolution
+  double grid_m = 0.25;            // routing grid resolution (m)
 };
 
 struct WaypointsConfig {
@@ -47,7 +48,7 @@ struct FlightPlanConfig {
   double max_lateral_accel_mps2 = 1.0;
   double corner_radius_m = 4;
   double hover_s = 2;
-  double clearance_m = 1.0;        // required free space beyond the UAV radius
+  double clearance_m = 0.5;        // required free space beyond the UAV radius (m)
 };
 
 // Thrown when a plan cannot be made or would hit something; the message says where.

@@ -109,11 +109,9 @@ bool SegmentFree(const ClearanceGrid& g, const Vector2d& a, const Vector2d& b, d
 
 }  // namespace
 
-std::vector<Vector2d> RouteLoop(const World& w, const LoopConfig& c, double required) {
-  const double radius = c.length_m / (2 * M_PI);
-  const double need = required + 0.75 * c.grid_m;  // a cell centre stands for the whole cell
-  const ClearanceGrid g = BuildGrid(w, c, radius, need + 3.0);
+namespace {
 
+std::vector<Vector2d> Route(const ClearanceGrid& g, const LoopConfig& c, double radius, double need, double required) {
   std::vector<std::pair<int, int>> anchors;
   for (int k = 0; k < c.waypoints; ++k) {
     const double th = 2 * M_PI * k / c.waypoints;
@@ -147,6 +145,23 @@ std::vector<Vector2d> RouteLoop(const World& w, const LoopConfig& c, double requ
     i = next;
   }
   return simple;
+}
+
+}  // namespace
+
+std::vector<Vector2d> RouteLoop(const World& w, const LoopConfig& c, double required) {
+  const double radius = c.length_m / (2 * M_PI);
+  const double need = required + 0.75 * c.grid_m;  // a cell centre stands for the whole cell
+  const ClearanceGrid g = BuildGrid(w, c, radius, need + 3.0);
+  // Route with a spare margin first, so that smoothing the corners later keeps the clearance;
+  // fall back to the bare requirement in tight stands.
+  for (double spare : {0.6, 0.3}) {
+    try {
+      return Route(g, c, radius, need + spare, required);
+    } catch (const PlanError&) {
+    }
+  }
+  return Route(g, c, radius, need, required);
 }
 
 }  // namespace sylva::sim

@@ -42,7 +42,7 @@ void Revolve(const std::vector<std::pair<double, double>>& rings, int sides, con
     for (int k = 0; k < sides; ++k) {
       const int k1 = (k + 1) % sides;
       if (lo.size() == 1) {
-        AddTriangle(lo[0], hi[k], hi[k1], part, m);
+        AddTriangle(lo[0], hi[k1], hi[k], part, m);
       } else if (hi.size() == 1) {
         AddTriangle(lo[k], lo[k1], hi[0], part, m);
       } else {
@@ -75,7 +75,9 @@ void TessellatePart(const scenes::Part& p, std::uint32_t part_index, const Tesse
     case scenes::Shape::kCapsule: {
       const double r = p.size[0], h = p.size[1];
       const int sides = SidesFor(r, c);
-      const int n = std::max(1, sides / 4);  // latitude rings per hemispherical cap
+      TessellationConfig half = c;
+      half.max_error_m = 0.5 * c.max_error_m;
+      const int n = std::max(1, SidesFor(r, half) / 4);  // latitude rings per hemispherical cap
       rings.push_back({-h - r, 0});
       for (int i = 1; i <= n; ++i) {
         const double a = M_PI / 2 * (1.0 - static_cast<double>(i) / n);  // from the pole down to 0
@@ -94,8 +96,12 @@ void TessellatePart(const scenes::Part& p, std::uint32_t part_index, const Tesse
       break;
     }
     case scenes::Shape::kEllipsoid: {
-      const int slices = SidesFor(std::max(p.size.x(), p.size.y()), c);
-      const int stacks = std::max(3, SidesFor(p.size.maxCoeff(), c) / 2);
+      // Two directions of curvature: each gets half the error budget, so that the centre of a
+      // facet stays within max_error_m of the surface.
+      TessellationConfig half = c;
+      half.max_error_m = 0.5 * c.max_error_m;
+      const int slices = SidesFor(std::max(p.size.x(), p.size.y()), half);
+      const int stacks = std::max(3, SidesFor(p.size.maxCoeff(), half) / 2);
       for (int i = 0; i <= stacks; ++i) {
         const double lat = -M_PI / 2 + M_PI * i / stacks;
         const double r = (i == 0 || i == stacks) ? 0.0 : std::cos(lat);

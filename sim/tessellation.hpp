@@ -12,7 +12,7 @@
 namespace sylva::sim {
 
 struct TessellationConfig {
-  double max_error_m = 0.02;   // chord error bound (the VLP-32C's accuracy is +-3 cm)
+  double max_error_m = 0.03;   // chord error bound: the VLP-32C's own accuracy (+-3 cm)
   int min_sides = 6;           // facets around the smallest primitives
   int max_sides = 32;          // facets around the largest
 };

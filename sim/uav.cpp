@@ -45,15 +45,15 @@ std::string UavVisualMjcf(const UavConfig& u, double payload_pitch_deg) {
   for (int k = 0; k < 6; ++k) {
     const double a = k * M_PI / 3 + M_PI / 6;
     arms += fmt::format(
-        "      <geom type=\"capsule\" fromto=\"0 0 0 {0:.4g} {1:.4g} 0\" size=\"0.02\" rgba=\"0.1 0.1 0.1 1\" contype=\"0\" conaffinity=\"0\"/>\n"
-        "      <geom type=\"cylinder\" pos=\"{0:.4g} {1:.4g} 0.05\" size=\"{2:.4g} 0.005\" rgba=\"0.3 0.3 0.3 0.5\" contype=\"0\" conaffinity=\"0\"/>\n",
+        "      <geom type=\"capsule\" fromto=\"0 0 0 {0:.4g} {1:.4g} 0\" size=\"0.02\" rgba=\"0.1 0.1 0.1 1\" group=\"3\" contype=\"0\" conaffinity=\"0\"/>\n"
+        "      <geom type=\"cylinder\" pos=\"{0:.4g} {1:.4g} 0.05\" size=\"{2:.4g} 0.005\" rgba=\"0.3 0.3 0.3 0.5\" group=\"3\" contype=\"0\" conaffinity=\"0\"/>\n",
         arm * std::cos(a), arm * std::sin(a), 0.25 * u.radius_m);
   }
   const double pitch = payload_pitch_deg * M_PI / 180.0;
   return fmt::format(R"(    <body name="uav" mocap="true" pos="0 0 0">
-      <geom type="box" size="0.18 0.18 0.06" rgba="0.15 0.15 0.15 1" contype="0" conaffinity="0"/>
+      <geom type="box" size="0.18 0.18 0.06" rgba="0.15 0.15 0.15 1" group="3" contype="0" conaffinity="0"/>
 {}      <body name="payload" pos="0.15 0 -0.12" quat="{:.9g} 0 {:.9g} 0">
-        <geom type="box" size="0.08 0.12 0.06" rgba="0.8 0.5 0.1 1" contype="0" conaffinity="0"/>
+        <geom type="box" size="0.08 0.12 0.06" rgba="0.8 0.5 0.1 1" group="3" contype="0" conaffinity="0"/>
       </body>
     </body>
 )",

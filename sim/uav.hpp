@@ -26,7 +26,7 @@ struct UavConfig {
 // gravity on, contacts off, timestep `dt_s`.
 std::string UavPhysicsMjcf(const UavConfig& uav, double dt_s);
 
-// Visual-only UAV for the render model: a mocap body "uav" (frame, arms, rotors) with a payload
+// Visual-only UAV for the render model (geom group 3): a mocap body "uav" with a payload
 // child "payload" pitched down by `payload_pitch_deg` about the body y axis.
 std::string UavVisualMjcf(const UavConfig& uav, double payload_pitch_deg);
 

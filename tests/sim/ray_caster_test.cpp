@@ -1,0 +1,87 @@
+#include "sim/ray_caster.hpp"
+
+#include <gtest/gtest.h>
+
+#include "test_forests.hpp"
+
+namespace sylva::sim {
+namespace {
+
+class RayCasterTest : public ::testing::Test {
+ protected:
+  RayCasterTest() : forest_(testing::FlatForest()) {
+    trunk_ = testing::AddTrunk(&forest_, 5, 0, 0.5, 10);
+    crown_ = testing::AddEllipsoid(&forest_, {-5, 0, 8}, {2, 2, 1});
+    caster_ = std::make_unique<RayCaster>(forest_, TessellationConfig{});
+  }
+  scenes::Forest forest_;
+  std::uint32_t trunk_ = 0, crown_ = 0;
+  std::unique_ptr<RayCaster> caster_;
+};
+
+TEST_F(RayCasterTest, HitsATrunkAtItsDistanceWithAnOutwardNormal) {
+  const RayHit h = caster_->Cast({0, 0, 2}, {1, 0, 0});
+  ASSERT_TRUE(h.hit);
+  // The facet is inside the true circle by at most the 3 cm chord error.
+  EXPECT_NEAR(h.distance, 4.5, 0.031);
+  EXPECT_GE(h.distance, 4.5 - 1e-4);
+  EXPECT_EQ(h.object_id, trunk_);
+  EXPECT_EQ(h.part, 0);
+  EXPECT_LT(h.normal.x(), -0.95);
+}
+
+TEST_F(RayCasterTest, HitsTheTerrainWithObjectZero) {
+  const RayHit h = caster_->Cast({0, 0, 2}, {0, 0, -1});
+  ASSERT_TRUE(h.hit);
+  EXPECT_NEAR(h.distance, 2.0, 1e-5);
+  EXPECT_EQ(h.object_id, 0u);
+  EXPECT_EQ(h.part, -1);
+  EXPECT_NEAR(h.normal.z(), 1.0, 1e-6);
+}
+
+TEST_F(RayCasterTest, RespectsTheRangeLimitAndMisses) {
+  EXPECT_FALSE(caster_->Cast({0, 0, 2}, {1, 0, 0}, 0.0, 4.0).hit);
+  EXPECT_FALSE(caster_->Cast({0, 0, 2}, {0, 0, 1}).hit);
+  EXPECT_TRUE(caster_->Occluded({0, 0, 2}, {1, 0, 0}, 10.0));
+  EXPECT_FALSE(caster_->Occluded({0, 0, 2}, {1, 0, 0}, 4.0));
+}
+
+TEST_F(RayCasterTest, BatchAgreesWithSingleRays) {
+  std::vector<Eigen::Vector3d> o, d;
+  for (int i = 0; i < 37; ++i) {  // not a multiple of the packet width
+    const double a = 2 * M_PI * i / 37;
+    o.push_back({0, 0, 2});
+    d.push_back(Eigen::Vector3d(std::cos(a), std::sin(a), -0.1 + 0.4 * std::sin(3 * a)).normalized());
+  }
+  std::vector<RayHit> hits;
+  caster_->CastBatch(o, d, 100.0, &hits);
+  ASSERT_EQ(hits.size(), o.size());
+  for (std::size_t i = 0; i < o.size(); ++i) {
+    const RayHit one = caster_->Cast(o[i], d[i], 0.0, 100.0);
+    EXPECT_EQ(hits[i].hit, one.hit) << i;
+    if (one.hit) {
+      EXPECT_NEAR(hits[i].distance, one.distance, 1e-4) << i;
+      EXPECT_EQ(hits[i].object_id, one.object_id) << i;
+    }
+  }
+}
+
+TEST_F(RayCasterTest, NearestFindsTheClosestSurfaceWithinTheRadius) {
+  const NearestSurface n = caster_->Nearest({5, 2, 5}, 3.0);
+  ASSERT_TRUE(n.found);
+  EXPECT_NEAR(n.distance, 1.5, 0.031);  // 2 m from the axis, radius 0.5
+  EXPECT_EQ(n.object_id, trunk_);
+  const NearestSurface ground = caster_->Nearest({0, 10, 1}, 3.0);
+  ASSERT_TRUE(ground.found);
+  EXPECT_NEAR(ground.distance, 1.0, 1e-5);
+  EXPECT_EQ(ground.object_id, 0u);
+  EXPECT_FALSE(caster_->Nearest({0, 10, 5}, 3.0).found);
+}
+
+TEST_F(RayCasterTest, ReportsItsSize) {
+  EXPECT_GT(caster_->stats().triangles, 2u * 40 * 40);
+  EXPECT_EQ(caster_->ObjectOfPart(1), crown_);
+}
+
+}  // namespace
+}  // namespace sylva::sim

@@ -1,0 +1,94 @@
+#include "sim/world.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "scenes/generator.hpp"
+#include "scenes/mjcf.hpp"
+#include "scenes/rng.hpp"
+
+namespace sylva::sim {
+namespace {
+
+scenes::Forest SmallForest(std::uint64_t seed = 3) {
+  return scenes::GenerateForest(scenes::StandPreset("mixed_broadleaf"), 40, 40, seed);
+}
+
+TEST(World, BuildsEmbreeRenderAndPhysicsModelsFromOneForest) {
+  const scenes::Forest f = SmallForest();
+  const std::size_t parts = f.PartCount();
+  const World w(f, WorldConfig{});
+  ASSERT_NE(w.render_model(), nullptr);
+  ASSERT_NE(w.physics_model(), nullptr);
+  const int uav_body = mj_name2id(w.render_model(), mjOBJ_BODY, "uav");
+  ASSERT_GE(uav_body, 0);
+  // Render model: terrain + one geom per part + the UAV's visual geoms (group 3).
+  int forest_geoms = 0;
+  for (int g = 0; g < w.render_model()->ngeom; ++g) forest_geoms += w.render_model()->geom_group[g] != 3;
+  EXPECT_EQ(forest_geoms, static_cast<int>(parts) + 1);
+  EXPECT_EQ(w.ObjectOfRenderGeom(0), 0);
+  EXPECT_EQ(w.ObjectOfRenderGeom(1), f.objects.front().id);
+  EXPECT_EQ(w.ObjectOfRenderGeom(static_cast<int>(parts)), f.objects.back().id);
+  // Physics model: the UAV alone, whatever the forest size.
+  EXPECT_EQ(w.physics_model()->ngeom, 1);
+  EXPECT_EQ(w.physics_model()->nbody, 2);
+  EXPECT_DOUBLE_EQ(w.physics_model()->body_mass[1], w.config().uav.mass_kg);
+  EXPECT_GT(w.build_stats().triangles, parts * 20);
+}
+
+TEST(World, TheWrittenMjcfLoadsInMujoco) {
+  const scenes::Forest f = SmallForest();
+  const auto dir = std::filesystem::temp_directory_path() / "sylva_world_test_mjcf";
+  std::filesystem::create_directories(dir);
+  scenes::WriteMjcf(f, dir.string());
+  char error[1000] = {0};
+  mjModel* m = mj_loadXML((dir / "scene.xml").c_str(), nullptr, error, sizeof(error));
+  ASSERT_NE(m, nullptr) << error;
+  EXPECT_EQ(m->ngeom, static_cast<int>(f.PartCount()) + 1);
+  EXPECT_EQ(m->nhfield, 1);
+  EXPECT_EQ(m->hfield_nrow[0], f.terrain.ny);
+  EXPECT_EQ(m->hfield_ncol[0], f.terrain.nx);
+  mj_deleteModel(m);
+  std::filesystem::remove_all(dir);
+}
+
+// Embree (tessellated, float) and MuJoCo's mj_ray (analytic primitives, hfield prisms) must see
+// the same forest. Tolerance: the tessellation's 3 cm error bound stretched by the incidence
+// angle (capped at 1/0.2), plus 5 mm for float vertices and the hfield's own triangulation.
+// Rays that graze a silhouette may hit in one and miss in the other: at most 3 % may disagree.
+TEST(World, EmbreeAndMjRayAgreeOnRandomRays) {
+  const World w(SmallForest(), WorldConfig{});
+  const mjModel* m = w.render_model();
+  MjDataPtr d(mj_makeData(m));
+  mj_forward(m, d.get());
+  const mjtByte groups[mjNGROUP] = {1, 1, 1, 0, 0, 0};  // the forest, not the UAV (group 3)
+  scenes::Rng rng(11, "world_test.rays");
+  int agree = 0, hits = 0;
+  const int n = 1000;
+  for (int i = 0; i < n; ++i) {
+    const double x = rng.Uniform(-15, 15), y = rng.Uniform(-15, 15);
+    const Eigen::Vector3d o(x, y, w.GroundHeight(x, y) + rng.Uniform(0.5, 25));
+    Eigen::Vector3d dir(rng.Normal(), rng.Normal(), rng.Normal());
+    dir.normalize();
+    const RayHit e = w.rays().Cast(o, dir, 0.0, 200.0);
+    int geom = -1;
+    const mjtNum pnt[3] = {o.x(), o.y(), o.z()}, vec[3] = {dir.x(), dir.y(), dir.z()};
+    double md = mj_ray(m, d.get(), pnt, vec, groups, 1, -1, &geom);
+    if (md > 200.0) md = -1;
+    if (!e.hit && md < 0) {
+      ++agree;
+      continue;
+    }
+    if (e.hit && md >= 0) {
+      ++hits;
+      const double cos_inc = std::max(std::abs(e.normal.dot(dir)), 0.2);
+      if (std::abs(e.distance - md) <= 0.03 / cos_inc + 0.005 && w.ObjectOfRenderGeom(geom) == e.object_id) ++agree;
+    }
+  }
+  EXPECT_GE(agree, 0.97 * n) << "hits in both: " << hits;
+  EXPECT_GT(hits, 300);  // the test must exercise hits, not just misses into the sky
+}
+
+}  // namespace
+}  // namespace sylva::sim
