@@ -47,8 +47,9 @@ struct Part {
 struct Object {
   std::uint32_t id = 0;          // instance id, unique, > 0 (0 is the terrain)
   SemanticClass cls = SemanticClass::kOther;
-  std::string kind;              // "trunk", "crown", "snag", "shrub", "grass", "log", "rock"
-  std::int32_t tree = -1;        // index into Forest::trees for trunk/crown objects, else -1
+  std::string kind;              // "trunk", "crown", "snag", "dead_branches", "shrub", "grass", "log", "rock"
+  std::int32_t tree = -1;        // index into Forest::trees for a tree's objects (trunk, crown,
+                                 // snag, dead_branches), else -1
   std::vector<Part> parts;
 };
 

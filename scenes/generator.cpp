@@ -106,9 +106,8 @@ Part Ellipsoid(const Eigen::Vector3d& c, const Eigen::Vector3d& radii, double ya
   return p;
 }
 
-// True when p is clear of every stem by `clearance` plus the stem radius.
-bool ClearOfStems(const Forest& f, const StemGrid& grid, const Eigen::Vector2d& p, double clearance) {
-  (void)f;
+// True when p is at least `clearance` from every stem centre (clearances exceed stem radii).
+bool ClearOfStems(const StemGrid& grid, const Eigen::Vector2d& p, double clearance) {
   return grid.Free(p, clearance);
 }
 
@@ -121,7 +120,7 @@ void AddUnderstory(const StandConfig& c, const Area& stand, const Area& open, co
   auto place = [&](const Area& a, double clearance) {
     for (int i = 0; i < 100; ++i) {
       const Eigen::Vector2d p = a.Sample(&rng);
-      if (ClearOfStems(*f, stems, p, clearance)) return p;
+      if (ClearOfStems(stems, p, clearance)) return p;
     }
     return a.Sample(&rng);
   };

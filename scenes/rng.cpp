@@ -31,7 +31,11 @@ Rng::Rng(std::uint64_t seed, std::string_view stream_name) : seed_(seed ^ Rotl(H
   for (auto& s : s_) s = SplitMix64(&sm);
 }
 
-Rng Rng::Fork(std::string_view child_name) const { return Rng(seed_, child_name); }
+Rng Rng::Fork(std::string_view child_name) const {
+  // Mix the parent seed first, so that a.Fork(b) differs from b.Fork(a).
+  std::uint64_t sm = seed_;
+  return Rng(SplitMix64(&sm), child_name);
+}
 
 std::uint64_t Rng::NextU64() {
   const std::uint64_t result = Rotl(s_[1] * 5, 7) * 9;

@@ -57,7 +57,14 @@ void EllipsoidalCrown(const TreeSpec& t, const Stem& stem, double hb, double rc,
   const Species& s = *t.species;
   const double half_len = 0.5 * (t.height_m - hb);
   const Eigen::Vector3d centre = stem.At(hb + half_len);
-  const int n = rng->UniformInt(s.clumps_min, s.clumps_max);
+  // The leader: a clump whose top is the tree's height, carried by the stem's continuation.
+  const double r_top = 0.8 * s.clump_radius_rel * rc;
+  const double rz_top = std::min(0.8 * r_top, 0.45 * half_len + 0.3);
+  const Eigen::Vector3d top = stem.At(t.height_m - rz_top);
+  crown->parts.push_back(Clump(top, {r_top, r_top, rz_top}, rng->Uniform(0, M_PI), leaf));
+  crown->parts.push_back(Segment(Shape::kCapsule, stem.At(trunk_top), top,
+                                 std::max(0.025, 0.3 * TrunkRadius(s, t.dbh_m, t.height_m, trunk_top)), bark));
+  const int n = rng->UniformInt(s.clumps_min, s.clumps_max) - 1;
   for (int i = 0; i < n; ++i) {
     // Clump centres spread through the envelope, biased outward (foliage is at the surface).
     const double az = i * kGolden + rng->Uniform(-0.3, 0.3);

@@ -137,7 +137,12 @@ ReferenceTrajectory PlanFlight(const World& w, const FlightPlanConfig& c) {
     path = WaypointPath(w, c.waypoints), speed = c.waypoints.speed_mps;
   }
   ProfileConfig profile = Profile(c, speed);
-  ReferenceTrajectory ref(path, profile);
+  ReferenceTrajectory ref;
+  try {
+    ref = ReferenceTrajectory(path, profile);
+  } catch (const std::invalid_argument& e) {
+    throw PlanError(fmt::format("flight plan '{}': {}", c.plan, e.what()));
+  }
   PlanConflict conflict = CheckPlan(w, ref, required);
   // A routed loop hugs obstacles: rounding its corners less may be what it takes.
   while (conflict.found && c.plan == "loop" && profile.corner_radius_m > 0.3) {

@@ -28,7 +28,7 @@ struct LoopConfig {
   double speed_mps = 1;
   double length_m = 50;            // approximate loop length (thesis: ~50 m)
   Eigen::Vector2d centre = Eigen::Vector2d::Zero();
-  int waypoints = 8;               // points on the initial circle that the router connects
+  int waypoints = 8;               // the routed loop is simplified into legs of at most length/waypoints
   double grid_m = 0.25;            // routing grid resolution (m)
 };
 

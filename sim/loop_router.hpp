@@ -1,7 +1,8 @@
 #pragma once
 // Routes a closed loop under the canopy: a clearance map at flight height (distance to the
-// nearest surface, from Embree point queries), waypoints on a circle snapped to free space, A*
-// between them preferring open ground, and line-of-sight shortcuts.
+// nearest surface, from Embree point queries), then the cheapest walk on that grid that winds
+// once around the loop's centre (preferring open space and the asked radius), then
+// line-of-sight shortcuts.
 
 #include <Eigen/Core>
 #include <vector>
