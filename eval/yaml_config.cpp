@@ -18,6 +18,10 @@ std::string Show(const YAML::Node& n) {
 
 std::string ConfigSource::Locate(const std::string& key_path) const {
   if (auto it = overrides_.find(key_path); it != overrides_.end()) return "--set " + key_path + "=" + it->second;
+  // A map made by an override of one of its keys.
+  for (const auto& [k, v] : overrides_) {
+    if (k.rfind(key_path + ".", 0) == 0 && !lines_.count(key_path)) return "--set " + k + "=" + v;
+  }
   // A key inside an overridden subtree, or a key without its own line: the nearest parent.
   std::string p = key_path;
   while (true) {

@@ -21,7 +21,9 @@ namespace sylva::eval {
 class ConfigSource {
  public:
   explicit ConfigSource(std::string file) : file_(std::move(file)) {}
-  void RecordLine(const std::string& key_path, int line) { lines_[key_path] = line; }
+  void RecordLine(const std::string& key_path, int line) {
+    if (line > 0) lines_[key_path] = line;  // nodes made by --set have no line
+  }
   void RecordOverride(const std::string& key_path, const std::string& text) { overrides_[key_path] = text; }
   // "file.yaml:12", "--set a.b=3", or the file alone when the key has no line.
   std::string Locate(const std::string& key_path) const;

@@ -46,6 +46,9 @@ int main(int argc, char** argv) {
   scene_cmd->add_option("--out,-o", scene.out, "Output folder")->required();
   scene_cmd->add_option("--set", scene.overrides, "Override a stand parameter: scene.params.KEY=value (repeatable)")->take_all();
 
+  if (argc > 1 && argv[1][0] != '-' && std::string(argv[1]) != "run" && std::string(argv[1]) != "scene") {
+    return Fail(std::string("unknown command '") + argv[1] + "' (commands: run, scene; see sylva --help)");
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -23,7 +23,7 @@ TEST(LoopRouter, GoesAroundStemsStandingOnTheCircle) {
   const World w(f, NoRender());
   const double required = 1.4;
   const auto loop = RouteLoop(w, c, required);
-  ASSERT_GE(loop.size(), 4u);
+  ASSERT_GE(loop.size(), 4u) << "route: " << ::testing::PrintToString(loop.size()) << " first " << loop.front().transpose() << " last " << loop.back().transpose();
   // Every vertex and every edge keeps the clearance from the stems (radius 0.4).
   for (std::size_t i = 0; i < loop.size(); ++i) {
     const Eigen::Vector2d a = loop[i], b = loop[(i + 1) % loop.size()];

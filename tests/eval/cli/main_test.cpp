@@ -1,0 +1,75 @@
+// The sylva executable as a user runs it: exit codes and one-line errors.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace {
+
+struct Result {
+  int code;
+  std::string output;  // stdout and stderr
+};
+
+Result Sylva(const std::string& args) {
+  const std::string cmd = std::string(SYLVA_CLI) + " " + args + " 2>&1";
+  std::FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf;
+  for (std::size_t n; (n = std::fread(buf.data(), 1, buf.size(), p)) > 0;) out.append(buf.data(), n);
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+int Lines(const std::string& s) {
+  int n = 0;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+
+TEST(Cli, HelpAndVersionExitZero) {
+  EXPECT_EQ(Sylva("--help").code, 0);
+  EXPECT_NE(Sylva("--help").output.find("run"), std::string::npos);
+  EXPECT_EQ(Sylva("run --help").code, 0);
+  EXPECT_NE(Sylva("--version").output.find("sylva"), std::string::npos);
+}
+
+TEST(Cli, BadInputPrintsOneLineAndExitsTwo) {
+  const auto tmp = std::filesystem::temp_directory_path();
+  std::ofstream(tmp / "sylva_cli_bad.yaml") << "seed: 1\nflight:\n  lawnmower:\n    altitude_m: -3\n";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"", "subcommand"},
+      {"fly", "fly"},
+      {"run /nonexistent/scenario.yaml", "/nonexistent/scenario.yaml"},
+      {"run " + (tmp / "sylva_cli_bad.yaml").string(), "sylva_cli_bad.yaml:4: flight.lawnmower.altitude_m"},
+      {"run --set flight.plan=spiral", "flight.plan"},
+      {"run --set scene.size_m=12", "scene.size_m"},
+      {"scene --out " + (tmp / "x").string() + " --stand jungle", "jungle"},
+      {"scene --out " + (tmp / "x").string() + " --size big", "--size big"},
+      {"run -q --set flight.plan=waypoints --set flight.waypoints.points=[[0,0,0.5],[10,0,0.5]] --set scene.size_m=[40,40] --out " +
+           (tmp / "sylva_cli_refused").string(), "refused"},
+  };
+  for (const auto& [args, needle] : cases) {
+    const Result r = Sylva(args);
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.output;
+    EXPECT_EQ(Lines(r.output), 1) << args << "\n" << r.output;
+    EXPECT_NE(r.output.find(needle), std::string::npos) << args << "\n" << r.output;
+  }
+  std::filesystem::remove(tmp / "sylva_cli_bad.yaml");
+  std::filesystem::remove_all(tmp / "sylva_cli_refused");
+}
+
+TEST(Cli, RunsAShortScenario) {
+  const auto dir = std::filesystem::temp_directory_path() / "sylva_cli_run";
+  const Result r = Sylva("run -q --set scene.size_m=[40,40] --set flight.lawnmower.margin_m=5 --set duration_s=10 --out " + dir.string());
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(std::filesystem::exists(dir / "gt.tum"));
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace

@@ -1,0 +1,74 @@
+#include "eval/run.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "sim/flight_plan.hpp"
+
+namespace sylva::eval {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// A 40 m forest and a 20 s waypoint flight: the whole pipeline in about a second.
+Scenario Small(std::uint64_t seed) {
+  return DefaultScenario({"scene.size_m=[40, 40]", "flight.plan=waypoints", "flight.waypoints.points=[[-10, -10, 35], [10, 10, 35]]",
+                          "seed=" + std::to_string(seed)});
+}
+
+TEST(Run, WritesTheRunFolder) {
+  const fs::path dir = fs::temp_directory_path() / "sylva_run_test";
+  fs::remove_all(dir);
+  const RunSummary r = RunScenario(Small(1), dir.string(), nullptr);
+  for (const char* f : {"scenario.yaml", "gt.tum", "topdown.png", "run.log", "run.json"}) {
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
+  }
+  // gt.tum at the default 100 Hz: one line per 10 ms of flight, plus the first.
+  std::ifstream gt(dir / "gt.tum");
+  long lines = 0;
+  for (std::string l; std::getline(gt, l);) ++lines;
+  EXPECT_NEAR(lines, r.flight.sim_seconds * 100 + 1, 2);
+  EXPECT_GT(r.plan_length_m, 28.0);  // the 28.3 m diagonal
+  EXPECT_GT(r.flight.realtime_factor, 1.0);
+  EXPECT_NE(Slurp(dir / "run.log").find("flight "), std::string::npos);
+  EXPECT_EQ(ParseScenario(Slurp(dir / "scenario.yaml"), "resolved").seed, 1u);
+  fs::remove_all(dir);
+}
+
+TEST(Run, SameScenarioAndSeedGiveIdenticalFiles) {
+  const fs::path a = fs::temp_directory_path() / "sylva_run_a", b = fs::temp_directory_path() / "sylva_run_b";
+  RunScenario(Small(5), a.string(), nullptr);
+  RunScenario(Small(5), b.string(), nullptr);
+  EXPECT_EQ(Slurp(a / "gt.tum"), Slurp(b / "gt.tum"));
+  EXPECT_EQ(Slurp(a / "scenario.yaml"), Slurp(b / "scenario.yaml"));
+  EXPECT_EQ(Slurp(a / "topdown.png"), Slurp(b / "topdown.png"));
+  RunScenario(Small(6), b.string(), nullptr);  // another seed: another forest
+  EXPECT_NE(Slurp(a / "topdown.png"), Slurp(b / "topdown.png"));
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
+TEST(Run, ARefusedPlanKeepsWhatWasWritten) {
+  const fs::path dir = fs::temp_directory_path() / "sylva_run_refused";
+  fs::remove_all(dir);
+  Scenario s = Small(1);
+  s.flight.waypoints.points = {{-10, 0, 0.5}, {10, 0, 0.5}};  // through the undergrowth
+  EXPECT_THROW(RunScenario(s, dir.string(), nullptr), sim::PlanError);
+  EXPECT_TRUE(fs::exists(dir / "scenario.yaml"));
+  EXPECT_NE(Slurp(dir / "run.log").find("world"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir / "gt.tum"));
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace sylva::eval

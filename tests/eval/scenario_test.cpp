@@ -1,0 +1,122 @@
+#include "eval/scenario.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "eval/config_error.hpp"
+
+namespace sylva::eval {
+namespace {
+
+struct BadCase {
+  const char* yaml;
+  std::vector<std::string> overrides;
+  const char* expected;  // the whole message must contain this
+};
+
+std::string ErrorOf(const BadCase& c) {
+  try {
+    ParseScenario(c.yaml, "bad.yaml", c.overrides);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+// Every bad scenario gives one message naming the file, the line and the key.
+TEST(Scenario, BadFilesGiveTheirExpectedErrors) {
+  const std::vector<BadCase> cases = {
+      {"seed: 1\nfoo: 2\n", {}, "bad.yaml:2: foo: unknown key"},
+      {"seed: abc\n", {}, "bad.yaml:1: seed: expected a non-negative integer, got 'abc'"},
+      {"seed: -3\n", {}, "bad.yaml:1: seed: expected a non-negative integer"},
+      {"seed:\n", {}, "bad.yaml:1: seed: has no value"},
+      {"flight:\n  lawnmower:\n    altitude_m: -5\n", {}, "bad.yaml:3: flight.lawnmower.altitude_m: must be in [1, 500]"},
+      {"flight:\n  lawnmower:\n    speed_mps: fast\n", {}, "bad.yaml:3: flight.lawnmower.speed_mps: expected a number, got 'fast'"},
+      {"scene:\n  stand: jungle\n", {}, "bad.yaml:2: scene.stand: expected one of pine_plantation, mixed_broadleaf"},
+      {"uav:\n  mass: 3\n", {}, "bad.yaml:2: uav.mass: unknown key (known here:"},
+      {"scene:\n  size_m: [100]\n", {}, "bad.yaml:2: scene.size_m: expected a list of 2 numbers"},
+      {"scene:\n  size_m: [5, 100]\n", {}, "bad.yaml:2: scene.size_m: each side must be in [10, 2000] m"},
+      {"flight: 3\n", {}, "bad.yaml:1: flight: expected a map of keys"},
+      {"flight:\n  plan: spiral\n", {}, "bad.yaml:2: flight.plan: expected one of lawnmower, loop, waypoints, got 'spiral'"},
+      {"scene:\n  params:\n    dbh_mean_cm: 500\n", {}, "bad.yaml:3: scene.params.dbh_mean_cm: must be in [dbh_min_cm, dbh_max_cm]"},
+      {"scene:\n  params:\n    species:\n      - {species: baobab, fraction: 1}\n", {},
+       "bad.yaml:4: scene.params.species[0].species: expected one of maritime_pine"},
+      {"scene:\n  params:\n    layout: spiral\n", {}, "bad.yaml:3: scene.params.layout: expected one of random, rows"},
+      {"payload:\n  mount_pitch_deg: 120\n", {}, "bad.yaml:2: payload.mount_pitch_deg: must be in [-90, 90]"},
+      {"output:\n  gt_rate_hz: 0\n", {}, "bad.yaml:2: output.gt_rate_hz: must be in (0, 1000]"},
+      {"uav:\n  max_thrust_to_weight: 1.0\n", {}, "bad.yaml:2: uav.max_thrust_to_weight: must be in (1.05, 10]"},
+      {"flight:\n  controller:\n    kp_pos: 0\n", {}, "bad.yaml:3: flight.controller.kp_pos:"},
+      {"flight:\n  waypoints:\n    points: [[1, 2]]\n", {}, "bad.yaml:3: flight.waypoints.points: expected a list of 3 numbers"},
+      {"flight:\n  plan: waypoints\n", {}, "bad.yaml:1: flight.waypoints.points: needs at least two points"},
+      {"seed: [1, 2\n", {}, "bad.yaml:2: not valid YAML"},
+      {"- a\n- b\n", {}, "bad.yaml: a scenario is a map of keys"},
+      {"duration_s: -1\n", {}, "bad.yaml:1: duration_s: must be in [0, 36000]"},
+      // --set overrides are named as such.
+      {"", {"flight.lawnmower.altitude_m=-5"}, "--set flight.lawnmower.altitude_m=-5: flight.lawnmower.altitude_m: must be in"},
+      {"", {"flight.nonsense=1"}, "--set flight.nonsense=1: flight.nonsense: unknown key"},
+      {"", {"seed"}, "--set seed: expected key.path=value"},
+      {"", {"seed.x=1"}, "--set seed.x=1: seed: expected a single value, got a map"},
+  };
+  for (const auto& c : cases) {
+    const std::string msg = ErrorOf(c);
+    EXPECT_NE(msg.find(c.expected), std::string::npos) << "yaml:\n" << c.yaml << "\ngot: " << msg << "\nwanted: " << c.expected;
+    EXPECT_EQ(msg.find('\n'), std::string::npos) << "one line: " << msg;
+  }
+}
+
+TEST(Scenario, TheDefaultIsTheOneHectareBroadleafLawnmower) {
+  const Scenario s = DefaultScenario();
+  EXPECT_EQ(s.scene.stand, "mixed_broadleaf");
+  EXPECT_EQ(s.scene.size_m[0] * s.scene.size_m[1], 1e4);
+  EXPECT_EQ(s.flight.plan, "lawnmower");
+  EXPECT_EQ(s.flight.lawnmower.altitude_m, 30);
+  EXPECT_EQ(s.flight.lawnmower.speed_mps, 3);
+  EXPECT_EQ(s.flight.lawnmower.line_spacing_m, 20);
+  EXPECT_EQ(s.payload.mount_pitch_deg, 30);
+}
+
+TEST(Scenario, OverridesReachAnyKeyAndTheStandPresetFollowsTheStand) {
+  const Scenario s = DefaultScenario({"scene.stand=pine_plantation", "scene.size_m=[50, 60]", "flight.loop.centre=[3, 4]",
+                                      "scene.params.row_spacing_m=5", "uav.inertia_kgm2=[1, 2, 3]"});
+  EXPECT_EQ(s.scene.params.layout, scenes::Layout::kRows);  // the pine preset
+  EXPECT_EQ(s.scene.params.row_spacing_m, 5);               // then the override
+  EXPECT_EQ(s.scene.size_m[1], 60);
+  EXPECT_EQ(s.flight.loop.centre.y(), 4);
+  EXPECT_EQ(s.uav.inertia_kgm2.z(), 3);
+}
+
+TEST(Scenario, TheResolvedYamlParsesBackToTheSameScenario) {
+  const Scenario s = DefaultScenario({"scene.stand=sparse_burned", "flight.plan=waypoints",
+                                      "flight.waypoints.points=[[0, 0, 10], [10, 5, 12.5]]", "seed=42"});
+  const std::string yaml = ScenarioToYaml(s);
+  const Scenario back = ParseScenario(yaml, "resolved.yaml");
+  EXPECT_EQ(ScenarioToYaml(back), yaml);
+  EXPECT_EQ(back.seed, 42u);
+  EXPECT_EQ(back.scene.params.ground_material, "ash");
+  ASSERT_EQ(back.flight.waypoints.points.size(), 2u);
+  EXPECT_EQ(back.flight.waypoints.points[1].z(), 12.5);
+  EXPECT_NE(yaml.find("stems_per_ha"), std::string::npos);  // every key, defaults included
+}
+
+TEST(Scenario, FilesTakeTheirNameFromTheFileAndMissingFilesAreErrors) {
+  const auto path = std::filesystem::temp_directory_path() / "sylva_named_scenario.yaml";
+  std::ofstream(path) << "seed: 3\n";
+  EXPECT_EQ(LoadScenario(path.string()).name, "sylva_named_scenario");
+  std::filesystem::remove(path);
+  EXPECT_THROW(LoadScenario("/nonexistent/x.yaml"), ConfigError);
+}
+
+TEST(Scenario, EveryShippedScenarioIsValid) {
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(std::string(SYLVA_SOURCE_DIR) + "/scenes/scenarios")) {
+    if (e.path().extension() != ".yaml") continue;
+    EXPECT_NO_THROW(LoadScenario(e.path().string())) << e.path();
+    ++n;
+  }
+  EXPECT_GE(n, 3);
+}
+
+}  // namespace
+}  // namespace sylva::eval

@@ -1,0 +1,43 @@
+#include "eval/tum.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "eval/config_error.hpp"
+
+namespace sylva::eval {
+namespace {
+
+TEST(Tum, DecimatesKeepingTheLastState) {
+  sim::Trajectory t(11);
+  for (int i = 0; i < 11; ++i) t[i].t_ns = i * 1'000'000;
+  const auto d = Decimate(t, 4);  // 0, 4, 8 and the last, 10
+  ASSERT_EQ(d.size(), 4u);
+  EXPECT_DOUBLE_EQ(d[1].t_s, 0.004);
+  EXPECT_DOUBLE_EQ(d.back().t_s, 0.010);
+  EXPECT_EQ(Decimate(t, 5).size(), 3u);  // 0, 5, 10: the last is already there
+}
+
+TEST(Tum, WritesTheTumLineFormatAndReadsItBack) {
+  const auto path = (std::filesystem::temp_directory_path() / "sylva_tum_test.tum").string();
+  TumPose p;
+  p.t_s = 1.5;
+  p.p = {1, -2, 3.25};
+  p.q = Eigen::Quaterniond(Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ()));
+  WriteTum({p}, path);
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line.substr(0, 36), "1.500000 1.000000 -2.000000 3.250000");  // t x y z first
+  const auto back = ReadTum(path);
+  ASSERT_EQ(back.size(), 1u);
+  EXPECT_NEAR(back[0].q.angularDistance(p.q), 0.0, 1e-8);  // then qx qy qz qw
+  std::ofstream(path) << "1 2 3\n";
+  EXPECT_THROW(ReadTum(path), ConfigError);
+  std::filesystem::remove(path);
+}
+
+}  // namespace
+}  // namespace sylva::eval
