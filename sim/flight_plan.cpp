@@ -136,6 +136,9 @@ ReferenceTrajectory PlanFlight(const World& w, const FlightPlanConfig& c) {
   } else {
     path = WaypointPath(w, c.waypoints), speed = c.waypoints.speed_mps;
   }
+  if (speed > w.config().uav.max_speed_mps)
+    throw PlanError(fmt::format("flight plan '{}': speed {:g} m/s exceeds the airframe's max_speed_mps {:g}", c.plan, speed,
+                                w.config().uav.max_speed_mps));
   ProfileConfig profile = Profile(c, speed);
   ReferenceTrajectory ref;
   try {

@@ -125,6 +125,7 @@ RayCaster::RayCaster(const scenes::Forest& forest, const TessellationConfig& con
   if (!impl_->device) throw std::runtime_error("Embree: cannot create a device");
   impl_->scene = rtcNewScene(impl_->device);
   rtcSetSceneBuildQuality(impl_->scene, RTC_BUILD_QUALITY_HIGH);
+  // Robust traversal: no ray slips through a shared edge of a closed mesh (costs ~5-10 % here).
   rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST);
   impl_->Attach(&impl_->terrain, kTerrainGeom);
   impl_->Attach(&impl_->objects, kObjectsGeom);
