@@ -74,6 +74,27 @@ Eigen::Quaterniond QuatFromZAxis(const Eigen::Vector3d& axis) {
   return Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis.normalized());
 }
 
+Part EllipsoidPart(const Eigen::Vector3d& centre, const Eigen::Vector3d& radii, double yaw, std::uint16_t material) {
+  Part p;
+  p.shape = Shape::kEllipsoid;
+  p.material = material;
+  p.pos = centre;
+  p.quat = Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
+  p.size = radii;
+  return p;
+}
+
+Part SegmentPart(Shape shape, const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius,
+                 std::uint16_t material) {
+  Part p;
+  p.shape = shape;
+  p.material = material;
+  p.pos = 0.5 * (a + b);
+  p.quat = QuatFromZAxis(b - a);
+  p.size = {radius, 0.5 * (b - a).norm(), 0.0};
+  return p;
+}
+
 std::pair<Eigen::Vector3d, Eigen::Vector3d> PartBounds(const Part& part) {
   const Eigen::Matrix3d R = part.quat.toRotationMatrix();
   Eigen::Vector3d half;

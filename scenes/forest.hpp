@@ -100,6 +100,13 @@ struct Forest {
 // Rotation that takes the local z axis onto `axis` (need not be normalised, must be non-zero).
 Eigen::Quaterniond QuatFromZAxis(const Eigen::Vector3d& axis);
 
+// An ellipsoid part with its local axes turned by `yaw` about z.
+Part EllipsoidPart(const Eigen::Vector3d& centre, const Eigen::Vector3d& radii, double yaw, std::uint16_t material);
+
+// A cylinder or capsule part from `a` to `b` (axis ends; a capsule's caps extend beyond them).
+Part SegmentPart(Shape shape, const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius,
+                 std::uint16_t material);
+
 // World-frame axis-aligned bounds of one part (min, max).
 std::pair<Eigen::Vector3d, Eigen::Vector3d> PartBounds(const Part& part);
 

@@ -96,16 +96,6 @@ void AddObject(Object o, std::uint32_t* next_id, Forest* f) {
   f->objects.push_back(std::move(o));
 }
 
-Part Ellipsoid(const Eigen::Vector3d& c, const Eigen::Vector3d& radii, double yaw, std::uint16_t mat) {
-  Part p;
-  p.shape = Shape::kEllipsoid;
-  p.material = mat;
-  p.pos = c;
-  p.quat = Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
-  p.size = radii;
-  return p;
-}
-
 // True when p is at least `clearance` from every stem centre (clearances exceed stem radii).
 bool ClearOfStems(const StemGrid& grid, const Eigen::Vector2d& p, double clearance) {
   return grid.Free(p, clearance);
@@ -135,7 +125,7 @@ void AddUnderstory(const StandConfig& c, const Area& stand, const Area& open, co
         const Eigen::Vector3d radii(rng.Uniform(0.5, 0.8) * r, rng.Uniform(0.5, 0.8) * r,
                                     rng.Uniform(0.35, 0.5) * h);
         const double z = t.Height(q.x(), q.y()) + radii.z() * rng.Uniform(0.7, 1.0);
-        o.parts.push_back(Ellipsoid({q.x(), q.y(), z}, radii, rng.Uniform(0, M_PI), shrub));
+        o.parts.push_back(EllipsoidPart({q.x(), q.y(), z}, radii, rng.Uniform(0, M_PI), shrub));
       }
       AddObject(std::move(o), next_id, f);
     }
@@ -145,7 +135,7 @@ void AddUnderstory(const StandConfig& c, const Area& stand, const Area& open, co
       const Eigen::Vector2d p = place(a, 0.5);
       const double r = rng.Uniform(0.12, 0.3), rz = rng.Uniform(0.1, 0.3);
       Object o{0, SemanticClass::kFuel, "grass", -1, {}};
-      o.parts.push_back(Ellipsoid({p.x(), p.y(), t.Height(p.x(), p.y()) + 0.5 * rz}, {r, r, rz}, 0, grass));
+      o.parts.push_back(EllipsoidPart({p.x(), p.y(), t.Height(p.x(), p.y()) + 0.5 * rz}, {r, r, rz}, 0, grass));
       AddObject(std::move(o), next_id, f);
     }
   };
@@ -157,13 +147,7 @@ void AddUnderstory(const StandConfig& c, const Area& stand, const Area& open, co
       const Eigen::Vector2d p1 = p - 0.5 * len * d, p2 = p + 0.5 * len * d;
       const Eigen::Vector3d a3(p1.x(), p1.y(), t.Height(p1.x(), p1.y()) + r);
       const Eigen::Vector3d b3(p2.x(), p2.y(), t.Height(p2.x(), p2.y()) + r);
-      Part part;
-      part.shape = Shape::kCapsule;
-      part.material = log_mat;
-      part.pos = 0.5 * (a3 + b3);
-      part.quat = QuatFromZAxis(b3 - a3);
-      part.size = {r, 0.5 * (b3 - a3).norm(), 0};
-      Object o{0, SemanticClass::kFuel, "log", -1, {part}};
+      Object o{0, SemanticClass::kFuel, "log", -1, {SegmentPart(Shape::kCapsule, a3, b3, r, log_mat)}};
       AddObject(std::move(o), next_id, f);
     }
   };
@@ -173,7 +157,7 @@ void AddUnderstory(const StandConfig& c, const Area& stand, const Area& open, co
       const double r = rng.Uniform(0.2, 0.7);
       const Eigen::Vector3d radii(r, r * rng.Uniform(0.6, 1.0), r * rng.Uniform(0.4, 0.7));
       const Eigen::Vector3d c3(p.x(), p.y(), t.Height(p.x(), p.y()) + 0.3 * radii.z());
-      Object o{0, SemanticClass::kRock, "rock", -1, {Ellipsoid(c3, radii, rng.Uniform(0, M_PI), rock)}};
+      Object o{0, SemanticClass::kRock, "rock", -1, {EllipsoidPart(c3, radii, rng.Uniform(0, M_PI), rock)}};
       AddObject(std::move(o), next_id, f);
     }
   };

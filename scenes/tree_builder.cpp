@@ -8,28 +8,6 @@ namespace {
 
 constexpr double kGolden = 2.399963229728653;  // golden angle (rad)
 
-Part Segment(Shape shape, const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius,
-             std::uint16_t material) {
-  Part p;
-  p.shape = shape;
-  p.material = material;
-  p.pos = 0.5 * (a + b);
-  p.quat = QuatFromZAxis(b - a);
-  p.size = {radius, 0.5 * (b - a).norm(), 0.0};
-  return p;
-}
-
-Part Clump(const Eigen::Vector3d& centre, const Eigen::Vector3d& radii, double yaw,
-           std::uint16_t material) {
-  Part p;
-  p.shape = Shape::kEllipsoid;
-  p.material = material;
-  p.pos = centre;
-  p.quat = Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
-  p.size = radii;
-  return p;
-}
-
 struct Stem {
   Eigen::Vector3d base, axis;  // axis: unit, leaning slightly
   Eigen::Vector3d At(double h) const { return base + axis * (h / axis.z()); }
@@ -45,7 +23,7 @@ Object Trunk(const TreeSpec& t, const Stem& stem, double top_h, std::uint16_t ba
   for (int i = 0; i < n; ++i) {
     const double h1 = -0.3 + (top_h + 0.3) * (i + 1) / n;
     const double r = TrunkRadius(*t.species, t.dbh_m, t.height_m, 0.5 * (std::max(h0, 0.0) + h1));
-    o.parts.push_back(Segment(Shape::kCylinder, stem.At(h0), stem.At(h1), r, bark));
+    o.parts.push_back(SegmentPart(Shape::kCylinder, stem.At(h0), stem.At(h1), r, bark));
     h0 = h1;
   }
   return o;
@@ -61,8 +39,8 @@ void EllipsoidalCrown(const TreeSpec& t, const Stem& stem, double hb, double rc,
   const double r_top = 0.8 * s.clump_radius_rel * rc;
   const double rz_top = std::min(0.8 * r_top, 0.45 * half_len + 0.3);
   const Eigen::Vector3d top = stem.At(t.height_m - rz_top);
-  crown->parts.push_back(Clump(top, {r_top, r_top, rz_top}, rng->Uniform(0, M_PI), leaf));
-  crown->parts.push_back(Segment(Shape::kCapsule, stem.At(trunk_top), top,
+  crown->parts.push_back(EllipsoidPart(top, {r_top, r_top, rz_top}, rng->Uniform(0, M_PI), leaf));
+  crown->parts.push_back(SegmentPart(Shape::kCapsule, stem.At(trunk_top), top,
                                  std::max(0.025, 0.3 * TrunkRadius(s, t.dbh_m, t.height_m, trunk_top)), bark));
   const int n = rng->UniformInt(s.clumps_min, s.clumps_max) - 1;
   for (int i = 0; i < n; ++i) {
@@ -76,12 +54,12 @@ void EllipsoidalCrown(const TreeSpec& t, const Stem& stem, double hb, double rc,
                                                  rr * rc * std::cos(el) * std::sin(az),
                                                  rr * half_len * std::sin(el));
     c.z() = std::clamp(c.z(), t.base.z() + hb + rz_clump, t.base.z() + t.height_m - rz_clump);
-    crown->parts.push_back(Clump(c, {r_clump, r_clump * rng->Uniform(0.8, 1.0), rz_clump},
+    crown->parts.push_back(EllipsoidPart(c, {r_clump, r_clump * rng->Uniform(0.8, 1.0), rz_clump},
                                  rng->Uniform(0, M_PI), leaf));
     // A branch carries each clump: from the stem, below the clump, out to its centre.
     const double h_fork = std::clamp(c.z() - t.base.z() - 1.2, hb, trunk_top);
     const double r_fork = TrunkRadius(s, t.dbh_m, t.height_m, h_fork);
-    crown->parts.push_back(Segment(Shape::kCapsule, stem.At(h_fork), c,
+    crown->parts.push_back(SegmentPart(Shape::kCapsule, stem.At(h_fork), c,
                                    std::max(0.025, 0.3 * r_fork), bark));
   }
 }
@@ -99,7 +77,7 @@ void ConicalCrown(const TreeSpec& t, const Stem& stem, double hb, double rc, std
       const Eigen::Vector3d dir(std::cos(az), std::sin(az), 0.15);
       const Eigen::Vector3d root = stem.At(h);
       const double r = std::max(0.02, 0.2 * TrunkRadius(s, t.dbh_m, t.height_m, h));
-      crown->parts.push_back(Segment(Shape::kCapsule, root, root + length * dir.normalized(), r, bark));
+      crown->parts.push_back(SegmentPart(Shape::kCapsule, root, root + length * dir.normalized(), r, bark));
     }
   }
   // Needle clumps stacked along the cone; the top one is the leader.
@@ -114,7 +92,7 @@ void ConicalCrown(const TreeSpec& t, const Stem& stem, double hb, double rc, std
     Eigen::Vector3d c = stem.At(h) + Eigen::Vector3d(off * std::cos(az), off * std::sin(az), 0);
     const double rz = std::min(r_clump, 0.6 * len / n + 0.3);
     c.z() = std::min(c.z(), t.base.z() + t.height_m - rz);
-    crown->parts.push_back(Clump(c, {r_clump, r_clump, rz}, rng->Uniform(0, M_PI), leaf));
+    crown->parts.push_back(EllipsoidPart(c, {r_clump, r_clump, rz}, rng->Uniform(0, M_PI), leaf));
   }
 }
 
@@ -131,7 +109,7 @@ Object DeadBranches(const TreeSpec& t, const Stem& stem, double top_h, std::uint
     const Eigen::Vector3d dir(std::cos(az), std::sin(az), rng->Uniform(-0.2, 0.5));
     const Eigen::Vector3d root = stem.At(h);
     const double r = std::max(0.02, 0.25 * TrunkRadius(*t.species, t.dbh_m, t.height_m, h));
-    o.parts.push_back(Segment(Shape::kCapsule, root, root + rng->Uniform(0.6, 2.0) * dir.normalized(), r, wood));
+    o.parts.push_back(SegmentPart(Shape::kCapsule, root, root + rng->Uniform(0.6, 2.0) * dir.normalized(), r, wood));
   }
   return o;
 }

@@ -8,14 +8,8 @@
 namespace sylva::sim {
 namespace {
 
-WorldConfig NoRender() {
-  WorldConfig c;
-  c.build_render_model = false;
-  return c;
-}
-
 TEST(FlightPlan, LawnmowerCoversTheAreaInLinesAtAltitude) {
-  const World w(testing::FlatForest(100), NoRender());
+  const World w(testing::FlatForest(100), testing::NoRender());
   LawnmowerConfig c;  // 30 m, 20 m spacing, 10 m margin: lines at y = -40, -20, 0, 20, 40
   const Path p = LawnmowerPath(w, c);
   double y_min = 1e9, y_max = -1e9, x_min = 1e9, x_max = -1e9;
@@ -34,7 +28,7 @@ TEST(FlightPlan, LawnmowerCoversTheAreaInLinesAtAltitude) {
 TEST(FlightPlan, WaypointsFollowTheTerrainWhenAskedTo) {
   scenes::Forest f = testing::FlatForest(40);
   for (double& h : f.terrain.heights) h = 2.0;
-  const World w(f, NoRender());
+  const World w(f, testing::NoRender());
   WaypointsConfig c;
   c.points = {{0, 0, 5}, {10, 0, 5}};
   EXPECT_NEAR(WaypointPath(w, c).points[1].z(), 7.0, 1e-9);
@@ -45,7 +39,7 @@ TEST(FlightPlan, WaypointsFollowTheTerrainWhenAskedTo) {
 TEST(FlightPlan, ACollidingPlanIsRefusedNamingWhere) {
   scenes::Forest f = testing::FlatForest(40);
   const std::uint32_t trunk = testing::AddTrunk(&f, 5, 0, 0.3, 12);
-  const World w(f, NoRender());
+  const World w(f, testing::NoRender());
   FlightPlanConfig c;
   c.plan = "waypoints";
   c.waypoints.points = {{-10, 0, 4}, {15, 0, 4}};  // straight through the trunk at x = 5
@@ -63,7 +57,7 @@ TEST(FlightPlan, ACollidingPlanIsRefusedNamingWhere) {
 }
 
 TEST(FlightPlan, APlanBelowTheClearanceOverGroundIsRefused) {
-  const World w(testing::FlatForest(40), NoRender());
+  const World w(testing::FlatForest(40), testing::NoRender());
   FlightPlanConfig c;
   c.plan = "waypoints";
   c.waypoints.points = {{-10, 0, 1.0}, {10, 0, 1.0}};  // radius 0.9 + clearance 0.5 > 1 m
@@ -76,7 +70,7 @@ TEST(FlightPlan, APlanBelowTheClearanceOverGroundIsRefused) {
 }
 
 TEST(FlightPlan, APlanLeavingTheForestIsRefused) {
-  const World w(testing::FlatForest(40), NoRender());
+  const World w(testing::FlatForest(40), testing::NoRender());
   FlightPlanConfig c;
   c.plan = "waypoints";
   c.waypoints.points = {{0, 0, 5}, {30, 0, 5}};
@@ -93,7 +87,7 @@ TEST(FlightPlan, ValidationNamesTheField) {
 }
 
 TEST(FlightPlan, TheDefaultLoopIsRoutedClearOfEverything) {
-  const World w(scenes::GenerateForest(scenes::StandPreset("mixed_broadleaf"), 60, 60, 5), NoRender());
+  const World w(scenes::GenerateForest(scenes::StandPreset("mixed_broadleaf"), 60, 60, 5), testing::NoRender());
   FlightPlanConfig c;
   c.plan = "loop";
   const ReferenceTrajectory r = PlanFlight(w, c);

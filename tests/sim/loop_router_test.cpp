@@ -8,19 +8,13 @@
 namespace sylva::sim {
 namespace {
 
-WorldConfig NoRender() {
-  WorldConfig c;
-  c.build_render_model = false;
-  return c;
-}
-
 TEST(LoopRouter, GoesAroundStemsStandingOnTheCircle) {
   scenes::Forest f = testing::FlatForest(60);
   LoopConfig c;
   c.length_m = 2 * M_PI * 10;  // a 10 m circle
   // Stems right on the circle at 0, 90, 180 and 270 degrees.
   for (int k = 0; k < 4; ++k) testing::AddTrunk(&f, 10 * std::cos(k * M_PI / 2), 10 * std::sin(k * M_PI / 2), 0.4, 15);
-  const World w(f, NoRender());
+  const World w(f, testing::NoRender());
   const double required = 1.4;
   const auto loop = RouteLoop(w, c, required);
   ASSERT_GE(loop.size(), 4u) << "route: " << ::testing::PrintToString(loop.size()) << " first " << loop.front().transpose() << " last " << loop.back().transpose();
@@ -47,7 +41,7 @@ TEST(LoopRouter, GoesAroundStemsStandingOnTheCircle) {
 TEST(LoopRouter, FailsClearlyWhenTheLoopIsWalledIn) {
   scenes::Forest f = testing::FlatForest(40);
   testing::AddEllipsoid(&f, {0, 0, 4}, {18, 18, 1.0});  // a ceiling at loop height
-  const World w(f, NoRender());
+  const World w(f, testing::NoRender());
   try {
     RouteLoop(w, LoopConfig{}, 1.4);
     FAIL();

@@ -3,8 +3,16 @@
 
 #include "scenes/forest.hpp"
 #include "scenes/materials.hpp"
+#include "sim/world.hpp"
 
 namespace sylva::sim::testing {
+
+// A world without the MuJoCo render model (most sim tests need only Embree and physics).
+inline WorldConfig NoRender() {
+  WorldConfig c;
+  c.build_render_model = false;
+  return c;
+}
 
 // A flat 40 x 40 m forest (terrain at z = 0) with no objects.
 inline scenes::Forest FlatForest(double size = 40.0) {
@@ -20,33 +28,25 @@ inline scenes::Forest FlatForest(double size = 40.0) {
   return f;
 }
 
-// Adds a vertical cylinder (a trunk) of `radius` from z = 0 to `height` at (x, y).
-inline std::uint32_t AddTrunk(scenes::Forest* f, double x, double y, double radius, double height) {
+// Appends a one-part object; returns its instance id.
+inline std::uint32_t AddObject(scenes::Forest* f, scenes::SemanticClass cls, const char* kind, const scenes::Part& part) {
   scenes::Object o;
   o.id = f->objects.empty() ? 1 : f->objects.back().id + 1;
-  o.cls = scenes::SemanticClass::kTrunk;
-  o.kind = "trunk";
-  scenes::Part p;
-  p.shape = scenes::Shape::kCylinder;
-  p.pos = {x, y, height / 2};
-  p.size = {radius, height / 2, 0};
-  o.parts.push_back(p);
+  o.cls = cls;
+  o.kind = kind;
+  o.parts.push_back(part);
   f->objects.push_back(o);
   return o.id;
 }
 
+// A vertical cylinder (a trunk) of `radius` from z = 0 to `height` at (x, y).
+inline std::uint32_t AddTrunk(scenes::Forest* f, double x, double y, double radius, double height) {
+  return AddObject(f, scenes::SemanticClass::kTrunk, "trunk",
+                   scenes::SegmentPart(scenes::Shape::kCylinder, {x, y, 0}, {x, y, height}, radius, 0));
+}
+
 inline std::uint32_t AddEllipsoid(scenes::Forest* f, const Eigen::Vector3d& c, const Eigen::Vector3d& radii) {
-  scenes::Object o;
-  o.id = f->objects.empty() ? 1 : f->objects.back().id + 1;
-  o.cls = scenes::SemanticClass::kCanopy;
-  o.kind = "crown";
-  scenes::Part p;
-  p.shape = scenes::Shape::kEllipsoid;
-  p.pos = c;
-  p.size = radii;
-  o.parts.push_back(p);
-  f->objects.push_back(o);
-  return o.id;
+  return AddObject(f, scenes::SemanticClass::kCanopy, "crown", scenes::EllipsoidPart(c, radii, 0, 0));
 }
 
 }  // namespace sylva::sim::testing
