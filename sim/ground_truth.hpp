@@ -20,4 +20,8 @@ struct BodyState {
 
 using Trajectory = std::vector<BodyState>;
 
+// The state at any time between two samples of a uniformly sampled trajectory: positions,
+// velocities and rates interpolated linearly, orientation by slerp; clamped at the ends.
+BodyState Interpolate(const Trajectory& truth, msgs::TimeNs t_ns);
+
 }  // namespace sylva::sim

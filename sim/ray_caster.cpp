@@ -160,12 +160,12 @@ bool RayCaster::Occluded(const Eigen::Vector3d& origin, const Eigen::Vector3d& d
 
 void RayCaster::CastBatch(const std::vector<Eigen::Vector3d>& origins,
                           const std::vector<Eigen::Vector3d>& directions, double t_max,
-                          std::vector<RayHit>* hits) const {
+                          std::vector<RayHit>* hits, bool coherent) const {
   const std::size_t n = origins.size();
   hits->resize(n);
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
-  ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+  ctx.flags = coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
   for (std::size_t base = 0; base < n; base += 8) {
     alignas(32) RTCRayHit8 packet;
     alignas(32) int valid[8];
