@@ -1,5 +1,6 @@
 // VLP-32C simulation speed: sim::LidarSimulator::Scan (every firing cast from its own pose,
-// noise, intensity, dropout) along the default over-canopy lawn-mower (payload pitched 30 deg)
+// noise, intensity, dropout) along the default over-canopy lawn-mower (the body frame is the
+// payload's, pitched 30 deg)
 // and along the default under-canopy loop, on the default 1 ha forest; single and dual return.
 // Target (issue 3): one VLP-32C at 10 Hz at least 10x faster than real time on one thread, i.e.
 // 100 scans/s. Counters: scans_per_s, realtime_factor (scans/s / 10 Hz), rays_per_s.
@@ -13,7 +14,6 @@
 #include "sim/flight.hpp"
 #include "sim/flight_plan.hpp"
 #include "sim/lidar.hpp"
-#include "sim/uav.hpp"
 
 namespace sylva::bench {
 namespace {
@@ -38,7 +38,7 @@ void BenchScan(benchmark::State& state, const std::string& plan, bool dual) {
   const sim::Trajectory& truth = SharedTruth(plan);
   sim::LidarConfig c;
   c.dual_return = dual;
-  c.T_body_lidar = sim::PayloadMount(30);
+  c.T_body_lidar.translation() = Eigen::Vector3d(0, 0, 0.1);  // on top of the pitched payload
   const sim::LidarSimulator lidar(w, c, 1);
   const int scans = lidar.ScanCount(truth);
   long rays = 0, points = 0;

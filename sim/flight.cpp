@@ -43,7 +43,7 @@ FlightResult Fly(const World& world, const ReferenceTrajectory& ref, const Fligh
   const double lag = uav.thrust_time_constant_s > 0 ? std::min(1.0, dt / uav.thrust_time_constant_s) : 1.0;
 
   FlightResult result;
-  result.truth.reserve(steps);
+  result.airframe.reserve(steps);
   FlightStats& st = result.stats;
   double sq_err = 0;
   const long report_every = std::max(1L, steps / 100);
@@ -77,7 +77,8 @@ FlightResult Fly(const World& world, const ReferenceTrajectory& ref, const Fligh
     b.v_world = s.v;
     b.a_world = Eigen::Vector3d(d->qacc[0], d->qacc[1], d->qacc[2]);
     b.omega_body = s.omega_body;
-    result.truth.push_back(b);
+    b.alpha_body = Eigen::Vector3d(d->qacc[3], d->qacc[4], d->qacc[5]);  // free joint: local frame
+    result.airframe.push_back(b);
 
     const double err = (s.p - r.p).norm();
     sq_err += err * err;
@@ -97,7 +98,8 @@ FlightResult Fly(const World& world, const ReferenceTrajectory& ref, const Fligh
     }
     if (progress && k % report_every == 0) progress(static_cast<double>(k) / steps);
   }
-  st.steps = static_cast<long>(result.truth.size());
+  st.steps = static_cast<long>(result.airframe.size());
+  result.truth = Attach(result.airframe, PayloadMount(world.config().payload_pitch_deg));
   st.sim_seconds = st.steps * dt;
   st.tracking_rms_m = st.steps ? std::sqrt(sq_err / st.steps) : 0.0;
   st.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();

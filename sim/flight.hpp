@@ -31,7 +31,9 @@ struct FlightStats {
 };
 
 struct FlightResult {
-  Trajectory truth;                    // one state per physics step (1 kHz)
+  Trajectory airframe;                 // the UAV's rigid body, one state per physics step (1 kHz)
+  Trajectory truth;                    // the body (= IMU) frame: the payload, mounted on the
+                                       // airframe at PayloadMount(world.config().payload_pitch_deg)
   FlightStats stats;
 };
 

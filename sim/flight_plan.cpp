@@ -105,7 +105,10 @@ std::string PlanConflict::Describe(const World& w, double required_m) const {
                        o ? o->kind : "?");
     if (o && o->tree >= 0) what += fmt::format(" of tree {}", o->tree);
   }
-  if (distance_m < 0) return fmt::format("leaves the forest at ({:.1f}, {:.1f}, {:.1f}) m, t = {:.1f} s", where.x(), where.y(), where.z(), t_s);
+  if (outside) return fmt::format("leaves the forest at ({:.1f}, {:.1f}, {:.1f}) m, t = {:.1f} s", where.x(), where.y(), where.z(), t_s);
+  if (object_id == 0 && distance_m < 0)
+    return fmt::format("goes {:.2f} m below the terrain at ({:.1f}, {:.1f}, {:.1f}) m, t = {:.1f} s", -distance_m, where.x(),
+                       where.y(), where.z(), t_s);
   return fmt::format("passes {:.2f} m from {} at ({:.1f}, {:.1f}, {:.1f}) m, t = {:.1f} s (needs {:.2f} m)",
                      distance_m, what, where.x(), where.y(), where.z(), t_s, required_m);
 }
@@ -116,8 +119,11 @@ PlanConflict CheckPlan(const World& w, const ReferenceTrajectory& ref, double re
   for (double t = 0; t <= ref.duration_s(); t += 0.05) {
     const Vector3d p = ref.Sample(t).p;
     if (std::abs(p.x()) > f.size_x / 2 || std::abs(p.y()) > f.size_y / 2) {
-      return PlanConflict{true, t, p, 0, -1.0};
+      return PlanConflict{true, t, p, 0, -1.0, true};
     }
+    // Below the terrain nothing is near in Embree's sense: check the height above ground too.
+    const double above = p.z() - w.GroundHeight(p.x(), p.y());
+    if (above < required_m) return PlanConflict{true, t, p, 0, above};
     const NearestSurface s = w.rays().Nearest(p, required_m);
     if (s.found) return PlanConflict{true, t, p, s.object_id, s.distance};
   }
@@ -150,7 +156,11 @@ ReferenceTrajectory PlanFlight(const World& w, const FlightPlanConfig& c) {
   // A routed loop hugs obstacles: rounding its corners less may be what it takes.
   while (conflict.found && c.plan == "loop" && profile.corner_radius_m > 0.3) {
     profile.corner_radius_m *= 0.5;
-    ref = ReferenceTrajectory(path, profile);
+    try {
+      ref = ReferenceTrajectory(path, profile);
+    } catch (const std::invalid_argument& e) {
+      throw PlanError(fmt::format("flight plan '{}': {}", c.plan, e.what()));
+    }
     conflict = CheckPlan(w, ref, required);
   }
   if (conflict.found) throw PlanError(fmt::format("flight plan '{}' refused: it {}", c.plan, conflict.Describe(w, required)));

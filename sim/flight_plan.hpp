@@ -62,7 +62,8 @@ struct PlanConflict {
   double t_s = 0;
   Eigen::Vector3d where = Eigen::Vector3d::Zero();  // reference position at the conflict
   std::uint32_t object_id = 0;                       // 0 = terrain
-  double distance_m = 0;                             // to the nearest surface
+  double distance_m = 0;                             // to the nearest surface (< 0: below ground)
+  bool outside = false;                              // leaves the forest's area
   std::string Describe(const World& world, double required_m) const;
 };
 

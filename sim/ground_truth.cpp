@@ -21,7 +21,30 @@ BodyState Interpolate(const Trajectory& truth, msgs::TimeNs t_ns) {
   s.v_world = a.v_world + w * (b.v_world - a.v_world);
   s.a_world = a.a_world + w * (b.a_world - a.a_world);
   s.omega_body = a.omega_body + w * (b.omega_body - a.omega_body);
+  s.alpha_body = a.alpha_body + w * (b.alpha_body - a.alpha_body);
   return s;
+}
+
+BodyState Attach(const BodyState& f, const Eigen::Isometry3d& T) {
+  const Eigen::Matrix3d R = f.q_world_body.toRotationMatrix();
+  const Eigen::Vector3d r = T.translation();
+  const Eigen::Matrix3d Rm = T.linear();
+  BodyState s;
+  s.t_ns = f.t_ns;
+  s.p_world_body = f.p_world_body + R * r;
+  s.q_world_body = (f.q_world_body * Eigen::Quaterniond(Rm)).normalized();
+  s.v_world = f.v_world + R * f.omega_body.cross(r);
+  s.a_world = f.a_world + R * (f.alpha_body.cross(r) + f.omega_body.cross(f.omega_body.cross(r)));
+  s.omega_body = Rm.transpose() * f.omega_body;
+  s.alpha_body = Rm.transpose() * f.alpha_body;
+  return s;
+}
+
+Trajectory Attach(const Trajectory& frame, const Eigen::Isometry3d& T) {
+  Trajectory out;
+  out.reserve(frame.size());
+  for (const BodyState& s : frame) out.push_back(Attach(s, T));
+  return out;
 }
 
 }  // namespace sylva::sim

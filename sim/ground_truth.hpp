@@ -1,6 +1,8 @@
 #pragma once
-// Ground truth of the UAV body (= IMU frame), sampled at the physics rate (1 kHz). Truth only:
-// never handed to system/.
+// Ground truth of a rigid frame moving with the UAV, sampled at the physics rate (1 kHz): the
+// airframe (the MuJoCo body the controller flies) or the body frame of SPEC.md, which is the
+// IMU's, at the payload's centre of mass, pitched with the payload. Truth only: never handed to
+// system/.
 
 #include <Eigen/Geometry>
 #include <vector>
@@ -16,6 +18,7 @@ struct BodyState {
   Eigen::Vector3d v_world = Eigen::Vector3d::Zero();      // velocity (m/s)
   Eigen::Vector3d a_world = Eigen::Vector3d::Zero();      // acceleration, gravity not included (m/s^2)
   Eigen::Vector3d omega_body = Eigen::Vector3d::Zero();   // angular rate in the body frame (rad/s)
+  Eigen::Vector3d alpha_body = Eigen::Vector3d::Zero();   // angular acceleration, body frame (rad/s^2)
 };
 
 using Trajectory = std::vector<BodyState>;
@@ -23,5 +26,10 @@ using Trajectory = std::vector<BodyState>;
 // The state at any time between two samples of a uniformly sampled trajectory: positions,
 // velocities and rates interpolated linearly, orientation by slerp; clamped at the ends.
 BodyState Interpolate(const Trajectory& truth, msgs::TimeNs t_ns);
+
+// The trajectory of a frame rigidly attached to a moving one at T_frame_attached (rigid-body
+// kinematics: v + w x r, a + alpha x r + w x (w x r); rates rotated into the attached frame).
+BodyState Attach(const BodyState& frame, const Eigen::Isometry3d& T_frame_attached);
+Trajectory Attach(const Trajectory& frame, const Eigen::Isometry3d& T_frame_attached);
 
 }  // namespace sylva::sim

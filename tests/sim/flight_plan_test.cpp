@@ -69,6 +69,19 @@ TEST(FlightPlan, APlanBelowTheClearanceOverGroundIsRefused) {
   }
 }
 
+TEST(FlightPlan, APlanUnderTheTerrainIsRefused) {
+  const World w(testing::FlatForest(40), testing::NoRender());
+  FlightPlanConfig c;
+  c.plan = "waypoints";
+  c.waypoints.points = {{-10, 0, -10}, {10, 0, -10}};  // nothing within reach down there either
+  try {
+    PlanFlight(w, c);
+    FAIL();
+  } catch (const PlanError& e) {
+    EXPECT_NE(std::string(e.what()).find("below the terrain"), std::string::npos) << e.what();
+  }
+}
+
 TEST(FlightPlan, APlanLeavingTheForestIsRefused) {
   const World w(testing::FlatForest(40), testing::NoRender());
   FlightPlanConfig c;

@@ -61,7 +61,7 @@ TEST_F(FlightTest, TracksWaypoints) {
 TEST_F(FlightTest, GroundTruthIsPhysicallyConsistent) {
   FlightPlanConfig p;
   const FlightResult r = FlyPlan(*world_, p, 30);
-  const auto& t = r.truth;
+  const auto& t = r.airframe;
   double max_tilt = 0;
   for (std::size_t i = 1; i + 1 < t.size(); ++i) {
     ASSERT_EQ(t[i].t_ns - t[i - 1].t_ns, 1'000'000);  // 1 kHz
@@ -73,6 +73,23 @@ TEST_F(FlightTest, GroundTruthIsPhysicallyConsistent) {
   }
   EXPECT_LE(max_tilt, world_->config().uav.max_tilt_deg * M_PI / 180 + 0.02);  // attitude loop overshoot
   EXPECT_GT(max_tilt, 0.01);  // it does tilt to accelerate: not teleported
+}
+
+TEST_F(FlightTest, TruthIsTheIMUFrameOnThePitchedPayload) {
+  FlightPlanConfig p;
+  const FlightResult r = FlyPlan(*world_, p, 20);
+  ASSERT_EQ(r.truth.size(), r.airframe.size());
+  const Eigen::Isometry3d mount = PayloadMount(world_->config().payload_pitch_deg);
+  for (std::size_t i = 0; i + 1 < r.truth.size(); i += 7) {
+    const BodyState& b = r.truth[i];
+    const BodyState& f = r.airframe[i];
+    // Pitched 30 deg on the airframe, at the mount's lever arm.
+    EXPECT_NEAR(f.q_world_body.angularDistance(b.q_world_body), 30 * M_PI / 180, 1e-9);
+    EXPECT_NEAR((b.p_world_body - (f.p_world_body + f.q_world_body * mount.translation())).norm(), 0, 1e-12);
+    // The body's velocity is what its positions do (rigid-body kinematics, to O(dt)).
+    const Eigen::Vector3d fd = (r.truth[i + 1].p_world_body - b.p_world_body) / 1e-3;
+    EXPECT_LT((fd - r.truth[i + 1].v_world).norm(), 2e-3) << i;
+  }
 }
 
 TEST_F(FlightTest, SameInputsGiveBitIdenticalTruth) {
