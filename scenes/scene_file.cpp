@@ -1,5 +1,6 @@
 #include "scenes/scene_file.hpp"
 
+#include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -36,6 +37,42 @@ Part PartFromJson(const json& j) {
 const json& At(const json& j, const std::string& key, const std::string& path) {
   if (!j.is_object() || !j.contains(key)) throw std::invalid_argument("missing key '" + path + key + "'");
   return j.at(key);
+}
+
+// Semantic checks after parsing: what a consumer (MJCF, Embree, pictures) relies on.
+void CheckForest(const Forest& f) {
+  auto finite = [](const Eigen::Vector3d& v) { return v.allFinite(); };
+  if (!(f.size_x >= 10 && f.size_y >= 10 && f.size_x <= 2000 && f.size_y <= 2000))
+    throw std::invalid_argument("'size_m' must be in [10, 2000] m per side");
+  const Terrain& t = f.terrain;
+  if (!(t.dx > 0 && t.dy > 0 && std::isfinite(t.x0) && std::isfinite(t.y0)))
+    throw std::invalid_argument("'terrain': dx and dy must be > 0 and x0, y0 finite");
+  if (std::abs(t.size_x() - f.size_x) > 1e-6 * f.size_x || std::abs(t.size_y() - f.size_y) > 1e-6 * f.size_y)
+    throw std::invalid_argument("'terrain' does not span 'size_m' ((nx - 1) dx and (ny - 1) dy)");
+  for (double h : t.heights) {
+    if (!std::isfinite(h)) throw std::invalid_argument("'terrain.heights' must be finite");
+  }
+  if (t.material >= f.materials.size()) throw std::invalid_argument("'terrain.material' index out of range");
+  for (const Tree& tr : f.trees) {
+    if (!(tr.dbh_m > 0 && tr.height_m > 0 && finite(tr.base))) throw std::invalid_argument("a tree needs dbh_m > 0, height_m > 0 and a finite base");
+    if (!f.FindObject(tr.trunk_id)) throw std::invalid_argument("a tree's trunk_id " + std::to_string(tr.trunk_id) + " is no object");
+  }
+  for (std::size_t i = 0; i < f.objects.size(); ++i) {
+    const Object& o = f.objects[i];
+    const std::string where = " (objects[" + std::to_string(i) + "], id " + std::to_string(o.id) + ")";
+    if (o.parts.empty()) throw std::invalid_argument("an object needs at least one part" + where);
+    if (o.tree >= static_cast<std::int32_t>(f.trees.size()) || o.tree < -1)
+      throw std::invalid_argument("'tree' index out of range" + where);
+    for (const Part& p : o.parts) {
+      const double qn = p.quat.norm();
+      if (!(std::abs(qn - 1.0) < 1e-6)) throw std::invalid_argument("a part's quaternion is not unit length" + where);
+      if (!finite(p.pos) || !finite(p.size)) throw std::invalid_argument("a part's position and size must be finite" + where);
+      const int n = p.shape == Shape::kEllipsoid ? 3 : 2;
+      for (int k = 0; k < n; ++k) {
+        if (!(p.size[k] > 0)) throw std::invalid_argument("a part's size must be > 0" + where);
+      }
+    }
+  }
 }
 
 }  // namespace
@@ -146,6 +183,8 @@ Forest SceneFromJson(const std::string& text, const std::string& source) {
       }
       f.objects.push_back(std::move(obj));
     }
+    where.clear();
+    CheckForest(f);
     return f;
   } catch (const std::exception& e) {  // nlohmann type errors and our own schema errors
     throw SceneFileError(source + ": " + e.what() + where);

@@ -193,6 +193,15 @@ TEST(SceneFileTest, SchemaErrorsNameTheProblem) {
       {"[0, 1, 2, 3]", "[0, 1, 2]", "terrain.heights"},
       {"0.5, 0.4, 0.3]", "0.5, 0.4]", "12 fields"},
       {"\"nx\": 2", "\"nx\": \"two\"", "bad_scene.json"},  // a type error from the JSON library
+      // Semantic checks: what MJCF, Embree and the pictures rely on.
+      {"\"dx\": 10", "\"dx\": 0", "dx and dy must be > 0"},
+      {"\"material\": 0,", "\"material\": 9,", "'terrain.material' index out of range"},
+      {"1, 2, 0.5, 1, 0, 0, 0,", "1, 2, 0.5, 0, 0, 0, 0,", "quaternion is not unit length"},
+      {"0.5, 0.4, 0.3]", "0.5, -0.4, 0.3]", "size must be > 0"},
+      {"\"tree\": -1", "\"tree\": 5", "'tree' index out of range"},
+      {"\"trunk_id\": 1", "\"trunk_id\": 7", "trunk_id 7 is no object"},
+      {"\"size_m\": [10, 12]", "\"size_m\": [10, 20]", "does not span"},
+      {"\"parts\": [[\"ellipsoid\", 0, 1, 2, 0.5, 1, 0, 0, 0, 0.5, 0.4, 0.3]]", "\"parts\": []", "at least one part"},
   };
   for (const Case& c : cases) {
     const std::string msg = LoadError(Replace(kMinimalScene, c.from, c.to));
