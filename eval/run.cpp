@@ -57,7 +57,8 @@ nlohmann::json SummaryJson(const Scenario& s, const RunSummary& r) {
             {"realtime_factor", f.realtime_factor}, {"tracking_rms_m", f.tracking_rms_m},
             {"tracking_max_m", f.tracking_max_m}, {"tilt_limited_steps", f.tilt_limited_steps},
             {"thrust_limited_steps", f.thrust_limited_steps}, {"proximity_violations", f.proximity_violations},
-            {"first_violation", f.first_violation}, {"non_finite_states", f.non_finite_states}}}};
+            {"first_violation", f.first_violation}, {"non_finite_states", f.non_finite_states},
+            {"diverged", f.diverged}, {"divergence", f.divergence}}}};
 }
 
 }  // namespace
@@ -118,7 +119,7 @@ RunSummary RunScenario(const Scenario& s, const std::string& out_dir, std::FILE*
   log.Line(fmt::format("flight   {:7.2f} s  {:.1f} s simulated at 1 kHz, {:.0f}x real time; tracking RMS {:.3f} m, max {:.3f} m",
                        r.stage_seconds["flight"], fs_.sim_seconds, fs_.realtime_factor, fs_.tracking_rms_m, fs_.tracking_max_m));
   if (fs_.proximity_violations) log.Line("warning: UAV came closer than its radius to a surface " + std::to_string(fs_.proximity_violations) + " times; first " + fs_.first_violation);
-  if (fs_.non_finite_states) log.Line("warning: the physics produced a non-finite state; the flight stopped there");
+  if (fs_.diverged) log.Line("warning: the flight diverged and stopped, " + fs_.divergence);
   if (fs_.tilt_limited_steps || fs_.thrust_limited_steps)
     log.Line(fmt::format("note: tilt limit active {} steps, thrust limit {} steps", fs_.tilt_limited_steps, fs_.thrust_limited_steps));
 

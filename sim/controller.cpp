@@ -11,8 +11,12 @@ Eigen::Vector3d Vee(const Eigen::Matrix3d& m) { return {m(2, 1), m(0, 2), m(1, 0
 }  // namespace
 
 std::string ControllerGains::Validate() const {
-  if (!(kp_pos > 0 && kd_pos > 0 && ki_pos >= 0)) return "kp_pos: kp_pos and kd_pos must be > 0, ki_pos >= 0";
-  if (!(k_att > 0 && k_rate > 0)) return "k_att: k_att and k_rate must be > 0";
+  // Upper bounds keep each loop well inside what a 1 kHz step can integrate.
+  if (!(kp_pos > 0 && kp_pos <= 100)) return "kp_pos: must be in (0, 100] (1/s^2)";
+  if (!(kd_pos > 0 && kd_pos <= 100)) return "kd_pos: must be in (0, 100] (1/s)";
+  if (!(ki_pos >= 0 && ki_pos <= 100)) return "ki_pos: must be in [0, 100] (1/s^3)";
+  if (!(k_att > 0 && k_att <= 10000)) return "k_att: must be in (0, 10000] (1/s^2)";
+  if (!(k_rate > 0 && k_rate <= 500)) return "k_rate: must be in (0, 500] (1/s)";
   return {};
 }
 

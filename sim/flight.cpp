@@ -94,6 +94,15 @@ FlightResult Fly(const World& world, const ReferenceTrajectory& ref, const Fligh
     }
     if (!Finite(d, m->nq, m->nv)) {
       ++st.non_finite_states;
+      st.diverged = true;
+      st.divergence = fmt::format("t = {:.3f} s: the physics produced a non-finite state", t);
+      break;
+    }
+    const double above = s.p.z() - world.GroundHeight(s.p.x(), s.p.y());
+    if (err > config.max_tracking_error_m || above < 0) {
+      st.diverged = true;
+      st.divergence = fmt::format("t = {:.3f} s at ({:.1f}, {:.1f}, {:.1f}) m: {}", t, s.p.x(), s.p.y(), s.p.z(),
+                                  above < 0 ? "below the terrain" : fmt::format("{:.1f} m off the reference", err));
       break;
     }
     if (progress && k % report_every == 0) progress(static_cast<double>(k) / steps);

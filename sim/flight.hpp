@@ -17,6 +17,7 @@ struct FlightConfig {
   ControllerGains gains;
   double max_duration_s = 0;   // 0: fly the whole reference
   int monitor_every = 10;      // steps between proximity checks
+  double max_tracking_error_m = 10;  // beyond this (or below the terrain) the flight has diverged
 };
 
 struct FlightStats {
@@ -28,6 +29,8 @@ struct FlightStats {
   long proximity_violations = 0;       // monitor samples closer than the UAV radius to a surface
   std::string first_violation;         // where, for the report
   long non_finite_states = 0;          // NaN/Inf in the physics (the flight stops there)
+  bool diverged = false;               // lost control: stopped at `divergence`
+  std::string divergence;              // where and why
 };
 
 struct FlightResult {

@@ -8,15 +8,17 @@ namespace sylva::sim {
 
 std::string UavConfig::Validate() const {
   if (!(mass_kg > 0.1 && mass_kg <= 100)) return "mass_kg: must be in (0.1, 100]";
-  if (!(inertia_kgm2.minCoeff() > 0)) return "inertia_kgm2: all three moments must be > 0";
+  if (!(inertia_kgm2.minCoeff() > 0 && inertia_kgm2.maxCoeff() <= 100))
+    return "inertia_kgm2: all three moments must be in (0, 100] kg m^2";
   if (!(max_thrust_to_weight > 1.05 && max_thrust_to_weight <= 10))
     return "max_thrust_to_weight: must be in (1.05, 10] (the UAV must be able to climb)";
   if (!(max_tilt_deg >= 5 && max_tilt_deg <= 60)) return "max_tilt_deg: must be in [5, 60]";
   if (!(max_speed_mps > 0 && max_speed_mps <= 40)) return "max_speed_mps: must be in (0, 40]";
-  if (!(drag_linear >= 0 && drag_quadratic >= 0)) return "drag_linear, drag_quadratic: must be >= 0";
+  if (!(drag_linear >= 0 && drag_linear <= 100)) return "drag_linear: must be in [0, 100] N s/m";
+  if (!(drag_quadratic >= 0 && drag_quadratic <= 100)) return "drag_quadratic: must be in [0, 100] N s^2/m^2";
   if (!(thrust_time_constant_s >= 0 && thrust_time_constant_s <= 0.5))
     return "thrust_time_constant_s: must be in [0, 0.5]";
-  if (!(max_torque_nm > 0)) return "max_torque_nm: must be > 0";
+  if (!(max_torque_nm > 0 && max_torque_nm <= 1000)) return "max_torque_nm: must be in (0, 1000]";
   if (!(radius_m > 0.05 && radius_m <= 5)) return "radius_m: must be in (0.05, 5]";
   return {};
 }

@@ -35,6 +35,7 @@ void ExpectTracks(const FlightResult& r) {
   EXPECT_LT(r.stats.tracking_max_m, 0.5);
   EXPECT_EQ(r.stats.proximity_violations, 0) << r.stats.first_violation;
   EXPECT_EQ(r.stats.non_finite_states, 0);
+  EXPECT_FALSE(r.stats.diverged) << r.stats.divergence;
 }
 
 TEST_F(FlightTest, TracksTheLawnmower) {
@@ -90,6 +91,26 @@ TEST_F(FlightTest, TruthIsTheIMUFrameOnThePitchedPayload) {
     const Eigen::Vector3d fd = (r.truth[i + 1].p_world_body - b.p_world_body) / 1e-3;
     EXPECT_LT((fd - r.truth[i + 1].v_world).norm(), 2e-3) << i;
   }
+}
+
+TEST(Flight, ALostFlightIsStoppedAndReportedNotFlownOn) {
+  // An airframe limited to 5 deg of tilt cannot make the 5 m/s^2 this plan asks for: it falls
+  // behind by more than the 10 m limit and the flight stops there.
+  WorldConfig c;
+  c.build_render_model = false;
+  c.uav.max_tilt_deg = 5;
+  const World w(scenes::GenerateForest(scenes::StandPreset("sparse_burned"), 100, 100, 2), c);
+  FlightPlanConfig p;
+  p.plan = "waypoints";
+  p.waypoints.points = {{-40, -40, 45}, {40, 40, 45}};
+  p.waypoints.speed_mps = 15;
+  p.max_accel_mps2 = 5;
+  const ReferenceTrajectory ref = PlanFlight(w, p);
+  const FlightResult r = Fly(w, ref, FlightConfig{});
+  EXPECT_TRUE(r.stats.diverged);
+  EXPECT_NE(r.stats.divergence.find("off the reference"), std::string::npos) << r.stats.divergence;
+  EXPECT_LT(r.stats.sim_seconds, ref.duration_s() - 1);
+  EXPECT_EQ(r.truth.size(), r.airframe.size());
 }
 
 TEST_F(FlightTest, SameInputsGiveBitIdenticalTruth) {
