@@ -83,6 +83,7 @@ RunSummary RunScenario(const Scenario& s, const std::string& out_dir, std::FILE*
   log.Line(fmt::format("scene    {:7.2f} s  {} {:g} x {:g} m: {} trees, {} objects, {} parts", r.stage_seconds["scene"],
                        forest.stand, forest.size_x, forest.size_y, r.trees, r.objects, r.parts));
 
+  if (log_out) std::fprintf(log_out, "world    building the Embree BVH and the MuJoCo models...\n");
   t0 = Clock::now();
   sim::WorldConfig wc;
   wc.uav = s.uav;

@@ -1,6 +1,7 @@
 #include "eval/scenario.hpp"
 
 #include <filesystem>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -135,8 +136,13 @@ void Validate(const Scenario& s, const ConfigSource& src) {
   if (s.name.empty() || s.name.find('/') != std::string::npos) src.Fail("name", "must be a non-empty name without '/'");
   if (!(s.duration_s >= 0 && s.duration_s <= 36000)) src.Fail("duration_s", "must be in [0, 36000] (0: whole plan)");
   for (int i = 0; i < 2; ++i) {
-    if (!(s.scene.size_m[i] >= 10 && s.scene.size_m[i] <= 2000)) src.Fail("scene.size_m", "each side must be in [10, 2000] m");
+    if (!(s.scene.size_m[i] >= 10 && s.scene.size_m[i] <= 1000)) src.Fail("scene.size_m", "each side must be in [10, 1000] m");
   }
+  // ~250 MB of triangles and BVH per hectare: keep a run within this machine's memory.
+  if (s.scene.size_m[0] * s.scene.size_m[1] > 25e4) src.Fail("scene.size_m", "the area is limited to 25 ha (e.g. 500 x 500 m)");
+  const auto& l = s.flight.loop;
+  if (std::abs(l.centre.x()) > s.scene.size_m[0] / 2 || std::abs(l.centre.y()) > s.scene.size_m[1] / 2)
+    src.Fail("flight.loop.centre", "must lie inside the forest");
   Check(src, "scene.params", scenes::ValidateStand(s.scene.params));
   Check(src, "flight", sim::ValidatePlan(s.flight));
   Check(src, "flight.controller", s.controller.Validate());
@@ -144,14 +150,19 @@ void Validate(const Scenario& s, const ConfigSource& src) {
   if (!(s.payload.mount_pitch_deg >= -90 && s.payload.mount_pitch_deg <= 90))
     src.Fail("payload.mount_pitch_deg", "must be in [-90, 90] (0 level, 90 nadir)");
   if (!(s.output.gt_rate_hz > 0 && s.output.gt_rate_hz <= 1000)) src.Fail("output.gt_rate_hz", "must be in (0, 1000]");
+  const double stride = 1000.0 / s.output.gt_rate_hz;  // truth is sampled at 1 kHz
+  if (std::abs(stride - std::round(stride)) > 1e-9)
+    src.Fail("output.gt_rate_hz", "must divide 1000 Hz (1000, 500, 250, 200, 100, 50, ...)");
 }
 
-Scenario FromNode(YAML::Node root, const std::string& source_name, const std::vector<std::string>& overrides) {
+Scenario FromNode(YAML::Node root, const std::string& source_name, const std::vector<std::string>& overrides,
+                  const std::string& default_name = "") {
   ConfigSource src(source_name);
   if (!root || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
   if (!root.IsMap()) throw ConfigError(source_name + ": a scenario is a map of keys (name, seed, scene, flight, ...)");
   for (const auto& o : overrides) ApplyOverride(o, &root, &src);
   Scenario s;
+  if (!default_name.empty() && !root["name"]) s.name = default_name;
   YamlIn in(root, "", &src);
   VisitScenario(in, s);
   in.Finish();
@@ -170,14 +181,15 @@ Scenario DefaultScenario(const std::vector<std::string>& overrides) {
   return FromNode(YAML::Node(YAML::NodeType::Map), "(built-in default scenario)", overrides);
 }
 
-Scenario ParseScenario(const std::string& text, const std::string& source_name, const std::vector<std::string>& overrides) {
+Scenario ParseScenario(const std::string& text, const std::string& source_name, const std::vector<std::string>& overrides,
+                       const std::string& default_name) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw ConfigError(source_name + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
   }
-  return FromNode(root, source_name, overrides);
+  return FromNode(root, source_name, overrides, default_name);
 }
 
 Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
@@ -185,9 +197,7 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   if (!in) throw ConfigError(path + ": cannot open scenario file");
   std::stringstream ss;
   ss << in.rdbuf();
-  Scenario s = ParseScenario(ss.str(), path, overrides);
-  if (ss.str().find("name:") == std::string::npos) s.name = std::filesystem::path(path).stem().string();
-  return s;
+  return ParseScenario(ss.str(), path, overrides, std::filesystem::path(path).stem().string());
 }
 
 std::string ScenarioToYaml(const Scenario& scenario) {

@@ -48,9 +48,10 @@ Scenario DefaultScenario(const std::vector<std::string>& overrides = {});
 // Reads and validates a scenario file; throws ConfigError naming file, line and key.
 Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides = {});
 
-// Parses YAML text (`source_name` is used in messages).
+// Parses YAML text (`source_name` is used in messages; `default_name` names a scenario that
+// has no `name` key, after overrides).
 Scenario ParseScenario(const std::string& yaml_text, const std::string& source_name,
-                       const std::vector<std::string>& overrides = {});
+                       const std::vector<std::string>& overrides = {}, const std::string& default_name = "");
 
 // The fully resolved scenario as YAML (every key, defaults included); parsing it gives the same.
 std::string ScenarioToYaml(const Scenario& scenario);

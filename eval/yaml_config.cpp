@@ -74,8 +74,14 @@ void ApplyOverride(const std::string& assignment, YAML::Node* root, ConfigSource
 YamlIn::YamlIn(const YAML::Node& map, std::string path, ConfigSource* source)
     : map_(map), path_(std::move(path)), source_(source) {
   if (!map_.IsMap()) return;
+  std::set<std::string> seen;
   for (auto it = map_.begin(); it != map_.end(); ++it) {
-    source_->RecordLine(Join(it->first.Scalar().c_str()), it->first.Mark().line + 1);
+    const std::string key = it->first.Scalar();
+    if (!seen.insert(key).second) {
+      throw ConfigError(source_->file() + ":" + std::to_string(it->first.Mark().line + 1) + ": " + Join(key.c_str()) +
+                        ": duplicate key");
+    }
+    source_->RecordLine(Join(key.c_str()), it->first.Mark().line + 1);
   }
 }
 

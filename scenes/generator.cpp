@@ -193,11 +193,22 @@ std::string ValidateStand(const StandConfig& c) {
   if (!(c.dbh_sd_cm >= 0)) return bad("dbh_sd_cm", "must be >= 0");
   if (!(c.dead_fraction >= 0 && c.dead_fraction <= 1)) return bad("dead_fraction", "must be in [0, 1]");
   if (!(c.min_spacing_m >= 0.3 && c.min_spacing_m <= 50)) return bad("min_spacing_m", "must be in [0.3, 50]");
-  if (!(c.row_spacing_m >= 1 && c.tree_spacing_m >= 0.5)) return bad("row_spacing_m", "rows need row_spacing_m >= 1 and tree_spacing_m >= 0.5");
+  if (!(c.row_spacing_m >= 1 && c.row_spacing_m <= 50)) return bad("row_spacing_m", "must be in [1, 50]");
+  if (!(c.tree_spacing_m >= 0.5 && c.tree_spacing_m <= 50)) return bad("tree_spacing_m", "must be in [0.5, 50]");
+  if (!(c.row_jitter_m >= 0 && c.row_jitter_m <= 5)) return bad("row_jitter_m", "must be in [0, 5]");
+  // Random sequential placement jams at ~55 % of the plane covered by discs of the spacing.
+  const double jam_per_ha = 0.55 / (M_PI * c.min_spacing_m * c.min_spacing_m / 4) * 1e4;
+  if (c.layout == Layout::kRandom && c.stems_per_ha > 0.9 * jam_per_ha)
+    return bad("stems_per_ha", "cannot be placed at min_spacing_m; lower it or the spacing (at most 90 % of the jamming density)");
   if (!(c.missing_fraction >= 0 && c.missing_fraction < 1)) return bad("missing_fraction", "must be in [0, 1)");
   if (!(c.stand_fraction > 0 && c.stand_fraction <= 1)) return bad("stand_fraction", "must be in (0, 1]");
-  for (double v : {c.shrubs_per_ha, c.grass_tufts_per_ha, c.logs_per_ha, c.rocks_per_ha, c.open_grass_tufts_per_ha})
-    if (!(v >= 0 && v <= 20000)) return bad("*_per_ha", "understory densities must be in [0, 20000]");
+  const std::pair<const char*, double> densities[] = {{"shrubs_per_ha", c.shrubs_per_ha},
+                                                        {"grass_tufts_per_ha", c.grass_tufts_per_ha},
+                                                        {"logs_per_ha", c.logs_per_ha},
+                                                        {"rocks_per_ha", c.rocks_per_ha},
+                                                        {"open_grass_tufts_per_ha", c.open_grass_tufts_per_ha}};
+  for (const auto& [name, v] : densities)
+    if (!(v >= 0 && v <= 20000)) return bad(name, "must be in [0, 20000]");
   if (!(c.shrub_height_max_m >= 0.7 && c.shrub_height_max_m <= 5)) return bad("shrub_height_max_m", "must be in [0.7, 5]");
   if (!(c.slope_pct >= 0 && c.slope_pct <= 60)) return bad("slope_pct", "must be in [0, 60]");
   if (!(c.relief_m >= 0 && c.relief_m <= 30)) return bad("relief_m", "must be in [0, 30]");

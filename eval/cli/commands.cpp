@@ -16,9 +16,16 @@
 
 namespace sylva::eval::cli {
 
+void MakeOutputDir(const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir)) throw ConfigError("--out " + dir + ": cannot make a folder there (" + ec.message() + ")");
+}
+
 int Run(const RunArgs& a) {
   const Scenario s = a.scenario.empty() ? DefaultScenario(a.overrides) : LoadScenario(a.scenario, a.overrides);
   const std::string out = a.out.empty() ? "runs/" + s.name : a.out;
+  MakeOutputDir(out);
   const RunSummary r = RunScenario(s, out, a.quiet ? nullptr : stderr);
   std::printf("%s: %.0f m %s flight, %.1f s simulated in %.1f s (%.0fx real time); ground truth in %s/gt.tum\n",
               s.name.c_str(), r.plan_length_m, s.flight.plan.c_str(), r.flight.sim_seconds, r.flight.wall_seconds,
@@ -30,8 +37,14 @@ int Scene(const SceneArgs& a) {
   std::smatch m;
   static const std::regex kSize(R"(^\s*([0-9]+(?:\.[0-9]+)?)\s*[xX]\s*([0-9]+(?:\.[0-9]+)?)\s*$)");
   if (!std::regex_match(a.size, m, kSize)) throw ConfigError("--size " + a.size + ": expected WxH in metres, e.g. 100x100");
+  for (const std::string& side : {m[1].str(), m[2].str()}) {
+    const double v = std::stod(side);
+    if (!(v >= 10 && v <= 1000)) throw ConfigError("--size " + a.size + ": each side must be in [10, 1000] m");
+  }
+  static const std::regex kSeed(R"(^[0-9]{1,19}$)");
+  if (!std::regex_match(a.seed, kSeed)) throw ConfigError("--seed " + a.seed + ": expected a non-negative integer below 1e19");
   std::vector<std::string> overrides = {"scene.stand=" + a.stand, "scene.size_m=[" + m[1].str() + ", " + m[2].str() + "]",
-                                        "seed=" + std::to_string(a.seed)};
+                                        "seed=" + a.seed};
   overrides.insert(overrides.end(), a.overrides.begin(), a.overrides.end());
   const Scenario s = DefaultScenario(overrides);
 
@@ -39,7 +52,7 @@ int Scene(const SceneArgs& a) {
   const scenes::Forest forest = MakeForest(s);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   namespace fs = std::filesystem;
-  fs::create_directories(a.out);
+  MakeOutputDir(a.out);
   const fs::path dir(a.out);
   scenes::SaveScene(forest, (dir / "scene.json").string());
   scenes::WriteMjcf(forest, a.out);

@@ -17,10 +17,13 @@ int Run(const RunArgs& args);
 struct SceneArgs {
   std::string stand = "mixed_broadleaf";
   std::string size = "100x100";         // WxH in metres
-  std::uint64_t seed = 1;
+  std::string seed = "1";               // parsed strictly (no wrap-around of negative values)
   std::string out;
   std::vector<std::string> overrides;   // --set scene.params.KEY=value
 };
 int Scene(const SceneArgs& args);
+
+// Creates an output folder; throws ConfigError naming it when that is impossible.
+void MakeOutputDir(const std::string& dir);
 
 }  // namespace sylva::eval::cli

@@ -35,16 +35,20 @@ int main(int argc, char** argv) {
   auto* run_cmd = app.add_subcommand("run", "Run a scenario end to end into a run folder (no file: the built-in default)");
   run_cmd->add_option("scenario", run.scenario, "Scenario YAML file")->check(CLI::ExistingFile);
   run_cmd->add_option("--out,-o", run.out, "Run folder (default: runs/<scenario name>)");
-  run_cmd->add_option("--set", run.overrides, "Override a scenario key: key.path=value (repeatable)")->take_all();
+  run_cmd->add_option("--set", run.overrides, "Override a scenario key: key.path=value (repeatable)")
+      ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   run_cmd->add_flag("--quiet,-q", run.quiet, "No progress or log on stderr");
 
   SceneArgs scene;
   auto* scene_cmd = app.add_subcommand("scene", "Generate a forest: scene.json, scene.xml (MJCF) and topdown.png");
   scene_cmd->add_option("--stand", scene.stand, "Stand type")->check(CLI::IsMember(sylva::scenes::StandTypes()));
   scene_cmd->add_option("--size", scene.size, "Size WxH in metres (default 100x100)");
-  scene_cmd->add_option("--seed", scene.seed, "Random seed");
+  scene_cmd->add_option("--seed", scene.seed, "Random seed (a non-negative integer)");
   scene_cmd->add_option("--out,-o", scene.out, "Output folder")->required();
-  scene_cmd->add_option("--set", scene.overrides, "Override a stand parameter: scene.params.KEY=value (repeatable)")->take_all();
+  scene_cmd->add_option("--set", scene.overrides, "Override a stand parameter: scene.params.KEY=value (repeatable)")
+      ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
 
   if (argc > 1 && argv[1][0] != '-' && std::string(argv[1]) != "run" && std::string(argv[1]) != "scene") {
     return Fail(std::string("unknown command '") + argv[1] + "' (commands: run, scene; see sylva --help)");

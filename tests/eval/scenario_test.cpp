@@ -37,7 +37,7 @@ TEST(Scenario, BadFilesGiveTheirExpectedErrors) {
       {"scene:\n  stand: jungle\n", {}, "bad.yaml:2: scene.stand: expected one of pine_plantation, mixed_broadleaf"},
       {"uav:\n  mass: 3\n", {}, "bad.yaml:2: uav.mass: unknown key (known here:"},
       {"scene:\n  size_m: [100]\n", {}, "bad.yaml:2: scene.size_m: expected a list of 2 numbers"},
-      {"scene:\n  size_m: [5, 100]\n", {}, "bad.yaml:2: scene.size_m: each side must be in [10, 2000] m"},
+      {"scene:\n  size_m: [5, 100]\n", {}, "bad.yaml:2: scene.size_m: each side must be in [10, 1000] m"},
       {"flight: 3\n", {}, "bad.yaml:1: flight: expected a map of keys"},
       {"flight:\n  plan: spiral\n", {}, "bad.yaml:2: flight.plan: expected one of lawnmower, loop, waypoints, got 'spiral'"},
       {"scene:\n  params:\n    dbh_mean_cm: 500\n", {}, "bad.yaml:3: scene.params.dbh_mean_cm: must be in [dbh_min_cm, dbh_max_cm]"},
@@ -53,6 +53,15 @@ TEST(Scenario, BadFilesGiveTheirExpectedErrors) {
       {"seed: [1, 2\n", {}, "bad.yaml:2: not valid YAML"},
       {"- a\n- b\n", {}, "bad.yaml: a scenario is a map of keys"},
       {"duration_s: -1\n", {}, "bad.yaml:1: duration_s: must be in [0, 36000]"},
+      {"seed: 1\nseed: 2\n", {}, "bad.yaml:2: seed: duplicate key"},
+      {"output:\n  gt_rate_hz: 300\n", {}, "bad.yaml:2: output.gt_rate_hz: must divide 1000 Hz"},
+      {"scene:\n  size_m: [1000, 1000]\n", {}, "bad.yaml:2: scene.size_m: the area is limited to 25 ha"},
+      {"scene:\n  params:\n    stems_per_ha: 5000\n", {}, "bad.yaml:3: scene.params.stems_per_ha: cannot be placed"},
+      {"scene:\n  params:\n    tree_spacing_m: 0.1\n", {}, "bad.yaml:3: scene.params.tree_spacing_m: must be in"},
+      {"scene:\n  params:\n    logs_per_ha: -1\n", {}, "bad.yaml:3: scene.params.logs_per_ha: must be in"},
+      {"flight:\n  loop:\n    centre: [500, 0]\n", {}, "bad.yaml:3: flight.loop.centre: must lie inside the forest"},
+      {"uav:\n  drag_quadratic: -1\n", {}, "bad.yaml:2: uav.drag_quadratic: must be in"},
+      {"flight:\n  controller:\n    k_rate: 0\n", {}, "bad.yaml:3: flight.controller.k_rate: must be in"},
       // --set overrides are named as such.
       {"", {"flight.lawnmower.altitude_m=-5"}, "--set flight.lawnmower.altitude_m=-5: flight.lawnmower.altitude_m: must be in"},
       {"", {"flight.nonsense=1"}, "--set flight.nonsense=1: flight.nonsense: unknown key"},
@@ -103,6 +112,9 @@ TEST(Scenario, TheResolvedYamlParsesBackToTheSameScenario) {
 TEST(Scenario, FilesTakeTheirNameFromTheFileAndMissingFilesAreErrors) {
   const auto path = std::filesystem::temp_directory_path() / "sylva_named_scenario.yaml";
   std::ofstream(path) << "seed: 3\n";
+  EXPECT_EQ(LoadScenario(path.string()).name, "sylva_named_scenario");
+  EXPECT_EQ(LoadScenario(path.string(), {"name=other"}).name, "other");  // an override names it
+  std::ofstream(path) << "# name: in a comment\nseed: 3\n";
   EXPECT_EQ(LoadScenario(path.string()).name, "sylva_named_scenario");
   std::filesystem::remove(path);
   EXPECT_THROW(LoadScenario("/nonexistent/x.yaml"), ConfigError);

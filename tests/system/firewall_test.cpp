@@ -14,7 +14,8 @@ namespace fs = std::filesystem;
 namespace {
 
 std::vector<std::string> ForbiddenIncludes(const fs::path& root) {
-  const std::regex include(R"re(^\s*#\s*include\s*[<"]\s*(sim|scenes|eval|hil)/)re");
+  // Also relative spellings such as "../sim/world.hpp" or "../../eval/run.hpp".
+  const std::regex include(R"re(^\s*#\s*include\s*[<"]\s*(\.\./)*(sim|scenes|eval|hil)/)re");
   std::vector<std::string> bad;
   for (const auto& entry : fs::recursive_directory_iterator(root / "system")) {
     if (!entry.is_regular_file()) continue;
@@ -40,15 +41,18 @@ TEST(Firewall, TheCheckCatchesAForbiddenInclude) {
   // The scanner itself must find a violation when there is one.
   const fs::path tmp = fs::temp_directory_path() / "sylva_firewall_probe";
   fs::create_directories(tmp / "system");
-  std::ofstream(tmp / "system" / "bad.cpp") << "#include \"sim/world.hpp\"\n";
-  EXPECT_EQ(ForbiddenIncludes(tmp).size(), 1u);
+  std::ofstream(tmp / "system" / "bad.cpp") << "#include \"sim/world.hpp\"\n#include \"../../eval/run.hpp\"\n"
+                                              << "#include \"system/msgs/time.hpp\"\n";
+  EXPECT_EQ(ForbiddenIncludes(tmp).size(), 2u);
   fs::remove_all(tmp);
 }
 
 TEST(Firewall, SystemLibraryLinksNothingOfOurs) {
   std::ifstream in(fs::path(SYLVA_SOURCE_DIR) / "system" / "CMakeLists.txt");
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  EXPECT_EQ(text.find("sylva::"), std::string::npos) << "system/ must not link sylva libraries";
+  for (const char* lib : {"sylva::", "sylva_scenes", "sylva_sim", "sylva_eval", "sylva_hil"}) {
+    EXPECT_EQ(text.find(lib), std::string::npos) << "system/ must not link " << lib;
+  }
 }
 
 }  // namespace

@@ -18,7 +18,7 @@ TEST(SceneCommand, WritesTheSceneFileMjcfAndPicture) {
   SceneArgs a;
   a.stand = "pine_plantation";
   a.size = "60x40";
-  a.seed = 7;
+  a.seed = "7";
   a.out = dir.string();
   ASSERT_EQ(Scene(a), 0);
   for (const char* f : {"scene.json", "scene.xml", "terrain.hfield", "topdown.png"}) EXPECT_TRUE(fs::exists(dir / f)) << f;

@@ -51,6 +51,9 @@ TEST(Cli, BadInputPrintsOneLineAndExitsTwo) {
       {"run --set scene.size_m=12", "scene.size_m"},
       {"scene --out " + (tmp / "x").string() + " --stand jungle", "jungle"},
       {"scene --out " + (tmp / "x").string() + " --size big", "--size big"},
+      {"scene --out " + (tmp / "x").string() + " --size 0x0", "--size 0x0: each side"},
+      {"scene --out " + (tmp / "x").string() + " --seed -1", "--seed -1"},
+      {"run -q --out /dev/null/x", "--out /dev/null/x"},
       {"run -q --set flight.plan=waypoints --set flight.waypoints.points=[[0,0,0.5],[10,0,0.5]] --set scene.size_m=[40,40] --out " +
            (tmp / "sylva_cli_refused").string(), "refused"},
   };
@@ -62,6 +65,20 @@ TEST(Cli, BadInputPrintsOneLineAndExitsTwo) {
   }
   std::filesystem::remove(tmp / "sylva_cli_bad.yaml");
   std::filesystem::remove_all(tmp / "sylva_cli_refused");
+}
+
+TEST(Cli, SetOptionsDoNotSwallowTheScenarioFile) {
+  const auto dir = std::filesystem::temp_directory_path() / "sylva_cli_set_then_file";
+  const auto file = std::filesystem::temp_directory_path() / "sylva_cli_small.yaml";
+  std::ofstream(file) << "scene:\n  size_m: [40, 40]\nflight:\n  lawnmower:\n    margin_m: 5\n";
+  const Result r = Sylva("run --set duration_s=5 " + file.string() + " -q --set seed=4 --out " + dir.string());
+  EXPECT_EQ(r.code, 0) << r.output;
+  std::ifstream resolved(dir / "scenario.yaml");
+  const std::string text((std::istreambuf_iterator<char>(resolved)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("seed: 4"), std::string::npos);
+  EXPECT_NE(text.find("name: \"sylva_cli_small\""), std::string::npos) << text.substr(0, 200);
+  std::filesystem::remove_all(dir);
+  std::filesystem::remove(file);
 }
 
 TEST(Cli, RunsAShortScenario) {
