@@ -10,6 +10,8 @@ PACKAGES=(
   libmujoco-dev libqhull-dev libembree-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libgles-dev
   # maths, config, CLI, logging, parallelism
   libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev libtbb-dev
+  # geodesy (WGS84 <-> local ENU for GNSS)
+  libgeographiclib-dev
   # pictures (top-down maps with legend and scale bar)
   libcairo2-dev libpng-dev
   # tests and benchmarks
