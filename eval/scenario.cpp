@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -111,6 +112,70 @@ void VisitUav(V& v, sim::UavConfig& u) {
 }
 
 template <class V>
+void VisitAxis(V& v, sim::ImuAxisNoise& a) {
+  v("noise_density", a.noise_density);
+  v("random_walk", a.random_walk);
+  v("turn_on_sigma", a.turn_on_sigma);
+  v("scale_sigma_ppm", a.scale_sigma_ppm);
+  v("misalignment_sigma_rad", a.misalignment_sigma_rad);
+  v("saturation", a.saturation);
+}
+
+template <class V>
+void VisitSensors(V& v, SensorsConfig& s) {
+  v.Section("lidar", [&](auto& x) {
+    sim::LidarConfig& l = s.lidar;
+    x("rotation_hz", l.rotation_hz);
+    x("min_range_m", l.min_range_m);
+    x("max_range_m", l.max_range_m);
+    x("range_sigma_m", l.range_sigma_m);
+    x("range_noise_pct", l.range_noise_pct);
+    x("intensity_half_range_m", l.intensity_half_range_m);
+    x("dropout_strength_scale", l.dropout_strength_scale);
+    x("dual_return", l.dual_return);
+    x("divergence_mrad", l.divergence_mrad);
+    x("position_m", s.lidar_position_m);
+    x("rpy_deg", s.lidar_rpy_deg);
+  });
+  v.Section("imu", [&](auto& x) {
+    x("rate_hz", s.imu.rate_hz);
+    x.Section("accel", [&](auto& y) { VisitAxis(y, s.imu.accel); });
+    x.Section("gyro", [&](auto& y) { VisitAxis(y, s.imu.gyro); });
+    x("vibration_hz", s.imu.vibration_hz);
+    x("vibration_accel_mps2", s.imu.vibration_accel_mps2);
+    x("vibration_gyro_radps", s.imu.vibration_gyro_radps);
+  });
+  v.Section("gnss", [&](auto& x) {
+    sim::GnssConfig& g = s.gnss;
+    x("rate_hz", g.rate_hz);
+    x("origin_lat_deg", g.origin_lat_deg);
+    x("origin_lon_deg", g.origin_lon_deg);
+    x("origin_alt_m", g.origin_alt_m);
+    x("geoid_separation_m", g.geoid_separation_m);
+    x("start_utc", s.gnss_start_utc);
+    x("satellites", g.satellites);
+    x("elevation_mask_deg", g.elevation_mask_deg);
+    x("uere_m", g.uere_m);
+    x("foliage_uere_factor", g.foliage_uere_factor);
+    x("error_time_constant_s", g.error_time_constant_s);
+    x("multipath_bias_m", g.multipath_bias_m);
+    x("multipath_time_constant_s", g.multipath_time_constant_s);
+    x("pps_jitter_s", g.pps_jitter_s);
+    x("antenna_in_body", g.antenna_in_body);
+  });
+}
+
+// "YYYY-MM-DDThh:mm:ss[.s]Z" -> UtcTime; false when malformed.
+bool ParseUtc(const std::string& text, sim::UtcTime* t) {
+  int n = 0;
+  if (std::sscanf(text.c_str(), "%4d-%2d-%2dT%2d:%2d:%lfZ%n", &t->year, &t->month, &t->day, &t->hour, &t->minute, &t->second,
+                  &n) != 6 || n != static_cast<int>(text.size()))
+    return false;
+  return t->year >= 1980 && t->year <= 2100 && t->month >= 1 && t->month <= 12 && t->day >= 1 && t->day <= 31 &&
+         t->hour >= 0 && t->hour < 24 && t->minute >= 0 && t->minute < 60 && t->second >= 0 && t->second < 60;
+}
+
+template <class V>
 void VisitScenario(V& v, Scenario& s) {
   v("name", s.name);
   v("seed", s.seed);
@@ -119,6 +184,7 @@ void VisitScenario(V& v, Scenario& s) {
   v.Section("flight", [&](auto& x) { VisitFlight(x, s.flight, s.controller); });
   v.Section("uav", [&](auto& x) { VisitUav(x, s.uav); });
   v.Section("payload", [&](auto& x) { x("mount_pitch_deg", s.payload.mount_pitch_deg); });
+  v.Section("sim", [&](auto& x) { VisitSensors(x, s.sensors); });
   v.Section("output", [&](auto& x) { x("gt_rate_hz", s.output.gt_rate_hz); });
 }
 
@@ -149,6 +215,11 @@ void Validate(const Scenario& s, const ConfigSource& src) {
   Check(src, "uav", s.uav.Validate());
   if (!(s.payload.mount_pitch_deg >= -90 && s.payload.mount_pitch_deg <= 90))
     src.Fail("payload.mount_pitch_deg", "must be in [-90, 90] (0 level, 90 nadir)");
+  Check(src, "sim.lidar", s.sensors.lidar.Validate());
+  Check(src, "sim.imu", s.sensors.imu.Validate());
+  Check(src, "sim.gnss", s.sensors.gnss.Validate());
+  sim::UtcTime utc;
+  if (!ParseUtc(s.sensors.gnss_start_utc, &utc)) src.Fail("sim.gnss.start_utc", "expected YYYY-MM-DDThh:mm:ssZ (UTC)");
   if (!(s.output.gt_rate_hz > 0 && s.output.gt_rate_hz <= 1000)) src.Fail("output.gt_rate_hz", "must be in (0, 1000]");
   const double stride = 1000.0 / s.output.gt_rate_hz;  // truth is sampled at 1 kHz
   if (std::abs(stride - std::round(stride)) > 1e-9)
@@ -167,6 +238,8 @@ Scenario FromNode(YAML::Node root, const std::string& source_name, const std::ve
   VisitScenario(in, s);
   in.Finish();
   Validate(s, src);
+  ParseUtc(s.sensors.gnss_start_utc, &s.sensors.gnss.start_utc);
+  s.sensors.lidar.T_body_lidar = LidarMount(s.sensors);
   if (!s.scene.file.empty() && std::filesystem::path(s.scene.file).is_relative() && source_name.find('/') != std::string::npos &&
       !std::filesystem::exists(s.scene.file)) {
     // A scene file is looked up next to the scenario when it is not found as given.
@@ -176,6 +249,16 @@ Scenario FromNode(YAML::Node root, const std::string& source_name, const std::ve
 }
 
 }  // namespace
+
+Eigen::Isometry3d LidarMount(const SensorsConfig& s) {
+  const Eigen::Vector3d r = s.lidar_rpy_deg * (M_PI / 180.0);
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = (Eigen::AngleAxisd(r.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(r.y(), Eigen::Vector3d::UnitY()) *
+                Eigen::AngleAxisd(r.x(), Eigen::Vector3d::UnitX()))
+                   .toRotationMatrix();
+  T.translation() = s.lidar_position_m;
+  return T;
+}
 
 Scenario DefaultScenario(const std::vector<std::string>& overrides) {
   return FromNode(YAML::Node(YAML::NodeType::Map), "(built-in default scenario)", overrides);

@@ -10,6 +10,9 @@
 #include "scenes/stand.hpp"
 #include "sim/controller.hpp"
 #include "sim/flight_plan.hpp"
+#include "sim/gnss.hpp"
+#include "sim/imu.hpp"
+#include "sim/lidar.hpp"
 #include "sim/uav.hpp"
 
 namespace sylva::eval {
@@ -25,6 +28,16 @@ struct PayloadConfig {
   double mount_pitch_deg = 30;   // SPEC.md: payload pitched 30 degrees (brackets in 15 deg steps)
 };
 
+// The simulated payload's sensors (issue 3; cameras, clocks and perturbations to come).
+struct SensorsConfig {
+  sim::LidarConfig lidar;
+  Eigen::Vector3d lidar_position_m = Eigen::Vector3d(0, 0, 0.1);  // in the body (IMU) frame
+  Eigen::Vector3d lidar_rpy_deg = Eigen::Vector3d::Zero();         // roll, pitch, yaw in the body frame
+  sim::ImuConfig imu;
+  sim::GnssConfig gnss;
+  std::string gnss_start_utc = "2024-06-01T10:00:00Z";            // UTC at t = 0
+};
+
 struct OutputConfig {
   double gt_rate_hz = 100;       // rate of gt.tum (the simulation keeps 1 kHz internally)
 };
@@ -38,8 +51,12 @@ struct Scenario {
   sim::ControllerGains controller;
   sim::UavConfig uav;
   PayloadConfig payload;
+  SensorsConfig sensors;         // YAML key `sim`
   OutputConfig output;
 };
+
+// T_body_lidar from the scenario's mount position and roll-pitch-yaw.
+Eigen::Isometry3d LidarMount(const SensorsConfig& sensors);
 
 // The built-in default: the default 1 ha mixed_broadleaf forest with understory, flown by an
 // over-canopy lawn-mower, with `overrides` ("key.path=value") applied.

@@ -227,6 +227,18 @@ void YamlIn::operator()(const char* key, std::vector<Eigen::Vector3d>& v) {
   }
 }
 
+void YamlIn::operator()(const char* key, std::vector<double>& v) {
+  const YAML::Node n = Take(key);
+  if (!n) return;
+  v = Numbers(key, n, 0, 1000);
+}
+
+void YamlOut::Emit(const std::vector<double>& v) {
+  *e_ << YAML::Flow << YAML::BeginSeq;
+  for (double x : v) Emit(x);
+  *e_ << YAML::EndSeq;
+}
+
 void YamlOut::Emit(double v) {
   // Shortest text that reads back to the same double.
   char buf[32];

@@ -8,6 +8,7 @@
 #include <regex>
 
 #include "eval/config_error.hpp"
+#include "eval/export.hpp"
 #include "eval/run.hpp"
 #include "eval/scenario.hpp"
 #include "scenes/mjcf.hpp"
@@ -30,6 +31,15 @@ int Run(const RunArgs& a) {
   std::printf("%s: %.0f m %s flight, %.1f s simulated in %.1f s (%.0fx real time); ground truth in %s/gt.tum\n",
               s.name.c_str(), r.plan_length_m, s.flight.plan.c_str(), r.flight.sim_seconds, r.flight.wall_seconds,
               r.flight.realtime_factor, out.c_str());
+  return 0;
+}
+
+int Export(const ExportArgs& a) {
+  const Scenario s = a.scenario.empty() ? DefaultScenario(a.overrides) : LoadScenario(a.scenario, a.overrides);
+  MakeOutputDir(a.out);
+  const ExportSummary r = ExportDataset(s, a.out, a.quiet ? nullptr : stderr);
+  std::printf("%s: %.1f s of flight -> %d LiDAR scans (%ld points), %ld IMU samples, %ld GNSS fixes in %s (%.1f s)\n",
+              s.name.c_str(), r.flight_seconds, r.scans, r.points, r.imu_samples, r.gnss_fixes, a.out.c_str(), r.seconds);
   return 0;
 }
 

@@ -23,6 +23,14 @@ struct SceneArgs {
 };
 int Scene(const SceneArgs& args);
 
+struct ExportArgs {
+  std::string scenario;                 // empty: the built-in default
+  std::string out;                      // required
+  std::vector<std::string> overrides;
+  bool quiet = false;
+};
+int Export(const ExportArgs& args);
+
 // Creates an output folder; throws ConfigError naming it when that is impossible.
 void MakeOutputDir(const std::string& dir);
 

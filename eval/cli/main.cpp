@@ -50,9 +50,19 @@ int main(int argc, char** argv) {
       ->allow_extra_args(false)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
 
-  if (argc > 1 && argv[1][0] != '-' && std::string(argv[1]) != "run" && std::string(argv[1]) != "scene") {
-    return Fail(std::string("unknown command '") + argv[1] + "' (commands: run, scene; see sylva --help)");
+  if (argc > 1 && argv[1][0] != '-' && std::string(argv[1]) != "run" && std::string(argv[1]) != "scene" &&
+      std::string(argv[1]) != "export") {
+    return Fail(std::string("unknown command '") + argv[1] + "' (commands: run, scene, export; see sylva --help)");
   }
+  ExportArgs exp;
+  auto* export_cmd = app.add_subcommand("export", "Write a scenario's payload as a dataset (KITTI .bin, PCD, imu.csv, NMEA, TUM)");
+  export_cmd->add_option("scenario", exp.scenario, "Scenario YAML file")->check(CLI::ExistingFile);
+  export_cmd->add_option("--out,-o", exp.out, "Dataset folder")->required();
+  export_cmd->add_option("--set", exp.overrides, "Override a scenario key: key.path=value (repeatable)")
+      ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  export_cmd->add_flag("--quiet,-q", exp.quiet, "No progress on stderr");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -69,6 +79,7 @@ int main(int argc, char** argv) {
     sylva::sim::InstallMujocoHandlers();
     if (app.got_subcommand(run_cmd)) return Run(run);
     if (app.got_subcommand(scene_cmd)) return Scene(scene);
+    if (app.got_subcommand(export_cmd)) return Export(exp);
   } catch (const sylva::eval::ConfigError& e) {
     return Fail(OneLine(e.what()));
   } catch (const sylva::scenes::SceneFileError& e) {

@@ -81,6 +81,17 @@ TEST(Cli, SetOptionsDoNotSwallowTheScenarioFile) {
   std::filesystem::remove(file);
 }
 
+TEST(Cli, ExportsADataset) {
+  const auto dir = std::filesystem::temp_directory_path() / "sylva_cli_export";
+  const Result r = Sylva("export -q --set scene.size_m=[40,40] --set flight.lawnmower.margin_m=5 --set duration_s=2 --out " +
+                         dir.string());
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(std::filesystem::exists(dir / "velodyne" / "000019.bin"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "gnss.nmea"));
+  EXPECT_EQ(Sylva("export --out " + dir.string() + " --set sim.lidar.rotation_hz=40").code, 2);
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Cli, RunsAShortScenario) {
   const auto dir = std::filesystem::temp_directory_path() / "sylva_cli_run";
   const Result r = Sylva("run -q --set scene.size_m=[40,40] --set flight.lawnmower.margin_m=5 --set duration_s=10 --out " + dir.string());

@@ -1,0 +1,154 @@
+#include "eval/export.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "eval/progress.hpp"
+#include "eval/run.hpp"
+#include "eval/tum.hpp"
+#include "sim/flight.hpp"
+#include "sim/vlp32c.hpp"
+
+namespace sylva::eval {
+namespace {
+
+namespace fs = std::filesystem;
+
+template <class T>
+void Put(std::string* out, const T& v) {
+  out->append(reinterpret_cast<const char*>(&v), sizeof(T));
+}
+
+void Write(const fs::path& p, const std::string& bytes) {
+  std::ofstream out(p, std::ios::binary);
+  out << bytes;
+  if (!out) throw std::runtime_error("cannot write " + p.string());
+}
+
+std::string KittiBin(const msgs::LidarScan& s) {
+  std::string b;
+  b.reserve(s.points.size() * 16);
+  for (const auto& p : s.points) {
+    Put(&b, p.x), Put(&b, p.y), Put(&b, p.z), Put(&b, p.intensity / 255.0f);
+  }
+  return b;
+}
+
+std::string Pcd(const msgs::LidarScan& s) {
+  std::string b = fmt::format(
+      "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS x y z intensity ring time\n"
+      "SIZE 4 4 4 4 2 4\nTYPE F F F F U F\nCOUNT 1 1 1 1 1 1\nWIDTH {0}\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\n"
+      "POINTS {0}\nDATA binary\n",
+      s.points.size());
+  for (const auto& p : s.points) {
+    Put(&b, p.x), Put(&b, p.y), Put(&b, p.z), Put(&b, p.intensity), Put(&b, p.ring), Put(&b, p.time_offset_s);
+  }
+  return b;
+}
+
+std::string Labels(const sim::LidarFrame& f) {
+  std::string b;
+  for (const auto& t : f.truth) {
+    Put(&b, t.object_id), Put(&b, static_cast<std::uint8_t>(t.cls)), Put(&b, t.true_range_m);
+  }
+  return b;
+}
+
+std::string Matrix34(const Eigen::Isometry3d& T) {
+  std::string s;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c) s += fmt::format("{}{:.9g}", (r || c) ? " " : "", T.matrix()(r, c));
+  return s;
+}
+
+std::string CalibYaml(const Scenario& s) {
+  const Eigen::Isometry3d& T = s.sensors.lidar.T_body_lidar;
+  std::string y = "# Extrinsics are T_body_sensor (sensor frame in the body = IMU frame).\n";
+  y += "T_body_lidar: [" + Matrix34(T) + ", 0, 0, 0, 1]\n";
+  y += fmt::format("lidar:\n  model: VLP-32C\n  rotation_hz: {}\n  beams:  # laser id: [elevation_deg, azimuth_offset_deg]\n",
+                   s.sensors.lidar.rotation_hz);
+  for (int i = 0; i < sim::kVlp32cLasers; ++i) {
+    y += fmt::format("    - [{}, {}]\n", sim::Vlp32cBeams()[i].elevation_deg, sim::Vlp32cBeams()[i].azimuth_offset_deg);
+  }
+  y += fmt::format("imu:\n  rate_hz: {}\n  accelerometer_noise_density: {}\n  accelerometer_random_walk: {}\n"
+                   "  gyroscope_noise_density: {}\n  gyroscope_random_walk: {}\n",
+                   s.sensors.imu.rate_hz, s.sensors.imu.accel.noise_density, s.sensors.imu.accel.random_walk,
+                   s.sensors.imu.gyro.noise_density, s.sensors.imu.gyro.random_walk);
+  return y;
+}
+
+}  // namespace
+
+ExportSummary ExportDataset(const Scenario& s, const std::string& out_dir, std::FILE* log_out) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  const fs::path dir(out_dir);
+  for (const char* sub : {"velodyne", "velodyne_pcd", "lidar_labels"}) fs::create_directories(dir / sub);
+  Write(dir / "scenario.yaml", ScenarioToYaml(s));
+
+  if (log_out) std::fprintf(log_out, "export: forest, world and flight for '%s'...\n", s.name.c_str());
+  sim::WorldConfig wc;
+  wc.uav = s.uav;
+  wc.payload_pitch_deg = s.payload.mount_pitch_deg;
+  wc.build_render_model = false;  // no cameras yet
+  const sim::World world(MakeForest(s), wc);
+  const sim::ReferenceTrajectory ref = sim::PlanFlight(world, s.flight);
+  sim::FlightConfig fc;
+  fc.gains = s.controller;
+  fc.max_duration_s = s.duration_s;
+  const sim::FlightResult flight = sim::Fly(world, ref, fc);
+  const sim::Trajectory& truth = flight.truth;
+
+  ExportSummary sum;
+  sum.flight_seconds = flight.stats.sim_seconds;
+  const int stride = std::max(1, static_cast<int>(std::lround(1000.0 / s.output.gt_rate_hz)));
+  WriteTum(Decimate(truth, stride), (dir / "gt.tum").string());
+  Write(dir / "calib.yaml", CalibYaml(s));
+  Write(dir / "calib.txt", "Tr: " + Matrix34(s.sensors.lidar.T_body_lidar) + "\n");
+
+  const sim::LidarSimulator lidar(world, s.sensors.lidar, s.seed);
+  sum.scans = lidar.ScanCount(truth);
+  std::ofstream times(dir / "times.txt");
+  Progress bar("lidar", log_out);
+  for (int i = 0; i < sum.scans; ++i) {
+    const sim::LidarFrame f = lidar.Scan(truth, i);
+    const std::string stem = fmt::format("{:06d}", i);
+    Write(dir / "velodyne" / (stem + ".bin"), KittiBin(f.scan));
+    Write(dir / "velodyne_pcd" / (stem + ".pcd"), Pcd(f.scan));
+    Write(dir / "lidar_labels" / (stem + ".bin"), Labels(f));
+    times << fmt::format("{:.9f}\n", msgs::NsToSeconds(f.scan.stamp_ns));
+    sum.points += static_cast<long>(f.scan.points.size());
+    bar.Update(static_cast<double>(i + 1) / sum.scans, fmt::format("scan {}/{}", i + 1, sum.scans));
+  }
+  bar.Done();
+
+  const sim::ImuRecord imu = sim::SimulateImu(truth, s.sensors.imu, s.seed);
+  std::string csv = "t_ns,ax_mps2,ay_mps2,az_mps2,gx_radps,gy_radps,gz_radps\n";
+  for (const auto& m : imu.samples) {
+    csv += fmt::format("{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", m.stamp_ns, m.accel_mps2.x(), m.accel_mps2.y(),
+                       m.accel_mps2.z(), m.gyro_radps.x(), m.gyro_radps.y(), m.gyro_radps.z());
+  }
+  Write(dir / "imu.csv", csv);
+  sum.imu_samples = static_cast<long>(imu.samples.size());
+
+  const sim::GnssRecord gnss = sim::SimulateGnss(world, truth, s.sensors.gnss, s.seed);
+  std::string nmea, fixes = "t_ns,lat_deg,lon_deg,alt_m,quality,satellites,hdop,sigma_e_m,sigma_n_m,sigma_u_m\n", pps = "t_ns\n";
+  for (const auto& f : gnss.fixes) {
+    nmea += f.nmea;
+    fixes += fmt::format("{},{:.9f},{:.9f},{:.4f},{},{},{:.2f},{:.3f},{:.3f},{:.3f}\n", f.stamp_ns, f.latitude_deg, f.longitude_deg,
+                         f.altitude_m, f.quality, f.satellites, f.hdop, f.sigma_enu_m.x(), f.sigma_enu_m.y(), f.sigma_enu_m.z());
+  }
+  for (const auto& e : gnss.pps) pps += fmt::format("{}\n", e.stamp_ns);
+  Write(dir / "gnss.nmea", nmea);
+  Write(dir / "gnss.csv", fixes);
+  Write(dir / "pps.csv", pps);
+  sum.gnss_fixes = static_cast<long>(gnss.fixes.size());
+  sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return sum;
+}
+
+}  // namespace sylva::eval

@@ -1,0 +1,34 @@
+#pragma once
+// Dataset export: the simulated payload of a scenario written in formats other SLAM systems
+// read, so that they can be run and scored on exactly the forests Sylva scores its own stack on.
+//   velodyne/NNNNNN.bin       KITTI: float32 x y z intensity (intensity / 255), sensor frame
+//   velodyne_pcd/NNNNNN.pcd   binary PCD, fields x y z intensity ring time (s from scan start,
+//                             LIO-SAM's convention)
+//   times.txt                 scan stamps (s), one per scan
+//   lidar_labels/NNNNNN.bin   Truth per point: uint32 instance, uint8 class, float32 true range
+//   imu.csv                   t_ns, accel (m/s^2), gyro (rad/s), body (= IMU) frame
+//   gnss.nmea, gnss.csv       the receiver's NMEA stream; parsed fixes
+//   pps.csv                   PPS edges (ns)
+//   gt.tum                    ground-truth body trajectory (TUM), at output.gt_rate_hz
+//   calib.yaml, calib.txt     T_body_lidar, beam table; KITTI-style "Tr" (LiDAR -> IMU)
+//   scenario.yaml             the fully resolved scenario
+// Cameras (image_2/, image_3/, nir/) come with the camera models.
+
+#include <cstdio>
+#include <string>
+
+#include "eval/scenario.hpp"
+
+namespace sylva::eval {
+
+struct ExportSummary {
+  int scans = 0;
+  long points = 0, imu_samples = 0, gnss_fixes = 0;
+  double seconds = 0;           // wall time
+  double flight_seconds = 0;    // simulated
+};
+
+// Throws ConfigError / SceneFileError / PlanError on bad input.
+ExportSummary ExportDataset(const Scenario& scenario, const std::string& out_dir, std::FILE* log_out);
+
+}  // namespace sylva::eval

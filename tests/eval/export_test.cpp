@@ -1,0 +1,85 @@
+#include "eval/export.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "sim/nmea.hpp"
+
+namespace sylva::eval {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::vector<std::string> Lines(const fs::path& p) {
+  std::ifstream in(p);
+  std::vector<std::string> out;
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+Scenario Small() {
+  return DefaultScenario({"scene.size_m=[60, 60]", "flight.plan=waypoints", "flight.waypoints.points=[[-15, 0, 30], [15, 0, 30]]",
+                          "flight.hover_s=0.5", "duration_s=3"});
+}
+
+TEST(Export, WritesEverySensorStreamInItsFormat) {
+  const fs::path dir = fs::temp_directory_path() / "sylva_export_test";
+  fs::remove_all(dir);
+  const ExportSummary s = ExportDataset(Small(), dir.string(), nullptr);
+  EXPECT_EQ(s.scans, 30);  // 3 s at 10 Hz
+  int bins = 0;
+  long points = 0;
+  for (const auto& e : fs::directory_iterator(dir / "velodyne")) {
+    ++bins;
+    ASSERT_EQ(fs::file_size(e.path()) % 16, 0u);  // x y z intensity float32
+    points += static_cast<long>(fs::file_size(e.path()) / 16);
+    const std::string stem = e.path().stem().string();
+    // Labels: 9 bytes per point, same points.
+    EXPECT_EQ(fs::file_size(dir / "lidar_labels" / (stem + ".bin")), fs::file_size(e.path()) / 16 * 9);
+  }
+  EXPECT_EQ(bins, s.scans);
+  EXPECT_EQ(points, s.points);
+  EXPECT_EQ(Lines(dir / "times.txt").size(), static_cast<std::size_t>(s.scans));
+
+  // PCD: the header LIO-SAM expects, then WIDTH points of 22 bytes.
+  const std::string pcd = Slurp(dir / "velodyne_pcd" / "000005.pcd");
+  ASSERT_NE(pcd.find("FIELDS x y z intensity ring time\n"), std::string::npos);
+  const auto data = pcd.find("DATA binary\n") + 12;
+  const auto width = std::stol(pcd.substr(pcd.find("WIDTH ") + 6));
+  EXPECT_EQ(pcd.size() - data, static_cast<std::size_t>(width) * 22);
+  EXPECT_EQ(static_cast<long>(fs::file_size(dir / "velodyne" / "000005.bin") / 16), width);
+
+  // IMU at 400 Hz, GNSS at 5 Hz with valid NMEA, PPS at 1 Hz, ground truth at 100 Hz.
+  EXPECT_EQ(Lines(dir / "imu.csv").size(), 1u + 3 * 400 + 1);
+  for (const auto& line : Lines(dir / "gnss.nmea")) EXPECT_TRUE(sim::NmeaValid(line + "\n")) << line;
+  EXPECT_EQ(Lines(dir / "gnss.nmea").size(), 5u * (3 * 5 + 1));  // GGA RMC GSA GST ZDA per epoch
+  EXPECT_EQ(Lines(dir / "pps.csv").size(), 1u + 4);
+  EXPECT_EQ(Lines(dir / "gt.tum").size(), 3u * 100 + 1);
+  EXPECT_NE(Slurp(dir / "calib.txt").find("Tr: "), std::string::npos);
+  EXPECT_NE(Slurp(dir / "calib.yaml").find("T_body_lidar"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST(Export, IsBitIdenticalForTheSameScenarioAndSeed) {
+  const fs::path a = fs::temp_directory_path() / "sylva_export_a", b = fs::temp_directory_path() / "sylva_export_b";
+  ExportDataset(Small(), a.string(), nullptr);
+  ExportDataset(Small(), b.string(), nullptr);
+  for (const char* f : {"velodyne/000012.bin", "velodyne_pcd/000029.pcd", "imu.csv", "gnss.nmea", "gt.tum"}) {
+    EXPECT_EQ(Slurp(a / f), Slurp(b / f)) << f;
+  }
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
+}  // namespace
+}  // namespace sylva::eval
