@@ -1,6 +1,6 @@
 sylva_library(eval
   SOURCES yaml_config.cpp scenario.cpp progress.cpp tum.cpp run.cpp export.cpp cli/commands.cpp
-  LIBS sylva::sim sylva::scenes sylva::system yaml-cpp
+  LIBS sylva::sim sylva::scenes sylva::system yaml-cpp Threads::Threads
   PRIVATE_LIBS fmt::fmt nlohmann_json::nlohmann_json)
 
 add_executable(sylva cli/main.cpp)

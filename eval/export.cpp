@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <atomic>
 #include <chrono>
+#include <thread>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -84,7 +86,7 @@ std::string CalibYaml(const Scenario& s) {
 
 }  // namespace
 
-ExportSummary ExportDataset(const Scenario& s, const std::string& out_dir, std::FILE* log_out) {
+ExportSummary ExportDataset(const Scenario& s, const std::string& out_dir, std::FILE* log_out, int threads) {
   const auto wall0 = std::chrono::steady_clock::now();
   const fs::path dir(out_dir);
   for (const char* sub : {"velodyne", "velodyne_pcd", "lidar_labels"}) fs::create_directories(dir / sub);
@@ -114,15 +116,30 @@ ExportSummary ExportDataset(const Scenario& s, const std::string& out_dir, std::
   sum.scans = lidar.ScanCount(truth);
   std::ofstream times(dir / "times.txt");
   Progress bar("lidar", log_out);
-  for (int i = 0; i < sum.scans; ++i) {
-    const sim::LidarFrame f = lidar.Scan(truth, i);
-    const std::string stem = fmt::format("{:06d}", i);
-    Write(dir / "velodyne" / (stem + ".bin"), KittiBin(f.scan));
-    Write(dir / "velodyne_pcd" / (stem + ".pcd"), Pcd(f.scan));
-    Write(dir / "lidar_labels" / (stem + ".bin"), Labels(f));
-    times << fmt::format("{:.9f}\n", msgs::NsToSeconds(f.scan.stamp_ns));
-    sum.points += static_cast<long>(f.scan.points.size());
-    bar.Update(static_cast<double>(i + 1) / sum.scans, fmt::format("scan {}/{}", i + 1, sum.scans));
+  // Chunks of scans made in parallel, then written in order.
+  threads = std::max(1, threads);
+  const int chunk = 4 * threads;
+  std::vector<sim::LidarFrame> frames(chunk);
+  for (int first = 0; first < sum.scans; first += chunk) {
+    const int n = std::min(chunk, sum.scans - first);
+    std::atomic<int> next{0};
+    auto work = [&] {
+      for (int k; (k = next++) < n;) frames[k] = lidar.Scan(truth, first + k);
+    };
+    std::vector<std::thread> pool;
+    for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+    work();
+    for (auto& t : pool) t.join();
+    for (int k = 0; k < n; ++k) {
+      const sim::LidarFrame& f = frames[k];
+      const std::string stem = fmt::format("{:06d}", first + k);
+      Write(dir / "velodyne" / (stem + ".bin"), KittiBin(f.scan));
+      Write(dir / "velodyne_pcd" / (stem + ".pcd"), Pcd(f.scan));
+      Write(dir / "lidar_labels" / (stem + ".bin"), Labels(f));
+      times << fmt::format("{:.9f}\n", msgs::NsToSeconds(f.scan.stamp_ns));
+      sum.points += static_cast<long>(f.scan.points.size());
+    }
+    bar.Update(static_cast<double>(first + n) / sum.scans, fmt::format("scan {}/{}", first + n, sum.scans));
   }
   bar.Done();
 

@@ -28,7 +28,9 @@ struct ExportSummary {
   double flight_seconds = 0;    // simulated
 };
 
+// LiDAR scans are simulated on `threads` threads; the output is bit-identical whatever the
+// count (each scan has its own random stream and scans are written in order).
 // Throws ConfigError / SceneFileError / PlanError on bad input.
-ExportSummary ExportDataset(const Scenario& scenario, const std::string& out_dir, std::FILE* log_out);
+ExportSummary ExportDataset(const Scenario& scenario, const std::string& out_dir, std::FILE* log_out, int threads = 1);
 
 }  // namespace sylva::eval

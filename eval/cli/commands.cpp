@@ -37,7 +37,8 @@ int Run(const RunArgs& a) {
 int Export(const ExportArgs& a) {
   const Scenario s = a.scenario.empty() ? DefaultScenario(a.overrides) : LoadScenario(a.scenario, a.overrides);
   MakeOutputDir(a.out);
-  const ExportSummary r = ExportDataset(s, a.out, a.quiet ? nullptr : stderr);
+  if (a.threads < 1 || a.threads > 64) throw ConfigError("-j " + std::to_string(a.threads) + ": expected 1 to 64 threads");
+  const ExportSummary r = ExportDataset(s, a.out, a.quiet ? nullptr : stderr, a.threads);
   std::printf("%s: %.1f s of flight -> %d LiDAR scans (%ld points), %ld IMU samples, %ld GNSS fixes in %s (%.1f s)\n",
               s.name.c_str(), r.flight_seconds, r.scans, r.points, r.imu_samples, r.gnss_fixes, a.out.c_str(), r.seconds);
   return 0;

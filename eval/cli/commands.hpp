@@ -28,6 +28,7 @@ struct ExportArgs {
   std::string out;                      // required
   std::vector<std::string> overrides;
   bool quiet = false;
+  int threads = 2;
 };
 int Export(const ExportArgs& args);
 

@@ -62,6 +62,7 @@ int main(int argc, char** argv) {
       ->allow_extra_args(false)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   export_cmd->add_flag("--quiet,-q", exp.quiet, "No progress on stderr");
+  export_cmd->add_option("-j,--threads", exp.threads, "Threads for the LiDAR (output identical for any count)");
 
   try {
     app.parse(argc, argv);

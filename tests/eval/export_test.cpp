@@ -70,10 +70,10 @@ TEST(Export, WritesEverySensorStreamInItsFormat) {
   fs::remove_all(dir);
 }
 
-TEST(Export, IsBitIdenticalForTheSameScenarioAndSeed) {
+TEST(Export, IsBitIdenticalWhateverTheThreadCount) {
   const fs::path a = fs::temp_directory_path() / "sylva_export_a", b = fs::temp_directory_path() / "sylva_export_b";
-  ExportDataset(Small(), a.string(), nullptr);
-  ExportDataset(Small(), b.string(), nullptr);
+  ExportDataset(Small(), a.string(), nullptr, 1);
+  ExportDataset(Small(), b.string(), nullptr, 3);
   for (const char* f : {"velodyne/000012.bin", "velodyne_pcd/000029.pcd", "imu.csv", "gnss.nmea", "gt.tum"}) {
     EXPECT_EQ(Slurp(a / f), Slurp(b / f)) << f;
   }
