@@ -13,6 +13,7 @@
 #include "eval/progress.hpp"
 #include "eval/run.hpp"
 #include "eval/tum.hpp"
+#include "sim/clock.hpp"
 #include "sim/flight.hpp"
 #include "sim/vlp32c.hpp"
 
@@ -112,6 +113,9 @@ ExportSummary ExportDataset(const Scenario& s, const std::string& out_dir, std::
   Write(dir / "calib.yaml", CalibYaml(s));
   Write(dir / "calib.txt", "Tr: " + Matrix34(s.sensors.lidar.T_body_lidar) + "\n");
 
+  sim::DeviceClock lidar_clock(s.sensors.lidar_clock, s.seed, "lidar"), imu_clock(s.sensors.imu_clock, s.seed, "imu");
+  sim::DeviceClock gnss_clock(s.sensors.gnss_clock, s.seed, "gnss"), nuc(s.sensors.nuc_clock, s.seed, "nuc");
+  sim::DeviceClock jetson(s.sensors.jetson_clock, s.seed, "jetson");
   const sim::LidarSimulator lidar(world, s.sensors.lidar, s.seed);
   sum.scans = lidar.ScanCount(truth);
   std::ofstream times(dir / "times.txt");
@@ -136,7 +140,7 @@ ExportSummary ExportDataset(const Scenario& s, const std::string& out_dir, std::
       Write(dir / "velodyne" / (stem + ".bin"), KittiBin(f.scan));
       Write(dir / "velodyne_pcd" / (stem + ".pcd"), Pcd(f.scan));
       Write(dir / "lidar_labels" / (stem + ".bin"), Labels(f));
-      times << fmt::format("{:.9f}\n", msgs::NsToSeconds(f.scan.stamp_ns));
+      times << fmt::format("{:.9f}\n", msgs::NsToSeconds(lidar_clock.Stamp(f.true_stamp_ns)));
       sum.points += static_cast<long>(f.scan.points.size());
     }
     bar.Update(static_cast<double>(first + n) / sum.scans, fmt::format("scan {}/{}", first + n, sum.scans));
@@ -146,20 +150,21 @@ ExportSummary ExportDataset(const Scenario& s, const std::string& out_dir, std::
   const sim::ImuRecord imu = sim::SimulateImu(truth, s.sensors.imu, s.seed);
   std::string csv = "t_ns,ax_mps2,ay_mps2,az_mps2,gx_radps,gy_radps,gz_radps\n";
   for (const auto& m : imu.samples) {
-    csv += fmt::format("{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", m.stamp_ns, m.accel_mps2.x(), m.accel_mps2.y(),
+    csv += fmt::format("{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", imu_clock.Stamp(m.stamp_ns), m.accel_mps2.x(), m.accel_mps2.y(),
                        m.accel_mps2.z(), m.gyro_radps.x(), m.gyro_radps.y(), m.gyro_radps.z());
   }
   Write(dir / "imu.csv", csv);
   sum.imu_samples = static_cast<long>(imu.samples.size());
 
   const sim::GnssRecord gnss = sim::SimulateGnss(world, truth, s.sensors.gnss, s.seed);
-  std::string nmea, fixes = "t_ns,lat_deg,lon_deg,alt_m,quality,satellites,hdop,sigma_e_m,sigma_n_m,sigma_u_m\n", pps = "t_ns\n";
+  std::string nmea, fixes = "t_ns,lat_deg,lon_deg,alt_m,quality,satellites,hdop,sigma_e_m,sigma_n_m,sigma_u_m\n";
+  std::string pps = "true_ns,nuc_ns,jetson_ns\n";  // the PPS edge as each computer latched it
   for (const auto& f : gnss.fixes) {
     nmea += f.nmea;
-    fixes += fmt::format("{},{:.9f},{:.9f},{:.4f},{},{},{:.2f},{:.3f},{:.3f},{:.3f}\n", f.stamp_ns, f.latitude_deg, f.longitude_deg,
+    fixes += fmt::format("{},{:.9f},{:.9f},{:.4f},{},{},{:.2f},{:.3f},{:.3f},{:.3f}\n", gnss_clock.Stamp(f.stamp_ns), f.latitude_deg, f.longitude_deg,
                          f.altitude_m, f.quality, f.satellites, f.hdop, f.sigma_enu_m.x(), f.sigma_enu_m.y(), f.sigma_enu_m.z());
   }
-  for (const auto& e : gnss.pps) pps += fmt::format("{}\n", e.stamp_ns);
+  for (const auto& e : gnss.pps) pps += fmt::format("{},{},{}\n", e.stamp_ns, nuc.Stamp(e.stamp_ns), jetson.Stamp(e.stamp_ns));
   Write(dir / "gnss.nmea", nmea);
   Write(dir / "gnss.csv", fixes);
   Write(dir / "pps.csv", pps);

@@ -4,11 +4,12 @@
 //   velodyne/NNNNNN.bin       KITTI: float32 x y z intensity (intensity / 255), sensor frame
 //   velodyne_pcd/NNNNNN.pcd   binary PCD, fields x y z intensity ring time (s from scan start,
 //                             LIO-SAM's convention)
-//   times.txt                 scan stamps (s), one per scan
+//   times.txt                 scan stamps (s) in the LiDAR's clock, one per scan
 //   lidar_labels/NNNNNN.bin   Truth per point: uint32 instance, uint8 class, float32 true range
-//   imu.csv                   t_ns, accel (m/s^2), gyro (rad/s), body (= IMU) frame
+//   imu.csv                   t_ns (IMU clock), accel (m/s^2), gyro (rad/s), body (= IMU) frame
 //   gnss.nmea, gnss.csv       the receiver's NMEA stream; parsed fixes
-//   pps.csv                   PPS edges (ns)
+//   pps.csv                   PPS edges: true time and as the NUC and the Jetson latched them
+//   (gnss.csv stamps in the receiver's clock; gt.tum and lidar_labels are truth, in true time)
 //   gt.tum                    ground-truth body trajectory (TUM), at output.gt_rate_hz
 //   calib.yaml, calib.txt     T_body_lidar, beam table; KITTI-style "Tr" (LiDAR -> IMU)
 //   scenario.yaml             the fully resolved scenario

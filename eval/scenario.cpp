@@ -163,6 +163,19 @@ void VisitSensors(V& v, SensorsConfig& s) {
     x("pps_jitter_s", g.pps_jitter_s);
     x("antenna_in_body", g.antenna_in_body);
   });
+  v.Section("clocks", [&](auto& x) {
+    const std::pair<const char*, sim::ClockConfig*> clocks[] = {{"lidar", &s.lidar_clock}, {"imu", &s.imu_clock},
+                                                                {"gnss", &s.gnss_clock}, {"nuc", &s.nuc_clock},
+                                                                {"jetson", &s.jetson_clock}};
+    for (const auto& [name, clock] : clocks) {
+      x.Section(name, [&](auto& y) {
+        y("offset_s", clock->offset_s);
+        y("drift_ppm", clock->drift_ppm);
+        y("jitter_s", clock->jitter_s);
+        y("steps", clock->steps);
+      });
+    }
+  });
 }
 
 // "YYYY-MM-DDThh:mm:ss[.s]Z" -> UtcTime; false when malformed.
@@ -218,6 +231,10 @@ void Validate(const Scenario& s, const ConfigSource& src) {
   Check(src, "sim.lidar", s.sensors.lidar.Validate());
   Check(src, "sim.imu", s.sensors.imu.Validate());
   Check(src, "sim.gnss", s.sensors.gnss.Validate());
+  const std::pair<const char*, const sim::ClockConfig*> clocks[] = {
+      {"lidar", &s.sensors.lidar_clock}, {"imu", &s.sensors.imu_clock}, {"gnss", &s.sensors.gnss_clock},
+      {"nuc", &s.sensors.nuc_clock}, {"jetson", &s.sensors.jetson_clock}};
+  for (const auto& [name, clock] : clocks) Check(src, std::string("sim.clocks.") + name, clock->Validate());
   sim::UtcTime utc;
   if (!ParseUtc(s.sensors.gnss_start_utc, &utc)) src.Fail("sim.gnss.start_utc", "expected YYYY-MM-DDThh:mm:ssZ (UTC)");
   if (!(s.output.gt_rate_hz > 0 && s.output.gt_rate_hz <= 1000)) src.Fail("output.gt_rate_hz", "must be in (0, 1000]");

@@ -9,6 +9,7 @@
 
 #include "scenes/stand.hpp"
 #include "sim/controller.hpp"
+#include "sim/clock.hpp"
 #include "sim/flight_plan.hpp"
 #include "sim/gnss.hpp"
 #include "sim/imu.hpp"
@@ -36,6 +37,12 @@ struct SensorsConfig {
   sim::ImuConfig imu;
   sim::GnssConfig gnss;
   std::string gnss_start_utc = "2024-06-01T10:00:00Z";            // UTC at t = 0
+  // Device clocks (thesis: LiDAR and receiver locked to PPS; two chrony-disciplined computers).
+  sim::ClockConfig lidar_clock{0, 0, 1e-6, {}};
+  sim::ClockConfig imu_clock{0, 0, 1e-6, {}};
+  sim::ClockConfig gnss_clock{0, 0, 0, {}};
+  sim::ClockConfig nuc_clock{0.004, 2, 2e-5, {}};       // LiDAR, IMU and SLAM computer
+  sim::ClockConfig jetson_clock{-0.011, -3, 5e-5, {}};  // camera computer
 };
 
 struct OutputConfig {

@@ -233,6 +233,23 @@ void YamlIn::operator()(const char* key, std::vector<double>& v) {
   v = Numbers(key, n, 0, 1000);
 }
 
+void YamlIn::operator()(const char* key, std::vector<std::pair<double, double>>& v) {
+  const YAML::Node n = Take(key);
+  if (!n) return;
+  if (!n.IsSequence()) Fail(key, "expected a list of [a, b] pairs, got " + Show(n));
+  v.clear();
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    const auto x = Numbers(key, n[i], 2, 2);
+    v.push_back({x[0], x[1]});
+  }
+}
+
+void YamlOut::Emit(const std::vector<std::pair<double, double>>& v) {
+  *e_ << YAML::BeginSeq;
+  for (const auto& [a, b] : v) Emit(std::array<double, 2>{a, b});
+  *e_ << YAML::EndSeq;
+}
+
 void YamlOut::Emit(const std::vector<double>& v) {
   *e_ << YAML::Flow << YAML::BeginSeq;
   for (double x : v) Emit(x);

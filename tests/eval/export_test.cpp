@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -66,7 +68,28 @@ TEST(Export, WritesEverySensorStreamInItsFormat) {
   EXPECT_EQ(Lines(dir / "pps.csv").size(), 1u + 4);
   EXPECT_EQ(Lines(dir / "gt.tum").size(), 3u * 100 + 1);
   EXPECT_NE(Slurp(dir / "calib.txt").find("Tr: "), std::string::npos);
+  // PPS as latched by the computers: true + offset (+ drift, jitter) of each clock.
+  const auto pps = Lines(dir / "pps.csv");
+  long long t = 0, nuc = 0, jetson = 0;
+  ASSERT_EQ(std::sscanf(pps[2].c_str(), "%lld,%lld,%lld", &t, &nuc, &jetson), 3);
+  EXPECT_NEAR((nuc - t) * 1e-9, 0.004, 1e-4);      // 4 ms ahead, 20 us jitter
+  EXPECT_NEAR((jetson - t) * 1e-9, -0.011, 3e-4);  // 11 ms behind, 50 us jitter
   EXPECT_NE(Slurp(dir / "calib.yaml").find("T_body_lidar"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST(Export, StampsEachStreamInItsDeviceClock) {
+  const fs::path dir = fs::temp_directory_path() / "sylva_export_clock";
+  Scenario s = Small();
+  s.sensors.lidar_clock = {0.5, 0, 0, {}};
+  s.sensors.imu_clock = {-0.25, 100, 0, {}};
+  ExportDataset(s, dir.string(), nullptr);
+  const auto times = Lines(dir / "times.txt");
+  // Scan 3 starts at the first firing sequence (55.296 us each) at or after 0.3 s of true time.
+  EXPECT_NEAR(std::stod(times[3]), std::ceil(0.3 / 55.296e-6) * 55.296e-6 + 0.5, 1e-8);
+  const auto imu = Lines(dir / "imu.csv");
+  // Sample 400 is at true 1.0 s: -0.25 s + 100 ppm x 1 s.
+  EXPECT_EQ(std::stoll(imu[401].substr(0, imu[401].find(','))), 1'000'000'000LL - 250'000'000LL + 100'000LL);
   fs::remove_all(dir);
 }
 
