@@ -15,6 +15,7 @@
 #include "eval/tum.hpp"
 #include "sim/clock.hpp"
 #include "sim/flight.hpp"
+#include "sim/perturbation.hpp"
 #include "sim/vlp32c.hpp"
 
 namespace sylva::eval {
@@ -124,6 +125,8 @@ ExportSummary ExportDataset(const Scenario& s, const std::string& out_dir, std::
   threads = std::max(1, threads);
   const int chunk = 4 * threads;
   std::vector<sim::LidarFrame> frames(chunk);
+  sim::PerturbationStats stats;
+  int written = 0;
   for (int first = 0; first < sum.scans; first += chunk) {
     const int n = std::min(chunk, sum.scans - first);
     std::atomic<int> next{0};
@@ -135,33 +138,40 @@ ExportSummary ExportDataset(const Scenario& s, const std::string& out_dir, std::
     work();
     for (auto& t : pool) t.join();
     for (int k = 0; k < n; ++k) {
-      const sim::LidarFrame& f = frames[k];
-      const std::string stem = fmt::format("{:06d}", first + k);
+      sim::LidarFrame& f = frames[k];
+      bool dropped = false;
+      sim::PerturbLidar(s.perturb, s.sensors.lidar, s.seed, first + k, &f, &dropped, &stats);
+      if (dropped) continue;  // the sensor was silent: no scan
+      const std::string stem = fmt::format("{:06d}", written++);
       Write(dir / "velodyne" / (stem + ".bin"), KittiBin(f.scan));
       Write(dir / "velodyne_pcd" / (stem + ".pcd"), Pcd(f.scan));
       Write(dir / "lidar_labels" / (stem + ".bin"), Labels(f));
-      times << fmt::format("{:.9f}\n", msgs::NsToSeconds(lidar_clock.Stamp(f.true_stamp_ns)));
+      const msgs::TimeNs stamp = lidar_clock.Stamp(f.true_stamp_ns) + sim::ClockPerturbation(s.perturb, "lidar", f.true_stamp_ns);
+      times << fmt::format("{:.9f}\n", msgs::NsToSeconds(stamp));
       sum.points += static_cast<long>(f.scan.points.size());
     }
     bar.Update(static_cast<double>(first + n) / sum.scans, fmt::format("scan {}/{}", first + n, sum.scans));
   }
   bar.Done();
+  sum.scans = written;
 
-  const sim::ImuRecord imu = sim::SimulateImu(truth, s.sensors.imu, s.seed);
+  sim::ImuRecord imu = sim::SimulateImu(truth, s.sensors.imu, s.seed);
+  sim::PerturbImu(s.perturb, s.sensors.imu, s.seed, &imu, &stats);
   std::string csv = "t_ns,ax_mps2,ay_mps2,az_mps2,gx_radps,gy_radps,gz_radps\n";
   for (const auto& m : imu.samples) {
-    csv += fmt::format("{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", imu_clock.Stamp(m.stamp_ns), m.accel_mps2.x(), m.accel_mps2.y(),
+    const msgs::TimeNs stamp = imu_clock.Stamp(m.stamp_ns) + sim::ClockPerturbation(s.perturb, "imu", m.stamp_ns);
+    csv += fmt::format("{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", stamp, m.accel_mps2.x(), m.accel_mps2.y(),
                        m.accel_mps2.z(), m.gyro_radps.x(), m.gyro_radps.y(), m.gyro_radps.z());
   }
   Write(dir / "imu.csv", csv);
   sum.imu_samples = static_cast<long>(imu.samples.size());
 
-  const sim::GnssRecord gnss = sim::SimulateGnss(world, truth, s.sensors.gnss, s.seed);
+  const sim::GnssRecord gnss = sim::SimulateGnss(world, truth, s.sensors.gnss, s.seed, &s.perturb);
   std::string nmea, fixes = "t_ns,lat_deg,lon_deg,alt_m,quality,satellites,hdop,sigma_e_m,sigma_n_m,sigma_u_m\n";
   std::string pps = "true_ns,nuc_ns,jetson_ns\n";  // the PPS edge as each computer latched it
   for (const auto& f : gnss.fixes) {
     nmea += f.nmea;
-    fixes += fmt::format("{},{:.9f},{:.9f},{:.4f},{},{},{:.2f},{:.3f},{:.3f},{:.3f}\n", gnss_clock.Stamp(f.stamp_ns), f.latitude_deg, f.longitude_deg,
+    fixes += fmt::format("{},{:.9f},{:.9f},{:.4f},{},{},{:.2f},{:.3f},{:.3f},{:.3f}\n", gnss_clock.Stamp(f.stamp_ns) + sim::ClockPerturbation(s.perturb, "gnss", f.stamp_ns), f.latitude_deg, f.longitude_deg,
                          f.altitude_m, f.quality, f.satellites, f.hdop, f.sigma_enu_m.x(), f.sigma_enu_m.y(), f.sigma_enu_m.z());
   }
   for (const auto& e : gnss.pps) pps += fmt::format("{},{},{}\n", e.stamp_ns, nuc.Stamp(e.stamp_ns), jetson.Stamp(e.stamp_ns));
@@ -169,6 +179,7 @@ ExportSummary ExportDataset(const Scenario& s, const std::string& out_dir, std::
   Write(dir / "gnss.csv", fixes);
   Write(dir / "pps.csv", pps);
   sum.gnss_fixes = static_cast<long>(gnss.fixes.size());
+  sum.perturbations = stats;
   sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return sum;
 }

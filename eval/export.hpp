@@ -13,12 +13,15 @@
 //   gt.tum                    ground-truth body trajectory (TUM), at output.gt_rate_hz
 //   calib.yaml, calib.txt     T_body_lidar, beam table; KITTI-style "Tr" (LiDAR -> IMU)
 //   scenario.yaml             the fully resolved scenario
+// Perturbations (`perturb:` in the scenario) are applied to every stream inside their windows;
+// a LiDAR dropout leaves no scan files for its window (files are numbered consecutively).
 // Cameras (image_2/, image_3/, nir/) come with the camera models.
 
 #include <cstdio>
 #include <string>
 
 #include "eval/scenario.hpp"
+#include "sim/perturbation.hpp"
 
 namespace sylva::eval {
 
@@ -27,6 +30,7 @@ struct ExportSummary {
   long points = 0, imu_samples = 0, gnss_fixes = 0;
   double seconds = 0;           // wall time
   double flight_seconds = 0;    // simulated
+  sim::PerturbationStats perturbations;
 };
 
 // LiDAR scans are simulated on `threads` threads; the output is bit-identical whatever the

@@ -198,6 +198,18 @@ void VisitScenario(V& v, Scenario& s) {
   v.Section("uav", [&](auto& x) { VisitUav(x, s.uav); });
   v.Section("payload", [&](auto& x) { x("mount_pitch_deg", s.payload.mount_pitch_deg); });
   v.Section("sim", [&](auto& x) { VisitSensors(x, s.sensors); });
+  v.List("perturb", &s.perturb, [](auto& x, sim::Perturbation& p) {
+    x.Choice("type", p.type, {"noise", "occlusion", "outliers", "dropout", "clock", "gnss_denial"});
+    x("sensors", p.sensors);
+    x("start_s", p.start_s);
+    x("end_s", p.end_s);
+    x("scale", p.scale);
+    x("range_noise_pct", p.range_noise_pct);
+    x("azimuth_deg", p.azimuth_deg);
+    x("ratio", p.ratio);
+    x("offset_step_s", p.offset_step_s);
+    x("drift_ppm", p.drift_ppm);
+  });
   v.Section("output", [&](auto& x) { x("gt_rate_hz", s.output.gt_rate_hz); });
 }
 
@@ -235,6 +247,7 @@ void Validate(const Scenario& s, const ConfigSource& src) {
       {"lidar", &s.sensors.lidar_clock}, {"imu", &s.sensors.imu_clock}, {"gnss", &s.sensors.gnss_clock},
       {"nuc", &s.sensors.nuc_clock}, {"jetson", &s.sensors.jetson_clock}};
   for (const auto& [name, clock] : clocks) Check(src, std::string("sim.clocks.") + name, clock->Validate());
+  for (std::size_t i = 0; i < s.perturb.size(); ++i) Check(src, "perturb[" + std::to_string(i) + "]", s.perturb[i].Validate());
   sim::UtcTime utc;
   if (!ParseUtc(s.sensors.gnss_start_utc, &utc)) src.Fail("sim.gnss.start_utc", "expected YYYY-MM-DDThh:mm:ssZ (UTC)");
   if (!(s.output.gt_rate_hz > 0 && s.output.gt_rate_hz <= 1000)) src.Fail("output.gt_rate_hz", "must be in (0, 1000]");

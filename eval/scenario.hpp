@@ -14,6 +14,7 @@
 #include "sim/gnss.hpp"
 #include "sim/imu.hpp"
 #include "sim/lidar.hpp"
+#include "sim/perturbation.hpp"
 #include "sim/uav.hpp"
 
 namespace sylva::eval {
@@ -59,6 +60,7 @@ struct Scenario {
   sim::UavConfig uav;
   PayloadConfig payload;
   SensorsConfig sensors;         // YAML key `sim`
+  std::vector<sim::Perturbation> perturb;  // applied in order, each in its window
   OutputConfig output;
 };
 

@@ -250,6 +250,23 @@ void YamlOut::Emit(const std::vector<std::pair<double, double>>& v) {
   *e_ << YAML::EndSeq;
 }
 
+void YamlIn::operator()(const char* key, std::vector<std::string>& v) {
+  const YAML::Node n = Take(key);
+  if (!n) return;
+  if (!n.IsSequence()) Fail(key, "expected a list of names, got " + Show(n));
+  v.clear();
+  for (const auto& item : n) {
+    if (!item.IsScalar()) Fail(key, "expected names in the list, got " + Show(item));
+    v.push_back(item.Scalar());
+  }
+}
+
+void YamlOut::Emit(const std::vector<std::string>& v) {
+  *e_ << YAML::Flow << YAML::BeginSeq;
+  for (const auto& x : v) *e_ << YAML::DoubleQuoted << x;
+  *e_ << YAML::EndSeq;
+}
+
 void YamlOut::Emit(const std::vector<double>& v) {
   *e_ << YAML::Flow << YAML::BeginSeq;
   for (double x : v) Emit(x);

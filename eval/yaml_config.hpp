@@ -57,6 +57,7 @@ class YamlIn {
   void operator()(const char* key, std::array<double, 4>& v);
   void operator()(const char* key, std::vector<Eigen::Vector3d>& v);
   void operator()(const char* key, std::vector<double>& v);
+  void operator()(const char* key, std::vector<std::string>& v);
   void operator()(const char* key, std::vector<std::pair<double, double>>& v);
   // A list of maps, each visited by f(YamlIn&, T&).
   template <class T, class F>
@@ -135,6 +136,7 @@ class YamlOut {
   void Emit(const std::array<double, 4>& v);
   void Emit(const std::vector<Eigen::Vector3d>& v);
   void Emit(const std::vector<double>& v);
+  void Emit(const std::vector<std::string>& v);
   void Emit(const std::vector<std::pair<double, double>>& v);
   YAML::Emitter* e_;
 };

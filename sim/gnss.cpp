@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "scenes/rng.hpp"
+#include "sim/perturbation.hpp"
 
 namespace sylva::sim {
 namespace {
@@ -85,7 +86,10 @@ Eigen::Vector3d Dop(const std::vector<Eigen::Vector3d>& los) {
   return {std::sqrt(Q(0, 0) + Q(1, 1)), std::sqrt(Q(2, 2)), std::sqrt(Q(0, 0) + Q(1, 1) + Q(2, 2))};
 }
 
-GnssRecord SimulateGnss(const World& world, const Trajectory& truth, const GnssConfig& c, std::uint64_t seed) {
+GnssRecord SimulateGnss(const World& world, const Trajectory& truth, const GnssConfig& c, std::uint64_t seed,
+                        const std::vector<Perturbation>* perturbations) {
+  static const std::vector<Perturbation> kNone;
+  const std::vector<Perturbation>& ps = perturbations ? *perturbations : kNone;
   if (std::string e = c.Validate(); !e.empty()) throw std::invalid_argument("gnss." + e);
   GnssRecord rec;
   if (truth.empty()) return rec;
@@ -99,6 +103,10 @@ GnssRecord SimulateGnss(const World& world, const Trajectory& truth, const GnssC
   for (long k = 0;; ++k) {
     const msgs::TimeNs t = t0 + msgs::SecondsToNs(k * dt);
     if (t > t_end) break;
+    if (Silenced(ps, "gnss", t)) {
+      ++rec.silent;
+      continue;
+    }
     const BodyState s = Interpolate(truth, t);
     GnssTruth tr;
     tr.t_ns = t;
@@ -134,9 +142,9 @@ GnssRecord SimulateGnss(const World& world, const Trajectory& truth, const GnssC
       tr.sky.push_back(v);
     }
     const Eigen::Vector3d dop = Dop(used);
-    const bool fix = used.size() >= 4 && std::isfinite(dop.x());
+    const bool fix = used.size() >= 4 && std::isfinite(dop.x()) && !GnssDenied(ps, t);
     const double foliage_share = used.empty() ? 1.0 : weight / used.size();
-    const double uere = c.uere_m * (1.0 + (c.foliage_uere_factor - 1.0) * foliage_share);
+    const double uere = c.uere_m * (1.0 + (c.foliage_uere_factor - 1.0) * foliage_share) * NoiseScale(ps, "gnss", t);
     const Eigen::Vector3d sigma(uere * dop.x() / std::sqrt(2.0), uere * dop.x() / std::sqrt(2.0), uere * dop.y());
     if (fix) {
       error.Step(sigma, c.error_time_constant_s, dt, &noise);

@@ -55,7 +55,8 @@ struct GnssRecord {
   std::vector<msgs::GnssFix> fixes;
   std::vector<GnssTruth> truth;
   std::vector<msgs::PpsEdge> pps;
-  long no_fix = 0;                       // epochs with fewer than four satellites
+  long no_fix = 0;                       // epochs without a fix (fewer than four satellites, denial)
+  long silent = 0;                       // epochs dropped by a dropout perturbation
 };
 
 // Satellite directions (east, north, up unit vectors) above the horizon at time t for the origin.
@@ -65,6 +66,11 @@ std::vector<std::pair<int, Eigen::Vector3d>> SatelliteDirections(const GnssConfi
 // when fewer than four satellites or a degenerate geometry.
 Eigen::Vector3d Dop(const std::vector<Eigen::Vector3d>& lines_of_sight);
 
-GnssRecord SimulateGnss(const World& world, const Trajectory& truth, const GnssConfig& config, std::uint64_t seed);
+struct Perturbation;
+
+// `perturbations` (optional): noise scales the UERE, dropout silences the receiver, gnss_denial
+// removes the fix, each inside its window.
+GnssRecord SimulateGnss(const World& world, const Trajectory& truth, const GnssConfig& config, std::uint64_t seed,
+                        const std::vector<Perturbation>* perturbations = nullptr);
 
 }  // namespace sylva::sim

@@ -93,6 +93,34 @@ TEST(Export, StampsEachStreamInItsDeviceClock) {
   fs::remove_all(dir);
 }
 
+TEST(Export, AppliesTheScenariosPerturbations) {
+  const fs::path dir = fs::temp_directory_path() / "sylva_export_perturb";
+  const Scenario s = ParseScenario(R"(
+scene: {size_m: [60, 60]}
+flight: {plan: waypoints, hover_s: 0.5, waypoints: {points: [[-15, 0, 30], [15, 0, 30]]}}
+duration_s: 3
+perturb:
+  - {type: dropout, sensors: [lidar], start_s: 1.0, end_s: 1.5}
+  - {type: gnss_denial, start_s: 2.0, end_s: 2.6}
+)", "perturbed.yaml");
+  const ExportSummary r = ExportDataset(s, dir.string(), nullptr);
+  EXPECT_EQ(r.scans, 30 - 5);  // 0.5 s of a 10 Hz LiDAR missing
+  EXPECT_EQ(r.perturbations.lidar_scans_dropped, 5);
+  const auto fixes = Lines(dir / "gnss.csv");
+  int denied = 0;
+  for (std::size_t i = 1; i < fixes.size(); ++i) {
+    long long t = 0;
+    double lat, lon, alt;
+    int quality = -1;
+    ASSERT_EQ(std::sscanf(fixes[i].c_str(), "%lld,%lf,%lf,%lf,%d", &t, &lat, &lon, &alt, &quality), 5);
+    const bool in = t >= 2'000'000'000LL && t < 2'600'000'000LL;  // the receiver clock has no offset by default
+    EXPECT_EQ(quality == 0, in) << fixes[i];
+    denied += quality == 0;
+  }
+  EXPECT_EQ(denied, 3);  // 2.0, 2.2, 2.4 s
+  fs::remove_all(dir);
+}
+
 TEST(Export, IsBitIdenticalWhateverTheThreadCount) {
   const fs::path a = fs::temp_directory_path() / "sylva_export_a", b = fs::temp_directory_path() / "sylva_export_b";
   ExportDataset(Small(), a.string(), nullptr, 1);

@@ -1,0 +1,173 @@
+#include "sim/perturbation.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "scenes/rng.hpp"
+
+namespace sylva::sim {
+namespace {
+
+const std::vector<std::string>& AppliesTo(const std::string& type) {
+  static const std::vector<std::string> kAll = {"lidar", "imu", "gnss"}, kLidar = {"lidar"}, kGnss = {"gnss"};
+  if (type == "occlusion" || type == "outliers") return kLidar;
+  if (type == "gnss_denial") return kGnss;
+  return kAll;
+}
+
+// Head azimuth of a point in the sensor frame, clockwise from forward, in [0, 360).
+double Azimuth(const msgs::LidarPoint& p) {
+  const double a = std::atan2(-p.y, p.x) * 180.0 / M_PI;
+  return a < 0 ? a + 360.0 : a;
+}
+
+bool InSector(double a, const std::array<double, 2>& s) {
+  const double from = std::fmod(std::fmod(s[0], 360.0) + 360.0, 360.0), to = std::fmod(std::fmod(s[1], 360.0) + 360.0, 360.0);
+  return from <= to ? (a >= from && a <= to) : (a >= from || a <= to);
+}
+
+}  // namespace
+
+bool Perturbation::Active(msgs::TimeNs t_ns) const {
+  const double t = msgs::NsToSeconds(t_ns);
+  return t >= start_s && t < end_s;
+}
+
+bool Perturbation::Targets(const std::string& sensor) const {
+  const auto& ok = AppliesTo(type);
+  if (std::find(ok.begin(), ok.end(), sensor) == ok.end()) return false;
+  return sensors.empty() || std::find(sensors.begin(), sensors.end(), sensor) != sensors.end();
+}
+
+std::string Perturbation::Validate() const {
+  static const std::vector<std::string> kTypes = {"noise", "occlusion", "outliers", "dropout", "clock", "gnss_denial"};
+  if (std::find(kTypes.begin(), kTypes.end(), type) == kTypes.end())
+    return "type: must be one of noise, occlusion, outliers, dropout, clock, gnss_denial (camera ones come with cameras)";
+  for (const auto& s : sensors) {
+    const auto& ok = AppliesTo(type);
+    if (std::find(ok.begin(), ok.end(), s) == ok.end()) return "sensors: '" + s + "' is not a target of " + type;
+  }
+  if (!(start_s >= 0 && end_s > start_s)) return "start_s: the window needs 0 <= start_s < end_s";
+  if (!(scale >= 1 && scale <= 100)) return "scale: must be in [1, 100] (noise is added, never removed)";
+  if (!(range_noise_pct >= 0 && range_noise_pct <= 100)) return "range_noise_pct: must be in [0, 100]";
+  if (!(ratio >= 0 && ratio <= 1)) return "ratio: must be in [0, 1]";
+  if (!(std::abs(offset_step_s) <= 3600 && std::abs(drift_ppm) <= 1000)) return "offset_step_s: offset within +-3600 s, drift within +-1000 ppm";
+  return {};
+}
+
+double NoiseScale(const std::vector<Perturbation>& ps, const std::string& sensor, msgs::TimeNs t) {
+  double s = 1.0;
+  for (const auto& p : ps) {
+    if (p.type == "noise" && p.Targets(sensor) && p.Active(t)) s *= p.scale;
+  }
+  return s;
+}
+
+bool Silenced(const std::vector<Perturbation>& ps, const std::string& sensor, msgs::TimeNs t) {
+  for (const auto& p : ps) {
+    if (p.type == "dropout" && p.Targets(sensor) && p.Active(t)) return true;
+  }
+  return false;
+}
+
+bool GnssDenied(const std::vector<Perturbation>& ps, msgs::TimeNs t) {
+  for (const auto& p : ps) {
+    if (p.type == "gnss_denial" && p.Targets("gnss") && p.Active(t)) return true;
+  }
+  return false;
+}
+
+msgs::TimeNs ClockPerturbation(const std::vector<Perturbation>& ps, const std::string& sensor, msgs::TimeNs t) {
+  double extra = 0;
+  for (const auto& p : ps) {
+    if (p.type == "clock" && p.Targets(sensor) && p.Active(t)) {
+      extra += p.offset_step_s + p.drift_ppm * 1e-6 * (msgs::NsToSeconds(t) - p.start_s);
+    }
+  }
+  return msgs::SecondsToNs(extra);
+}
+
+void PerturbLidar(const std::vector<Perturbation>& ps, const LidarConfig& lidar, std::uint64_t seed, int scan_index,
+                  LidarFrame* f, bool* dropped, PerturbationStats* stats) {
+  *dropped = false;
+  if (Silenced(ps, "lidar", f->true_stamp_ns)) {
+    stats->lidar_points_removed += static_cast<long>(f->scan.points.size());
+    f->scan.points.clear();
+    f->truth.clear();
+    *dropped = true;
+    ++stats->lidar_scans_dropped;
+    return;
+  }
+  scenes::Rng rng(seed, "sim.perturb.lidar." + std::to_string(scan_index));
+  for (const Perturbation& p : ps) {
+    if (!p.Targets("lidar")) continue;
+    std::vector<msgs::LidarPoint> points;
+    std::vector<LidarPointTruth> truth;
+    points.reserve(f->scan.points.size());
+    truth.reserve(f->truth.size());
+    for (std::size_t i = 0; i < f->scan.points.size(); ++i) {
+      msgs::LidarPoint pt = f->scan.points[i];
+      const LidarPointTruth tr = f->truth[i];
+      const msgs::TimeNs t = f->true_stamp_ns + msgs::SecondsToNs(pt.time_offset_s);
+      if (!p.Active(t)) {
+        points.push_back(pt), truth.push_back(tr);
+        continue;
+      }
+      const double r = std::sqrt(pt.x * pt.x + pt.y * pt.y + pt.z * pt.z);
+      if (p.type == "noise") {
+        // Scaling sigma by s adds independent noise of sqrt(s^2 - 1) sigma (or none when s <= 1).
+        const double extra = std::hypot(std::sqrt(std::max(p.scale * p.scale - 1.0, 0.0)) * lidar.range_sigma_m,
+                                        0.01 * p.range_noise_pct * r);
+        const double k = std::max(0.0, r + rng.Normal(0, extra)) / std::max(r, 1e-9);
+        pt.x = static_cast<float>(pt.x * k), pt.y = static_cast<float>(pt.y * k), pt.z = static_cast<float>(pt.z * k);
+      } else if (p.type == "occlusion" && InSector(Azimuth(pt), p.azimuth_deg)) {
+        ++stats->lidar_points_removed;
+        continue;
+      }
+      points.push_back(pt), truth.push_back(tr);
+      if (p.type == "outliers" && rng.Bernoulli(p.ratio)) {
+        // A spurious return on the same beam at a random range (dust, insects, crosstalk).
+        msgs::LidarPoint o = pt;
+        const double ro = rng.Uniform(lidar.min_range_m, std::min(lidar.max_range_m, 2 * r + 1));
+        const double k = ro / std::max(r, 1e-9);
+        o.x = static_cast<float>(pt.x * k), o.y = static_cast<float>(pt.y * k), o.z = static_cast<float>(pt.z * k);
+        o.intensity = static_cast<float>(rng.UniformInt(0, 40));
+        points.push_back(o);
+        truth.push_back({kOutlierId, scenes::SemanticClass::kOther, static_cast<float>(ro), tr.return_kind});
+        ++stats->lidar_outliers_added;
+      }
+    }
+    f->scan.points.swap(points);
+    f->truth.swap(truth);
+  }
+}
+
+void PerturbImu(const std::vector<Perturbation>& ps, const ImuConfig& imu, std::uint64_t seed, ImuRecord* rec,
+                PerturbationStats* stats) {
+  scenes::Rng rng(seed, "sim.perturb.imu");
+  const double dt = 1.0 / imu.rate_hz;
+  const double wa = imu.accel.noise_density / std::sqrt(dt), wg = imu.gyro.noise_density / std::sqrt(dt);
+  ImuRecord out;
+  out.saturated = rec->saturated;
+  for (std::size_t i = 0; i < rec->samples.size(); ++i) {
+    msgs::ImuSample m = rec->samples[i];
+    const msgs::TimeNs t = rec->truth[i].t_ns;
+    if (Silenced(ps, "imu", t)) {
+      ++stats->imu_samples_dropped;
+      continue;
+    }
+    const double s = NoiseScale(ps, "imu", t);
+    if (s > 1.0) {
+      const double k = std::sqrt(s * s - 1.0);
+      for (int a = 0; a < 3; ++a) {
+        m.accel_mps2[a] += rng.Normal(0, k * wa);
+        m.gyro_radps[a] += rng.Normal(0, k * wg);
+      }
+    }
+    out.samples.push_back(m);
+    out.truth.push_back(rec->truth[i]);
+  }
+  *rec = std::move(out);
+}
+
+}  // namespace sylva::sim

@@ -1,0 +1,58 @@
+#pragma once
+// Perturbations declared in a scenario, each with a time window (true time) and target sensors,
+// composable: they are applied in order to what the sensor models produce.
+//   noise        scale the sensor's noise sigmas by `scale`; LiDAR also `range_noise_pct`
+//                (additive white range noise, % of range, as in the paper's noise sweep)
+//   occlusion    LiDAR: no returns inside the head-azimuth sector `azimuth_deg` [from, to]
+//   outliers     LiDAR: spurious points at `ratio` per real point, at random ranges on real beams
+//   dropout      the sensor goes silent (LiDAR scans, IMU samples, GNSS fixes)
+//   clock        the sensor's clock reads `offset_step_s` + `drift_ppm` x (t - start) extra
+//   gnss_denial  GNSS: no fix (RMC status V, GGA quality 0)
+// Camera perturbations (low_light, blur) and dynamic agents come with the cameras.
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "sim/gnss.hpp"
+#include "sim/imu.hpp"
+#include "sim/lidar.hpp"
+
+namespace sylva::sim {
+
+struct Perturbation {
+  std::string type = "noise";
+  std::vector<std::string> sensors;       // lidar, imu, gnss; empty: every sensor the type applies to
+  double start_s = 0, end_s = 1e9;        // window [start, end) in true time
+  double scale = 1.0;                     // noise
+  double range_noise_pct = 0;             // noise, LiDAR
+  std::array<double, 2> azimuth_deg{0, 90};  // occlusion sector, clockwise from forward
+  double ratio = 0;                       // outliers
+  double offset_step_s = 0, drift_ppm = 0;  // clock
+
+  bool Active(msgs::TimeNs t_ns) const;
+  bool Targets(const std::string& sensor) const;
+  std::string Validate() const;           // empty when valid; "field: rule"
+};
+
+constexpr std::uint32_t kOutlierId = 0xFFFFFFFFu;  // LidarPointTruth::object_id of a spurious point
+
+struct PerturbationStats {
+  long lidar_points_removed = 0, lidar_outliers_added = 0, lidar_scans_dropped = 0;
+  long imu_samples_dropped = 0;
+};
+
+// In place. A dropped scan comes back with no points and `dropped` set.
+void PerturbLidar(const std::vector<Perturbation>& ps, const LidarConfig& lidar, std::uint64_t seed, int scan_index,
+                  LidarFrame* frame, bool* dropped, PerturbationStats* stats);
+void PerturbImu(const std::vector<Perturbation>& ps, const ImuConfig& imu, std::uint64_t seed, ImuRecord* record,
+                PerturbationStats* stats);
+// What the GNSS receiver model asks at each epoch (applied inside SimulateGnss).
+double NoiseScale(const std::vector<Perturbation>& ps, const std::string& sensor, msgs::TimeNs t_ns);
+bool Silenced(const std::vector<Perturbation>& ps, const std::string& sensor, msgs::TimeNs t_ns);
+bool GnssDenied(const std::vector<Perturbation>& ps, msgs::TimeNs t_ns);
+// Extra clock error of `sensor` at true time t from clock perturbations (ns).
+msgs::TimeNs ClockPerturbation(const std::vector<Perturbation>& ps, const std::string& sensor, msgs::TimeNs t_ns);
+
+}  // namespace sylva::sim

@@ -1,0 +1,192 @@
+#include "sim/perturbation.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "test_forests.hpp"
+
+namespace sylva::sim {
+namespace {
+
+Trajectory Hover(double seconds) {
+  Trajectory t;
+  for (int i = 0; i <= static_cast<int>(seconds * 1000); ++i) {
+    BodyState s;
+    s.t_ns = i * 1'000'000LL;
+    s.p_world_body = {0, 0, 10};
+    t.push_back(s);
+  }
+  return t;
+}
+
+Perturbation Window(const std::string& type, double start, double end) {
+  Perturbation p;
+  p.type = type;
+  p.start_s = start;
+  p.end_s = end;
+  return p;
+}
+
+class PerturbationTest : public ::testing::Test {
+ protected:
+  PerturbationTest() : forest_(testing::FlatForest(200)) {
+    testing::AddEllipsoid(&forest_, {0, 0, 10}, {60, 60, 60});  // every beam returns
+    world_ = std::make_unique<World>(forest_, testing::NoRender());
+    config_.range_sigma_m = 0;
+    config_.dropout_strength_scale = 1e-9;
+  }
+  LidarFrame Scan(int i) const { return LidarSimulator(*world_, config_, 1).Scan(Hover(1), i); }
+  scenes::Forest forest_;
+  std::unique_ptr<World> world_;
+  LidarConfig config_;
+};
+
+// The window [0.25, 0.35) s covers half of scan 2 ([0.2, 0.3)) and half of scan 3.
+TEST_F(PerturbationTest, NoiseChangesRangesInsideTheWindowOnly) {
+  Perturbation p = Window("noise", 0.25, 0.35);
+  p.range_noise_pct = 5;
+  LidarFrame f = Scan(2);
+  const LidarFrame clean = f;
+  bool dropped = false;
+  PerturbationStats st;
+  PerturbLidar({p}, config_, 1, 2, &f, &dropped, &st);
+  ASSERT_EQ(f.scan.points.size(), clean.scan.points.size());
+  double inside2 = 0;
+  int n_in = 0;
+  for (std::size_t i = 0; i < f.scan.points.size(); ++i) {
+    const auto &a = f.scan.points[i], &b = clean.scan.points[i];
+    const double t = msgs::NsToSeconds(f.true_stamp_ns) + a.time_offset_s;
+    const double dr = std::hypot(a.x, a.y, a.z) - std::hypot(b.x, b.y, b.z);
+    if (t < 0.25) {
+      ASSERT_EQ(dr, 0.0) << "changed outside the window at " << t;
+    } else {
+      inside2 += std::pow(dr / std::hypot(b.x, b.y, b.z), 2), ++n_in;
+    }
+  }
+  ASSERT_GT(n_in, 10000);
+  EXPECT_NEAR(std::sqrt(inside2 / n_in), 0.05, 0.05 * 0.04);  // 5 % of range, 1 sigma
+}
+
+TEST_F(PerturbationTest, OcclusionMasksItsSectorInItsWindow) {
+  Perturbation p = Window("occlusion", 0.0, 0.25);
+  p.azimuth_deg = {350, 20};  // wraps through forward
+  for (int scan : {1, 5}) {
+    LidarFrame f = Scan(scan);
+    const std::size_t before = f.scan.points.size();
+    bool dropped = false;
+    PerturbationStats st;
+    PerturbLidar({p}, config_, 1, scan, &f, &dropped, &st);
+    int in_sector = 0;
+    for (const auto& pt : f.scan.points) {
+      double a = std::atan2(-pt.y, pt.x) * 180 / M_PI;
+      if (a < 0) a += 360;
+      in_sector += (a >= 350 || a <= 20);
+    }
+    if (scan == 1) {
+      EXPECT_EQ(in_sector, 0);
+      EXPECT_NEAR(static_cast<double>(before - f.scan.points.size()) / before, 30.0 / 360, 0.01);
+    } else {
+      EXPECT_EQ(f.scan.points.size(), before);  // scan 5 is at 0.5 s: outside
+      EXPECT_GT(in_sector, 0);
+    }
+  }
+}
+
+TEST_F(PerturbationTest, OutliersAppearAtTheirRatioOnlyInTheWindow) {
+  Perturbation p = Window("outliers", 0.2, 0.3);
+  p.ratio = 0.1;
+  for (int scan : {2, 4}) {
+    LidarFrame f = Scan(scan);
+    const std::size_t before = f.scan.points.size();
+    bool dropped = false;
+    PerturbationStats st;
+    PerturbLidar({p}, config_, 1, scan, &f, &dropped, &st);
+    long outliers = 0;
+    for (const auto& t : f.truth) outliers += t.object_id == kOutlierId;
+    EXPECT_EQ(outliers, st.lidar_outliers_added);
+    EXPECT_EQ(f.scan.points.size(), before + outliers);
+    if (scan == 2) {
+      // Binomial(n, 0.1): within 4 sigma.
+      EXPECT_NEAR(outliers, 0.1 * before, 4 * std::sqrt(0.09 * before));
+    } else {
+      EXPECT_EQ(outliers, 0);
+    }
+  }
+}
+
+TEST_F(PerturbationTest, DropoutSilencesTheSensorInItsWindow) {
+  const std::vector<Perturbation> ps = {Window("dropout", 0.3, 0.5)};
+  for (int scan : {2, 3, 4, 5}) {
+    LidarFrame f = Scan(scan);
+    bool dropped = false;
+    PerturbationStats st;
+    PerturbLidar(ps, config_, 1, scan, &f, &dropped, &st);
+    EXPECT_EQ(dropped, scan == 3 || scan == 4) << scan;
+    EXPECT_EQ(f.scan.points.empty(), dropped);
+  }
+  ImuRecord imu = SimulateImu(Hover(1), ImuConfig{}, 1);
+  PerturbationStats st;
+  PerturbImu(ps, ImuConfig{}, 1, &imu, &st);
+  EXPECT_EQ(st.imu_samples_dropped, 80);  // 0.2 s at 400 Hz
+  for (const auto& t : imu.truth) EXPECT_FALSE(t.t_ns >= 300'000'000 && t.t_ns < 500'000'000);
+}
+
+TEST_F(PerturbationTest, ImuNoiseScalesInsideTheWindow) {
+  ImuConfig c;
+  c.vibration_hz.clear();
+  c.accel.random_walk = c.gyro.random_walk = 0;
+  ImuRecord clean = SimulateImu(Hover(4), c, 3), noisy = clean;
+  Perturbation p = Window("noise", 1.0, 3.0);
+  p.scale = 3;
+  PerturbationStats st;
+  PerturbImu({p}, c, 3, &noisy, &st);
+  double in2 = 0, out2 = 0;
+  int n_in = 0, n_out = 0;
+  for (std::size_t i = 0; i < noisy.samples.size(); ++i) {
+    const double d = noisy.samples[i].accel_mps2.x() - clean.samples[i].accel_mps2.x();
+    const double t = msgs::NsToSeconds(noisy.truth[i].t_ns);
+    if (t >= 1.0 && t < 3.0) in2 += d * d, ++n_in;
+    else out2 += d * d, ++n_out;
+  }
+  EXPECT_EQ(out2, 0.0);
+  // The added noise has sqrt(3^2 - 1) times the white-noise sigma: total sigma 3x.
+  const double sigma = c.accel.noise_density * std::sqrt(c.rate_hz) * std::sqrt(8.0);
+  EXPECT_NEAR(std::sqrt(in2 / n_in), sigma, 0.1 * sigma);  // 800 samples: ~5 % sd of the sd
+}
+
+TEST_F(PerturbationTest, GnssDenialAndClockStepsStayInTheirWindows) {
+  Perturbation deny = Window("gnss_denial", 2.0, 4.0);
+  const std::vector<Perturbation> ps = {deny};
+  const World open(testing::FlatForest(200), testing::NoRender());
+  const GnssRecord g = SimulateGnss(open, Hover(6), GnssConfig{}, 1, &ps);
+  for (const auto& f : g.fixes) {
+    const double t = msgs::NsToSeconds(f.stamp_ns);
+    EXPECT_EQ(f.quality == 0, t >= 2.0 && t < 4.0) << t;
+  }
+  Perturbation clock = Window("clock", 1.0, 2.0);
+  clock.sensors = {"lidar"};
+  clock.offset_step_s = 0.5;
+  clock.drift_ppm = 100;
+  const std::vector<Perturbation> cs = {clock};
+  EXPECT_EQ(ClockPerturbation(cs, "lidar", 500'000'000), 0);
+  EXPECT_EQ(ClockPerturbation(cs, "lidar", 1'500'000'000), 500'000'000 + 50'000);
+  EXPECT_EQ(ClockPerturbation(cs, "imu", 1'500'000'000), 0);  // not a target
+  EXPECT_EQ(ClockPerturbation(cs, "lidar", 2'000'000'000), 0);
+}
+
+TEST(Perturbation, ValidationNamesTheField) {
+  Perturbation p;
+  p.type = "fog";
+  EXPECT_EQ(p.Validate().rfind("type:", 0), 0u);
+  p = Perturbation{};
+  p.type = "occlusion";
+  p.sensors = {"imu"};
+  EXPECT_EQ(p.Validate().rfind("sensors:", 0), 0u);
+  p = Perturbation{};
+  p.start_s = 5, p.end_s = 2;
+  EXPECT_EQ(p.Validate().rfind("start_s:", 0), 0u);
+}
+
+}  // namespace
+}  // namespace sylva::sim
