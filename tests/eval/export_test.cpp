@@ -10,24 +10,15 @@
 
 #include "sim/nmea.hpp"
 
+#include "tests/file_helpers.hpp"
+
 namespace sylva::eval {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-std::vector<std::string> Lines(const fs::path& p) {
-  std::ifstream in(p);
-  std::vector<std::string> out;
-  for (std::string l; std::getline(in, l);) out.push_back(l);
-  return out;
-}
+using sylva::testing::Slurp;
+using sylva::testing::Lines;
 
 Scenario Small() {
   return DefaultScenario({"scene.size_m=[60, 60]", "flight.plan=waypoints", "flight.waypoints.points=[[-15, 0, 30], [15, 0, 30]]",

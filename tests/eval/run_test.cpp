@@ -8,18 +8,14 @@
 
 #include "sim/flight_plan.hpp"
 
+#include "tests/file_helpers.hpp"
+
 namespace sylva::eval {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
+using sylva::testing::Slurp;
 // A 40 m forest and a 20 s waypoint flight: the whole pipeline in about a second.
 Scenario Small(std::uint64_t seed) {
   return DefaultScenario({"scene.size_m=[40, 40]", "flight.plan=waypoints", "flight.waypoints.points=[[-10, -10, 35], [10, 10, 35]]",
