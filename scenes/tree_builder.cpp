@@ -96,7 +96,7 @@ void ConicalCrown(const TreeSpec& t, const Stem& stem, double hb, double rc, std
   }
 }
 
-// Dead trees keep a few bare stubs (dead wood: fuel).
+// Dead trees keep a few short bare branches (dead wood: fuel).
 Object DeadBranches(const TreeSpec& t, const Stem& stem, double top_h, std::uint16_t wood,
                     Rng* rng) {
   Object o;

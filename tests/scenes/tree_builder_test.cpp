@@ -287,16 +287,16 @@ TEST(BuildTreeTest, DeadTreeIsASnagWithoutCrown) {
       EXPECT_EQ(snag.cls, SemanticClass::kTrunk);
       EXPECT_EQ(snag.kind, "snag");
       ExpectTaperedTrunk(snag, t.base, t.height_m, wood);  // a snag's stem runs to its top
-      // Zero to four bare stubs, as a fuel object of the tree; none when there are no stubs.
+      // Zero to four short bare branches, as a fuel object of the tree; none when there are none.
       EXPECT_EQ(b.next_id, 7u + f.objects.size());
       if (f.objects.size() == 2) {
         ++with_branches;
-        const Object& stubs = f.objects[1];
-        EXPECT_EQ(stubs.cls, SemanticClass::kFuel);
-        EXPECT_EQ(stubs.kind, "dead_branches");
-        EXPECT_EQ(stubs.tree, 0);
-        EXPECT_LE(stubs.parts.size(), 4u);
-        for (const Part& p : stubs.parts) {
+        const Object& bare = f.objects[1];
+        EXPECT_EQ(bare.cls, SemanticClass::kFuel);
+        EXPECT_EQ(bare.kind, "dead_branches");
+        EXPECT_EQ(bare.tree, 0);
+        EXPECT_LE(bare.parts.size(), 4u);
+        for (const Part& p : bare.parts) {
           EXPECT_EQ(p.shape, Shape::kCapsule);
           EXPECT_EQ(p.material, wood);
           const double h_root = Ends(p).first.z() - t.base.z();
@@ -308,7 +308,7 @@ TEST(BuildTreeTest, DeadTreeIsASnagWithoutCrown) {
       }
     }
   }
-  EXPECT_GT(with_branches, 10);  // P(no stubs) = 1/5 per tree: about 32 of 40 have some
+  EXPECT_GT(with_branches, 10);  // P(no branches) = 1/5 per tree: about 32 of 40 have some
 }
 
 TEST(BuildTreeTest, SameStreamGivesTheSameTree) {
