@@ -58,7 +58,7 @@ std::string ForestToMjcf(const Forest& f, const MjcfOptions& opt) {
   out += "  <option timestep=\"0.001\"><flag contact=\"disable\"/></option>\n";
   out += fmt::format(
       "  <visual>\n    <global offwidth=\"{}\" offheight=\"{}\"/>\n"
-      "    <map znear=\"0.05\" zfar=\"{:.6g}\"/>\n    <quality shadowsize=\"4096\"/>\n"
+      "    <map znear=\"0.05\" zfar=\"{:.6g}\"/>\n    <quality shadowsize=\"4096\" offsamples=\"0\" numslices=\"12\" numstacks=\"6\"/>\n"
       "    <headlight ambient=\"0.35 0.35 0.35\" diffuse=\"0.4 0.4 0.4\"/>\n  </visual>\n",
       opt.offscreen_width, opt.offscreen_height, 4 * extent);
   out += "  <asset>\n";

@@ -1,0 +1,150 @@
+#include "sim/camera.hpp"
+
+#include <mujoco/mujoco.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace sylva::sim {
+
+struct CameraRenderer::Gl {
+  MjDataPtr data;
+  mjvScene scene;
+  mjrContext context;
+  mjvOption option;
+  std::vector<int> seg_geom;  // scene segid -> model geom id (-1: decor)
+};
+
+std::string CameraConfig::Validate() const {
+  if (!(width >= 16 && width <= 1280 && height >= 16 && height <= 960))
+    return "width: image must be 16..1280 x 16..960 (the offscreen buffer)";
+  if (!(focal_mm > 0 && sensor_width_mm > 0)) return "focal_mm: focal length and sensor width must be > 0";
+  if (!(near_m > 0 && max_distance_m > near_m)) return "max_distance_m: must exceed near_m > 0";
+  return {};
+}
+
+msgs::CameraIntrinsics Intrinsics(const CameraConfig& c) {
+  msgs::CameraIntrinsics k;
+  k.width = c.width;
+  k.height = c.height;
+  k.fx = k.fy = c.focal_mm / c.sensor_width_mm * c.width;
+  k.cx = 0.5 * c.width;
+  k.cy = 0.5 * c.height;
+  return k;
+}
+
+CameraRenderer::CameraRenderer(const World& world) : world_(world), gl_(std::make_unique<Gl>()) {
+  const mjModel* m = world_.render_model();
+  if (!m) throw std::runtime_error("camera: the world was built without its render model");
+  InstallMujocoHandlers();
+  gl_->data.reset(mj_makeData(m));
+  mj_forward(m, gl_->data.get());
+  mjv_defaultScene(&gl_->scene);
+  mjv_makeScene(m, &gl_->scene, m->ngeom + 100);
+  mjr_defaultContext(&gl_->context);
+  mjr_makeContext(m, &gl_->context, mjFONTSCALE_100);
+  mjr_setBuffer(mjFB_OFFSCREEN, &gl_->context);
+  mjv_defaultOption(&gl_->option);
+  for (int g = 0; g < mjNGROUP; ++g) gl_->option.geomgroup[g] = g < 3;  // not the UAV (group 3)
+  gl_->scene.flags[mjRND_SHADOW] = 0;
+  gl_->scene.flags[mjRND_REFLECTION] = 0;
+}
+
+CameraRenderer::~CameraRenderer() {
+  egl_.MakeCurrent();
+  mjr_freeContext(&gl_->context);
+  mjv_freeScene(&gl_->scene);
+}
+
+CameraFrame CameraRenderer::Render(const Eigen::Isometry3d& T_world_cam, const CameraConfig& c) {
+  if (std::string e = c.Validate(); !e.empty()) throw std::invalid_argument("camera." + e);
+  egl_.MakeCurrent();
+  const mjModel* m = world_.render_model();
+  mjvScene& scn = gl_->scene;
+  mjvCamera free_camera;
+  mjv_defaultCamera(&free_camera);
+  mjv_updateScene(m, gl_->data.get(), &gl_->option, nullptr, &free_camera, mjCAT_ALL, &scn);
+
+  // Cull: keep the terrain, and geoms whose bounding sphere is within the far distance and
+  // inside the view cone (half angle: the image diagonal's, plus the sphere's own angle).
+  const msgs::CameraIntrinsics k = Intrinsics(c);
+  const Eigen::Vector3d eye = T_world_cam.translation(), axis = T_world_cam.linear().col(2);
+  const double half_diag = std::atan(std::hypot(0.5 * c.width, 0.5 * c.height) / k.fx);
+  gl_->seg_geom.assign(scn.ngeom, -1);
+  int kept = 0;
+  for (int i = 0; i < scn.ngeom; ++i) {
+    mjvGeom& g = scn.geoms[i];
+    gl_->seg_geom[g.segid >= 0 && g.segid < scn.ngeom ? g.segid : i] = g.objtype == mjOBJ_GEOM ? g.objid : -1;
+    bool keep = true;
+    if (g.objtype == mjOBJ_GEOM && g.type != mjGEOM_HFIELD) {
+      const Eigen::Vector3d to = Eigen::Vector3d(g.pos[0], g.pos[1], g.pos[2]) - eye;
+      const double r = m->geom_rbound[g.objid], d = to.norm();
+      if (d - r > c.max_distance_m) {
+        keep = false;
+      } else if (d > r) {
+        const double angle = std::acos(std::clamp(to.dot(axis) / d, -1.0, 1.0));
+        keep = angle - std::asin(std::min(1.0, r / d)) <= half_diag;
+      }
+    }
+    if (keep) scn.geoms[kept++] = g;
+  }
+  CameraFrame f;
+  f.geoms_drawn = kept;
+  f.geoms_culled = scn.ngeom - kept;
+  scn.ngeom = kept;
+
+  // The GL camera: MuJoCo looks along `forward` with `up`; OpenCV's z forward, y down.
+  const Eigen::Vector3d forward = axis, up = -T_world_cam.linear().col(1);
+  for (mjvGLCamera& cam : scn.camera) {
+    for (int i = 0; i < 3; ++i) {
+      cam.pos[i] = static_cast<float>(eye[i]);
+      cam.forward[i] = static_cast<float>(forward[i]);
+      cam.up[i] = static_cast<float>(up[i]);
+    }
+    cam.frustum_near = static_cast<float>(c.near_m);
+    cam.frustum_far = static_cast<float>(c.max_distance_m);
+    cam.frustum_center = 0;
+    cam.frustum_top = static_cast<float>(c.near_m * k.cy / k.fy);
+    cam.frustum_bottom = static_cast<float>(-c.near_m * (c.height - k.cy) / k.fy);
+  }
+  const mjrRect viewport = {0, 0, c.width, c.height};
+  const std::size_t n = static_cast<std::size_t>(c.width) * c.height;
+  std::vector<unsigned char> rgb(3 * n), seg(3 * n);
+  std::vector<float> depth(n);
+  scn.flags[mjRND_SEGMENT] = 0;
+  scn.flags[mjRND_IDCOLOR] = 0;
+  mjr_render(viewport, &scn, &gl_->context);
+  mjr_readPixels(rgb.data(), depth.data(), viewport, &gl_->context);
+  scn.flags[mjRND_SEGMENT] = 1;
+  scn.flags[mjRND_IDCOLOR] = 1;
+  mjr_render(viewport, &scn, &gl_->context);
+  mjr_readPixels(seg.data(), nullptr, viewport, &gl_->context);
+  scn.flags[mjRND_SEGMENT] = 0;
+  scn.flags[mjRND_IDCOLOR] = 0;
+
+  // OpenGL rows run bottom-up; depth is the z-buffer of a perspective projection.
+  f.width = c.width;
+  f.height = c.height;
+  f.rgb.resize(3 * n);
+  f.depth_m.resize(n);
+  f.instance.resize(n);
+  const double zn = c.near_m, zf = c.max_distance_m;
+  for (int y = 0; y < c.height; ++y) {
+    const std::size_t src_row = static_cast<std::size_t>(c.height - 1 - y) * c.width, dst_row = static_cast<std::size_t>(y) * c.width;
+    std::copy_n(&rgb[3 * src_row], 3 * c.width, &f.rgb[3 * dst_row]);
+    for (int x = 0; x < c.width; ++x) {
+      const std::size_t s = src_row + x, t = dst_row + x;
+      const double d = depth[s];
+      const int id = seg[3 * s] + 256 * seg[3 * s + 1] + 65536 * seg[3 * s + 2] - 1;
+      const int geom = id >= 0 && id < static_cast<int>(gl_->seg_geom.size()) ? gl_->seg_geom[id] : -1;
+      const std::int64_t object = geom >= 0 ? world_.ObjectOfRenderGeom(geom) : -1;
+      f.instance[t] = object >= 0 ? static_cast<std::uint32_t>(object) : kSkyId;
+      // The skybox has a depth of its own: sky pixels get none.
+      f.depth_m[t] = (object < 0 || d >= 1.0) ? 0.0f : static_cast<float>(zn * zf / (zf - d * (zf - zn)));
+    }
+  }
+  return f;
+}
+
+}  // namespace sylva::sim

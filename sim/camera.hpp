@@ -1,0 +1,60 @@
+#pragma once
+// Camera rendering through MuJoCo's offscreen renderer on a headless EGL context: RGB as the
+// sensor sends it, and as Truth the metric depth and the instance id of every pixel. Geoms beyond
+// the far distance or outside the view are culled before drawing (the forest has tens of
+// thousands of them and the CPU renders). Camera frame: OpenCV (x right, y down, z forward).
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sim/egl_context.hpp"
+#include "sim/world.hpp"
+#include "system/msgs/messages.hpp"
+
+namespace sylva::sim {
+
+struct CameraConfig {
+  int width = 640, height = 480;      // reduced from the Alvium's 5496 x 3672 (SPEC.md)
+  double focal_mm = 8.5;              // lens
+  double sensor_width_mm = 14.1;      // Alvium 1800 U-2040c
+  double near_m = 0.05;
+  double max_distance_m = 80;         // far plane and culling distance
+  std::string Validate() const;       // empty when valid
+};
+
+// Pinhole intrinsics of a config (square pixels, principal point at the centre).
+msgs::CameraIntrinsics Intrinsics(const CameraConfig& config);
+
+constexpr std::uint32_t kSkyId = 0xFFFFFFFEu;  // instance id of pixels that see no geometry
+
+struct CameraFrame {
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> rgb;        // row-major, top row first, 3 channels
+  std::vector<float> depth_m;           // Truth: z along the optical axis (0 for sky)
+  std::vector<std::uint32_t> instance;  // Truth: instance id (0 terrain, kSkyId sky)
+  int geoms_drawn = 0, geoms_culled = 0;
+};
+
+class CameraRenderer {
+ public:
+  // Opens an EGL context and MuJoCo's GL resources for the world's render model; throws
+  // std::runtime_error when the world has none or EGL fails.
+  explicit CameraRenderer(const World& world);
+  ~CameraRenderer();
+  CameraRenderer(const CameraRenderer&) = delete;
+  CameraRenderer& operator=(const CameraRenderer&) = delete;
+
+  CameraFrame Render(const Eigen::Isometry3d& T_world_cam, const CameraConfig& config);
+  const std::string& gl_renderer() const { return egl_.renderer(); }
+
+ private:
+  struct Gl;
+  const World& world_;
+  EglContext egl_;
+  std::unique_ptr<Gl> gl_;
+};
+
+}  // namespace sylva::sim

@@ -1,0 +1,76 @@
+#include "sim/camera.hpp"
+
+#include <gtest/gtest.h>
+
+#include "test_forests.hpp"
+
+namespace sylva::sim {
+namespace {
+
+// A camera at (0, 0, 2) looking along +x: OpenCV axes x right = -y, y down = -z, z forward = +x.
+Eigen::Isometry3d LookingEast() {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear().col(0) = Eigen::Vector3d(0, -1, 0);
+  T.linear().col(1) = Eigen::Vector3d(0, 0, -1);
+  T.linear().col(2) = Eigen::Vector3d(1, 0, 0);
+  T.translation() = Eigen::Vector3d(0, 0, 2);
+  return T;
+}
+
+class CameraTest : public ::testing::Test {
+ protected:
+  CameraTest() : forest_(testing::FlatForest(100)) {
+    wall_ = testing::AddObject(&forest_, scenes::SemanticClass::kOther, "wall",
+                               scenes::SegmentPart(scenes::Shape::kCylinder, {10, 0, 2}, {10.5, 0, 2}, 5, 0));
+    behind_ = testing::AddEllipsoid(&forest_, {-10, 0, 2}, {1, 1, 1});
+    world_ = std::make_unique<World>(forest_, WorldConfig{});
+    renderer_ = std::make_unique<CameraRenderer>(*world_);
+  }
+  scenes::Forest forest_;
+  std::uint32_t wall_ = 0, behind_ = 0;
+  std::unique_ptr<World> world_;
+  std::unique_ptr<CameraRenderer> renderer_;
+};
+
+TEST_F(CameraTest, IntrinsicsFollowTheLensAndSensor) {
+  const msgs::CameraIntrinsics k = Intrinsics(CameraConfig{});
+  EXPECT_NEAR(k.fx, 8.5 / 14.1 * 640, 1e-9);  // 385.8 px
+  EXPECT_EQ(k.fx, k.fy);
+  EXPECT_EQ(k.cx, 320);
+  EXPECT_EQ(k.cy, 240);
+}
+
+TEST_F(CameraTest, DepthAndInstancesAreExactTruth) {
+  const CameraConfig c;
+  const CameraFrame f = renderer_->Render(LookingEast(), c);
+  ASSERT_EQ(f.width, 640);
+  ASSERT_EQ(f.rgb.size(), 640u * 480 * 3);
+  const auto at = [&](int x, int y) { return static_cast<std::size_t>(y) * f.width + x; };
+  // The wall's face is at x = 10 m: depth 10 at the centre (24-bit depth buffer: ~1 cm here).
+  EXPECT_NEAR(f.depth_m[at(320, 240)], 10.0, 0.02);
+  EXPECT_EQ(f.instance[at(320, 240)], wall_);
+  // Bottom row: the flat ground at z = 0, seen 2 m below: depth 2 fy / (v - cy).
+  const double fy = Intrinsics(c).fy;
+  EXPECT_EQ(f.instance[at(320, 479)], 0u);
+  EXPECT_NEAR(f.depth_m[at(320, 479)], 2 * fy / (479.5 - 240), 0.02);
+  // Top row, above the wall: sky.
+  EXPECT_EQ(f.instance[at(320, 0)], kSkyId);
+  EXPECT_EQ(f.depth_m[at(320, 0)], 0.0f);
+  // The wall is lit: not black, and brighter than nothing.
+  const auto* px = &f.rgb[3 * at(320, 240)];
+  EXPECT_GT(px[0] + px[1] + px[2], 30);
+  for (std::uint32_t id : f.instance) EXPECT_NE(id, behind_);  // never seen from here
+}
+
+TEST_F(CameraTest, CullsWhatIsOutOfViewOrFar) {
+  CameraConfig c;
+  const CameraFrame f = renderer_->Render(LookingEast(), c);
+  EXPECT_GE(f.geoms_culled, 1);  // the ellipsoid behind the camera
+  c.max_distance_m = 4;          // the wall's bounding sphere starts 5.2 m away
+  const CameraFrame near = renderer_->Render(LookingEast(), c);
+  EXPECT_NE(near.instance[240 * 640 + 320], wall_);
+  EXPECT_GT(near.geoms_culled, f.geoms_culled);
+}
+
+}  // namespace
+}  // namespace sylva::sim
