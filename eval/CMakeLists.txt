@@ -1,7 +1,7 @@
 sylva_library(eval
   SOURCES yaml_config.cpp scenario.cpp progress.cpp tum.cpp run.cpp export.cpp cli/commands.cpp
   LIBS sylva::sim sylva::scenes sylva::system yaml-cpp Threads::Threads
-  PRIVATE_LIBS fmt::fmt nlohmann_json::nlohmann_json)
+  PRIVATE_LIBS fmt::fmt nlohmann_json::nlohmann_json PkgConfig::CAIRO)
 
 add_executable(sylva cli/main.cpp)
 target_link_libraries(sylva PRIVATE sylva::eval CLI11::CLI11)

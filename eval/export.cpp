@@ -1,5 +1,6 @@
 #include "eval/export.hpp"
 
+#include <cairo.h>
 #include <fmt/format.h>
 
 #include <atomic>
@@ -13,6 +14,7 @@
 #include "eval/progress.hpp"
 #include "eval/run.hpp"
 #include "eval/tum.hpp"
+#include "sim/camera.hpp"
 #include "sim/clock.hpp"
 #include "sim/flight.hpp"
 #include "sim/perturbation.hpp"
@@ -86,6 +88,79 @@ std::string CalibYaml(const Scenario& s) {
   return y;
 }
 
+// 8-bit RGB (top row first) as PNG, through cairo's xRGB surfaces.
+void WritePng(const fs::path& path, int w, int h, const std::vector<std::uint8_t>& rgb) {
+  cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_RGB24, w, h);
+  unsigned char* data = cairo_image_surface_get_data(surface);
+  const int stride = cairo_image_surface_get_stride(surface);
+  for (int y = 0; y < h; ++y) {
+    auto* row = reinterpret_cast<std::uint32_t*>(data + static_cast<std::size_t>(y) * stride);
+    for (int x = 0; x < w; ++x) {
+      const std::uint8_t* p = &rgb[3 * (static_cast<std::size_t>(y) * w + x)];
+      row[x] = (static_cast<std::uint32_t>(p[0]) << 16) | (static_cast<std::uint32_t>(p[1]) << 8) | p[2];
+    }
+  }
+  cairo_surface_mark_dirty(surface);
+  const cairo_status_t status = cairo_surface_write_to_png(surface, path.c_str());
+  cairo_surface_destroy(surface);
+  if (status != CAIRO_STATUS_SUCCESS) throw std::runtime_error("cannot write " + path.string());
+}
+
+template <class T>
+std::string Raw(const std::vector<T>& v) {
+  return std::string(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+}
+
+Eigen::Isometry3d Pose(const sim::BodyState& s) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = s.q_world_body.toRotationMatrix();
+  T.translation() = s.p_world_body;
+  return T;
+}
+
+// Stereo (image_2 left, image_3 right, with Truth depth and instances of the left camera) and
+// multispectral (nir: R, G, NIR) images, stamped by the Jetson's clock.
+long ExportCameras(const Scenario& s, const sim::World& world, const sim::Trajectory& truth, const fs::path& dir,
+                   sim::DeviceClock* jetson, std::FILE* log_out) {
+  const CamerasConfig& c = s.sensors.cameras;
+  for (const char* sub : {"image_2", "image_3", "image_2_depth", "image_2_instances", "nir"}) fs::create_directories(dir / sub);
+  sim::CameraRenderer renderer(world);
+  const double duration = msgs::NsToSeconds(truth.back().t_ns - truth.front().t_ns);
+  const Eigen::Isometry3d left = CameraMount({0.1, 0.5 * c.baseline_m, -0.05}), right = CameraMount({0.1, -0.5 * c.baseline_m, -0.05});
+  const Eigen::Isometry3d ms = CameraMount({0.1, 0, -0.1});
+  long frames = 0;
+  std::string times_cam, times_nir;
+  Progress bar("cameras", log_out);
+  const int n_stereo = static_cast<int>(std::floor(duration * c.stereo_rate_hz + 1e-9)) + 1;
+  const int n_ms = static_cast<int>(std::floor(duration * c.multispectral_rate_hz + 1e-9)) + 1;
+  for (int i = 0; i < n_stereo; ++i) {
+    const msgs::TimeNs t = truth.front().t_ns + msgs::SecondsToNs(i / c.stereo_rate_hz);
+    const Eigen::Isometry3d T_world_body = Pose(sim::Interpolate(truth, t));
+    const std::string stem = fmt::format("{:06d}", i);
+    const sim::CameraFrame l = renderer.Render(T_world_body * left, c.stereo);
+    WritePng(dir / "image_2" / (stem + ".png"), l.width, l.height, l.rgb);
+    Write(dir / "image_2_depth" / (stem + ".bin"), Raw(l.depth_m));
+    Write(dir / "image_2_instances" / (stem + ".bin"), Raw(l.instance));
+    const sim::CameraFrame r = renderer.Render(T_world_body * right, c.stereo);
+    WritePng(dir / "image_3" / (stem + ".png"), r.width, r.height, r.rgb);
+    times_cam += fmt::format("{:.9f}\n", msgs::NsToSeconds(jetson->Stamp(t)));
+    frames += 2;
+    bar.Update(static_cast<double>(i + 1) / (n_stereo + n_ms), fmt::format("stereo {}/{}", i + 1, n_stereo));
+  }
+  for (int i = 0; i < n_ms; ++i) {
+    const msgs::TimeNs t = truth.front().t_ns + msgs::SecondsToNs(i / c.multispectral_rate_hz);
+    const sim::CameraFrame f = renderer.Render(Pose(sim::Interpolate(truth, t)) * ms, c.multispectral);
+    WritePng(dir / "nir" / fmt::format("{:06d}.png", i), f.width, f.height, renderer.MultispectralRgn(f));
+    times_nir += fmt::format("{:.9f}\n", msgs::NsToSeconds(jetson->Stamp(t)));
+    ++frames;
+    bar.Update(static_cast<double>(n_stereo + i + 1) / (n_stereo + n_ms), fmt::format("nir {}/{}", i + 1, n_ms));
+  }
+  bar.Done();
+  Write(dir / "times_cam.txt", times_cam);
+  Write(dir / "times_nir.txt", times_nir);
+  return frames;
+}
+
 }  // namespace
 
 ExportSummary ExportDataset(const Scenario& s, const std::string& out_dir, std::FILE* log_out, int threads) {
@@ -98,7 +173,7 @@ ExportSummary ExportDataset(const Scenario& s, const std::string& out_dir, std::
   sim::WorldConfig wc;
   wc.uav = s.uav;
   wc.payload_pitch_deg = s.payload.mount_pitch_deg;
-  wc.build_render_model = false;  // no cameras yet
+  wc.build_render_model = s.sensors.cameras.enabled;  // MuJoCo's forest model is for the cameras
   const sim::World world(MakeForest(s), wc);
   const sim::ReferenceTrajectory ref = sim::PlanFlight(world, s.flight);
   sim::FlightConfig fc;
@@ -112,7 +187,15 @@ ExportSummary ExportDataset(const Scenario& s, const std::string& out_dir, std::
   const int stride = std::max(1, static_cast<int>(std::lround(1000.0 / s.output.gt_rate_hz)));
   WriteTum(Decimate(truth, stride), (dir / "gt.tum").string());
   Write(dir / "calib.yaml", CalibYaml(s));
-  Write(dir / "calib.txt", "Tr: " + Matrix34(s.sensors.lidar.T_body_lidar) + "\n");
+  {
+    // KITTI-style: P2/P3 project into the left/right images (rectified pair, left camera frame),
+    // Tr takes LiDAR points into the body (IMU) frame.
+    const msgs::CameraIntrinsics k = sim::Intrinsics(s.sensors.cameras.stereo);
+    const double b = s.sensors.cameras.baseline_m;
+    const std::string p2 = fmt::format("{} 0 {} 0 0 {} {} 0 0 0 1 0", k.fx, k.cx, k.fy, k.cy);
+    const std::string p3 = fmt::format("{} 0 {} {} 0 {} {} 0 0 0 1 0", k.fx, k.cx, -k.fx * b, k.fy, k.cy);
+    Write(dir / "calib.txt", "P2: " + p2 + "\nP3: " + p3 + "\nTr: " + Matrix34(s.sensors.lidar.T_body_lidar) + "\n");
+  }
 
   sim::DeviceClock lidar_clock(s.sensors.lidar_clock, s.seed, "lidar"), imu_clock(s.sensors.imu_clock, s.seed, "imu");
   sim::DeviceClock gnss_clock(s.sensors.gnss_clock, s.seed, "gnss"), nuc(s.sensors.nuc_clock, s.seed, "nuc");
@@ -180,6 +263,7 @@ ExportSummary ExportDataset(const Scenario& s, const std::string& out_dir, std::
   Write(dir / "pps.csv", pps);
   sum.gnss_fixes = static_cast<long>(gnss.fixes.size());
   sum.perturbations = stats;
+  if (s.sensors.cameras.enabled) sum.camera_frames = ExportCameras(s, world, truth, dir, &jetson, log_out);
   sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return sum;
 }

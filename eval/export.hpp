@@ -15,7 +15,9 @@
 //   scenario.yaml             the fully resolved scenario
 // Perturbations (`perturb:` in the scenario) are applied to every stream inside their windows;
 // a LiDAR dropout leaves no scan files for its window (files are numbered consecutively).
-// Cameras (image_2/, image_3/, nir/) come with the camera models.
+// With sim.cameras.enabled: image_2/, image_3/ (stereo PNG, 10 Hz), image_2_depth/ (float32 m) and
+// image_2_instances/ (uint32) as Truth, nir/ (R, G, NIR PNG, 15 Hz), times_cam.txt, times_nir.txt
+// (Jetson clock), and P2/P3 in calib.txt.
 
 #include <cstdio>
 #include <string>
@@ -31,6 +33,7 @@ struct ExportSummary {
   double seconds = 0;           // wall time
   double flight_seconds = 0;    // simulated
   sim::PerturbationStats perturbations;
+  long camera_frames = 0;
 };
 
 // LiDAR scans are simulated on `threads` threads; the output is bit-identical whatever the

@@ -163,6 +163,24 @@ void VisitSensors(V& v, SensorsConfig& s) {
     x("pps_jitter_s", g.pps_jitter_s);
     x("antenna_in_body", g.antenna_in_body);
   });
+  v.Section("cameras", [&](auto& x) {
+    CamerasConfig& c = s.cameras;
+    x("enabled", c.enabled);
+    x("stereo_rate_hz", c.stereo_rate_hz);
+    x("baseline_m", c.baseline_m);
+    x("multispectral_rate_hz", c.multispectral_rate_hz);
+    const std::pair<const char*, sim::CameraConfig*> cams[] = {{"stereo", &c.stereo}, {"multispectral", &c.multispectral}};
+    for (const auto& [name, cam] : cams) {
+      x.Section(name, [&](auto& y) {
+        y("width", cam->width);
+        y("height", cam->height);
+        y("focal_mm", cam->focal_mm);
+        y("sensor_width_mm", cam->sensor_width_mm);
+        y("near_m", cam->near_m);
+        y("max_distance_m", cam->max_distance_m);
+      });
+    }
+  });
   v.Section("clocks", [&](auto& x) {
     const std::pair<const char*, sim::ClockConfig*> clocks[] = {{"lidar", &s.lidar_clock}, {"imu", &s.imu_clock},
                                                                 {"gnss", &s.gnss_clock}, {"nuc", &s.nuc_clock},
@@ -247,6 +265,13 @@ void Validate(const Scenario& s, const ConfigSource& src) {
       {"lidar", &s.sensors.lidar_clock}, {"imu", &s.sensors.imu_clock}, {"gnss", &s.sensors.gnss_clock},
       {"nuc", &s.sensors.nuc_clock}, {"jetson", &s.sensors.jetson_clock}};
   for (const auto& [name, clock] : clocks) Check(src, std::string("sim.clocks.") + name, clock->Validate());
+  Check(src, "sim.cameras.stereo", s.sensors.cameras.stereo.Validate());
+  Check(src, "sim.cameras.multispectral", s.sensors.cameras.multispectral.Validate());
+  const auto& cams = s.sensors.cameras;
+  if (!(cams.stereo_rate_hz > 0 && cams.stereo_rate_hz <= 60)) src.Fail("sim.cameras.stereo_rate_hz", "must be in (0, 60]");
+  if (!(cams.multispectral_rate_hz > 0 && cams.multispectral_rate_hz <= 60))
+    src.Fail("sim.cameras.multispectral_rate_hz", "must be in (0, 60]");
+  if (!(cams.baseline_m > 0 && cams.baseline_m <= 2)) src.Fail("sim.cameras.baseline_m", "must be in (0, 2]");
   for (std::size_t i = 0; i < s.perturb.size(); ++i) Check(src, "perturb[" + std::to_string(i) + "]", s.perturb[i].Validate());
   sim::UtcTime utc;
   if (!ParseUtc(s.sensors.gnss_start_utc, &utc)) src.Fail("sim.gnss.start_utc", "expected YYYY-MM-DDThh:mm:ssZ (UTC)");
@@ -279,6 +304,15 @@ Scenario FromNode(YAML::Node root, const std::string& source_name, const std::ve
 }
 
 }  // namespace
+
+Eigen::Isometry3d CameraMount(const Eigen::Vector3d& position_m) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear().col(0) = Eigen::Vector3d(0, -1, 0);  // image right: body -y
+  T.linear().col(1) = Eigen::Vector3d(0, 0, -1);  // image down: body -z
+  T.linear().col(2) = Eigen::Vector3d(1, 0, 0);   // optical axis: body x
+  T.translation() = position_m;
+  return T;
+}
 
 Eigen::Isometry3d LidarMount(const SensorsConfig& s) {
   const Eigen::Vector3d r = s.lidar_rpy_deg * (M_PI / 180.0);

@@ -9,6 +9,7 @@
 
 #include "scenes/stand.hpp"
 #include "sim/controller.hpp"
+#include "sim/camera.hpp"
 #include "sim/clock.hpp"
 #include "sim/flight_plan.hpp"
 #include "sim/gnss.hpp"
@@ -30,7 +31,21 @@ struct PayloadConfig {
   double mount_pitch_deg = 30;   // SPEC.md: payload pitched 30 degrees (brackets in 15 deg steps)
 };
 
-// The simulated payload's sensors (issue 3; cameras, clocks and perturbations to come).
+// Stereo pair (Alvium 1800 U-2040c, 8.5 mm) and multispectral (Survey3W R-G-NIR) cameras.
+struct CamerasConfig {
+  bool enabled = false;            // rendering costs ~0.2-0.5 s a frame on this CPU: opt in
+  sim::CameraConfig stereo;
+  double stereo_rate_hz = 10;
+  double baseline_m = 0.25;
+  sim::CameraConfig multispectral;
+  double multispectral_rate_hz = 15;
+};
+
+// Camera frame (OpenCV: x right, y down, z forward) at `position_m` in the body frame, looking
+// along body x.
+Eigen::Isometry3d CameraMount(const Eigen::Vector3d& position_m);
+
+// The simulated payload's sensors.
 struct SensorsConfig {
   sim::LidarConfig lidar;
   Eigen::Vector3d lidar_position_m = Eigen::Vector3d(0, 0, 0.1);  // in the body (IMU) frame
@@ -44,6 +59,7 @@ struct SensorsConfig {
   sim::ClockConfig gnss_clock{0, 0, 0, {}};
   sim::ClockConfig nuc_clock{0.004, 2, 2e-5, {}};       // LiDAR, IMU and SLAM computer
   sim::ClockConfig jetson_clock{-0.011, -3, 5e-5, {}};  // camera computer
+  CamerasConfig cameras;
 };
 
 struct OutputConfig {

@@ -129,6 +129,7 @@ CameraFrame CameraRenderer::Render(const Eigen::Isometry3d& T_world_cam, const C
   f.rgb.resize(3 * n);
   f.depth_m.resize(n);
   f.instance.resize(n);
+  f.geom.resize(n);
   const double zn = c.near_m, zf = c.max_distance_m;
   for (int y = 0; y < c.height; ++y) {
     const std::size_t src_row = static_cast<std::size_t>(c.height - 1 - y) * c.width, dst_row = static_cast<std::size_t>(y) * c.width;
@@ -140,11 +141,33 @@ CameraFrame CameraRenderer::Render(const Eigen::Isometry3d& T_world_cam, const C
       const int geom = id >= 0 && id < static_cast<int>(gl_->seg_geom.size()) ? gl_->seg_geom[id] : -1;
       const std::int64_t object = geom >= 0 ? world_.ObjectOfRenderGeom(geom) : -1;
       f.instance[t] = object >= 0 ? static_cast<std::uint32_t>(object) : kSkyId;
+      f.geom[t] = object >= 0 ? geom : -1;
       // The skybox has a depth of its own: sky pixels get none.
       f.depth_m[t] = (object < 0 || d >= 1.0) ? 0.0f : static_cast<float>(zn * zf / (zf - d * (zf - zn)));
     }
   }
   return f;
+}
+
+std::vector<std::uint8_t> CameraRenderer::MultispectralRgn(const CameraFrame& f) const {
+  const auto& materials = world_.materials();
+  std::vector<std::uint8_t> out(f.rgb.size());
+  for (std::size_t i = 0; i < f.geom.size(); ++i) {
+    const std::uint8_t* px = &f.rgb[3 * i];
+    out[3 * i] = px[0];
+    out[3 * i + 1] = px[1];
+    const int m = world_.MaterialOfRenderGeom(f.geom[i]);
+    if (m < 0) {
+      out[3 * i + 2] = static_cast<std::uint8_t>(0.5 * (px[0] + px[1]));  // sky: about as bright as in the visible
+      continue;
+    }
+    const auto& mat = materials[m];
+    const double albedo = 0.2126 * mat.rgb[0] + 0.7152 * mat.rgb[1] + 0.0722 * mat.rgb[2];
+    const double seen = (0.2126 * px[0] + 0.7152 * px[1] + 0.0722 * px[2]) / 255.0;
+    const double shading = std::clamp(seen / std::max(albedo, 1e-3), 0.0, 2.0);
+    out[3 * i + 2] = static_cast<std::uint8_t>(std::clamp(255.0 * mat.nir * shading, 0.0, 255.0));
+  }
+  return out;
 }
 
 }  // namespace sylva::sim

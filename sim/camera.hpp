@@ -35,6 +35,7 @@ struct CameraFrame {
   std::vector<std::uint8_t> rgb;        // row-major, top row first, 3 channels
   std::vector<float> depth_m;           // Truth: z along the optical axis (0 for sky)
   std::vector<std::uint32_t> instance;  // Truth: instance id (0 terrain, kSkyId sky)
+  std::vector<std::int32_t> geom;       // Truth: render-model geom id (-1 sky)
   int geoms_drawn = 0, geoms_culled = 0;
 };
 
@@ -48,6 +49,11 @@ class CameraRenderer {
   CameraRenderer& operator=(const CameraRenderer&) = delete;
 
   CameraFrame Render(const Eigen::Isometry3d& T_world_cam, const CameraConfig& config);
+
+  // A multispectral (R, G, NIR) image from a rendered frame: R and G as rendered; NIR is each
+  // pixel's material NIR reflectance times its shading (rendered luminance over the material's
+  // albedo luminance), as a Survey3W-style three-channel image.
+  std::vector<std::uint8_t> MultispectralRgn(const CameraFrame& frame) const;
   const std::string& gl_renderer() const { return egl_.renderer(); }
 
  private:

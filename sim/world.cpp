@@ -25,7 +25,11 @@ World::World(scenes::Forest forest, const WorldConfig& config)
   stats_.triangles = rays_->stats().triangles;
 
   geom_object_.push_back(0);  // geom 0: terrain
-  for (const auto& o : forest_.objects) geom_object_.insert(geom_object_.end(), o.parts.size(), o.id);
+  geom_material_.push_back(forest_.terrain.material);
+  for (const auto& o : forest_.objects) {
+    geom_object_.insert(geom_object_.end(), o.parts.size(), o.id);
+    for (const auto& p : o.parts) geom_material_.push_back(p.material);
+  }
 
   if (config_.build_render_model) {
     t0 = std::chrono::steady_clock::now();
@@ -39,6 +43,11 @@ World::World(scenes::Forest forest, const WorldConfig& config)
   t0 = std::chrono::steady_clock::now();
   physics_model_ = LoadMjcfString(UavPhysicsMjcf(config_.uav, config_.physics_dt_s), "physics model");
   stats_.physics_model_seconds = SecondsSince(t0);
+}
+
+int World::MaterialOfRenderGeom(int geom) const {
+  if (geom < 0 || geom >= static_cast<int>(geom_material_.size())) return -1;
+  return geom_material_[geom];
 }
 
 std::int64_t World::ObjectOfRenderGeom(int geom) const {

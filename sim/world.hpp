@@ -44,6 +44,8 @@ class World {
   double GroundHeight(double x, double y) const { return forest_.terrain.Height(x, y); }
   // Instance id of a render-model geom (0 = terrain, -1 = not part of the forest).
   std::int64_t ObjectOfRenderGeom(int geom) const;
+  // Material index of a render-model geom (-1 = not part of the forest).
+  int MaterialOfRenderGeom(int geom) const;
 
  private:
   scenes::Forest forest_;
@@ -52,6 +54,7 @@ class World {
   MjModelPtr render_model_;
   MjModelPtr physics_model_;
   std::vector<std::uint32_t> geom_object_;  // render geom id -> instance id
+  std::vector<std::uint16_t> geom_material_;  // render geom id -> material index
   WorldBuildStats stats_;
 };
 

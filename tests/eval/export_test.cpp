@@ -112,6 +112,26 @@ perturb:
   fs::remove_all(dir);
 }
 
+TEST(Export, RendersStereoAndMultispectralImagesWhenAskedTo) {
+  const fs::path dir = fs::temp_directory_path() / "sylva_export_cameras";
+  Scenario s = Small();
+  s.duration_s = 0.3;
+  s.sensors.cameras.enabled = true;
+  const ExportSummary r = ExportDataset(s, dir.string(), nullptr);
+  // 0.3 s: stereo at 0, 0.1, 0.2, 0.3 s (2 images each), multispectral at 15 Hz: 5 frames.
+  EXPECT_EQ(r.camera_frames, 4 * 2 + 5);
+  for (const char* f : {"image_2/000003.png", "image_3/000003.png", "nir/000004.png"}) {
+    const std::string png = Slurp(dir / f);
+    ASSERT_GT(png.size(), 8u) << f;
+    EXPECT_EQ(png.substr(1, 3), "PNG") << f;
+  }
+  EXPECT_EQ(fs::file_size(dir / "image_2_depth" / "000000.bin"), 640u * 480 * 4);
+  EXPECT_EQ(Lines(dir / "times_cam.txt").size(), 4u);
+  EXPECT_EQ(Lines(dir / "times_nir.txt").size(), 5u);
+  EXPECT_NE(Slurp(dir / "calib.txt").find("P3: "), std::string::npos);
+  fs::remove_all(dir);
+}
+
 TEST(Export, IsBitIdenticalWhateverTheThreadCount) {
   const fs::path a = fs::temp_directory_path() / "sylva_export_a", b = fs::temp_directory_path() / "sylva_export_b";
   ExportDataset(Small(), a.string(), nullptr, 1);

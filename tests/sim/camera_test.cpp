@@ -62,6 +62,25 @@ TEST_F(CameraTest, DepthAndInstancesAreExactTruth) {
   for (std::uint32_t id : f.instance) EXPECT_NE(id, behind_);  // never seen from here
 }
 
+TEST(CameraNir, FoliageIsBrightInNirAndDarkInRed) {
+  scenes::Forest f = testing::FlatForest(100);
+  const std::uint16_t leaf = f.MaterialIndex("foliage_broadleaf"), ash = f.MaterialIndex("ash");
+  const std::uint32_t crown = testing::AddObject(&f, scenes::SemanticClass::kCanopy, "crown",
+                                                 scenes::SegmentPart(scenes::Shape::kCylinder, {10, 2.5, 2}, {10.5, 2.5, 2}, 2.4, leaf));
+  testing::AddObject(&f, scenes::SemanticClass::kOther, "wall",
+                     scenes::SegmentPart(scenes::Shape::kCylinder, {10, -2.5, 2}, {10.5, -2.5, 2}, 2.4, ash));
+  const World w(f, WorldConfig{});
+  CameraRenderer r(w);
+  const CameraFrame frame = r.Render(LookingEast(), CameraConfig{});
+  const std::vector<std::uint8_t> rgn = r.MultispectralRgn(frame);
+  // Image left is world +y: the foliage disc; image right: the ash disc.
+  const std::size_t leaf_px = 240 * 640 + 200, ash_px = 240 * 640 + 440;
+  ASSERT_EQ(frame.instance[leaf_px], crown);
+  EXPECT_GT(rgn[3 * leaf_px + 2], 3 * rgn[3 * leaf_px]);   // NIR 0.50 against red 0.06
+  EXPECT_GT(rgn[3 * leaf_px + 2], 3 * rgn[3 * ash_px + 2]);  // ash is dark in NIR (0.06)
+  EXPECT_EQ(rgn[3 * leaf_px + 1], frame.rgb[3 * leaf_px + 1]);  // G as rendered
+}
+
 TEST_F(CameraTest, CullsWhatIsOutOfViewOrFar) {
   CameraConfig c;
   const CameraFrame f = renderer_->Render(LookingEast(), c);
