@@ -137,11 +137,13 @@ long ExportCameras(const Scenario& s, const sim::World& world, const sim::Trajec
     const msgs::TimeNs t = truth.front().t_ns + msgs::SecondsToNs(i / c.stereo_rate_hz);
     const Eigen::Isometry3d T_world_body = Pose(sim::Interpolate(truth, t));
     const std::string stem = fmt::format("{:06d}", i);
-    const sim::CameraFrame l = renderer.Render(T_world_body * left, c.stereo);
+    sim::CameraFrame l = renderer.Render(T_world_body * left, c.stereo);
+    sim::ApplyImaging(c.stereo, s.seed, "left", i, &l.rgb);
     WritePng(dir / "image_2" / (stem + ".png"), l.width, l.height, l.rgb);
     Write(dir / "image_2_depth" / (stem + ".bin"), Raw(l.depth_m));
     Write(dir / "image_2_instances" / (stem + ".bin"), Raw(l.instance));
-    const sim::CameraFrame r = renderer.Render(T_world_body * right, c.stereo);
+    sim::CameraFrame r = renderer.Render(T_world_body * right, c.stereo);
+    sim::ApplyImaging(c.stereo, s.seed, "right", i, &r.rgb);
     WritePng(dir / "image_3" / (stem + ".png"), r.width, r.height, r.rgb);
     times_cam += fmt::format("{:.9f}\n", msgs::NsToSeconds(jetson->Stamp(t)));
     frames += 2;
@@ -150,7 +152,9 @@ long ExportCameras(const Scenario& s, const sim::World& world, const sim::Trajec
   for (int i = 0; i < n_ms; ++i) {
     const msgs::TimeNs t = truth.front().t_ns + msgs::SecondsToNs(i / c.multispectral_rate_hz);
     const sim::CameraFrame f = renderer.Render(Pose(sim::Interpolate(truth, t)) * ms, c.multispectral);
-    WritePng(dir / "nir" / fmt::format("{:06d}.png", i), f.width, f.height, renderer.MultispectralRgn(f));
+    std::vector<std::uint8_t> rgn = renderer.MultispectralRgn(f);
+    sim::ApplyImaging(c.multispectral, s.seed, "multispectral", i, &rgn);
+    WritePng(dir / "nir" / fmt::format("{:06d}.png", i), f.width, f.height, rgn);
     times_nir += fmt::format("{:.9f}\n", msgs::NsToSeconds(jetson->Stamp(t)));
     ++frames;
     bar.Update(static_cast<double>(n_stereo + i + 1) / (n_stereo + n_ms), fmt::format("nir {}/{}", i + 1, n_ms));

@@ -1,5 +1,7 @@
 #include "sim/camera.hpp"
 
+#include "scenes/rng.hpp"
+
 #include <mujoco/mujoco.h>
 
 #include <algorithm>
@@ -21,7 +23,23 @@ std::string CameraConfig::Validate() const {
     return "width: image must be 16..1280 x 16..960 (the offscreen buffer)";
   if (!(focal_mm > 0 && sensor_width_mm > 0)) return "focal_mm: focal length and sensor width must be > 0";
   if (!(near_m > 0 && max_distance_m > near_m)) return "max_distance_m: must exceed near_m > 0";
+  if (!(exposure > 0 && exposure <= 10)) return "exposure: must be in (0, 10]";
+  if (!(gain > 0 && gain <= 64)) return "gain: must be in (0, 64]";
+  if (!(shot_noise >= 0 && shot_noise <= 10)) return "shot_noise: must be in [0, 10]";
+  if (!(read_noise_dn >= 0 && read_noise_dn <= 50)) return "read_noise_dn: must be in [0, 50]";
   return {};
+}
+
+void ApplyImaging(const CameraConfig& c, std::uint64_t seed, const std::string& camera, int frame,
+                  std::vector<std::uint8_t>* rgb) {
+  scenes::Rng rng(seed, "sim.camera." + camera + "." + std::to_string(frame));
+  const double scale = c.gain * c.exposure;
+  for (std::uint8_t& v : *rgb) {
+    const double signal = scale * v;
+    // Shot noise grows with the signal (Poisson, as a Gaussian); read noise scales with gain.
+    const double sigma = std::hypot(c.shot_noise * std::sqrt(std::max(signal, 0.0) * c.gain), c.read_noise_dn * c.gain);
+    v = static_cast<std::uint8_t>(std::clamp(std::round(signal + rng.Normal(0, sigma)), 0.0, 255.0));
+  }
 }
 
 msgs::CameraIntrinsics Intrinsics(const CameraConfig& c) {

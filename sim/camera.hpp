@@ -22,8 +22,18 @@ struct CameraConfig {
   double sensor_width_mm = 14.1;      // Alvium 1800 U-2040c
   double near_m = 0.05;
   double max_distance_m = 80;         // far plane and culling distance
+  // Imaging: digital numbers = gain x exposure x rendered + shot noise + read noise, clipped.
+  double exposure = 1.0;              // relative exposure (low light: < 1)
+  double gain = 1.0;
+  double shot_noise = 0.35;           // sigma = shot_noise x sqrt(DN) (photon noise)
+  double read_noise_dn = 1.5;         // sigma in DN
   std::string Validate() const;       // empty when valid
 };
+
+// The sensor's noise and exposure applied to a rendered 8-bit image, in place (deterministic for a
+// given seed and frame index).
+void ApplyImaging(const CameraConfig& config, std::uint64_t seed, const std::string& camera, int frame,
+                  std::vector<std::uint8_t>* rgb);
 
 // Pinhole intrinsics of a config (square pixels, principal point at the centre).
 msgs::CameraIntrinsics Intrinsics(const CameraConfig& config);

@@ -81,6 +81,30 @@ TEST(CameraNir, FoliageIsBrightInNirAndDarkInRed) {
   EXPECT_EQ(rgn[3 * leaf_px + 1], frame.rgb[3 * leaf_px + 1]);  // G as rendered
 }
 
+TEST(CameraImaging, NoiseAndExposureFollowTheModel) {
+  CameraConfig c;
+  c.shot_noise = 0;
+  c.read_noise_dn = 2.0;
+  std::vector<std::uint8_t> img(200000, 100);
+  ApplyImaging(c, 1, "left", 0, &img);
+  double sum = 0, sum2 = 0;
+  for (std::uint8_t v : img) sum += v, sum2 += (v - 100.0) * (v - 100.0);
+  EXPECT_NEAR(sum / img.size(), 100.0, 0.05);
+  // Rounding to integers adds 1/12 DN^2 of variance to the 4 DN^2 of read noise.
+  EXPECT_NEAR(std::sqrt(sum2 / img.size()), std::sqrt(4.0 + 1.0 / 12), 0.03);
+  c.read_noise_dn = 0;
+  c.exposure = 0.25;  // low light: a quarter of the signal
+  std::vector<std::uint8_t> dark(1000, 200);
+  ApplyImaging(c, 1, "left", 0, &dark);
+  EXPECT_EQ(dark[7], 50);
+  std::vector<std::uint8_t> again(200000, 100);
+  c = CameraConfig{};
+  ApplyImaging(c, 1, "left", 3, &again);
+  std::vector<std::uint8_t> same(200000, 100);
+  ApplyImaging(c, 1, "left", 3, &same);
+  EXPECT_EQ(again, same);  // reproducible per (seed, camera, frame)
+}
+
 TEST_F(CameraTest, CullsWhatIsOutOfViewOrFar) {
   CameraConfig c;
   const CameraFrame f = renderer_->Render(LookingEast(), c);
