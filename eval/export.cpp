@@ -129,6 +129,7 @@ long ExportCameras(const Scenario& s, const sim::World& world, const sim::Trajec
   const Eigen::Isometry3d left = CameraMount({0.1, 0.5 * c.baseline_m, -0.05}), right = CameraMount({0.1, -0.5 * c.baseline_m, -0.05});
   const Eigen::Isometry3d ms = CameraMount({0.1, 0, -0.1});
   long frames = 0;
+  int written_stereo = 0, written_ms = 0;
   std::string times_cam, times_nir;
   Progress bar("cameras", log_out);
   const int n_stereo = static_cast<int>(std::floor(duration * c.stereo_rate_hz + 1e-9)) + 1;
@@ -136,14 +137,19 @@ long ExportCameras(const Scenario& s, const sim::World& world, const sim::Trajec
   for (int i = 0; i < n_stereo; ++i) {
     const msgs::TimeNs t = truth.front().t_ns + msgs::SecondsToNs(i / c.stereo_rate_hz);
     const Eigen::Isometry3d T_world_body = Pose(sim::Interpolate(truth, t));
-    const std::string stem = fmt::format("{:06d}", i);
-    sim::CameraFrame l = renderer.Render(T_world_body * left, c.stereo);
-    sim::ApplyImaging(c.stereo, s.seed, "left", i, &l.rgb);
+    if (sim::Silenced(s.perturb, "stereo", t)) continue;  // dropout: no image (files numbered consecutively)
+    const std::string stem = fmt::format("{:06d}", written_stereo++);
+    sim::CameraConfig stereo = c.stereo;
+    stereo.exposure = sim::CameraExposure(s.perturb, "stereo", t, stereo.exposure);
+    sim::CameraFrame l = renderer.Render(T_world_body * left, stereo);
+    sim::ApplyImaging(stereo, s.seed, "left", i, &l.rgb);
+    sim::BlurImage(s.perturb, "stereo", t, l.width, l.height, &l.rgb);
     WritePng(dir / "image_2" / (stem + ".png"), l.width, l.height, l.rgb);
     Write(dir / "image_2_depth" / (stem + ".bin"), Raw(l.depth_m));
     Write(dir / "image_2_instances" / (stem + ".bin"), Raw(l.instance));
-    sim::CameraFrame r = renderer.Render(T_world_body * right, c.stereo);
-    sim::ApplyImaging(c.stereo, s.seed, "right", i, &r.rgb);
+    sim::CameraFrame r = renderer.Render(T_world_body * right, stereo);
+    sim::ApplyImaging(stereo, s.seed, "right", i, &r.rgb);
+    sim::BlurImage(s.perturb, "stereo", t, r.width, r.height, &r.rgb);
     WritePng(dir / "image_3" / (stem + ".png"), r.width, r.height, r.rgb);
     times_cam += fmt::format("{:.9f}\n", msgs::NsToSeconds(jetson->Stamp(t)));
     frames += 2;
@@ -151,10 +157,14 @@ long ExportCameras(const Scenario& s, const sim::World& world, const sim::Trajec
   }
   for (int i = 0; i < n_ms; ++i) {
     const msgs::TimeNs t = truth.front().t_ns + msgs::SecondsToNs(i / c.multispectral_rate_hz);
-    const sim::CameraFrame f = renderer.Render(Pose(sim::Interpolate(truth, t)) * ms, c.multispectral);
+    if (sim::Silenced(s.perturb, "multispectral", t)) continue;
+    sim::CameraConfig mc = c.multispectral;
+    mc.exposure = sim::CameraExposure(s.perturb, "multispectral", t, mc.exposure);
+    const sim::CameraFrame f = renderer.Render(Pose(sim::Interpolate(truth, t)) * ms, mc);
     std::vector<std::uint8_t> rgn = renderer.MultispectralRgn(f);
-    sim::ApplyImaging(c.multispectral, s.seed, "multispectral", i, &rgn);
-    WritePng(dir / "nir" / fmt::format("{:06d}.png", i), f.width, f.height, rgn);
+    sim::ApplyImaging(mc, s.seed, "multispectral", i, &rgn);
+    sim::BlurImage(s.perturb, "multispectral", t, f.width, f.height, &rgn);
+    WritePng(dir / "nir" / fmt::format("{:06d}.png", written_ms++), f.width, f.height, rgn);
     times_nir += fmt::format("{:.9f}\n", msgs::NsToSeconds(jetson->Stamp(t)));
     ++frames;
     bar.Update(static_cast<double>(n_stereo + i + 1) / (n_stereo + n_ms), fmt::format("nir {}/{}", i + 1, n_ms));

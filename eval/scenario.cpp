@@ -221,7 +221,7 @@ void VisitScenario(V& v, Scenario& s) {
   v.Section("payload", [&](auto& x) { x("mount_pitch_deg", s.payload.mount_pitch_deg); });
   v.Section("sim", [&](auto& x) { VisitSensors(x, s.sensors); });
   v.List("perturb", &s.perturb, [](auto& x, sim::Perturbation& p) {
-    x.Choice("type", p.type, {"noise", "occlusion", "outliers", "dropout", "clock", "gnss_denial"});
+    x.Choice("type", p.type, {"noise", "occlusion", "outliers", "dropout", "clock", "gnss_denial", "low_light", "blur"});
     x("sensors", p.sensors);
     x("start_s", p.start_s);
     x("end_s", p.end_s);
@@ -231,6 +231,7 @@ void VisitScenario(V& v, Scenario& s) {
     x("ratio", p.ratio);
     x("offset_step_s", p.offset_step_s);
     x("drift_ppm", p.drift_ppm);
+    x("blur_px", p.blur_px);
   });
   v.Section("output", [&](auto& x) { x("gt_rate_hz", s.output.gt_rate_hz); });
 }

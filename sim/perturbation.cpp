@@ -9,9 +9,13 @@ namespace sylva::sim {
 namespace {
 
 const std::vector<std::string>& AppliesTo(const std::string& type) {
-  static const std::vector<std::string> kAll = {"lidar", "imu", "gnss"}, kLidar = {"lidar"}, kGnss = {"gnss"};
+  static const std::vector<std::string> kAll = {"lidar", "imu", "gnss", "stereo", "multispectral"};
+  static const std::vector<std::string> kLidar = {"lidar"}, kGnss = {"gnss"}, kCameras = {"stereo", "multispectral"};
+  static const std::vector<std::string> kNoiseDropout = {"lidar", "imu", "gnss"};
   if (type == "occlusion" || type == "outliers") return kLidar;
   if (type == "gnss_denial") return kGnss;
+  if (type == "low_light" || type == "blur") return kCameras;
+  if (type == "noise") return kNoiseDropout;
   return kAll;
 }
 
@@ -40,15 +44,18 @@ bool Perturbation::Targets(const std::string& sensor) const {
 }
 
 std::string Perturbation::Validate() const {
-  static const std::vector<std::string> kTypes = {"noise", "occlusion", "outliers", "dropout", "clock", "gnss_denial"};
+  static const std::vector<std::string> kTypes = {"noise", "occlusion", "outliers", "dropout", "clock", "gnss_denial",
+                                                  "low_light", "blur"};
   if (std::find(kTypes.begin(), kTypes.end(), type) == kTypes.end())
-    return "type: must be one of noise, occlusion, outliers, dropout, clock, gnss_denial (camera ones come with cameras)";
+    return "type: must be one of noise, occlusion, outliers, dropout, clock, gnss_denial, low_light, blur";
   for (const auto& s : sensors) {
     const auto& ok = AppliesTo(type);
     if (std::find(ok.begin(), ok.end(), s) == ok.end()) return "sensors: '" + s + "' is not a target of " + type;
   }
   if (!(start_s >= 0 && end_s > start_s)) return "start_s: the window needs 0 <= start_s < end_s";
-  if (!(scale >= 1 && scale <= 100)) return "scale: must be in [1, 100] (noise is added, never removed)";
+  if (type == "low_light" && !(scale > 0 && scale <= 1)) return "scale: low_light multiplies the exposure by (0, 1]";
+  if (type != "low_light" && !(scale >= 1 && scale <= 100)) return "scale: must be in [1, 100] (noise is added, never removed)";
+  if (!(blur_px >= 1 && blur_px <= 101)) return "blur_px: must be in [1, 101]";
   if (!(range_noise_pct >= 0 && range_noise_pct <= 100)) return "range_noise_pct: must be in [0, 100]";
   if (!(ratio >= 0 && ratio <= 1)) return "ratio: must be in [0, 1]";
   if (!(std::abs(offset_step_s) <= 3600 && std::abs(drift_ppm) <= 1000)) return "offset_step_s: offset within +-3600 s, drift within +-1000 ppm";
@@ -75,6 +82,33 @@ bool GnssDenied(const std::vector<Perturbation>& ps, msgs::TimeNs t) {
     if (p.type == "gnss_denial" && p.Targets("gnss") && p.Active(t)) return true;
   }
   return false;
+}
+
+double CameraExposure(const std::vector<Perturbation>& ps, const std::string& camera, msgs::TimeNs t, double exposure) {
+  for (const auto& p : ps) {
+    if (p.type == "low_light" && p.Targets(camera) && p.Active(t)) exposure *= p.scale;
+  }
+  return exposure;
+}
+
+void BlurImage(const std::vector<Perturbation>& ps, const std::string& camera, msgs::TimeNs t, int w, int h,
+               std::vector<std::uint8_t>* rgb) {
+  for (const auto& p : ps) {
+    if (p.type != "blur" || !p.Targets(camera) || !p.Active(t) || p.blur_px < 2) continue;
+    // Box filter along rows (the camera moving sideways during the exposure), clamped at the edges.
+    std::vector<std::uint8_t> out(rgb->size());
+    const int half = p.blur_px / 2;
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        for (int ch = 0; ch < 3; ++ch) {
+          int sum = 0;
+          for (int k = -half; k <= half; ++k) sum += (*rgb)[3 * (static_cast<std::size_t>(y) * w + std::clamp(x + k, 0, w - 1)) + ch];
+          out[3 * (static_cast<std::size_t>(y) * w + x) + ch] = static_cast<std::uint8_t>((sum + half) / (2 * half + 1));
+        }
+      }
+    }
+    rgb->swap(out);
+  }
 }
 
 msgs::TimeNs ClockPerturbation(const std::vector<Perturbation>& ps, const std::string& sensor, msgs::TimeNs t) {

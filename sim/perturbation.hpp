@@ -8,7 +8,9 @@
 //   dropout      the sensor goes silent (LiDAR scans, IMU samples, GNSS fixes)
 //   clock        the sensor's clock reads `offset_step_s` + `drift_ppm` x (t - start) extra
 //   gnss_denial  GNSS: no fix (RMC status V, GGA quality 0)
-// Camera perturbations (low_light, blur) and dynamic agents come with the cameras.
+//   low_light    cameras: exposure multiplied by `scale` (< 1 darkens; noise then dominates)
+//   blur         cameras: a box blur of `blur_px` pixels along the image rows (motion blur)
+// Sensors: lidar, imu, gnss, stereo, multispectral. Dynamic agents are still to come.
 
 #include <array>
 #include <cstdint>
@@ -30,6 +32,7 @@ struct Perturbation {
   std::array<double, 2> azimuth_deg{0, 90};  // occlusion sector, clockwise from forward
   double ratio = 0;                       // outliers
   double offset_step_s = 0, drift_ppm = 0;  // clock
+  int blur_px = 5;                        // blur
 
   bool Active(msgs::TimeNs t_ns) const;
   bool Targets(const std::string& sensor) const;
@@ -52,6 +55,12 @@ void PerturbImu(const std::vector<Perturbation>& ps, const ImuConfig& imu, std::
 double NoiseScale(const std::vector<Perturbation>& ps, const std::string& sensor, msgs::TimeNs t_ns);
 bool Silenced(const std::vector<Perturbation>& ps, const std::string& sensor, msgs::TimeNs t_ns);
 bool GnssDenied(const std::vector<Perturbation>& ps, msgs::TimeNs t_ns);
+// A camera image (8-bit RGB) at true time t under the active low_light and blur perturbations;
+// `exposure` starts at the camera's and is returned scaled.
+double CameraExposure(const std::vector<Perturbation>& ps, const std::string& camera, msgs::TimeNs t_ns, double exposure);
+void BlurImage(const std::vector<Perturbation>& ps, const std::string& camera, msgs::TimeNs t_ns, int width, int height,
+               std::vector<std::uint8_t>* rgb);
+
 // Extra clock error of `sensor` at true time t from clock perturbations (ns).
 msgs::TimeNs ClockPerturbation(const std::vector<Perturbation>& ps, const std::string& sensor, msgs::TimeNs t_ns);
 

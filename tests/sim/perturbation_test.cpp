@@ -175,6 +175,36 @@ TEST_F(PerturbationTest, GnssDenialAndClockStepsStayInTheirWindows) {
   EXPECT_EQ(ClockPerturbation(cs, "lidar", 2'000'000'000), 0);
 }
 
+TEST(Perturbation, LowLightAndBlurActOnCamerasInTheirWindow) {
+  Perturbation dark = Window("low_light", 1.0, 2.0);
+  dark.scale = 0.2;
+  Perturbation blur = Window("blur", 1.0, 2.0);
+  blur.blur_px = 5;
+  blur.sensors = {"stereo"};
+  const std::vector<Perturbation> ps = {dark, blur};
+  EXPECT_DOUBLE_EQ(CameraExposure(ps, "stereo", 1'500'000'000, 1.0), 0.2);
+  EXPECT_DOUBLE_EQ(CameraExposure(ps, "multispectral", 1'500'000'000, 1.0), 0.2);  // no sensors: every camera
+  EXPECT_DOUBLE_EQ(CameraExposure(ps, "stereo", 2'500'000'000, 1.0), 1.0);
+  // A one-pixel-wide white line spreads over 5 pixels at a fifth of its value.
+  const int w = 21, h = 3;
+  std::vector<std::uint8_t> img(3 * w * h, 0);
+  for (int y = 0; y < h; ++y) for (int ch = 0; ch < 3; ++ch) img[3 * (y * w + 10) + ch] = 250;
+  std::vector<std::uint8_t> outside = img;
+  BlurImage(ps, "stereo", 1'200'000'000, w, h, &img);
+  EXPECT_EQ(img[3 * (1 * w + 10)], 50);
+  EXPECT_EQ(img[3 * (1 * w + 8)], 50);
+  EXPECT_EQ(img[3 * (1 * w + 7)], 0);
+  BlurImage(ps, "stereo", 2'200'000'000, w, h, &outside);  // outside the window
+  EXPECT_EQ(outside[3 * (1 * w + 10)], 250);
+  std::vector<std::uint8_t> ms_img(3 * w * h, 0);
+  ms_img[3 * (w + 10)] = 250;
+  BlurImage(ps, "multispectral", 1'200'000'000, w, h, &ms_img);  // blur targets the stereo pair only
+  EXPECT_EQ(ms_img[3 * (w + 10)], 250);
+  Perturbation bad = Window("low_light", 0, 1);
+  bad.scale = 2;
+  EXPECT_EQ(bad.Validate().rfind("scale:", 0), 0u);
+}
+
 TEST(Perturbation, ValidationNamesTheField) {
   Perturbation p;
   p.type = "fog";
