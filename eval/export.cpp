@@ -215,6 +215,7 @@ ExportSummary ExportDataset(const Scenario& s, const std::string& out_dir, std::
   sim::DeviceClock gnss_clock(s.sensors.gnss_clock, s.seed, "gnss"), nuc(s.sensors.nuc_clock, s.seed, "nuc");
   sim::DeviceClock jetson(s.sensors.jetson_clock, s.seed, "jetson");
   const sim::LidarSimulator lidar(world, s.sensors.lidar, s.seed);
+  const std::vector<sim::AgentSet> agents = sim::MakeAgents(s.perturb, world.forest(), s.seed);
   sum.scans = lidar.ScanCount(truth);
   std::ofstream times(dir / "times.txt");
   Progress bar("lidar", log_out);
@@ -228,7 +229,7 @@ ExportSummary ExportDataset(const Scenario& s, const std::string& out_dir, std::
     const int n = std::min(chunk, sum.scans - first);
     std::atomic<int> next{0};
     auto work = [&] {
-      for (int k; (k = next++) < n;) frames[k] = lidar.Scan(truth, first + k);
+      for (int k; (k = next++) < n;) frames[k] = lidar.Scan(truth, first + k, &agents);
     };
     std::vector<std::thread> pool;
     for (int t = 1; t < threads; ++t) pool.emplace_back(work);

@@ -221,7 +221,8 @@ void VisitScenario(V& v, Scenario& s) {
   v.Section("payload", [&](auto& x) { x("mount_pitch_deg", s.payload.mount_pitch_deg); });
   v.Section("sim", [&](auto& x) { VisitSensors(x, s.sensors); });
   v.List("perturb", &s.perturb, [](auto& x, sim::Perturbation& p) {
-    x.Choice("type", p.type, {"noise", "occlusion", "outliers", "dropout", "clock", "gnss_denial", "low_light", "blur"});
+    x.Choice("type", p.type, {"noise", "occlusion", "outliers", "dropout", "clock", "gnss_denial", "low_light", "blur",
+                              "dynamic_agents"});
     x("sensors", p.sensors);
     x("start_s", p.start_s);
     x("end_s", p.end_s);
@@ -232,6 +233,8 @@ void VisitScenario(V& v, Scenario& s) {
     x("offset_step_s", p.offset_step_s);
     x("drift_ppm", p.drift_ppm);
     x("blur_px", p.blur_px);
+    x("count", p.count);
+    x("speed_mps", p.speed_mps);
   });
   v.Section("output", [&](auto& x) { x("gt_rate_hz", s.output.gt_rate_hz); });
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <optional>
 #include <cmath>
 #include <stdexcept>
 
@@ -81,7 +82,7 @@ void LidarSimulator::Emit(const Return& r, double measured, const Eigen::Vector3
   ++frame->stats.returns;
 }
 
-LidarFrame LidarSimulator::Scan(const Trajectory& truth, int index) const {
+LidarFrame LidarSimulator::Scan(const Trajectory& truth, int index, const std::vector<AgentSet>* agents) const {
   const double period = 1.0 / config_.rotation_hz;
   const long k0 = static_cast<long>(std::ceil(index * period / kSequenceS - 1e-9));
   const long k1 = static_cast<long>(std::ceil((index + 1) * period / kSequenceS - 1e-9));
@@ -167,13 +168,29 @@ LidarFrame LidarSimulator::Scan(const Trajectory& truth, int index) const {
   frame.stats.rays = static_cast<long>(firings.size());
 
   scenes::Rng rng(seed_, "sim.lidar.scan." + std::to_string(index));
+  static const std::vector<AgentSet> kNoAgents;
+  const std::vector<AgentSet>& walkers = agents ? *agents : kNoAgents;
   std::vector<Return> returns, merged;  // reused across firings (no allocation per firing)
   std::vector<std::pair<const Return*, std::uint8_t>> emit;
   for (std::size_t i = 0; i < firings.size(); ++i) {
     const Firing& f = firings[i];
     returns.clear();
+    const msgs::TimeNs t_fire = origin_ns + msgs::SecondsToNs(f.t_s);
     for (int j = 0; j < sub; ++j) {
       const RayHit& h = hits[i * sub + j];
+      // Dynamic agents in front of the static scene take the return.
+      std::optional<AgentHit> agent;
+      double agent_rho = 0;
+      for (const AgentSet& set : walkers) {
+        const double reach = agent ? agent->distance : h.hit ? std::min(h.distance, config_.max_range_m) : config_.max_range_m;
+        if (auto a = set.Intersect(f.origin_world, hit_dirs[i * sub + j], reach, t_fire)) agent = a, agent_rho = set.reflectivity();
+      }
+      if (agent) {
+        const double cos_inc = std::abs(agent->normal.dot(hit_dirs[i * sub + j]));
+        returns.push_back({agent->distance, (sub > 1 ? kSubWeight[j] : 1.0) * agent_rho * cos_inc, agent->id,
+                           scenes::SemanticClass::kOther});
+        continue;
+      }
       if (!h.hit || h.distance > config_.max_range_m) continue;
       const double rho = h.part < 0 ? terrain_reflectivity_ : part_reflectivity_[h.part];
       const double cos_inc = std::abs(h.normal.dot(hit_dirs[i * sub + j]));

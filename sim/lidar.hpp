@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "scenes/forest.hpp"
+#include "sim/agents.hpp"
 #include "sim/ground_truth.hpp"
 #include "sim/world.hpp"
 #include "system/msgs/messages.hpp"
@@ -64,7 +65,8 @@ class LidarSimulator {
   // Scan `index` covers true times [index, index + 1) / rotation_hz of the firing schedule, which
   // runs continuously from t = 0 (the first firing of the flight). Thread-safe; each scan has its
   // own random stream, so scans can be made in any order or in parallel with identical results.
-  LidarFrame Scan(const Trajectory& truth, int index) const;
+  // `agents` (optional): people or animals walking through the scene (dynamic_agents).
+  LidarFrame Scan(const Trajectory& truth, int index, const std::vector<AgentSet>* agents = nullptr) const;
 
   // Number of whole scans that fit in a trajectory.
   int ScanCount(const Trajectory& truth) const;

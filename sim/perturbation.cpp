@@ -15,6 +15,7 @@ const std::vector<std::string>& AppliesTo(const std::string& type) {
   if (type == "occlusion" || type == "outliers") return kLidar;
   if (type == "gnss_denial") return kGnss;
   if (type == "low_light" || type == "blur") return kCameras;
+  if (type == "dynamic_agents") return kLidar;
   if (type == "noise") return kNoiseDropout;
   return kAll;
 }
@@ -45,9 +46,9 @@ bool Perturbation::Targets(const std::string& sensor) const {
 
 std::string Perturbation::Validate() const {
   static const std::vector<std::string> kTypes = {"noise", "occlusion", "outliers", "dropout", "clock", "gnss_denial",
-                                                  "low_light", "blur"};
+                                                  "low_light", "blur", "dynamic_agents"};
   if (std::find(kTypes.begin(), kTypes.end(), type) == kTypes.end())
-    return "type: must be one of noise, occlusion, outliers, dropout, clock, gnss_denial, low_light, blur";
+    return "type: must be one of noise, occlusion, outliers, dropout, clock, gnss_denial, low_light, blur, dynamic_agents";
   for (const auto& s : sensors) {
     const auto& ok = AppliesTo(type);
     if (std::find(ok.begin(), ok.end(), s) == ok.end()) return "sensors: '" + s + "' is not a target of " + type;
@@ -56,6 +57,8 @@ std::string Perturbation::Validate() const {
   if (type == "low_light" && !(scale > 0 && scale <= 1)) return "scale: low_light multiplies the exposure by (0, 1]";
   if (type != "low_light" && !(scale >= 1 && scale <= 100)) return "scale: must be in [1, 100] (noise is added, never removed)";
   if (!(blur_px >= 1 && blur_px <= 101)) return "blur_px: must be in [1, 101]";
+  if (!(count >= 0 && count <= 200)) return "count: must be in [0, 200]";
+  if (!(speed_mps >= 0 && speed_mps <= 15)) return "speed_mps: must be in [0, 15]";
   if (!(range_noise_pct >= 0 && range_noise_pct <= 100)) return "range_noise_pct: must be in [0, 100]";
   if (!(ratio >= 0 && ratio <= 1)) return "ratio: must be in [0, 1]";
   if (!(std::abs(offset_step_s) <= 3600 && std::abs(drift_ppm) <= 1000)) return "offset_step_s: offset within +-3600 s, drift within +-1000 ppm";
@@ -82,6 +85,15 @@ bool GnssDenied(const std::vector<Perturbation>& ps, msgs::TimeNs t) {
     if (p.type == "gnss_denial" && p.Targets("gnss") && p.Active(t)) return true;
   }
   return false;
+}
+
+std::vector<AgentSet> MakeAgents(const std::vector<Perturbation>& ps, const scenes::Forest& forest, std::uint64_t seed) {
+  std::vector<AgentSet> sets;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    const Perturbation& p = ps[i];
+    if (p.type == "dynamic_agents" && p.Targets("lidar")) sets.emplace_back(forest, p.count, p.speed_mps, p.start_s, p.end_s, seed + i);
+  }
+  return sets;
 }
 
 double CameraExposure(const std::vector<Perturbation>& ps, const std::string& camera, msgs::TimeNs t, double exposure) {

@@ -10,7 +10,9 @@
 //   gnss_denial  GNSS: no fix (RMC status V, GGA quality 0)
 //   low_light    cameras: exposure multiplied by `scale` (< 1 darkens; noise then dominates)
 //   blur         cameras: a box blur of `blur_px` pixels along the image rows (motion blur)
-// Sensors: lidar, imu, gnss, stereo, multispectral. Dynamic agents are still to come.
+//   dynamic_agents  `count` people or animals walking at `speed_mps` through the scene, seen by
+//                the LiDAR (class other); not yet drawn by the cameras
+// Sensors: lidar, imu, gnss, stereo, multispectral.
 
 #include <array>
 #include <cstdint>
@@ -33,6 +35,8 @@ struct Perturbation {
   double ratio = 0;                       // outliers
   double offset_step_s = 0, drift_ppm = 0;  // clock
   int blur_px = 5;                        // blur
+  int count = 5;                          // dynamic_agents
+  double speed_mps = 1.2;                 // dynamic_agents (walking pace)
 
   bool Active(msgs::TimeNs t_ns) const;
   bool Targets(const std::string& sensor) const;
@@ -60,6 +64,9 @@ bool GnssDenied(const std::vector<Perturbation>& ps, msgs::TimeNs t_ns);
 double CameraExposure(const std::vector<Perturbation>& ps, const std::string& camera, msgs::TimeNs t_ns, double exposure);
 void BlurImage(const std::vector<Perturbation>& ps, const std::string& camera, msgs::TimeNs t_ns, int width, int height,
                std::vector<std::uint8_t>* rgb);
+
+// The walkers of every dynamic_agents perturbation, for the sensors to intersect.
+std::vector<AgentSet> MakeAgents(const std::vector<Perturbation>& ps, const scenes::Forest& forest, std::uint64_t seed);
 
 // Extra clock error of `sensor` at true time t from clock perturbations (ns).
 msgs::TimeNs ClockPerturbation(const std::vector<Perturbation>& ps, const std::string& sensor, msgs::TimeNs t_ns);

@@ -220,3 +220,51 @@ TEST(Perturbation, ValidationNamesTheField) {
 
 }  // namespace
 }  // namespace sylva::sim
+
+namespace sylva::sim {
+namespace {
+
+TEST(DynamicAgents, WalkersAreSeenByTheLidarInTheirWindowOnly) {
+  scenes::Forest f = testing::FlatForest(60);
+  Perturbation p;
+  p.type = "dynamic_agents";
+  p.count = 30;
+  p.speed_mps = 1.2;
+  p.start_s = 0.2;
+  p.end_s = 0.4;
+  const std::vector<AgentSet> agents = MakeAgents({p}, f, 3);
+  ASSERT_EQ(agents.size(), 1u);
+  // They walk at their speed and stay on the ground inside the forest.
+  const Eigen::Vector3d a = agents[0].Position(0, 200'000'000), b = agents[0].Position(0, 300'000'000);
+  EXPECT_NEAR((b - a).head<2>().norm(), 0.12, 1e-6);
+  EXPECT_NEAR(a.z(), 0.0, 1e-12);
+  const World w(f, testing::NoRender());
+  LidarConfig c;
+  c.dropout_strength_scale = 1e-9;
+  const LidarSimulator lidar(w, c, 1);
+  Trajectory t;
+  for (int i = 0; i <= 1000; ++i) {
+    BodyState s;
+    s.t_ns = i * 1'000'000LL;
+    s.p_world_body = {0, 0, 1.2};
+    t.push_back(s);
+  }
+  for (int scan : {1, 2, 3, 5}) {
+    const LidarFrame frame = lidar.Scan(t, scan, &agents);
+    int seen = 0;
+    for (const auto& tr : frame.truth) {
+      if (tr.object_id >= kAgentIdBase) {
+        ++seen;
+        EXPECT_EQ(tr.cls, scenes::SemanticClass::kOther);
+      }
+    }
+    if (scan == 2 || scan == 3) {
+      EXPECT_GT(seen, 50) << scan;  // 30 walkers in a 60 m square, seen from 1.2 m up
+    } else {
+      EXPECT_EQ(seen, 0) << scan;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace sylva::sim
