@@ -184,22 +184,15 @@ ExportSummary ExportDataset(const Scenario& s, const std::string& out_dir, std::
   Write(dir / "scenario.yaml", ScenarioToYaml(s));
 
   if (log_out) std::fprintf(log_out, "export: forest, world and flight for '%s'...\n", s.name.c_str());
-  sim::WorldConfig wc;
-  wc.uav = s.uav;
-  wc.payload_pitch_deg = s.payload.mount_pitch_deg;
-  wc.build_render_model = s.sensors.cameras.enabled;  // MuJoCo's forest model is for the cameras
-  const sim::World world(MakeForest(s), wc);
+  // MuJoCo's forest model is for the cameras only.
+  const sim::World world(MakeForest(s), WorldConfigFor(s, s.sensors.cameras.enabled));
   const sim::ReferenceTrajectory ref = sim::PlanFlight(world, s.flight);
-  sim::FlightConfig fc;
-  fc.gains = s.controller;
-  fc.max_duration_s = s.duration_s;
-  const sim::FlightResult flight = sim::Fly(world, ref, fc);
+  const sim::FlightResult flight = sim::Fly(world, ref, FlightConfigFor(s));
   const sim::Trajectory& truth = flight.truth;
 
   ExportSummary sum;
   sum.flight_seconds = flight.stats.sim_seconds;
-  const int stride = std::max(1, static_cast<int>(std::lround(1000.0 / s.output.gt_rate_hz)));
-  WriteTum(Decimate(truth, stride), (dir / "gt.tum").string());
+  WriteTum(Decimate(truth, GtStride(s)), (dir / "gt.tum").string());
   Write(dir / "calib.yaml", CalibYaml(s));
   {
     // KITTI-style: P2/P3 project into the left/right images (rectified pair, left camera frame),

@@ -68,6 +68,26 @@ scenes::Forest MakeForest(const Scenario& s) {
   return scenes::GenerateForest(s.scene.params, s.scene.size_m[0], s.scene.size_m[1], s.seed);
 }
 
+sim::WorldConfig WorldConfigFor(const Scenario& s, bool render_model) {
+  sim::WorldConfig wc;
+  wc.uav = s.uav;
+  wc.payload_pitch_deg = s.payload.mount_pitch_deg;
+  wc.build_render_model = render_model;
+  return wc;
+}
+
+sim::FlightConfig FlightConfigFor(const Scenario& s) {
+  sim::FlightConfig fc;
+  fc.gains = s.controller;
+  fc.max_duration_s = s.duration_s;
+  return fc;
+}
+
+int GtStride(const Scenario& s) {
+  const double dt = sim::WorldConfig{}.physics_dt_s;
+  return std::max(1, static_cast<int>(std::lround(1.0 / (s.output.gt_rate_hz * dt))));
+}
+
 RunSummary RunScenario(const Scenario& s, const std::string& out_dir, std::FILE* log_out) {
   fs::create_directories(out_dir);
   const fs::path dir(out_dir);
@@ -85,10 +105,7 @@ RunSummary RunScenario(const Scenario& s, const std::string& out_dir, std::FILE*
 
   if (log_out) std::fprintf(log_out, "world    building the Embree BVH and the MuJoCo models...\n");
   t0 = Clock::now();
-  sim::WorldConfig wc;
-  wc.uav = s.uav;
-  wc.payload_pitch_deg = s.payload.mount_pitch_deg;
-  const sim::World world(std::move(forest), wc);
+  const sim::World world(std::move(forest), WorldConfigFor(s, true));
   r.stage_seconds["world"] = Since(t0);
   const auto& ws = world.build_stats();
   r.triangles = ws.triangles;
@@ -106,9 +123,7 @@ RunSummary RunScenario(const Scenario& s, const std::string& out_dir, std::FILE*
 
   t0 = Clock::now();
   Progress bar("flight", log_out);
-  sim::FlightConfig fc;
-  fc.gains = s.controller;
-  fc.max_duration_s = s.duration_s;
+  const sim::FlightConfig fc = FlightConfigFor(s);
   const double duration = s.duration_s > 0 ? std::min(s.duration_s, ref.duration_s()) : ref.duration_s();
   const sim::FlightResult flight = sim::Fly(world, ref, fc, [&](double f) {
     bar.Update(f, fmt::format("{:.0f}/{:.0f} s", f * duration, duration));
@@ -125,8 +140,7 @@ RunSummary RunScenario(const Scenario& s, const std::string& out_dir, std::FILE*
     log.Line(fmt::format("note: tilt limit active {} steps, thrust limit {} steps", fs_.tilt_limited_steps, fs_.thrust_limited_steps));
 
   t0 = Clock::now();
-  const int stride = std::max(1, static_cast<int>(std::lround(1.0 / (s.output.gt_rate_hz * world.config().physics_dt_s))));
-  WriteTum(Decimate(flight.truth, stride), (dir / "gt.tum").string());
+  WriteTum(Decimate(flight.truth, GtStride(s)), (dir / "gt.tum").string());
   scenes::TopdownOptions opt;
   for (std::size_t i = 0; i < flight.truth.size(); i += 100) opt.path.push_back(flight.truth[i].p_world_body);
   if (!flight.truth.empty()) opt.path.push_back(flight.truth.back().p_world_body);

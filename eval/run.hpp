@@ -25,6 +25,12 @@ struct RunSummary {
 // Builds the scenario's forest (generated from its stand, or loaded from its scene file).
 scenes::Forest MakeForest(const Scenario& scenario);
 
+// The world and flight settings a scenario implies (shared by `sylva run` and `sylva export`).
+sim::WorldConfig WorldConfigFor(const Scenario& scenario, bool render_model);
+sim::FlightConfig FlightConfigFor(const Scenario& scenario);
+// Physics steps between gt.tum lines (the truth is 1 kHz; output.gt_rate_hz divides it).
+int GtStride(const Scenario& scenario);
+
 // Runs everything and writes the run folder (created if needed). Progress and stage lines go to
 // `log_out` (may be null). Throws ConfigError / SceneFileError / PlanError for bad input; files
 // written before a failure stay (scenario.yaml is written first).

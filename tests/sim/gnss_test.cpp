@@ -9,16 +9,7 @@
 namespace sylva::sim {
 namespace {
 
-Trajectory Hover(const Eigen::Vector3d& p, double seconds) {
-  Trajectory t;
-  for (int i = 0; i <= static_cast<int>(seconds * 1000); ++i) {
-    BodyState s;
-    s.t_ns = i * 1'000'000LL;
-    s.p_world_body = p;
-    t.push_back(s);
-  }
-  return t;
-}
+using testing::Hover;
 
 struct Summary {
   double sats = 0, hdop = 0, error = 0;

@@ -11,18 +11,7 @@
 namespace sylva::sim {
 namespace {
 
-// A trajectory at 1 kHz moving at constant velocity `v` from `p0`, level, for `seconds`.
-Trajectory Straight(const Eigen::Vector3d& p0, const Eigen::Vector3d& v, double seconds) {
-  Trajectory t;
-  for (int i = 0; i <= static_cast<int>(seconds * 1000); ++i) {
-    BodyState s;
-    s.t_ns = i * 1'000'000LL;
-    s.p_world_body = p0 + v * (i * 1e-3);
-    s.v_world = v;
-    t.push_back(s);
-  }
-  return t;
-}
+using testing::Straight;
 
 // A vertical wall facing -x at x = `x`, as a thin disc (its flat cap is exact in the mesh).
 std::uint32_t AddWall(scenes::Forest* f, double x, double radius, std::uint16_t material) {

@@ -9,16 +9,7 @@
 namespace sylva::sim {
 namespace {
 
-Trajectory Hover(double seconds) {
-  Trajectory t;
-  for (int i = 0; i <= static_cast<int>(seconds * 1000); ++i) {
-    BodyState s;
-    s.t_ns = i * 1'000'000LL;
-    s.p_world_body = {0, 0, 10};
-    t.push_back(s);
-  }
-  return t;
-}
+Trajectory Hover(double seconds) { return testing::Hover({0, 0, 10}, seconds); }
 
 Perturbation Window(const std::string& type, double start, double end) {
   Perturbation p;
@@ -242,13 +233,7 @@ TEST(DynamicAgents, WalkersAreSeenByTheLidarInTheirWindowOnly) {
   LidarConfig c;
   c.dropout_strength_scale = 1e-9;
   const LidarSimulator lidar(w, c, 1);
-  Trajectory t;
-  for (int i = 0; i <= 1000; ++i) {
-    BodyState s;
-    s.t_ns = i * 1'000'000LL;
-    s.p_world_body = {0, 0, 1.2};
-    t.push_back(s);
-  }
+  const Trajectory t = testing::Hover({0, 0, 1.2}, 1.0);
   for (int scan : {1, 2, 3, 5}) {
     const LidarFrame frame = lidar.Scan(t, scan, &agents);
     int seen = 0;

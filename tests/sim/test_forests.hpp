@@ -1,8 +1,10 @@
 #pragma once
-// Small hand-made forests for sim tests: flat terrain and a few primitives at known places.
+// Small hand-made forests for sim tests (flat terrain, a few primitives at known places) and
+// synthetic 1 kHz trajectories.
 
 #include "scenes/forest.hpp"
 #include "scenes/materials.hpp"
+#include "sim/ground_truth.hpp"
 #include "sim/world.hpp"
 
 namespace sylva::sim::testing {
@@ -47,6 +49,23 @@ inline std::uint32_t AddTrunk(scenes::Forest* f, double x, double y, double radi
 
 inline std::uint32_t AddEllipsoid(scenes::Forest* f, const Eigen::Vector3d& c, const Eigen::Vector3d& radii) {
   return AddObject(f, scenes::SemanticClass::kCanopy, "crown", scenes::EllipsoidPart(c, radii, 0, 0));
+}
+
+// A level body moving at constant velocity `v` from `p0`, sampled at 1 kHz for `seconds`.
+inline Trajectory Straight(const Eigen::Vector3d& p0, const Eigen::Vector3d& v, double seconds) {
+  Trajectory t;
+  for (int i = 0; i <= static_cast<int>(seconds * 1000); ++i) {
+    BodyState s;
+    s.t_ns = i * 1'000'000LL;
+    s.p_world_body = p0 + v * (i * 1e-3);
+    s.v_world = v;
+    t.push_back(s);
+  }
+  return t;
+}
+
+inline Trajectory Hover(const Eigen::Vector3d& p, double seconds) {
+  return Straight(p, Eigen::Vector3d::Zero(), seconds);
 }
 
 }  // namespace sylva::sim::testing
