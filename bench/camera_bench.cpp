@@ -6,7 +6,10 @@
 
 #include <benchmark/benchmark.h>
 
+#include <atomic>
 #include <memory>
+#include <thread>
+#include <vector>
 
 #include "bench/bench_support.hpp"
 #include "sim/camera.hpp"
@@ -47,6 +50,45 @@ void BenchRender(benchmark::State& state, double height_m, double pitch_deg) {
   state.SetLabel(renderer->gl_renderer());
 }
 
+// One second of the payload's cameras, as the export makes it: 10 stereo pairs (left with Truth,
+// right RGB only) and 15 multispectral frames (Truth pass for the NIR), each with its imaging
+// noise, spread over `threads` renderers. Counter: realtime_factor (camera seconds per second).
+void BenchPayloadSecond(benchmark::State& state) {
+  const sim::World& w = RenderWorld();
+  const int threads = static_cast<int>(state.range(0));
+  static std::vector<std::unique_ptr<sim::CameraRenderer>> renderers;
+  while (static_cast<int>(renderers.size()) < threads) renderers.push_back(std::make_unique<sim::CameraRenderer>(w));
+  const sim::CameraConfig c;
+  const double z = w.GroundHeight(-20, 5) + 30;
+  struct Frame {
+    int kind;  // 0 left, 1 right, 2 multispectral
+    double t;
+  };
+  std::vector<Frame> frames;
+  for (int i = 0; i < 10; ++i) frames.push_back({0, i / 10.0}), frames.push_back({1, i / 10.0});
+  for (int i = 0; i < 15; ++i) frames.push_back({2, i / 15.0});
+  for (auto _ : state) {
+    std::atomic<std::size_t> next{0};
+    auto work = [&](int thread) {
+      for (std::size_t k; (k = next++) < frames.size();) {
+        const Frame& fr = frames[k];
+        // Flying east at 3 m/s; the right camera 0.25 m to the right.
+        const Eigen::Isometry3d T = Pose({-20 + 3 * fr.t, 5 - (fr.kind == 1 ? 0.25 : 0.0), z}, 30.0);
+        sim::CameraFrame f = renderers[thread]->Render(T, c, fr.kind != 1);
+        if (fr.kind == 2) f.rgb = renderers[thread]->MultispectralRgn(f);
+        sim::ApplyImaging(c, 1, fr.kind == 0 ? "left" : fr.kind == 1 ? "right" : "multispectral", static_cast<int>(k), &f.rgb);
+        benchmark::DoNotOptimize(f.rgb.data());
+      }
+      renderers[thread]->Release();
+    };
+    std::vector<std::thread> pool;
+    for (int t = 1; t < threads; ++t) pool.emplace_back(work, t);
+    work(0);
+    for (auto& t : pool) t.join();
+  }
+  state.counters["realtime_factor"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
 }  // namespace
 }  // namespace sylva::bench
 
@@ -54,6 +96,11 @@ int main(int argc, char** argv) {
   namespace sb = sylva::bench;
   benchmark::RegisterBenchmark("Render/over_canopy_30m", sb::BenchRender, 30.0, 30.0)->Unit(benchmark::kMillisecond)->UseRealTime();
   benchmark::RegisterBenchmark("Render/under_canopy_3m", sb::BenchRender, 3.0, 0.0)->Unit(benchmark::kMillisecond)->UseRealTime();
+  benchmark::RegisterBenchmark("PayloadSecond", sb::BenchPayloadSecond)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
   return sb::RunWithRatios(argc, argv, {{"Over-canopy frames/s / 35 (stereo 10 Hz + multispectral 15 Hz)",
-                                          "Render/over_canopy_30m/real_time", "", "frames_per_s", 35}});
+                                          "Render/over_canopy_30m/real_time", "", "frames_per_s", 35},
+                                         {"Payload cameras real-time factor on 2 threads (target 1)",
+                                          "PayloadSecond/2/real_time", "", "realtime_factor", 1},
+                                         {"2 threads / 1 thread", "PayloadSecond/2/real_time",
+                                          "PayloadSecond/1/real_time", "realtime_factor", 0}});
 }

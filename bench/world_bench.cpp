@@ -1,8 +1,9 @@
 // World build, stage by stage, for the default forest at 1 ha and 4 ha:
 //   Tessellate   triangle meshes of the parts and the terrain (TessellationConfig defaults)
 //   EmbreeBuild  sim::RayCaster construction: tessellation + Embree BVH (Embree uses all cores)
-//   RenderModel  MuJoCo render model: scenes::ForestToMjcf (with the UAV's visual body, as
-//                sim::World does) compiled by sim::LoadMjcfString
+//   RenderModel  MuJoCo render model: sim::BuildRenderMjcf (merged meshes, two levels of detail,
+//                tiles of small objects, with the UAV's visual body, as sim::World does)
+//                compiled by sim::LoadMjcfString
 //   World        the whole sim::World constructor, with and without the render model
 // Counters: triangles, geoms, and the per-stage seconds that sim::World reports.
 
@@ -16,6 +17,7 @@
 #include "scenes/mjcf.hpp"
 #include "sim/mujoco_support.hpp"
 #include "sim/ray_caster.hpp"
+#include "sim/render_model.hpp"
 #include "sim/tessellation.hpp"
 #include "sim/uav.hpp"
 #include "sim/world.hpp"
@@ -69,21 +71,18 @@ void BenchEmbreeBuild(benchmark::State& state, double side_m) {
 void BenchRenderModel(benchmark::State& state, double side_m) {
   const scenes::Forest& forest = SharedForest(side_m);
   const sim::WorldConfig world_config;  // the UAV and payload pitch sim::World uses
-  scenes::MjcfOptions options;
-  options.extra_worldbody = sim::UavVisualMjcf(world_config.uav, world_config.payload_pitch_deg);
   double mjcf_s = 0, compile_s = 0, mjcf_mb = 0;
   int geoms = 0;
   for (auto _ : state) {
     auto t0 = Clock::now();
-    const std::string xml = scenes::ForestToMjcf(forest, options);
-    std::string hfield = scenes::TerrainHfield(forest.terrain);
+    const sim::RenderMjcf mjcf =
+        sim::BuildRenderMjcf(forest, sim::UavVisualMjcf(world_config.uav, world_config.payload_pitch_deg), world_config.render);
     mjcf_s += Since(t0);
     t0 = Clock::now();
-    const sim::MjModelPtr model =
-        sim::LoadMjcfString(xml, "render model", {{options.hfield_file, std::move(hfield)}});
+    const sim::MjModelPtr model = sim::LoadMjcfString(mjcf.xml, "render model", mjcf.files);
     compile_s += Since(t0);
     geoms = model->ngeom;
-    mjcf_mb = static_cast<double>(xml.size()) * 1e-6;
+    mjcf_mb = static_cast<double>(mjcf.xml.size()) * 1e-6;
   }
   state.counters["geoms"] = geoms;
   state.counters["mjcf_MB"] = mjcf_mb;

@@ -5,6 +5,8 @@
 
 #include <atomic>
 #include <chrono>
+#include <memory>
+#include <mutex>
 #include <thread>
 #include <cmath>
 #include <cstring>
@@ -119,60 +121,105 @@ Eigen::Isometry3d Pose(const sim::BodyState& s) {
 }
 
 // Stereo (image_2 left, image_3 right, with Truth depth and instances of the left camera) and
-// multispectral (nir: R, G, NIR) images, stamped by the Jetson's clock.
+// multispectral (nir: R, G, NIR) images, stamped by the Jetson's clock. Frames are rendered in
+// chunks by `threads` renderers (one EGL context each) and written in order; every frame's noise
+// has its own seed, so the files do not depend on the thread count.
 long ExportCameras(const Scenario& s, const sim::World& world, const sim::Trajectory& truth, const fs::path& dir,
-                   sim::DeviceClock* jetson, std::FILE* log_out) {
+                   sim::DeviceClock* jetson, std::FILE* log_out, int threads) {
   const CamerasConfig& c = s.sensors.cameras;
   for (const char* sub : {"image_2", "image_3", "image_2_depth", "image_2_instances", "nir"}) fs::create_directories(dir / sub);
-  sim::CameraRenderer renderer(world);
   const double duration = msgs::NsToSeconds(truth.back().t_ns - truth.front().t_ns);
   const Eigen::Isometry3d left = CameraMount({0.1, 0.5 * c.baseline_m, -0.05}), right = CameraMount({0.1, -0.5 * c.baseline_m, -0.05});
   const Eigen::Isometry3d ms = CameraMount({0.1, 0, -0.1});
-  long frames = 0;
-  int written_stereo = 0, written_ms = 0;
-  std::string times_cam, times_nir;
-  Progress bar("cameras", log_out);
+
+  // One job per image: the left and right of a stereo pair are separate jobs.
+  enum class Kind { kLeft, kRight, kMultispectral };
+  struct Job {
+    Kind kind;
+    int index;  // frame index of its camera (seeds its noise)
+    msgs::TimeNs t;
+  };
+  std::vector<Job> jobs;
   const int n_stereo = static_cast<int>(std::floor(duration * c.stereo_rate_hz + 1e-9)) + 1;
   const int n_ms = static_cast<int>(std::floor(duration * c.multispectral_rate_hz + 1e-9)) + 1;
   for (int i = 0; i < n_stereo; ++i) {
     const msgs::TimeNs t = truth.front().t_ns + msgs::SecondsToNs(i / c.stereo_rate_hz);
-    const Eigen::Isometry3d T_world_body = Pose(sim::Interpolate(truth, t));
     if (sim::Silenced(s.perturb, "stereo", t)) continue;  // dropout: no image (files numbered consecutively)
-    const std::string stem = fmt::format("{:06d}", written_stereo++);
-    sim::CameraConfig stereo = c.stereo;
-    stereo.exposure = sim::CameraExposure(s.perturb, "stereo", t, stereo.exposure);
-    sim::CameraFrame l = renderer.Render(T_world_body * left, stereo);
-    sim::ApplyImaging(stereo, s.seed, "left", i, &l.rgb);
-    sim::BlurImage(s.perturb, "stereo", t, l.width, l.height, &l.rgb);
-    WritePng(dir / "image_2" / (stem + ".png"), l.width, l.height, l.rgb);
-    Write(dir / "image_2_depth" / (stem + ".bin"), Raw(l.depth_m));
-    Write(dir / "image_2_instances" / (stem + ".bin"), Raw(l.instance));
-    sim::CameraFrame r = renderer.Render(T_world_body * right, stereo);
-    sim::ApplyImaging(stereo, s.seed, "right", i, &r.rgb);
-    sim::BlurImage(s.perturb, "stereo", t, r.width, r.height, &r.rgb);
-    WritePng(dir / "image_3" / (stem + ".png"), r.width, r.height, r.rgb);
-    times_cam += fmt::format("{:.9f}\n", msgs::NsToSeconds(jetson->Stamp(t)));
-    frames += 2;
-    bar.Update(static_cast<double>(i + 1) / (n_stereo + n_ms), fmt::format("stereo {}/{}", i + 1, n_stereo));
+    jobs.push_back({Kind::kLeft, i, t});
+    jobs.push_back({Kind::kRight, i, t});
   }
   for (int i = 0; i < n_ms; ++i) {
     const msgs::TimeNs t = truth.front().t_ns + msgs::SecondsToNs(i / c.multispectral_rate_hz);
-    if (sim::Silenced(s.perturb, "multispectral", t)) continue;
-    sim::CameraConfig mc = c.multispectral;
-    mc.exposure = sim::CameraExposure(s.perturb, "multispectral", t, mc.exposure);
-    const sim::CameraFrame f = renderer.Render(Pose(sim::Interpolate(truth, t)) * ms, mc);
-    std::vector<std::uint8_t> rgn = renderer.MultispectralRgn(f);
-    sim::ApplyImaging(mc, s.seed, "multispectral", i, &rgn);
-    sim::BlurImage(s.perturb, "multispectral", t, f.width, f.height, &rgn);
-    WritePng(dir / "nir" / fmt::format("{:06d}.png", written_ms++), f.width, f.height, rgn);
-    times_nir += fmt::format("{:.9f}\n", msgs::NsToSeconds(jetson->Stamp(t)));
-    ++frames;
-    bar.Update(static_cast<double>(n_stereo + i + 1) / (n_stereo + n_ms), fmt::format("nir {}/{}", i + 1, n_ms));
+    if (!sim::Silenced(s.perturb, "multispectral", t)) jobs.push_back({Kind::kMultispectral, i, t});
+  }
+
+  threads = std::max(1, std::min<int>(threads, static_cast<int>(jobs.size())));
+  std::vector<std::unique_ptr<sim::CameraRenderer>> renderers(threads);
+  std::vector<sim::CameraFrame> frames(4 * threads);
+  auto render = [&](const Job& job, sim::CameraRenderer* renderer) {
+    const Eigen::Isometry3d T_world_body = Pose(sim::Interpolate(truth, job.t));
+    const bool stereo = job.kind != Kind::kMultispectral;
+    const std::string camera = stereo ? "stereo" : "multispectral";
+    sim::CameraConfig config = stereo ? c.stereo : c.multispectral;
+    config.exposure = sim::CameraExposure(s.perturb, camera, job.t, config.exposure);
+    const Eigen::Isometry3d mount = job.kind == Kind::kLeft ? left : job.kind == Kind::kRight ? right : ms;
+    sim::CameraFrame f = renderer->Render(T_world_body * mount, config, job.kind != Kind::kRight);
+    if (job.kind == Kind::kMultispectral) f.rgb = renderer->MultispectralRgn(f);
+    sim::ApplyImaging(config, s.seed, job.kind == Kind::kLeft ? "left" : job.kind == Kind::kRight ? "right" : "multispectral",
+                      job.index, &f.rgb);
+    sim::BlurImage(s.perturb, camera, job.t, f.width, f.height, &f.rgb);
+    return f;
+  };
+
+  long written = 0;
+  int written_stereo = 0, written_ms = 0;
+  std::string times_cam, times_nir;
+  Progress bar("cameras", log_out);
+  for (std::size_t first = 0; first < jobs.size(); first += frames.size()) {
+    const std::size_t n = std::min(frames.size(), jobs.size() - first);
+    std::atomic<std::size_t> next{0};
+    std::string error;
+    std::mutex error_mutex;
+    auto work = [&](int thread) {
+      try {
+        if (!renderers[thread]) renderers[thread] = std::make_unique<sim::CameraRenderer>(world);
+        for (std::size_t k; (k = next++) < n;) frames[k] = render(jobs[first + k], renderers[thread].get());
+        renderers[thread]->Release();
+      } catch (const std::exception& e) {
+        if (renderers[thread]) renderers[thread]->Release();
+        const std::lock_guard<std::mutex> lock(error_mutex);
+        error = e.what();
+        next = n;
+      }
+    };
+    std::vector<std::thread> pool;
+    for (int t = 1; t < threads; ++t) pool.emplace_back(work, t);
+    work(0);
+    for (auto& t : pool) t.join();
+    if (!error.empty()) throw std::runtime_error(error);
+    for (std::size_t k = 0; k < n; ++k) {
+      const Job& job = jobs[first + k];
+      const sim::CameraFrame& f = frames[k];
+      if (job.kind == Kind::kLeft) {
+        const std::string stem = fmt::format("{:06d}", written_stereo);
+        WritePng(dir / "image_2" / (stem + ".png"), f.width, f.height, f.rgb);
+        Write(dir / "image_2_depth" / (stem + ".bin"), Raw(f.depth_m));
+        Write(dir / "image_2_instances" / (stem + ".bin"), Raw(f.instance));
+      } else if (job.kind == Kind::kRight) {
+        WritePng(dir / "image_3" / fmt::format("{:06d}.png", written_stereo++), f.width, f.height, f.rgb);
+        times_cam += fmt::format("{:.9f}\n", msgs::NsToSeconds(jetson->Stamp(job.t)));
+      } else {
+        WritePng(dir / "nir" / fmt::format("{:06d}.png", written_ms++), f.width, f.height, f.rgb);
+        times_nir += fmt::format("{:.9f}\n", msgs::NsToSeconds(jetson->Stamp(job.t)));
+      }
+      ++written;
+    }
+    bar.Update(static_cast<double>(first + n) / jobs.size(), fmt::format("image {}/{}", first + n, jobs.size()));
   }
   bar.Done();
   Write(dir / "times_cam.txt", times_cam);
   Write(dir / "times_nir.txt", times_nir);
-  return frames;
+  return written;
 }
 
 }  // namespace
@@ -271,7 +318,7 @@ ExportSummary ExportDataset(const Scenario& s, const std::string& out_dir, std::
   Write(dir / "pps.csv", pps);
   sum.gnss_fixes = static_cast<long>(gnss.fixes.size());
   sum.perturbations = stats;
-  if (s.sensors.cameras.enabled) sum.camera_frames = ExportCameras(s, world, truth, dir, &jetson, log_out);
+  if (s.sensors.cameras.enabled) sum.camera_frames = ExportCameras(s, world, truth, dir, &jetson, log_out, threads);
   sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return sum;
 }

@@ -178,6 +178,7 @@ void VisitSensors(V& v, SensorsConfig& s) {
         y("sensor_width_mm", cam->sensor_width_mm);
         y("near_m", cam->near_m);
         y("max_distance_m", cam->max_distance_m);
+        y("lod_pixel_error", cam->lod_pixel_error);
         y("exposure", cam->exposure);
         y("gain", cam->gain);
         y("shot_noise", cam->shot_noise);

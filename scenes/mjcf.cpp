@@ -20,11 +20,9 @@ void AppendHfield(const Terrain& t, const std::string& file, std::string* out) {
   *out += "\n";
 }
 
-std::string Rgba(const Material& m) {
-  return fmt::format("{:.3g} {:.3g} {:.3g} 1", m.rgb[0], m.rgb[1], m.rgb[2]);
-}
-
 }  // namespace
+
+std::string MjcfRgba(const Material& m) { return fmt::format("{:.3g} {:.3g} {:.3g} 1", m.rgb[0], m.rgb[1], m.rgb[2]); }
 
 std::string TerrainHfield(const Terrain& t) {
   const std::int32_t header[2] = {t.ny, t.nx};
@@ -65,6 +63,7 @@ std::string ForestToMjcf(const Forest& f, const MjcfOptions& opt) {
   out += "    <texture name=\"sky\" type=\"skybox\" builtin=\"gradient\" rgb1=\"0.55 0.7 0.9\" "
          "rgb2=\"0.9 0.93 0.97\" width=\"256\" height=\"256\"/>\n";
   AppendHfield(t, opt.hfield_file, &out);
+  out += opt.extra_assets;
   out += "  </asset>\n  <worldbody>\n";
   out += fmt::format(
       "    <light name=\"sun\" directional=\"true\" pos=\"0 0 {:.6g}\" dir=\"-0.3 -0.2 -1\" "
@@ -74,8 +73,8 @@ std::string ForestToMjcf(const Forest& f, const MjcfOptions& opt) {
   out += fmt::format(
       "    <geom name=\"terrain\" type=\"hfield\" hfield=\"terrain\" pos=\"{:.9g} {:.9g} {:.9g}\" "
       "rgba=\"{}\" group=\"0\"/>\n",
-      t.x0 + 0.5 * t.size_x(), t.y0 + 0.5 * t.size_y(), t.MinHeight(), Rgba(ground));
-  for (const Object& o : f.objects) {
+      t.x0 + 0.5 * t.size_x(), t.y0 + 0.5 * t.size_y(), t.MinHeight(), MjcfRgba(ground));
+  for (const Object& o : opt.include_parts ? f.objects : std::vector<Object>{}) {
     for (const Part& p : o.parts) {
       out += fmt::format(
           "    <geom type=\"{}\" pos=\"{:.9g} {:.9g} {:.9g}\" quat=\"{:.9g} {:.9g} {:.9g} {:.9g}\" ",
@@ -87,7 +86,7 @@ std::string ForestToMjcf(const Forest& f, const MjcfOptions& opt) {
         out += fmt::format("size=\"{:.7g} {:.7g}\"", p.size.x(), p.size.y());
       }
       out += fmt::format(" rgba=\"{}\" group=\"{}\" contype=\"0\" conaffinity=\"0\"/>\n",
-                         Rgba(f.materials.at(p.material)), o.cls == SemanticClass::kCanopy ? 1 : 0);
+                         MjcfRgba(f.materials.at(p.material)), o.cls == SemanticClass::kCanopy ? 1 : 0);
     }
   }
   out += opt.extra_worldbody;

@@ -15,11 +15,19 @@ struct MjcfOptions {
   int offscreen_width = 1280;    // offscreen framebuffer (cameras render into it)
   int offscreen_height = 960;
   std::string hfield_file = "terrain.hfield";  // the terrain, written by TerrainHfield()
+  // Extra MJCF placed inside <asset> (for example mesh declarations).
+  std::string extra_assets;
+  // false: the objects' parts are left out (a caller that draws them as meshes of its own adds
+  // its geoms through extra_worldbody).
+  bool include_parts = true;
 };
 
 // MuJoCo's custom binary heightfield file: int32 nrow, int32 ncol, then nrow*ncol float32
 // elevations normalised to [0, 1] (MuJoCo 2.2 has no inline elevation attribute).
 std::string TerrainHfield(const Terrain& terrain);
+
+// A material's colour as an MJCF rgba attribute value.
+std::string MjcfRgba(const Material& material);
 
 // Writes DIR/scene.xml and DIR/terrain.hfield (what MuJoCo's viewer needs).
 void WriteMjcf(const Forest& forest, const std::string& dir, const MjcfOptions& options = {});

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace sylva::sim {
@@ -16,6 +17,7 @@ struct CameraRenderer::Gl {
   mjrContext context;
   mjvOption option;
   std::vector<int> seg_geom;  // scene segid -> model geom id (-1: decor)
+  std::vector<mjvGeom> sorted;
 };
 
 std::string CameraConfig::Validate() const {
@@ -23,6 +25,7 @@ std::string CameraConfig::Validate() const {
     return "width: image must be 16..1280 x 16..960 (the offscreen buffer)";
   if (!(focal_mm > 0 && sensor_width_mm > 0)) return "focal_mm: focal length and sensor width must be > 0";
   if (!(near_m > 0 && max_distance_m > near_m)) return "max_distance_m: must exceed near_m > 0";
+  if (!(lod_pixel_error >= 0)) return "lod_pixel_error: must be >= 0";
   if (!(exposure > 0 && exposure <= 10)) return "exposure: must be in (0, 10]";
   if (!(gain > 0 && gain <= 64)) return "gain: must be in (0, 64]";
   if (!(shot_noise >= 0 && shot_noise <= 10)) return "shot_noise: must be in [0, 10]";
@@ -70,12 +73,16 @@ CameraRenderer::CameraRenderer(const World& world) : world_(world), gl_(std::mak
 }
 
 CameraRenderer::~CameraRenderer() {
-  egl_.MakeCurrent();
-  mjr_freeContext(&gl_->context);
+  try {
+    egl_.MakeCurrent();
+    mjr_freeContext(&gl_->context);
+  } catch (const std::exception&) {
+    // Current on another thread: the GL objects go with the context itself.
+  }
   mjv_freeScene(&gl_->scene);
 }
 
-CameraFrame CameraRenderer::Render(const Eigen::Isometry3d& T_world_cam, const CameraConfig& c) {
+CameraFrame CameraRenderer::Render(const Eigen::Isometry3d& T_world_cam, const CameraConfig& c, bool truth) {
   if (std::string e = c.Validate(); !e.empty()) throw std::invalid_argument("camera." + e);
   egl_.MakeCurrent();
   const mjModel* m = world_.render_model();
@@ -85,12 +92,14 @@ CameraFrame CameraRenderer::Render(const Eigen::Isometry3d& T_world_cam, const C
   mjv_updateScene(m, gl_->data.get(), &gl_->option, nullptr, &free_camera, mjCAT_ALL, &scn);
 
   // Cull: keep the terrain, and geoms whose bounding sphere is within the far distance and
-  // inside the view cone (half angle: the image diagonal's, plus the sphere's own angle).
+  // inside the view cone (half angle: the image diagonal's, plus the sphere's own angle); of the
+  // two levels of detail of a surface keep the one its distance calls for.
   const msgs::CameraIntrinsics k = Intrinsics(c);
   const Eigen::Vector3d eye = T_world_cam.translation(), axis = T_world_cam.linear().col(2);
   const double half_diag = std::atan(std::hypot(0.5 * c.width, 0.5 * c.height) / k.fx);
+  const double coarse_from_m = world_.config().render.coarse.max_error_m * k.fx / std::max(c.lod_pixel_error, 1e-9);
   gl_->seg_geom.assign(scn.ngeom, -1);
-  int kept = 0;
+  int kept = 0, coarse = 0;
   for (int i = 0; i < scn.ngeom; ++i) {
     mjvGeom& g = scn.geoms[i];
     gl_->seg_geom[g.segid >= 0 && g.segid < scn.ngeom ? g.segid : i] = g.objtype == mjOBJ_GEOM ? g.objid : -1;
@@ -98,18 +107,33 @@ CameraFrame CameraRenderer::Render(const Eigen::Isometry3d& T_world_cam, const C
     if (g.objtype == mjOBJ_GEOM && g.type != mjGEOM_HFIELD) {
       const Eigen::Vector3d to = Eigen::Vector3d(g.pos[0], g.pos[1], g.pos[2]) - eye;
       const double r = m->geom_rbound[g.objid], d = to.norm();
-      if (d - r > c.max_distance_m) {
+      const Lod lod = world_.LodOfRenderGeom(g.objid);
+      if (d - r > c.max_distance_m || (lod != Lod::kNone && (lod == Lod::kCoarse) != (d - r >= coarse_from_m))) {
         keep = false;
       } else if (d > r) {
         const double angle = std::acos(std::clamp(to.dot(axis) / d, -1.0, 1.0));
         keep = angle - std::asin(std::min(1.0, r / d)) <= half_diag;
       }
+      if (keep && lod == Lod::kCoarse) ++coarse;
     }
     if (keep) scn.geoms[kept++] = g;
   }
+  // Front to back, so that the depth test rejects hidden fragments before they are shaded (the
+  // canopy overdraws itself many times); the terrain, the largest, last.
+  std::vector<std::pair<double, int>> order(kept);
+  for (int i = 0; i < kept; ++i) {
+    const mjvGeom& g = scn.geoms[i];
+    const double d = g.type == mjGEOM_HFIELD ? std::numeric_limits<double>::infinity()
+                                             : (Eigen::Vector3d(g.pos[0], g.pos[1], g.pos[2]) - eye).squaredNorm();
+    order[i] = {d, i};
+  }
+  std::sort(order.begin(), order.end());
+  gl_->sorted.assign(scn.geoms, scn.geoms + kept);
+  for (int i = 0; i < kept; ++i) scn.geoms[i] = gl_->sorted[order[i].second];
   CameraFrame f;
   f.geoms_drawn = kept;
   f.geoms_culled = scn.ngeom - kept;
+  f.geoms_coarse = coarse;
   scn.ngeom = kept;
 
   // The GL camera: MuJoCo looks along `forward` with `up`; OpenCV's z forward, y down.
@@ -133,35 +157,45 @@ CameraFrame CameraRenderer::Render(const Eigen::Isometry3d& T_world_cam, const C
   scn.flags[mjRND_SEGMENT] = 0;
   scn.flags[mjRND_IDCOLOR] = 0;
   mjr_render(viewport, &scn, &gl_->context);
-  mjr_readPixels(rgb.data(), depth.data(), viewport, &gl_->context);
-  scn.flags[mjRND_SEGMENT] = 1;
-  scn.flags[mjRND_IDCOLOR] = 1;
-  mjr_render(viewport, &scn, &gl_->context);
-  mjr_readPixels(seg.data(), nullptr, viewport, &gl_->context);
-  scn.flags[mjRND_SEGMENT] = 0;
-  scn.flags[mjRND_IDCOLOR] = 0;
+  mjr_readPixels(rgb.data(), truth ? depth.data() : nullptr, viewport, &gl_->context);
+  if (truth) {
+    scn.flags[mjRND_SEGMENT] = 1;
+    scn.flags[mjRND_IDCOLOR] = 1;
+    mjr_render(viewport, &scn, &gl_->context);
+    mjr_readPixels(seg.data(), nullptr, viewport, &gl_->context);
+    scn.flags[mjRND_SEGMENT] = 0;
+    scn.flags[mjRND_IDCOLOR] = 0;
+  }
 
   // OpenGL rows run bottom-up; depth is the z-buffer of a perspective projection.
   f.width = c.width;
   f.height = c.height;
   f.rgb.resize(3 * n);
+  for (int y = 0; y < c.height; ++y) {
+    std::copy_n(&rgb[3 * static_cast<std::size_t>(c.height - 1 - y) * c.width], 3 * c.width, &f.rgb[3 * static_cast<std::size_t>(y) * c.width]);
+  }
+  if (!truth) return f;
   f.depth_m.resize(n);
   f.instance.resize(n);
   f.geom.resize(n);
   const double zn = c.near_m, zf = c.max_distance_m;
   for (int y = 0; y < c.height; ++y) {
     const std::size_t src_row = static_cast<std::size_t>(c.height - 1 - y) * c.width, dst_row = static_cast<std::size_t>(y) * c.width;
-    std::copy_n(&rgb[3 * src_row], 3 * c.width, &f.rgb[3 * dst_row]);
     for (int x = 0; x < c.width; ++x) {
       const std::size_t s = src_row + x, t = dst_row + x;
       const double d = depth[s];
       const int id = seg[3 * s] + 256 * seg[3 * s + 1] + 65536 * seg[3 * s + 2] - 1;
       const int geom = id >= 0 && id < static_cast<int>(gl_->seg_geom.size()) ? gl_->seg_geom[id] : -1;
-      const std::int64_t object = geom >= 0 ? world_.ObjectOfRenderGeom(geom) : -1;
+      std::int64_t object = geom >= 0 ? world_.ObjectOfRenderGeom(geom) : -1;
+      // The skybox has a depth of its own: sky pixels get none.
+      const double z = (object < 0 || d >= 1.0) ? 0.0 : zn * zf / (zf - d * (zf - zn));
+      if (object == kTileObject) {
+        const Eigen::Vector3d ray((x + 0.5 - k.cx) / k.fx, (y + 0.5 - k.cy) / k.fy, 1.0);
+        object = world_.ObjectAtRenderGeom(geom, T_world_cam * (z * ray));
+      }
       f.instance[t] = object >= 0 ? static_cast<std::uint32_t>(object) : kSkyId;
       f.geom[t] = object >= 0 ? geom : -1;
-      // The skybox has a depth of its own: sky pixels get none.
-      f.depth_m[t] = (object < 0 || d >= 1.0) ? 0.0f : static_cast<float>(zn * zf / (zf - d * (zf - zn)));
+      f.depth_m[t] = static_cast<float>(z);
     }
   }
   return f;

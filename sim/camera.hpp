@@ -22,6 +22,9 @@ struct CameraConfig {
   double sensor_width_mm = 14.1;      // Alvium 1800 U-2040c
   double near_m = 0.05;
   double max_distance_m = 80;         // far plane and culling distance
+  // Level of detail: a geom is drawn coarse where the coarse mesh's chord error projects to at
+  // most this many pixels (at the near side of its bounding sphere), fine otherwise.
+  double lod_pixel_error = 3.0;
   // Imaging: digital numbers = gain x exposure x rendered + shot noise + read noise, clipped.
   double exposure = 1.0;              // relative exposure (low light: < 1)
   double gain = 1.0;
@@ -43,10 +46,11 @@ constexpr std::uint32_t kSkyId = 0xFFFFFFFEu;  // instance id of pixels that see
 struct CameraFrame {
   int width = 0, height = 0;
   std::vector<std::uint8_t> rgb;        // row-major, top row first, 3 channels
+  // Truth (empty when rendered without it):
   std::vector<float> depth_m;           // Truth: z along the optical axis (0 for sky)
   std::vector<std::uint32_t> instance;  // Truth: instance id (0 terrain, kSkyId sky)
   std::vector<std::int32_t> geom;       // Truth: render-model geom id (-1 sky)
-  int geoms_drawn = 0, geoms_culled = 0;
+  int geoms_drawn = 0, geoms_culled = 0, geoms_coarse = 0;  // coarse: drawn at the coarse level
 };
 
 class CameraRenderer {
@@ -58,13 +62,16 @@ class CameraRenderer {
   CameraRenderer(const CameraRenderer&) = delete;
   CameraRenderer& operator=(const CameraRenderer&) = delete;
 
-  CameraFrame Render(const Eigen::Isometry3d& T_world_cam, const CameraConfig& config);
+  // truth = false: RGB only (one pass instead of two; depth, instance and geom stay empty).
+  CameraFrame Render(const Eigen::Isometry3d& T_world_cam, const CameraConfig& config, bool truth = true);
 
   // A multispectral (R, G, NIR) image from a rendered frame: R and G as rendered; NIR is each
   // pixel's material NIR reflectance times its shading (rendered luminance over the material's
   // albedo luminance), as a Survey3W-style three-channel image.
   std::vector<std::uint8_t> MultispectralRgn(const CameraFrame& frame) const;
   const std::string& gl_renderer() const { return egl_.renderer(); }
+  // Releases the GL context from the calling thread; the next Render (on any thread) takes it.
+  void Release() const { egl_.Release(); }
 
  private:
   struct Gl;

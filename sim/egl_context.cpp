@@ -61,6 +61,8 @@ EglContext::~EglContext() {
   }
 }
 
+void EglContext::Release() const { eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT); }
+
 void EglContext::MakeCurrent() const {
   if (!eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_))
     throw std::runtime_error("EGL: cannot make the context current (" + Hex(eglGetError()) + ")");

@@ -3,7 +3,7 @@
 #include <chrono>
 #include <stdexcept>
 
-#include "scenes/mjcf.hpp"
+#include "sim/render_model.hpp"
 
 namespace sylva::sim {
 namespace {
@@ -24,21 +24,17 @@ World::World(scenes::Forest forest, const WorldConfig& config)
   stats_.embree_seconds = SecondsSince(t0);
   stats_.triangles = rays_->stats().triangles;
 
-  geom_object_.push_back(0);  // geom 0: terrain
-  geom_material_.push_back(forest_.terrain.material);
-  for (const auto& o : forest_.objects) {
-    geom_object_.insert(geom_object_.end(), o.parts.size(), o.id);
-    for (const auto& p : o.parts) geom_material_.push_back(p.material);
-  }
-
   if (config_.build_render_model) {
     t0 = std::chrono::steady_clock::now();
-    scenes::MjcfOptions opt;
-    opt.extra_worldbody = UavVisualMjcf(config_.uav, config_.payload_pitch_deg);
-    render_model_ = LoadMjcfString(scenes::ForestToMjcf(forest_, opt), "render model",
-                                   {{opt.hfield_file, scenes::TerrainHfield(forest_.terrain)}});
+    RenderMjcf mjcf = BuildRenderMjcf(forest_, UavVisualMjcf(config_.uav, config_.payload_pitch_deg), config_.render);
+    render_model_ = LoadMjcfString(mjcf.xml, "render model", mjcf.files);
+    geom_object_ = std::move(mjcf.geom_object);
+    geom_material_ = std::move(mjcf.geom_material);
+    geom_lod_ = std::move(mjcf.geom_lod);
+    geom_members_ = std::move(mjcf.geom_members);
     stats_.render_model_seconds = SecondsSince(t0);
     stats_.render_geoms = render_model_->ngeom;
+    stats_.render_triangles = mjcf.triangles;
   }
   t0 = std::chrono::steady_clock::now();
   physics_model_ = LoadMjcfString(UavPhysicsMjcf(config_.uav, config_.physics_dt_s), "physics model");
@@ -48,6 +44,17 @@ World::World(scenes::Forest forest, const WorldConfig& config)
 int World::MaterialOfRenderGeom(int geom) const {
   if (geom < 0 || geom >= static_cast<int>(geom_material_.size())) return -1;
   return geom_material_[geom];
+}
+
+std::int64_t World::ObjectAtRenderGeom(int geom, const Eigen::Vector3d& p) const {
+  if (geom < 0 || geom >= static_cast<int>(geom_object_.size())) return -1;
+  if (geom_object_[geom] != kTileObject) return geom_object_[geom];
+  return NearestMember(geom_members_[geom], p);
+}
+
+Lod World::LodOfRenderGeom(int geom) const {
+  if (geom < 0 || geom >= static_cast<int>(geom_lod_.size())) return Lod::kNone;
+  return geom_lod_[geom];
 }
 
 std::int64_t World::ObjectOfRenderGeom(int geom) const {

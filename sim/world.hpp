@@ -8,6 +8,7 @@
 #include "scenes/forest.hpp"
 #include "sim/mujoco_support.hpp"
 #include "sim/ray_caster.hpp"
+#include "sim/render_model.hpp"
 #include "sim/uav.hpp"
 
 namespace sylva::sim {
@@ -18,6 +19,7 @@ struct WorldConfig {
   double physics_dt_s = 0.001;      // 1 kHz physics and ground truth
   double payload_pitch_deg = 30;    // SPEC.md: payload pitched 30 degrees for all flights
   bool build_render_model = true;   // the MuJoCo forest model (needed by cameras)
+  RenderModelConfig render;
 };
 
 struct WorldBuildStats {
@@ -26,6 +28,7 @@ struct WorldBuildStats {
   double physics_model_seconds = 0;
   std::size_t triangles = 0;
   int render_geoms = 0;
+  std::size_t render_triangles = 0;
 };
 
 class World {
@@ -42,10 +45,16 @@ class World {
   const WorldBuildStats& build_stats() const { return stats_; }
 
   double GroundHeight(double x, double y) const { return forest_.terrain.Height(x, y); }
-  // Instance id of a render-model geom (0 = terrain, -1 = not part of the forest).
+  // Instance id of a render-model geom (0 = terrain, -1 = not part of the forest, kTileObject =
+  // a tile of several small objects).
   std::int64_t ObjectOfRenderGeom(int geom) const;
+  // Instance id of the surface point `p` (world frame) seen on a render-model geom: the geom's
+  // object, or for a tile the object nearest p (-1 = not part of the forest).
+  std::int64_t ObjectAtRenderGeom(int geom, const Eigen::Vector3d& p) const;
   // Material index of a render-model geom (-1 = not part of the forest).
   int MaterialOfRenderGeom(int geom) const;
+  // Level of detail of a render-model geom (kNone: drawn at every distance).
+  Lod LodOfRenderGeom(int geom) const;
 
  private:
   scenes::Forest forest_;
@@ -55,6 +64,8 @@ class World {
   MjModelPtr physics_model_;
   std::vector<std::uint32_t> geom_object_;  // render geom id -> instance id
   std::vector<std::uint16_t> geom_material_;  // render geom id -> material index
+  std::vector<Lod> geom_lod_;                 // render geom id -> level of detail
+  std::vector<std::vector<TileMember>> geom_members_;  // render geom id -> a tile's parts
   WorldBuildStats stats_;
 };
 

@@ -143,5 +143,22 @@ TEST(Export, IsBitIdenticalWhateverTheThreadCount) {
   fs::remove_all(b);
 }
 
+TEST(Export, CameraImagesAreBitIdenticalWhateverTheRendererCount) {
+  const fs::path a = fs::temp_directory_path() / "sylva_export_cam_a", b = fs::temp_directory_path() / "sylva_export_cam_b";
+  Scenario s = Small();
+  s.duration_s = 0.2;
+  s.sensors.cameras.enabled = true;
+  ExportDataset(s, a.string(), nullptr, 1);
+  ExportDataset(s, b.string(), nullptr, 2);  // two EGL contexts rendering at once
+  for (const char* f : {"image_2/000001.png", "image_3/000002.png", "image_2_depth/000002.bin", "image_2_instances/000000.bin",
+                        "nir/000003.png", "times_cam.txt", "times_nir.txt"}) {
+    const std::string one = Slurp(a / f);
+    EXPECT_FALSE(one.empty()) << f;
+    EXPECT_EQ(one, Slurp(b / f)) << f;
+  }
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
 }  // namespace
 }  // namespace sylva::eval

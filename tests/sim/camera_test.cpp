@@ -23,11 +23,16 @@ class CameraTest : public ::testing::Test {
     wall_ = testing::AddObject(&forest_, scenes::SemanticClass::kOther, "wall",
                                scenes::SegmentPart(scenes::Shape::kCylinder, {10, 0, 2}, {10.5, 0, 2}, 5, 0));
     behind_ = testing::AddEllipsoid(&forest_, {-10, 0, 2}, {1, 1, 1});
+    // Two rocks side by side in front of the wall, in one 10 m tile: merged into one geom.
+    rock_left_ = testing::AddObject(&forest_, scenes::SemanticClass::kRock, "rock",
+                                    scenes::EllipsoidPart({6, 2.6, 1.0}, {0.4, 0.4, 0.4}, 0, 0));
+    rock_right_ = testing::AddObject(&forest_, scenes::SemanticClass::kRock, "rock",
+                                     scenes::EllipsoidPart({6, 1.4, 1.0}, {0.4, 0.4, 0.4}, 0, 0));
     world_ = std::make_unique<World>(forest_, WorldConfig{});
     renderer_ = std::make_unique<CameraRenderer>(*world_);
   }
   scenes::Forest forest_;
-  std::uint32_t wall_ = 0, behind_ = 0;
+  std::uint32_t wall_ = 0, behind_ = 0, rock_left_ = 0, rock_right_ = 0;
   std::unique_ptr<World> world_;
   std::unique_ptr<CameraRenderer> renderer_;
 };
@@ -105,11 +110,36 @@ TEST(CameraImaging, NoiseAndExposureFollowTheModel) {
   EXPECT_EQ(again, same);  // reproducible per (seed, camera, frame)
 }
 
+TEST_F(CameraTest, SmallObjectsMergedIntoATileKeepTheirOwnInstances) {
+  const CameraFrame f = renderer_->Render(LookingEast(), CameraConfig{});
+  const msgs::CameraIntrinsics k = Intrinsics(CameraConfig{});
+  // The rocks' near faces at 5.6 m depth, 2.6 m and 1.4 m to the left, 1 m below the camera.
+  const auto pixel = [&](double y_world) {
+    const int u = static_cast<int>(k.cx + k.fx * (-y_world) / 5.6), v = static_cast<int>(k.cy + k.fy * 1.0 / 5.6);
+    return static_cast<std::size_t>(v) * f.width + u;
+  };
+  EXPECT_EQ(f.instance[pixel(2.6)], rock_left_);
+  EXPECT_EQ(f.instance[pixel(1.4)], rock_right_);
+  EXPECT_EQ(world_->ObjectOfRenderGeom(f.geom[pixel(2.6)]), kTileObject);
+  EXPECT_EQ(f.geom[pixel(2.6)], f.geom[pixel(1.4)]);  // one geom, two instances
+  EXPECT_NEAR(f.depth_m[pixel(2.6)], 5.6, 0.05);
+  // The gap between them shows the wall.
+  EXPECT_EQ(f.instance[pixel(2.0)], wall_);
+}
+
+TEST_F(CameraTest, RightStereoImageNeedsNoTruthPass) {
+  const CameraFrame f = renderer_->Render(LookingEast(), CameraConfig{}, false);
+  EXPECT_EQ(f.rgb.size(), 640u * 480 * 3);
+  EXPECT_TRUE(f.depth_m.empty());
+  EXPECT_TRUE(f.instance.empty());
+  EXPECT_EQ(f.rgb, renderer_->Render(LookingEast(), CameraConfig{}).rgb);  // the same picture
+}
+
 TEST_F(CameraTest, CullsWhatIsOutOfViewOrFar) {
   CameraConfig c;
   const CameraFrame f = renderer_->Render(LookingEast(), c);
   EXPECT_GE(f.geoms_culled, 1);  // the ellipsoid behind the camera
-  c.max_distance_m = 4;          // the wall's bounding sphere starts 5.2 m away
+  c.max_distance_m = 2.5;  // the wall mesh's bounding sphere (MuJoCo's, around its box) starts 3.2 m away
   const CameraFrame near = renderer_->Render(LookingEast(), c);
   EXPECT_NE(near.instance[240 * 640 + 320], wall_);
   EXPECT_GT(near.geoms_culled, f.geoms_culled);

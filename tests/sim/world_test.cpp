@@ -7,6 +7,7 @@
 #include "scenes/generator.hpp"
 #include "scenes/mjcf.hpp"
 #include "scenes/rng.hpp"
+#include "sim/render_model.hpp"
 
 namespace sylva::sim {
 namespace {
@@ -23,13 +24,22 @@ TEST(World, BuildsEmbreeRenderAndPhysicsModelsFromOneForest) {
   ASSERT_NE(w.physics_model(), nullptr);
   const int uav_body = mj_name2id(w.render_model(), mjOBJ_BODY, "uav");
   ASSERT_GE(uav_body, 0);
-  // Render model: terrain + one geom per part + the UAV's visual geoms (group 3).
+  // Render model: terrain + the forest's meshes (render_model_test checks how they are made) +
+  // the UAV's visual geoms (group 3).
+  const RenderMjcf mjcf = BuildRenderMjcf(f, "");
   int forest_geoms = 0;
   for (int g = 0; g < w.render_model()->ngeom; ++g) forest_geoms += w.render_model()->geom_group[g] != 3;
-  EXPECT_EQ(forest_geoms, static_cast<int>(parts) + 1);
+  EXPECT_EQ(forest_geoms, static_cast<int>(mjcf.geom_object.size()));
+  EXPECT_EQ(w.build_stats().render_triangles, mjcf.triangles);
   EXPECT_EQ(w.ObjectOfRenderGeom(0), 0);
-  EXPECT_EQ(w.ObjectOfRenderGeom(1), f.objects.front().id);
-  EXPECT_EQ(w.ObjectOfRenderGeom(static_cast<int>(parts)), f.objects.back().id);
+  EXPECT_EQ(w.LodOfRenderGeom(0), Lod::kNone);
+  EXPECT_EQ(w.ObjectOfRenderGeom(1), f.objects.front().id);  // a trunk, fine and coarse
+  EXPECT_EQ(w.LodOfRenderGeom(1), Lod::kFine);
+  EXPECT_EQ(w.ObjectOfRenderGeom(2), f.objects.front().id);
+  EXPECT_EQ(w.LodOfRenderGeom(2), Lod::kCoarse);
+  EXPECT_EQ(w.ObjectOfRenderGeom(forest_geoms), -1);  // the UAV is not part of the forest
+  // Far fewer geoms than parts: that is what makes the camera fast.
+  EXPECT_LT(forest_geoms, static_cast<int>(parts) / 2);
   // Physics model: the UAV alone, whatever the forest size.
   EXPECT_EQ(w.physics_model()->ngeom, 1);
   EXPECT_EQ(w.physics_model()->nbody, 2);
@@ -58,8 +68,13 @@ TEST(World, TheWrittenMjcfLoadsInMujoco) {
 // angle (capped at 1/0.2), plus 5 mm for float vertices and the hfield's own triangulation.
 // Rays that graze a silhouette may hit in one and miss in the other: at most 3 % may disagree.
 TEST(World, EmbreeAndMjRayAgreeOnRandomRays) {
-  const World w(SmallForest(), WorldConfig{});
-  const mjModel* m = w.render_model();
+  const scenes::Forest f = SmallForest();
+  const World w(f, WorldConfig{});
+  // MuJoCo's model of the analytic primitives (what `sylva scene` writes): geom g >= 1 is part g - 1.
+  MjModelPtr model = LoadMjcfString(scenes::ForestToMjcf(f), "primitives", {{"terrain.hfield", scenes::TerrainHfield(f.terrain)}});
+  const mjModel* m = model.get();
+  std::vector<std::int64_t> geom_object{0};
+  for (const auto& o : f.objects) geom_object.insert(geom_object.end(), o.parts.size(), o.id);
   MjDataPtr d(mj_makeData(m));
   mj_forward(m, d.get());
   const mjtByte groups[mjNGROUP] = {1, 1, 1, 0, 0, 0};  // the forest, not the UAV (group 3)
@@ -83,7 +98,7 @@ TEST(World, EmbreeAndMjRayAgreeOnRandomRays) {
     if (e.hit && md >= 0) {
       ++hits;
       const double cos_inc = std::max(std::abs(e.normal.dot(dir)), 0.2);
-      if (std::abs(e.distance - md) <= 0.03 / cos_inc + 0.005 && w.ObjectOfRenderGeom(geom) == e.object_id) ++agree;
+      if (std::abs(e.distance - md) <= 0.03 / cos_inc + 0.005 && geom >= 0 && geom_object.at(geom) == e.object_id) ++agree;
     }
   }
   EXPECT_GE(agree, 0.97 * n) << "hits in both: " << hits;
