@@ -87,6 +87,25 @@ std::string CalibYaml(const Scenario& s) {
                    "  gyroscope_noise_density: {}\n  gyroscope_random_walk: {}\n",
                    s.sensors.imu.rate_hz, s.sensors.imu.accel.noise_density, s.sensors.imu.accel.random_walk,
                    s.sensors.imu.gyro.noise_density, s.sensors.imu.gyro.random_walk);
+  if (s.sensors.cameras.enabled) {
+    // Intrinsics in pixels; distortion is OpenCV's radial-tangential [k1, k2, p1, p2, k3].
+    const CamerasConfig& c = s.sensors.cameras;
+    const CameraMounts m = PayloadCameraMounts(c);
+    y += "cameras:\n";
+    const auto camera = [&](const char* name, const sim::CameraConfig& config, const Eigen::Isometry3d& T, double rate_hz,
+                            const char* folder) {
+      const msgs::CameraIntrinsics k = sim::Intrinsics(config);
+      y += fmt::format("  {}:\n    folder: {}\n    rate_hz: {}\n    T_body_camera: [{}, 0, 0, 0, 1]\n", name, folder, rate_hz,
+                       Matrix34(T));
+      y += fmt::format("    resolution: [{}, {}]\n    intrinsics: [{}, {}, {}, {}]  # fx fy cx cy\n", k.width, k.height, k.fx,
+                       k.fy, k.cx, k.cy);
+      y += fmt::format("    distortion: [{}, {}, {}, {}, {}]\n", k.distortion[0], k.distortion[1], k.distortion[2],
+                       k.distortion[3], k.distortion[4]);
+    };
+    camera("left", c.stereo, m.left, c.stereo_rate_hz, "image_2");
+    camera("right", c.stereo, m.right, c.stereo_rate_hz, "image_3");
+    camera("multispectral", c.multispectral, m.multispectral, c.multispectral_rate_hz, "nir");
+  }
   return y;
 }
 
@@ -125,12 +144,11 @@ Eigen::Isometry3d Pose(const sim::BodyState& s) {
 // chunks by `threads` renderers (one EGL context each) and written in order; every frame's noise
 // has its own seed, so the files do not depend on the thread count.
 long ExportCameras(const Scenario& s, const sim::World& world, const sim::Trajectory& truth, const fs::path& dir,
-                   sim::DeviceClock* jetson, std::FILE* log_out, int threads) {
+                   const std::vector<sim::AgentSet>& agents, sim::DeviceClock* jetson, std::FILE* log_out, int threads) {
   const CamerasConfig& c = s.sensors.cameras;
   for (const char* sub : {"image_2", "image_3", "image_2_depth", "image_2_instances", "nir"}) fs::create_directories(dir / sub);
   const double duration = msgs::NsToSeconds(truth.back().t_ns - truth.front().t_ns);
-  const Eigen::Isometry3d left = CameraMount({0.1, 0.5 * c.baseline_m, -0.05}), right = CameraMount({0.1, -0.5 * c.baseline_m, -0.05});
-  const Eigen::Isometry3d ms = CameraMount({0.1, 0, -0.1});
+  const CameraMounts mounts = PayloadCameraMounts(c);
 
   // One job per image: the left and right of a stereo pair are separate jobs.
   enum class Kind { kLeft, kRight, kMultispectral };
@@ -162,8 +180,9 @@ long ExportCameras(const Scenario& s, const sim::World& world, const sim::Trajec
     const std::string camera = stereo ? "stereo" : "multispectral";
     sim::CameraConfig config = stereo ? c.stereo : c.multispectral;
     config.exposure = sim::CameraExposure(s.perturb, camera, job.t, config.exposure);
-    const Eigen::Isometry3d mount = job.kind == Kind::kLeft ? left : job.kind == Kind::kRight ? right : ms;
-    sim::CameraFrame f = renderer->Render(T_world_body * mount, config, job.kind != Kind::kRight);
+    const Eigen::Isometry3d& mount =
+        job.kind == Kind::kLeft ? mounts.left : job.kind == Kind::kRight ? mounts.right : mounts.multispectral;
+    sim::CameraFrame f = renderer->Render(T_world_body * mount, config, job.kind != Kind::kRight, &agents, job.t);
     if (job.kind == Kind::kMultispectral) f.rgb = renderer->MultispectralRgn(f);
     sim::ApplyImaging(config, s.seed, job.kind == Kind::kLeft ? "left" : job.kind == Kind::kRight ? "right" : "multispectral",
                       job.index, &f.rgb);
@@ -318,7 +337,7 @@ ExportSummary ExportDataset(const Scenario& s, const std::string& out_dir, std::
   Write(dir / "pps.csv", pps);
   sum.gnss_fixes = static_cast<long>(gnss.fixes.size());
   sum.perturbations = stats;
-  if (s.sensors.cameras.enabled) sum.camera_frames = ExportCameras(s, world, truth, dir, &jetson, log_out, threads);
+  if (s.sensors.cameras.enabled) sum.camera_frames = ExportCameras(s, world, truth, dir, agents, &jetson, log_out, threads);
   sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return sum;
 }

@@ -179,6 +179,7 @@ void VisitSensors(V& v, SensorsConfig& s) {
         y("near_m", cam->near_m);
         y("max_distance_m", cam->max_distance_m);
         y("lod_pixel_error", cam->lod_pixel_error);
+        y("distortion", cam->distortion);
         y("exposure", cam->exposure);
         y("gain", cam->gain);
         y("shot_noise", cam->shot_noise);
@@ -321,6 +322,11 @@ Eigen::Isometry3d CameraMount(const Eigen::Vector3d& position_m) {
   T.linear().col(2) = Eigen::Vector3d(1, 0, 0);   // optical axis: body x
   T.translation() = position_m;
   return T;
+}
+
+CameraMounts PayloadCameraMounts(const CamerasConfig& c) {
+  return {CameraMount({0.1, 0.5 * c.baseline_m, -0.05}), CameraMount({0.1, -0.5 * c.baseline_m, -0.05}),
+          CameraMount({0.1, 0, -0.1})};
 }
 
 Eigen::Isometry3d LidarMount(const SensorsConfig& s) {

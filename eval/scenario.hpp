@@ -33,7 +33,7 @@ struct PayloadConfig {
 
 // Stereo pair (Alvium 1800 U-2040c, 8.5 mm) and multispectral (Survey3W R-G-NIR) cameras.
 struct CamerasConfig {
-  bool enabled = false;            // rendering costs ~0.2-0.5 s a frame on this CPU: opt in
+  bool enabled = false;            // rendering costs ~70 ms a frame on one core of this CPU: opt in
   sim::CameraConfig stereo;
   double stereo_rate_hz = 10;
   double baseline_m = 0.25;
@@ -44,6 +44,13 @@ struct CamerasConfig {
 // Camera frame (OpenCV: x right, y down, z forward) at `position_m` in the body frame, looking
 // along body x.
 Eigen::Isometry3d CameraMount(const Eigen::Vector3d& position_m);
+
+// T_body_camera of the payload's cameras: the stereo pair 10 cm ahead of the IMU, the baseline
+// apart across body y, 5 cm below; the multispectral camera between them, 10 cm below.
+struct CameraMounts {
+  Eigen::Isometry3d left, right, multispectral;
+};
+CameraMounts PayloadCameraMounts(const CamerasConfig& cameras);
 
 // The simulated payload's sensors.
 struct SensorsConfig {

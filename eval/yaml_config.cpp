@@ -216,6 +216,13 @@ void YamlIn::operator()(const char* key, std::array<double, 4>& v) {
   v = {x[0], x[1], x[2], x[3]};
 }
 
+void YamlIn::operator()(const char* key, std::array<double, 5>& v) {
+  const YAML::Node n = Take(key);
+  if (!n) return;
+  const auto x = Numbers(key, n, 5, 5);
+  v = {x[0], x[1], x[2], x[3], x[4]};
+}
+
 void YamlIn::operator()(const char* key, std::vector<Eigen::Vector3d>& v) {
   const YAML::Node n = Take(key);
   if (!n) return;
@@ -294,6 +301,11 @@ void YamlOut::Emit(const std::array<double, 2>& v) {
   *e_ << YAML::EndSeq;
 }
 void YamlOut::Emit(const std::array<double, 4>& v) {
+  *e_ << YAML::Flow << YAML::BeginSeq;
+  for (double x : v) Emit(x);
+  *e_ << YAML::EndSeq;
+}
+void YamlOut::Emit(const std::array<double, 5>& v) {
   *e_ << YAML::Flow << YAML::BeginSeq;
   for (double x : v) Emit(x);
   *e_ << YAML::EndSeq;

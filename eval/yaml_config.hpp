@@ -55,6 +55,7 @@ class YamlIn {
   void operator()(const char* key, Eigen::Vector3d& v);
   void operator()(const char* key, std::array<double, 2>& v);
   void operator()(const char* key, std::array<double, 4>& v);
+  void operator()(const char* key, std::array<double, 5>& v);
   void operator()(const char* key, std::vector<Eigen::Vector3d>& v);
   void operator()(const char* key, std::vector<double>& v);
   void operator()(const char* key, std::vector<std::string>& v);
@@ -134,6 +135,7 @@ class YamlOut {
   void Emit(const Eigen::Vector3d& v);
   void Emit(const std::array<double, 2>& v);
   void Emit(const std::array<double, 4>& v);
+  void Emit(const std::array<double, 5>& v);
   void Emit(const std::vector<Eigen::Vector3d>& v);
   void Emit(const std::vector<double>& v);
   void Emit(const std::vector<std::string>& v);

@@ -36,6 +36,11 @@ class AgentSet {
                                     msgs::TimeNs t_ns) const;
   int size() const { return static_cast<int>(start_.size()); }
   double reflectivity() const { return 0.5; }  // clothing / fur at 903 nm
+  // Clothing / fur as the cameras see it: diffuse albedo (linear RGB) and NIR reflectance.
+  static constexpr float kRgb[3] = {0.45f, 0.32f, 0.25f};
+  static constexpr double kNir = 0.45;
+  double radius() const { return radius_; }
+  double height() const { return height_; }
 
  private:
   const scenes::Terrain& terrain_;

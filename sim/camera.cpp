@@ -11,6 +11,15 @@
 
 namespace sylva::sim {
 
+// Where each pixel of a distorted image comes from in the pinhole image rendered for it.
+struct CameraRenderer::Remap {
+  int width = 0, height = 0;
+  double fx = 0;
+  std::array<double, 5> distortion{};
+  double render_fx = 0;    // the pinhole's focal length (shorter: a wider view)
+  std::vector<float> src;  // per output pixel: x, y in the pinhole image (pixel units, centres at .5)
+};
+
 struct CameraRenderer::Gl {
   MjDataPtr data;
   mjvScene scene;
@@ -18,6 +27,8 @@ struct CameraRenderer::Gl {
   mjvOption option;
   std::vector<int> seg_geom;  // scene segid -> model geom id (-1: decor)
   std::vector<mjvGeom> sorted;
+  Remap remap;
+  std::vector<std::uint32_t> seg_agent;  // scene segid - seg_geom.size() -> agent instance id
 };
 
 std::string CameraConfig::Validate() const {
@@ -25,6 +36,9 @@ std::string CameraConfig::Validate() const {
     return "width: image must be 16..1280 x 16..960 (the offscreen buffer)";
   if (!(focal_mm > 0 && sensor_width_mm > 0)) return "focal_mm: focal length and sensor width must be > 0";
   if (!(near_m > 0 && max_distance_m > near_m)) return "max_distance_m: must exceed near_m > 0";
+  for (double d : distortion) {
+    if (!(std::abs(d) <= 1)) return "distortion: coefficients must be in [-1, 1]";
+  }
   if (!(lod_pixel_error >= 0)) return "lod_pixel_error: must be >= 0";
   if (!(exposure > 0 && exposure <= 10)) return "exposure: must be in (0, 10]";
   if (!(gain > 0 && gain <= 64)) return "gain: must be in (0, 64]";
@@ -52,7 +66,52 @@ msgs::CameraIntrinsics Intrinsics(const CameraConfig& c) {
   k.fx = k.fy = c.focal_mm / c.sensor_width_mm * c.width;
   k.cx = 0.5 * c.width;
   k.cy = 0.5 * c.height;
+  k.distortion = c.distortion;
   return k;
+}
+
+Eigen::Vector2d Distort(const std::array<double, 5>& d, const Eigen::Vector2d& u) {
+  const double x = u.x(), y = u.y(), r2 = x * x + y * y;
+  const double radial = 1 + r2 * (d[0] + r2 * (d[1] + r2 * d[4]));
+  return {x * radial + 2 * d[2] * x * y + d[3] * (r2 + 2 * x * x), y * radial + d[2] * (r2 + 2 * y * y) + 2 * d[3] * x * y};
+}
+
+Eigen::Vector2d Undistort(const std::array<double, 5>& d, const Eigen::Vector2d& distorted) {
+  Eigen::Vector2d u = distorted;
+  for (int i = 0; i < 20; ++i) {
+    const double x = u.x(), y = u.y(), r2 = x * x + y * y;
+    const double radial = 1 + r2 * (d[0] + r2 * (d[1] + r2 * d[4]));
+    const Eigen::Vector2d tangential(2 * d[2] * x * y + d[3] * (r2 + 2 * x * x), d[2] * (r2 + 2 * y * y) + 2 * d[3] * x * y);
+    u = (distorted - tangential) / radial;
+  }
+  return u;
+}
+
+void CameraRenderer::PrepareRemap(const CameraConfig& c, Remap* map) {
+  const msgs::CameraIntrinsics k = Intrinsics(c);
+  if (map->width == c.width && map->height == c.height && map->fx == k.fx && map->distortion == c.distortion) return;
+  map->width = c.width;
+  map->height = c.height;
+  map->fx = k.fx;
+  map->distortion = c.distortion;
+  // Normalised undistorted coordinates of every output pixel; the widest along the border sets
+  // the pinhole's focal length (with two pixels to spare for the bilinear footprint).
+  const std::size_t n = static_cast<std::size_t>(c.width) * c.height;
+  std::vector<Eigen::Vector2d> rays(n);
+  double scale = 1;
+  for (int y = 0; y < c.height; ++y) {
+    for (int x = 0; x < c.width; ++x) {
+      const Eigen::Vector2d u = Undistort(c.distortion, {(x + 0.5 - k.cx) / k.fx, (y + 0.5 - k.cy) / k.fy});
+      rays[static_cast<std::size_t>(y) * c.width + x] = u;
+      scale = std::max({scale, std::abs(u.x()) * k.fx / (k.cx - 2), std::abs(u.y()) * k.fy / (k.cy - 2)});
+    }
+  }
+  map->render_fx = k.fx / scale;
+  map->src.resize(2 * n);
+  for (std::size_t i = 0; i < n; ++i) {
+    map->src[2 * i] = static_cast<float>(k.cx + map->render_fx * rays[i].x());
+    map->src[2 * i + 1] = static_cast<float>(k.cy + map->render_fx * rays[i].y());
+  }
 }
 
 CameraRenderer::CameraRenderer(const World& world) : world_(world), gl_(std::make_unique<Gl>()) {
@@ -62,7 +121,7 @@ CameraRenderer::CameraRenderer(const World& world) : world_(world), gl_(std::mak
   gl_->data.reset(mj_makeData(m));
   mj_forward(m, gl_->data.get());
   mjv_defaultScene(&gl_->scene);
-  mjv_makeScene(m, &gl_->scene, m->ngeom + 100);
+  mjv_makeScene(m, &gl_->scene, m->ngeom + 100 + kMaxDrawnAgents);
   mjr_defaultContext(&gl_->context);
   mjr_makeContext(m, &gl_->context, mjFONTSCALE_100);
   mjr_setBuffer(mjFB_OFFSCREEN, &gl_->context);
@@ -82,7 +141,8 @@ CameraRenderer::~CameraRenderer() {
   mjv_freeScene(&gl_->scene);
 }
 
-CameraFrame CameraRenderer::Render(const Eigen::Isometry3d& T_world_cam, const CameraConfig& c, bool truth) {
+CameraFrame CameraRenderer::Render(const Eigen::Isometry3d& T_world_cam, const CameraConfig& c, bool truth,
+                                   const std::vector<AgentSet>* agents, msgs::TimeNs t_ns) {
   if (std::string e = c.Validate(); !e.empty()) throw std::invalid_argument("camera." + e);
   egl_.MakeCurrent();
   const mjModel* m = world_.render_model();
@@ -94,7 +154,10 @@ CameraFrame CameraRenderer::Render(const Eigen::Isometry3d& T_world_cam, const C
   // Cull: keep the terrain, and geoms whose bounding sphere is within the far distance and
   // inside the view cone (half angle: the image diagonal's, plus the sphere's own angle); of the
   // two levels of detail of a surface keep the one its distance calls for.
-  const msgs::CameraIntrinsics k = Intrinsics(c);
+  const bool distorted = std::any_of(c.distortion.begin(), c.distortion.end(), [](double d) { return d != 0; });
+  if (distorted) PrepareRemap(c, &gl_->remap);
+  msgs::CameraIntrinsics k = Intrinsics(c);  // of the pinhole image rendered
+  if (distorted) k.fx = k.fy = gl_->remap.render_fx;
   const Eigen::Vector3d eye = T_world_cam.translation(), axis = T_world_cam.linear().col(2);
   const double half_diag = std::atan(std::hypot(0.5 * c.width, 0.5 * c.height) / k.fx);
   const double coarse_from_m = world_.config().render.coarse.max_error_m * k.fx / std::max(c.lod_pixel_error, 1e-9);
@@ -130,6 +193,23 @@ CameraFrame CameraRenderer::Render(const Eigen::Isometry3d& T_world_cam, const C
   std::sort(order.begin(), order.end());
   gl_->sorted.assign(scn.geoms, scn.geoms + kept);
   for (int i = 0; i < kept; ++i) scn.geoms[i] = gl_->sorted[order[i].second];
+  // Dynamic agents: upright capsules, with segment ids of their own past the model's.
+  gl_->seg_agent.clear();
+  const float agent_rgba[4] = {AgentSet::kRgb[0], AgentSet::kRgb[1], AgentSet::kRgb[2], 1.0f};
+  for (const AgentSet& set : agents ? *agents : std::vector<AgentSet>{}) {
+    if (!set.Present(t_ns)) continue;
+    for (int a = 0; a < set.size() && kept < scn.maxgeom && static_cast<int>(gl_->seg_agent.size()) < kMaxDrawnAgents; ++a) {
+      const Eigen::Vector3d foot = set.Position(a, t_ns);
+      const mjtNum size[3] = {set.radius(), 0.5 * set.height() - set.radius(), 0};
+      const mjtNum pos[3] = {foot.x(), foot.y(), foot.z() + 0.5 * set.height()};
+      const mjtNum mat[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+      mjvGeom& g = scn.geoms[kept++];
+      mjv_initGeom(&g, mjGEOM_CAPSULE, size, pos, mat, agent_rgba);
+      g.category = mjCAT_DECOR;
+      g.segid = static_cast<int>(gl_->seg_geom.size() + gl_->seg_agent.size());
+      gl_->seg_agent.push_back(kAgentIdBase + static_cast<std::uint32_t>(a));
+    }
+  }
   CameraFrame f;
   f.geoms_drawn = kept;
   f.geoms_culled = scn.ngeom - kept;
@@ -185,7 +265,14 @@ CameraFrame CameraRenderer::Render(const Eigen::Isometry3d& T_world_cam, const C
       const std::size_t s = src_row + x, t = dst_row + x;
       const double d = depth[s];
       const int id = seg[3 * s] + 256 * seg[3 * s + 1] + 65536 * seg[3 * s + 2] - 1;
-      const int geom = id >= 0 && id < static_cast<int>(gl_->seg_geom.size()) ? gl_->seg_geom[id] : -1;
+      const int n_model = static_cast<int>(gl_->seg_geom.size());
+      if (id >= n_model && id < n_model + static_cast<int>(gl_->seg_agent.size())) {
+        f.instance[t] = gl_->seg_agent[id - n_model];
+        f.geom[t] = kAgentGeom;
+        f.depth_m[t] = static_cast<float>(zn * zf / (zf - d * (zf - zn)));
+        continue;
+      }
+      const int geom = id >= 0 && id < n_model ? gl_->seg_geom[id] : -1;
       std::int64_t object = geom >= 0 ? world_.ObjectOfRenderGeom(geom) : -1;
       // The skybox has a depth of its own: sky pixels get none.
       const double z = (object < 0 || d >= 1.0) ? 0.0 : zn * zf / (zf - d * (zf - zn));
@@ -198,6 +285,43 @@ CameraFrame CameraRenderer::Render(const Eigen::Isometry3d& T_world_cam, const C
       f.depth_m[t] = static_cast<float>(z);
     }
   }
+  return distorted ? Resample(f, gl_->remap) : f;
+}
+
+CameraFrame CameraRenderer::Resample(const CameraFrame& p, const Remap& map) const {
+  CameraFrame f;
+  f.width = p.width;
+  f.height = p.height;
+  f.geoms_drawn = p.geoms_drawn;
+  f.geoms_culled = p.geoms_culled;
+  f.geoms_coarse = p.geoms_coarse;
+  const std::size_t n = static_cast<std::size_t>(f.width) * f.height;
+  const bool truth = !p.depth_m.empty();
+  f.rgb.assign(3 * n, 0);
+  if (truth) {
+    f.depth_m.assign(n, 0.0f);
+    f.instance.assign(n, kSkyId);
+    f.geom.assign(n, -1);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    // Bilinear for the picture; nearest for Truth (ids and depths must not blend).
+    const double x = map.src[2 * i] - 0.5, y = map.src[2 * i + 1] - 0.5;
+    const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
+    if (x0 < 0 || y0 < 0 || x0 + 1 >= p.width || y0 + 1 >= p.height) continue;
+    const double ax = x - x0, ay = y - y0;
+    const std::size_t a = static_cast<std::size_t>(y0) * p.width + x0, b = a + 1, c = a + p.width, d = c + 1;
+    for (int ch = 0; ch < 3; ++ch) {
+      const double v = (1 - ay) * ((1 - ax) * p.rgb[3 * a + ch] + ax * p.rgb[3 * b + ch]) +
+                       ay * ((1 - ax) * p.rgb[3 * c + ch] + ax * p.rgb[3 * d + ch]);
+      f.rgb[3 * i + ch] = static_cast<std::uint8_t>(std::lround(v));
+    }
+    if (truth) {
+      const std::size_t near = (ay < 0.5 ? (ax < 0.5 ? a : b) : (ax < 0.5 ? c : d));
+      f.depth_m[i] = p.depth_m[near];
+      f.instance[i] = p.instance[near];
+      f.geom[i] = p.geom[near];
+    }
+  }
   return f;
 }
 
@@ -208,6 +332,13 @@ std::vector<std::uint8_t> CameraRenderer::MultispectralRgn(const CameraFrame& f)
     const std::uint8_t* px = &f.rgb[3 * i];
     out[3 * i] = px[0];
     out[3 * i + 1] = px[1];
+    if (f.geom[i] == kAgentGeom) {
+      const double seen = (0.2126 * px[0] + 0.7152 * px[1] + 0.0722 * px[2]) / 255.0;
+      const double albedo = 0.2126 * AgentSet::kRgb[0] + 0.7152 * AgentSet::kRgb[1] + 0.0722 * AgentSet::kRgb[2];
+      const double shading = std::clamp(seen / albedo, 0.0, 2.0);
+      out[3 * i + 2] = static_cast<std::uint8_t>(std::clamp(255.0 * AgentSet::kNir * shading, 0.0, 255.0));
+      continue;
+    }
     const int m = world_.MaterialOfRenderGeom(f.geom[i]);
     if (m < 0) {
       out[3 * i + 2] = static_cast<std::uint8_t>(0.5 * (px[0] + px[1]));  // sky: about as bright as in the visible

@@ -5,11 +5,13 @@
 // thousands of them and the CPU renders). Camera frame: OpenCV (x right, y down, z forward).
 
 #include <Eigen/Geometry>
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "sim/agents.hpp"
 #include "sim/egl_context.hpp"
 #include "sim/world.hpp"
 #include "system/msgs/messages.hpp"
@@ -20,6 +22,9 @@ struct CameraConfig {
   int width = 640, height = 480;      // reduced from the Alvium's 5496 x 3672 (SPEC.md)
   double focal_mm = 8.5;              // lens
   double sensor_width_mm = 14.1;      // Alvium 1800 U-2040c
+  // Lens distortion, OpenCV radial-tangential: k1 k2 p1 p2 k3 (all 0: a pinhole). The image is
+  // rendered as a pinhole wide enough to cover the distorted view, then resampled.
+  std::array<double, 5> distortion{};
   double near_m = 0.05;
   double max_distance_m = 80;         // far plane and culling distance
   // Level of detail: a geom is drawn coarse where the coarse mesh's chord error projects to at
@@ -38,10 +43,17 @@ struct CameraConfig {
 void ApplyImaging(const CameraConfig& config, std::uint64_t seed, const std::string& camera, int frame,
                   std::vector<std::uint8_t>* rgb);
 
-// Pinhole intrinsics of a config (square pixels, principal point at the centre).
+// Intrinsics of a config (square pixels, principal point at the centre) with its distortion.
 msgs::CameraIntrinsics Intrinsics(const CameraConfig& config);
 
+// OpenCV's radial-tangential model on normalised image coordinates, and its inverse (fixed-point
+// iteration, as cv::undistortPoints does).
+Eigen::Vector2d Distort(const std::array<double, 5>& d, const Eigen::Vector2d& undistorted);
+Eigen::Vector2d Undistort(const std::array<double, 5>& d, const Eigen::Vector2d& distorted);
+
 constexpr std::uint32_t kSkyId = 0xFFFFFFFEu;  // instance id of pixels that see no geometry
+constexpr std::int32_t kAgentGeom = -2;         // CameraFrame::geom of pixels that see an agent
+constexpr int kMaxDrawnAgents = 256;            // per frame (the scene's spare capacity)
 
 struct CameraFrame {
   int width = 0, height = 0;
@@ -49,7 +61,7 @@ struct CameraFrame {
   // Truth (empty when rendered without it):
   std::vector<float> depth_m;           // Truth: z along the optical axis (0 for sky)
   std::vector<std::uint32_t> instance;  // Truth: instance id (0 terrain, kSkyId sky)
-  std::vector<std::int32_t> geom;       // Truth: render-model geom id (-1 sky)
+  std::vector<std::int32_t> geom;       // Truth: render-model geom id (-1 sky, kAgentGeom an agent)
   int geoms_drawn = 0, geoms_culled = 0, geoms_coarse = 0;  // coarse: drawn at the coarse level
 };
 
@@ -63,11 +75,13 @@ class CameraRenderer {
   CameraRenderer& operator=(const CameraRenderer&) = delete;
 
   // truth = false: RGB only (one pass instead of two; depth, instance and geom stay empty).
-  CameraFrame Render(const Eigen::Isometry3d& T_world_cam, const CameraConfig& config, bool truth = true);
+  // `agents` (may be null): dynamic agents drawn where they are at true time t_ns.
+  CameraFrame Render(const Eigen::Isometry3d& T_world_cam, const CameraConfig& config, bool truth = true,
+                     const std::vector<AgentSet>* agents = nullptr, msgs::TimeNs t_ns = 0);
 
   // A multispectral (R, G, NIR) image from a rendered frame: R and G as rendered; NIR is each
   // pixel's material NIR reflectance times its shading (rendered luminance over the material's
-  // albedo luminance), as a Survey3W-style three-channel image.
+  // albedo luminance), as a Survey3W-style three-channel image. Agents: AgentSet::kNir.
   std::vector<std::uint8_t> MultispectralRgn(const CameraFrame& frame) const;
   const std::string& gl_renderer() const { return egl_.renderer(); }
   // Releases the GL context from the calling thread; the next Render (on any thread) takes it.
@@ -75,6 +89,12 @@ class CameraRenderer {
 
  private:
   struct Gl;
+  struct Remap;
+  // The remap of a distorted camera (kept while the config's intrinsics stay the same): a pinhole
+  // focal length short enough that every distorted pixel's ray falls inside the pinhole image,
+  // and each pixel's source in it.
+  static void PrepareRemap(const CameraConfig& config, Remap* map);
+  CameraFrame Resample(const CameraFrame& pinhole, const Remap& map) const;
   const World& world_;
   EglContext egl_;
   std::unique_ptr<Gl> gl_;

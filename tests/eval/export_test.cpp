@@ -129,6 +129,10 @@ TEST(Export, RendersStereoAndMultispectralImagesWhenAskedTo) {
   EXPECT_EQ(Lines(dir / "times_cam.txt").size(), 4u);
   EXPECT_EQ(Lines(dir / "times_nir.txt").size(), 5u);
   EXPECT_NE(Slurp(dir / "calib.txt").find("P3: "), std::string::npos);
+  const std::string calib = Slurp(dir / "calib.yaml");
+  for (const char* key : {"cameras:", "  left:", "  right:", "  multispectral:", "T_body_camera:", "intrinsics:", "distortion: [0, 0, 0, 0, 0]"}) {
+    EXPECT_NE(calib.find(key), std::string::npos) << key;
+  }
   fs::remove_all(dir);
 }
 

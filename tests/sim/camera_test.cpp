@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+#include <utility>
+
 #include "test_forests.hpp"
 
 namespace sylva::sim {
@@ -133,6 +136,64 @@ TEST_F(CameraTest, RightStereoImageNeedsNoTruthPass) {
   EXPECT_TRUE(f.depth_m.empty());
   EXPECT_TRUE(f.instance.empty());
   EXPECT_EQ(f.rgb, renderer_->Render(LookingEast(), CameraConfig{}).rgb);  // the same picture
+}
+
+TEST(CameraAgents, WalkersAreDrawnInsideTheirWindowWithTheirOwnInstances) {
+  const scenes::Forest forest = testing::FlatForest(60);
+  const World world(forest, WorldConfig{});
+  CameraRenderer renderer(world);
+  const std::vector<AgentSet> agents = {AgentSet(forest, 1, 0.0, 1.0, 2.0, 5)};  // standing still, 1-2 s
+  const msgs::TimeNs inside = msgs::SecondsToNs(1.5), after = msgs::SecondsToNs(2.5);
+  const Eigen::Vector3d foot = agents[0].Position(0, inside);
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();  // 5 m west of the agent, at its mid height, looking east
+  T.linear().col(0) = Eigen::Vector3d(0, -1, 0);
+  T.linear().col(1) = Eigen::Vector3d(0, 0, -1);
+  T.linear().col(2) = Eigen::Vector3d(1, 0, 0);
+  T.translation() = foot + Eigen::Vector3d(-5, 0, 0.85);
+  const CameraFrame seen = renderer.Render(T, CameraConfig{}, true, &agents, inside);
+  const std::size_t centre = 240 * 640 + 320;
+  EXPECT_EQ(seen.instance[centre], kAgentIdBase);
+  EXPECT_EQ(seen.geom[centre], kAgentGeom);
+  EXPECT_NEAR(seen.depth_m[centre], 5 - agents[0].radius(), 0.02);
+  const std::vector<std::uint8_t> rgn = renderer.MultispectralRgn(seen);
+  EXPECT_GT(rgn[3 * centre + 2], 20);  // the agent has an NIR of its own
+  const CameraFrame gone = renderer.Render(T, CameraConfig{}, true, &agents, after);
+  EXPECT_EQ(gone.instance[centre], kSkyId);  // nothing behind it but the sky at eye height
+}
+
+TEST(CameraDistortion, UndistortInvertsDistort) {
+  const std::array<double, 5> d = {-0.28, 0.07, 0.001, -0.0005, 0.0};
+  for (const Eigen::Vector2d& u : {Eigen::Vector2d(0, 0), Eigen::Vector2d(0.5, -0.3), Eigen::Vector2d(-0.8, 0.6)}) {
+    EXPECT_LT((Undistort(d, Distort(d, u)) - u).norm(), 1e-9) << u.transpose();
+  }
+  EXPECT_LT(Distort(d, {0.8, 0}).x(), 0.8);  // barrel: the edges pulled in
+  EXPECT_EQ(Distort({}, {0.3, 0.2}), Eigen::Vector2d(0.3, 0.2));
+}
+
+TEST_F(CameraTest, DistortedImagesFollowTheLensModel) {
+  CameraConfig c;
+  c.distortion = {-0.25, 0.05, 0, 0, 0};  // barrel, as a wide lens
+  const CameraFrame f = renderer_->Render(LookingEast(), c);
+  const msgs::CameraIntrinsics k = Intrinsics(c);
+  EXPECT_EQ(k.distortion, c.distortion);
+  // The optical axis is unmoved: the wall, 10 m ahead.
+  EXPECT_NEAR(f.depth_m[240 * 640 + 320], 10.0, 0.02);
+  EXPECT_EQ(f.instance[240 * 640 + 320], wall_);
+  // Ground pixels near the bottom corners: each sees the ground where the undistorted ray of
+  // that pixel meets z = 0, 2 m below the camera (depth = 2 / y_undistorted).
+  int checked = 0;
+  for (const auto& [x, y] : {std::pair{5, 470}, std::pair{630, 475}, std::pair{60, 440}, std::pair{320, 479}}) {
+    const Eigen::Vector2d u = Undistort(c.distortion, {(x + 0.5 - k.cx) / k.fx, (y + 0.5 - k.cy) / k.fy});
+    const std::size_t i = static_cast<std::size_t>(y) * 640 + x;
+    ASSERT_EQ(f.instance[i], 0u) << x << "," << y;
+    EXPECT_NEAR(f.depth_m[i], 2.0 / u.y(), 0.03 * 2.0 / u.y()) << x << "," << y;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 4);
+  // A pinhole with the same focal length sees less: its corner ray is nearer the axis, so the
+  // ground it sees there is farther than the barrel lens's.
+  const CameraFrame pin = renderer_->Render(LookingEast(), CameraConfig{});
+  EXPECT_GT(pin.depth_m[475 * 640 + 630], 1.1 * f.depth_m[475 * 640 + 630]);
 }
 
 TEST_F(CameraTest, CullsWhatIsOutOfViewOrFar) {
