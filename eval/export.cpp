@@ -144,7 +144,7 @@ Eigen::Isometry3d Pose(const sim::BodyState& s) {
 // chunks by `threads` renderers (one EGL context each) and written in order; every frame's noise
 // has its own seed, so the files do not depend on the thread count.
 long ExportCameras(const Scenario& s, const sim::World& world, const sim::Trajectory& truth, const fs::path& dir,
-                   const std::vector<sim::AgentSet>& agents, sim::DeviceClock* jetson, std::FILE* log_out, int threads) {
+                   sim::DeviceClock* jetson, std::FILE* log_out, int threads) {
   const CamerasConfig& c = s.sensors.cameras;
   for (const char* sub : {"image_2", "image_3", "image_2_depth", "image_2_instances", "nir"}) fs::create_directories(dir / sub);
   const double duration = msgs::NsToSeconds(truth.back().t_ns - truth.front().t_ns);
@@ -172,6 +172,9 @@ long ExportCameras(const Scenario& s, const sim::World& world, const sim::Trajec
   }
 
   threads = std::max(1, std::min<int>(threads, static_cast<int>(jobs.size())));
+  // The same walkers the LiDAR sees, where a dynamic_agents perturbation targets the camera.
+  const std::vector<sim::AgentSet> stereo_agents = sim::MakeAgents(s.perturb, world.forest(), s.seed, "stereo");
+  const std::vector<sim::AgentSet> ms_agents = sim::MakeAgents(s.perturb, world.forest(), s.seed, "multispectral");
   std::vector<std::unique_ptr<sim::CameraRenderer>> renderers(threads);
   std::vector<sim::CameraFrame> frames(4 * threads);
   auto render = [&](const Job& job, sim::CameraRenderer* renderer) {
@@ -182,7 +185,9 @@ long ExportCameras(const Scenario& s, const sim::World& world, const sim::Trajec
     config.exposure = sim::CameraExposure(s.perturb, camera, job.t, config.exposure);
     const Eigen::Isometry3d& mount =
         job.kind == Kind::kLeft ? mounts.left : job.kind == Kind::kRight ? mounts.right : mounts.multispectral;
-    sim::CameraFrame f = renderer->Render(T_world_body * mount, config, job.kind != Kind::kRight, &agents, job.t);
+    sim::CameraFrame f =
+        renderer->Render(T_world_body * mount, config, job.kind != Kind::kRight, stereo ? &stereo_agents : &ms_agents, job.t);
+    sim::OccludeImage(s.perturb, camera, job.t, sim::Intrinsics(config), &f);
     if (job.kind == Kind::kMultispectral) f.rgb = renderer->MultispectralRgn(f);
     sim::ApplyImaging(config, s.seed, job.kind == Kind::kLeft ? "left" : job.kind == Kind::kRight ? "right" : "multispectral",
                       job.index, &f.rgb);
@@ -337,7 +342,7 @@ ExportSummary ExportDataset(const Scenario& s, const std::string& out_dir, std::
   Write(dir / "pps.csv", pps);
   sum.gnss_fixes = static_cast<long>(gnss.fixes.size());
   sum.perturbations = stats;
-  if (s.sensors.cameras.enabled) sum.camera_frames = ExportCameras(s, world, truth, dir, agents, &jetson, log_out, threads);
+  if (s.sensors.cameras.enabled) sum.camera_frames = ExportCameras(s, world, truth, dir, &jetson, log_out, threads);
   sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return sum;
 }

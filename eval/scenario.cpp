@@ -231,6 +231,7 @@ void VisitScenario(V& v, Scenario& s) {
     x("scale", p.scale);
     x("range_noise_pct", p.range_noise_pct);
     x("azimuth_deg", p.azimuth_deg);
+    x("body_m", p.body_m);
     x("ratio", p.ratio);
     x("offset_step_s", p.offset_step_s);
     x("drift_ppm", p.drift_ppm);

@@ -12,10 +12,12 @@ const std::vector<std::string>& AppliesTo(const std::string& type) {
   static const std::vector<std::string> kAll = {"lidar", "imu", "gnss", "stereo", "multispectral"};
   static const std::vector<std::string> kLidar = {"lidar"}, kGnss = {"gnss"}, kCameras = {"stereo", "multispectral"};
   static const std::vector<std::string> kNoiseDropout = {"lidar", "imu", "gnss"};
-  if (type == "occlusion" || type == "outliers") return kLidar;
+  static const std::vector<std::string> kLidarCameras = {"lidar", "stereo", "multispectral"};
+  if (type == "occlusion") return kLidarCameras;
+  if (type == "outliers") return kLidar;
   if (type == "gnss_denial") return kGnss;
   if (type == "low_light" || type == "blur") return kCameras;
-  if (type == "dynamic_agents") return kLidar;
+  if (type == "dynamic_agents") return kLidarCameras;
   if (type == "noise") return kNoiseDropout;
   return kAll;
 }
@@ -61,6 +63,7 @@ std::string Perturbation::Validate() const {
   if (!(speed_mps >= 0 && speed_mps <= 15)) return "speed_mps: must be in [0, 15]";
   if (!(range_noise_pct >= 0 && range_noise_pct <= 100)) return "range_noise_pct: must be in [0, 100]";
   if (!(ratio >= 0 && ratio <= 1)) return "ratio: must be in [0, 1]";
+  if (!(body_m >= 0 && body_m <= 10)) return "body_m: must be in [0, 10] (0: a mask)";
   if (!(std::abs(offset_step_s) <= 3600 && std::abs(drift_ppm) <= 1000)) return "offset_step_s: offset within +-3600 s, drift within +-1000 ppm";
   return {};
 }
@@ -87,13 +90,41 @@ bool GnssDenied(const std::vector<Perturbation>& ps, msgs::TimeNs t) {
   return false;
 }
 
-std::vector<AgentSet> MakeAgents(const std::vector<Perturbation>& ps, const scenes::Forest& forest, std::uint64_t seed) {
+std::vector<AgentSet> MakeAgents(const std::vector<Perturbation>& ps, const scenes::Forest& forest, std::uint64_t seed,
+                                 const std::string& sensor) {
   std::vector<AgentSet> sets;
   for (std::size_t i = 0; i < ps.size(); ++i) {
     const Perturbation& p = ps[i];
-    if (p.type == "dynamic_agents" && p.Targets("lidar")) sets.emplace_back(forest, p.count, p.speed_mps, p.start_s, p.end_s, seed + i);
+    if (p.type == "dynamic_agents" && p.Targets(sensor)) sets.emplace_back(forest, p.count, p.speed_mps, p.start_s, p.end_s, seed + i);
   }
   return sets;
+}
+
+void OccludeImage(const std::vector<Perturbation>& ps, const std::string& camera, msgs::TimeNs t,
+                  const msgs::CameraIntrinsics& k, CameraFrame* f) {
+  for (const auto& p : ps) {
+    if (p.type != "occlusion" || !p.Targets(camera) || !p.Active(t)) continue;
+    // The sector by column: a pixel's azimuth, clockwise from the optical axis (image right).
+    const bool truth = !f->instance.empty();
+    for (int x = 0; x < f->width; ++x) {
+      double a = std::atan2(x + 0.5 - k.cx, k.fx) * 180.0 / M_PI;
+      if (a < 0) a += 360.0;
+      if (!InSector(a, p.azimuth_deg)) continue;
+      for (int y = 0; y < f->height; ++y) {
+        const std::size_t i = static_cast<std::size_t>(y) * f->width + x;
+        // A body this close is far out of focus: a flat dark brown, shaded down the image.
+        const double shade = p.body_m > 0 ? 0.6 + 0.4 * (1.0 - static_cast<double>(y) / f->height) : 0.0;
+        const std::uint8_t rgb[3] = {static_cast<std::uint8_t>(40 * shade), static_cast<std::uint8_t>(30 * shade),
+                                     static_cast<std::uint8_t>(22 * shade)};
+        std::copy(rgb, rgb + 3, &f->rgb[3 * i]);
+        if (truth) {
+          f->instance[i] = kOccluderId;
+          f->depth_m[i] = static_cast<float>(p.body_m);
+          f->geom[i] = -1;
+        }
+      }
+    }
+  }
 }
 
 double CameraExposure(const std::vector<Perturbation>& ps, const std::string& camera, msgs::TimeNs t, double exposure) {
@@ -167,7 +198,17 @@ void PerturbLidar(const std::vector<Perturbation>& ps, const LidarConfig& lidar,
         const double k = std::max(0.0, r + rng.Normal(0, extra)) / std::max(r, 1e-9);
         pt.x = static_cast<float>(pt.x * k), pt.y = static_cast<float>(pt.y * k), pt.z = static_cast<float>(pt.z * k);
       } else if (p.type == "occlusion" && InSector(Azimuth(pt), p.azimuth_deg)) {
-        ++stats->lidar_points_removed;
+        if (p.body_m < lidar.min_range_m) {  // a mask, or a body too close to return from
+          ++stats->lidar_points_removed;
+          continue;
+        }
+        // The beam stops at the body: a return at its distance, weak (bark, cloth, a hand).
+        const double k = p.body_m / std::max(r, 1e-9);
+        pt.x = static_cast<float>(pt.x * k), pt.y = static_cast<float>(pt.y * k), pt.z = static_cast<float>(pt.z * k);
+        pt.intensity = 20;
+        points.push_back(pt);
+        truth.push_back({kOccluderId, scenes::SemanticClass::kOther, static_cast<float>(p.body_m), tr.return_kind});
+        ++stats->lidar_points_occluded;
         continue;
       }
       points.push_back(pt), truth.push_back(tr);

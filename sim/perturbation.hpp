@@ -3,7 +3,10 @@
 // composable: they are applied in order to what the sensor models produce.
 //   noise        scale the sensor's noise sigmas by `scale`; LiDAR also `range_noise_pct`
 //                (additive white range noise, % of range, as in the paper's noise sweep)
-//   occlusion    LiDAR: no returns inside the head-azimuth sector `azimuth_deg` [from, to]
+//   occlusion    inside the head-azimuth sector `azimuth_deg` [from, to] (clockwise from forward):
+//                `body_m` = 0, a mask: LiDAR no returns, cameras black; `body_m` > 0, a body that
+//                close blocks the sensor: LiDAR returns from it (none below the minimum range),
+//                cameras see it dark and unfocused (Truth: instance kOccluderId at that depth)
 //   outliers     LiDAR: spurious points at `ratio` per real point, at random ranges on real beams
 //   dropout      the sensor goes silent (LiDAR scans, IMU samples, GNSS fixes)
 //   clock        the sensor's clock reads `offset_step_s` + `drift_ppm` x (t - start) extra
@@ -11,7 +14,7 @@
 //   low_light    cameras: exposure multiplied by `scale` (< 1 darkens; noise then dominates)
 //   blur         cameras: a box blur of `blur_px` pixels along the image rows (motion blur)
 //   dynamic_agents  `count` people or animals walking at `speed_mps` through the scene, seen by
-//                the LiDAR (class other); not yet drawn by the cameras
+//                the LiDAR and drawn by the cameras (class other)
 // Sensors: lidar, imu, gnss, stereo, multispectral.
 
 #include <array>
@@ -19,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/camera.hpp"
 #include "sim/gnss.hpp"
 #include "sim/imu.hpp"
 #include "sim/lidar.hpp"
@@ -32,6 +36,7 @@ struct Perturbation {
   double scale = 1.0;                     // noise
   double range_noise_pct = 0;             // noise, LiDAR
   std::array<double, 2> azimuth_deg{0, 90};  // occlusion sector, clockwise from forward
+  double body_m = 0;                      // occlusion: distance of the blocking body (0: a mask)
   double ratio = 0;                       // outliers
   double offset_step_s = 0, drift_ppm = 0;  // clock
   int blur_px = 5;                        // blur
@@ -44,9 +49,11 @@ struct Perturbation {
 };
 
 constexpr std::uint32_t kOutlierId = 0xFFFFFFFFu;  // LidarPointTruth::object_id of a spurious point
+constexpr std::uint32_t kOccluderId = 0xFFFFFFFDu; // instance id of an occluding body
 
 struct PerturbationStats {
   long lidar_points_removed = 0, lidar_outliers_added = 0, lidar_scans_dropped = 0;
+  long lidar_points_occluded = 0;  // moved onto an occluding body
   long imu_samples_dropped = 0;
 };
 
@@ -65,8 +72,16 @@ double CameraExposure(const std::vector<Perturbation>& ps, const std::string& ca
 void BlurImage(const std::vector<Perturbation>& ps, const std::string& camera, msgs::TimeNs t_ns, int width, int height,
                std::vector<std::uint8_t>* rgb);
 
-// The walkers of every dynamic_agents perturbation, for the sensors to intersect.
-std::vector<AgentSet> MakeAgents(const std::vector<Perturbation>& ps, const scenes::Forest& forest, std::uint64_t seed);
+// An occlusion on a camera image at true time t: pixels whose ray lies in an active sector get
+// the body (or black for a mask), before the imaging noise. Truth (when the frame has it):
+// instance kOccluderId, depth body_m.
+void OccludeImage(const std::vector<Perturbation>& ps, const std::string& camera, msgs::TimeNs t_ns,
+                  const msgs::CameraIntrinsics& intrinsics, CameraFrame* frame);
+
+// The walkers of every dynamic_agents perturbation that targets `sensor`, for it to intersect or
+// draw (the same walkers for every sensor: each set is seeded by its perturbation's place).
+std::vector<AgentSet> MakeAgents(const std::vector<Perturbation>& ps, const scenes::Forest& forest, std::uint64_t seed,
+                                 const std::string& sensor = "lidar");
 
 // Extra clock error of `sensor` at true time t from clock perturbations (ns).
 msgs::TimeNs ClockPerturbation(const std::vector<Perturbation>& ps, const std::string& sensor, msgs::TimeNs t_ns);

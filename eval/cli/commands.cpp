@@ -41,6 +41,14 @@ int Export(const ExportArgs& a) {
   const ExportSummary r = ExportDataset(s, a.out, a.quiet ? nullptr : stderr, a.threads);
   std::printf("%s: %.1f s of flight -> %d LiDAR scans (%ld points), %ld IMU samples, %ld GNSS fixes in %s (%.1f s)\n",
               s.name.c_str(), r.flight_seconds, r.scans, r.points, r.imu_samples, r.gnss_fixes, a.out.c_str(), r.seconds);
+  if (r.camera_frames > 0) std::printf("cameras: %ld images\n", r.camera_frames);
+  const sim::PerturbationStats& p = r.perturbations;
+  if (!s.perturb.empty()) {
+    std::printf("perturbations: LiDAR %ld points removed, %ld on occluding bodies, %ld outliers added, %ld scans dropped; "
+                "IMU %ld samples dropped\n",
+                p.lidar_points_removed, p.lidar_points_occluded, p.lidar_outliers_added, p.lidar_scans_dropped,
+                p.imu_samples_dropped);
+  }
   return 0;
 }
 

@@ -84,6 +84,41 @@ TEST_F(PerturbationTest, OcclusionMasksItsSectorInItsWindow) {
   }
 }
 
+TEST_F(PerturbationTest, AnOccludingBodyReturnsTheBeamsOfItsSector) {
+  Perturbation p = Window("occlusion", 0.0, 0.25);
+  p.azimuth_deg = {80, 120};
+  p.body_m = 1.5;  // a branch against the sensor's side
+  LidarFrame f = Scan(1);
+  const std::size_t before = f.scan.points.size();
+  const std::vector<msgs::LidarPoint> original = f.scan.points;
+  bool dropped = false;
+  PerturbationStats st;
+  PerturbLidar({p}, config_, 1, 1, &f, &dropped, &st);
+  EXPECT_EQ(f.scan.points.size(), before);  // nothing lost: the beams hit the body instead
+  int on_body = 0;
+  for (std::size_t i = 0; i < f.scan.points.size(); ++i) {
+    const auto& pt = f.scan.points[i];
+    double a = std::atan2(-pt.y, pt.x) * 180 / M_PI;
+    if (a < 0) a += 360;
+    const double r = std::sqrt(pt.x * pt.x + pt.y * pt.y + pt.z * pt.z);
+    if (a >= 80 && a <= 120) {
+      EXPECT_NEAR(r, 1.5, 1e-5);
+      EXPECT_EQ(f.truth[i].object_id, kOccluderId);
+      ++on_body;
+    } else {
+      EXPECT_EQ(pt.x, original[i].x);  // outside the sector: untouched
+      EXPECT_NE(f.truth[i].object_id, kOccluderId);
+    }
+  }
+  EXPECT_EQ(st.lidar_points_occluded, on_body);
+  EXPECT_NEAR(static_cast<double>(on_body) / before, 40.0 / 360, 0.01);
+  // Closer than the minimum range: no returns at all.
+  p.body_m = 0.3;
+  LidarFrame g = Scan(1);
+  PerturbLidar({p}, config_, 1, 1, &g, &dropped, &st);
+  EXPECT_NEAR(static_cast<double>(before - g.scan.points.size()) / before, 40.0 / 360, 0.01);
+}
+
 TEST_F(PerturbationTest, OutliersAppearAtTheirRatioOnlyInTheWindow) {
   Perturbation p = Window("outliers", 0.2, 0.3);
   p.ratio = 0.1;
@@ -196,6 +231,47 @@ TEST(Perturbation, LowLightAndBlurActOnCamerasInTheirWindow) {
   EXPECT_EQ(bad.Validate().rfind("scale:", 0), 0u);
 }
 
+TEST(Perturbation, OcclusionCoversItsSectorOfACameraImageInItsWindow) {
+  Perturbation body = Window("occlusion", 1.0, 2.0);
+  body.azimuth_deg = {10, 90};  // the right part of the view
+  body.body_m = 0.4;
+  body.sensors = {"stereo"};
+  CameraConfig c;
+  c.width = 64, c.height = 48;
+  const msgs::CameraIntrinsics k = Intrinsics(c);
+  CameraFrame f;
+  f.width = c.width, f.height = c.height;
+  f.rgb.assign(3 * 64 * 48, 200);
+  f.depth_m.assign(64 * 48, 7.0f);
+  f.instance.assign(64 * 48, 3);
+  f.geom.assign(64 * 48, 5);
+  CameraFrame outside = f, other_camera = f;
+  OccludeImage({body}, "stereo", 1'500'000'000, k, &f);
+  const int first = static_cast<int>(std::ceil(k.cx + k.fx * std::tan(10 * M_PI / 180) - 0.5));  // first covered column
+  for (int x : {0, first - 1, first, 63}) {
+    const std::size_t i = 20 * 64 + x;
+    if (x >= first) {
+      EXPECT_LT(f.rgb[3 * i], 50) << x;
+      EXPECT_EQ(f.instance[i], kOccluderId) << x;
+      EXPECT_FLOAT_EQ(f.depth_m[i], 0.4f) << x;
+    } else {
+      EXPECT_EQ(f.rgb[3 * i], 200) << x;
+      EXPECT_EQ(f.instance[i], 3u) << x;
+    }
+  }
+  OccludeImage({body}, "stereo", 2'500'000'000, k, &outside);  // after the window
+  EXPECT_EQ(outside.rgb, std::vector<std::uint8_t>(3 * 64 * 48, 200));
+  OccludeImage({body}, "multispectral", 1'500'000'000, k, &other_camera);  // not a target
+  EXPECT_EQ(other_camera.instance[20 * 64 + 63], 3u);
+  // A mask blacks the sector out.
+  Perturbation mask = body;
+  mask.body_m = 0;
+  CameraFrame m = outside;
+  OccludeImage({mask}, "stereo", 1'500'000'000, k, &m);
+  EXPECT_EQ(m.rgb[3 * (20 * 64 + 63)], 0);
+  EXPECT_EQ(m.depth_m[20 * 64 + 63], 0.0f);
+}
+
 TEST(Perturbation, ValidationNamesTheField) {
   Perturbation p;
   p.type = "fog";
@@ -225,6 +301,13 @@ TEST(DynamicAgents, WalkersAreSeenByTheLidarInTheirWindowOnly) {
   p.end_s = 0.4;
   const std::vector<AgentSet> agents = MakeAgents({p}, f, 3);
   ASSERT_EQ(agents.size(), 1u);
+  // The cameras get the same walkers; a perturbation aimed at the LiDAR alone leaves them out.
+  const std::vector<AgentSet> seen = MakeAgents({p}, f, 3, "stereo");
+  ASSERT_EQ(seen.size(), 1u);
+  EXPECT_EQ(seen[0].Position(7, 300'000'000), agents[0].Position(7, 300'000'000));
+  Perturbation lidar_only = p;
+  lidar_only.sensors = {"lidar"};
+  EXPECT_TRUE(MakeAgents({lidar_only}, f, 3, "multispectral").empty());
   // They walk at their speed and stay on the ground inside the forest.
   const Eigen::Vector3d a = agents[0].Position(0, 200'000'000), b = agents[0].Position(0, 300'000'000);
   EXPECT_NEAR((b - a).head<2>().norm(), 0.12, 1e-6);
