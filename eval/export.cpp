@@ -178,15 +178,15 @@ long ExportCameras(const Scenario& s, const sim::World& world, const sim::Trajec
   std::vector<std::unique_ptr<sim::CameraRenderer>> renderers(threads);
   std::vector<sim::CameraFrame> frames(4 * threads);
   auto render = [&](const Job& job, sim::CameraRenderer* renderer) {
-    const Eigen::Isometry3d T_world_body = Pose(sim::Interpolate(truth, job.t));
     const bool stereo = job.kind != Kind::kMultispectral;
     const std::string camera = stereo ? "stereo" : "multispectral";
     sim::CameraConfig config = stereo ? c.stereo : c.multispectral;
     config.exposure = sim::CameraExposure(s.perturb, camera, job.t, config.exposure);
     const Eigen::Isometry3d& mount =
         job.kind == Kind::kLeft ? mounts.left : job.kind == Kind::kRight ? mounts.right : mounts.multispectral;
-    sim::CameraFrame f =
-        renderer->Render(T_world_body * mount, config, job.kind != Kind::kRight, stereo ? &stereo_agents : &ms_agents, job.t);
+    // The camera's pose at any time of its exposure and readout (motion blur, rolling shutter).
+    const sim::CameraRenderer::PoseAt pose_at = [&](msgs::TimeNs t) { return Pose(sim::Interpolate(truth, t)) * mount; };
+    sim::CameraFrame f = renderer->Render(pose_at, job.t, config, job.kind != Kind::kRight, stereo ? &stereo_agents : &ms_agents);
     sim::OccludeImage(s.perturb, camera, job.t, sim::Intrinsics(config), &f);
     if (job.kind == Kind::kMultispectral) f.rgb = renderer->MultispectralRgn(f);
     sim::ApplyImaging(config, s.seed, job.kind == Kind::kLeft ? "left" : job.kind == Kind::kRight ? "right" : "multispectral",

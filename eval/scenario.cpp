@@ -181,6 +181,10 @@ void VisitSensors(V& v, SensorsConfig& s) {
         y("lod_pixel_error", cam->lod_pixel_error);
         y("distortion", cam->distortion);
         y("exposure", cam->exposure);
+        y("exposure_time_s", cam->exposure_time_s);
+        y("motion_blur_samples", cam->motion_blur_samples);
+        y("rolling_shutter_s", cam->rolling_shutter_s);
+        y("rolling_shutter_bands", cam->rolling_shutter_bands);
         y("gain", cam->gain);
         y("shot_noise", cam->shot_noise);
         y("read_noise_dn", cam->read_noise_dn);

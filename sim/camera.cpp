@@ -39,6 +39,11 @@ std::string CameraConfig::Validate() const {
   for (double d : distortion) {
     if (!(std::abs(d) <= 1)) return "distortion: coefficients must be in [-1, 1]";
   }
+  if (!(rolling_shutter_s >= 0 && rolling_shutter_s <= 0.1)) return "rolling_shutter_s: readout must be in [0, 0.1] s";
+  if (!(rolling_shutter_bands >= 2 && rolling_shutter_bands <= height))
+    return "rolling_shutter_bands: must be in [2, height]";
+  if (!(exposure_time_s >= 0 && exposure_time_s <= 0.1)) return "exposure_time_s: must be in [0, 0.1] s";
+  if (!(motion_blur_samples >= 1 && motion_blur_samples <= 16)) return "motion_blur_samples: must be in [1, 16]";
   if (!(lod_pixel_error >= 0)) return "lod_pixel_error: must be >= 0";
   if (!(exposure > 0 && exposure <= 10)) return "exposure: must be in (0, 10]";
   if (!(gain > 0 && gain <= 64)) return "gain: must be in (0, 64]";
@@ -143,8 +148,12 @@ CameraRenderer::~CameraRenderer() {
 
 CameraFrame CameraRenderer::Render(const Eigen::Isometry3d& T_world_cam, const CameraConfig& c, bool truth,
                                    const std::vector<AgentSet>* agents, msgs::TimeNs t_ns) {
-  if (std::string e = c.Validate(); !e.empty()) throw std::invalid_argument("camera." + e);
-  egl_.MakeCurrent();
+  return Render([&](msgs::TimeNs) { return T_world_cam; }, t_ns, c, truth, agents);
+}
+
+void CameraRenderer::Prepare(const Eigen::Isometry3d& T_world_cam, msgs::TimeNs t_ns, const CameraConfig& c,
+                             const msgs::CameraIntrinsics& k, int row0, int row1, const std::vector<AgentSet>* agents,
+                             CameraFrame* stats) {
   const mjModel* m = world_.render_model();
   mjvScene& scn = gl_->scene;
   mjvCamera free_camera;
@@ -154,10 +163,6 @@ CameraFrame CameraRenderer::Render(const Eigen::Isometry3d& T_world_cam, const C
   // Cull: keep the terrain, and geoms whose bounding sphere is within the far distance and
   // inside the view cone (half angle: the image diagonal's, plus the sphere's own angle); of the
   // two levels of detail of a surface keep the one its distance calls for.
-  const bool distorted = std::any_of(c.distortion.begin(), c.distortion.end(), [](double d) { return d != 0; });
-  if (distorted) PrepareRemap(c, &gl_->remap);
-  msgs::CameraIntrinsics k = Intrinsics(c);  // of the pinhole image rendered
-  if (distorted) k.fx = k.fy = gl_->remap.render_fx;
   const Eigen::Vector3d eye = T_world_cam.translation(), axis = T_world_cam.linear().col(2);
   const double half_diag = std::atan(std::hypot(0.5 * c.width, 0.5 * c.height) / k.fx);
   const double coarse_from_m = world_.config().render.coarse.max_error_m * k.fx / std::max(c.lod_pixel_error, 1e-9);
@@ -210,13 +215,15 @@ CameraFrame CameraRenderer::Render(const Eigen::Isometry3d& T_world_cam, const C
       gl_->seg_agent.push_back(kAgentIdBase + static_cast<std::uint32_t>(a));
     }
   }
-  CameraFrame f;
-  f.geoms_drawn = kept;
-  f.geoms_culled = scn.ngeom - kept;
-  f.geoms_coarse = coarse;
+  if (stats) {
+    stats->geoms_drawn += kept;
+    stats->geoms_culled += scn.ngeom - kept;
+    stats->geoms_coarse += coarse;
+  }
   scn.ngeom = kept;
 
-  // The GL camera: MuJoCo looks along `forward` with `up`; OpenCV's z forward, y down.
+  // The GL camera: MuJoCo looks along `forward` with `up`; OpenCV's z forward, y down. The
+  // frustum of image rows [row0, row1) (the whole image, or a rolling shutter's band).
   const Eigen::Vector3d forward = axis, up = -T_world_cam.linear().col(1);
   for (mjvGLCamera& cam : scn.camera) {
     for (int i = 0; i < 3; ++i) {
@@ -227,24 +234,60 @@ CameraFrame CameraRenderer::Render(const Eigen::Isometry3d& T_world_cam, const C
     cam.frustum_near = static_cast<float>(c.near_m);
     cam.frustum_far = static_cast<float>(c.max_distance_m);
     cam.frustum_center = 0;
-    cam.frustum_top = static_cast<float>(c.near_m * k.cy / k.fy);
-    cam.frustum_bottom = static_cast<float>(-c.near_m * (c.height - k.cy) / k.fy);
+    cam.frustum_top = static_cast<float>(c.near_m * (k.cy - row0) / k.fy);
+    cam.frustum_bottom = static_cast<float>(c.near_m * (k.cy - row1) / k.fy);
   }
-  const mjrRect viewport = {0, 0, c.width, c.height};
+}
+
+CameraFrame CameraRenderer::Render(const PoseAt& pose_at, msgs::TimeNs t_ns, const CameraConfig& c, bool truth,
+                                   const std::vector<AgentSet>* agents) {
+  if (std::string e = c.Validate(); !e.empty()) throw std::invalid_argument("camera." + e);
+  egl_.MakeCurrent();
+  mjvScene& scn = gl_->scene;
+  const bool distorted = std::any_of(c.distortion.begin(), c.distortion.end(), [](double d) { return d != 0; });
+  if (distorted) PrepareRemap(c, &gl_->remap);
+  msgs::CameraIntrinsics k = Intrinsics(c);  // of the pinhole image rendered
+  if (distorted) k.fx = k.fy = gl_->remap.render_fx;
+
+  // Sub-exposures spread over the exposure time (motion blur: their mean), each read out in
+  // bands of rows, each band at its own time (rolling shutter). Truth: the middle sub-exposure.
+  const int bands = c.rolling_shutter_s > 0 ? c.rolling_shutter_bands : 1;
+  const int samples = c.motion_blur_samples, middle = samples / 2;
   const std::size_t n = static_cast<std::size_t>(c.width) * c.height;
   std::vector<unsigned char> rgb(3 * n), seg(3 * n);
   std::vector<float> depth(n);
+  std::vector<std::uint32_t> sum(samples > 1 ? 3 * n : 0, 0);
+  std::vector<Eigen::Isometry3d> row_pose(c.height);  // of the middle sub-exposure
+  CameraFrame f;
+  for (int sample = 0; sample < samples; ++sample) {
+    const msgs::TimeNs ts = t_ns + msgs::SecondsToNs(c.exposure_time_s * ((sample + 0.5) / samples - 0.5));
+    const bool with_truth = truth && sample == middle;
+    for (int segment = 0; segment <= (with_truth ? 1 : 0); ++segment) {
+      scn.flags[mjRND_SEGMENT] = static_cast<mjtByte>(segment);
+      scn.flags[mjRND_IDCOLOR] = static_cast<mjtByte>(segment);
+      for (int b = 0; b < bands; ++b) {
+        const int row0 = b * c.height / bands, row1 = (b + 1) * c.height / bands;
+        const msgs::TimeNs tb = ts + msgs::SecondsToNs(c.rolling_shutter_s * 0.5 * (row0 + row1) / c.height);
+        const Eigen::Isometry3d T = pose_at(tb);
+        // One band and the scene already prepared for the colour pass: the Truth pass reuses it.
+        if (bands > 1 || segment == 0) Prepare(T, tb, c, k, row0, row1, agents, sample == middle && segment == 0 ? &f : nullptr);
+        if (sample == middle) std::fill(row_pose.begin() + row0, row_pose.begin() + row1, T);
+        const mjrRect viewport = {0, c.height - row1, c.width, row1 - row0};
+        mjr_render(viewport, &scn, &gl_->context);
+      }
+      const mjrRect whole = {0, 0, c.width, c.height};
+      if (segment == 0) {
+        mjr_readPixels(rgb.data(), with_truth ? depth.data() : nullptr, whole, &gl_->context);
+      } else {
+        mjr_readPixels(seg.data(), nullptr, whole, &gl_->context);
+      }
+    }
+    for (std::size_t i = 0; i < sum.size(); ++i) sum[i] += rgb[i];
+  }
   scn.flags[mjRND_SEGMENT] = 0;
   scn.flags[mjRND_IDCOLOR] = 0;
-  mjr_render(viewport, &scn, &gl_->context);
-  mjr_readPixels(rgb.data(), truth ? depth.data() : nullptr, viewport, &gl_->context);
-  if (truth) {
-    scn.flags[mjRND_SEGMENT] = 1;
-    scn.flags[mjRND_IDCOLOR] = 1;
-    mjr_render(viewport, &scn, &gl_->context);
-    mjr_readPixels(seg.data(), nullptr, viewport, &gl_->context);
-    scn.flags[mjRND_SEGMENT] = 0;
-    scn.flags[mjRND_IDCOLOR] = 0;
+  if (samples > 1) {
+    for (std::size_t i = 0; i < sum.size(); ++i) rgb[i] = static_cast<unsigned char>((sum[i] + samples / 2) / samples);
   }
 
   // OpenGL rows run bottom-up; depth is the z-buffer of a perspective projection.
@@ -254,18 +297,18 @@ CameraFrame CameraRenderer::Render(const Eigen::Isometry3d& T_world_cam, const C
   for (int y = 0; y < c.height; ++y) {
     std::copy_n(&rgb[3 * static_cast<std::size_t>(c.height - 1 - y) * c.width], 3 * c.width, &f.rgb[3 * static_cast<std::size_t>(y) * c.width]);
   }
-  if (!truth) return f;
+  if (!truth) return distorted ? Resample(f, gl_->remap) : f;
   f.depth_m.resize(n);
   f.instance.resize(n);
   f.geom.resize(n);
   const double zn = c.near_m, zf = c.max_distance_m;
+  const int n_model = static_cast<int>(gl_->seg_geom.size());
   for (int y = 0; y < c.height; ++y) {
     const std::size_t src_row = static_cast<std::size_t>(c.height - 1 - y) * c.width, dst_row = static_cast<std::size_t>(y) * c.width;
     for (int x = 0; x < c.width; ++x) {
       const std::size_t s = src_row + x, t = dst_row + x;
       const double d = depth[s];
       const int id = seg[3 * s] + 256 * seg[3 * s + 1] + 65536 * seg[3 * s + 2] - 1;
-      const int n_model = static_cast<int>(gl_->seg_geom.size());
       if (id >= n_model && id < n_model + static_cast<int>(gl_->seg_agent.size())) {
         f.instance[t] = gl_->seg_agent[id - n_model];
         f.geom[t] = kAgentGeom;
@@ -278,7 +321,7 @@ CameraFrame CameraRenderer::Render(const Eigen::Isometry3d& T_world_cam, const C
       const double z = (object < 0 || d >= 1.0) ? 0.0 : zn * zf / (zf - d * (zf - zn));
       if (object == kTileObject) {
         const Eigen::Vector3d ray((x + 0.5 - k.cx) / k.fx, (y + 0.5 - k.cy) / k.fy, 1.0);
-        object = world_.ObjectAtRenderGeom(geom, T_world_cam * (z * ray));
+        object = world_.ObjectAtRenderGeom(geom, row_pose[y] * (z * ray));
       }
       f.instance[t] = object >= 0 ? static_cast<std::uint32_t>(object) : kSkyId;
       f.geom[t] = object >= 0 ? geom : -1;

@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -32,6 +33,14 @@ struct CameraConfig {
   double lod_pixel_error = 3.0;
   // Imaging: digital numbers = gain x exposure x rendered + shot noise + read noise, clipped.
   double exposure = 1.0;              // relative exposure (low light: < 1)
+  // Motion blur: the image is the mean of motion_blur_samples renders spread over
+  // exposure_time_s around the frame time (1: an instant).
+  double exposure_time_s = 0.005;
+  int motion_blur_samples = 1;
+  // Rolling shutter: rows are read out top to bottom over rolling_shutter_s (0: global shutter),
+  // rendered in rolling_shutter_bands bands, each from the pose at its middle row's time.
+  double rolling_shutter_s = 0;
+  int rolling_shutter_bands = 16;
   double gain = 1.0;
   double shot_noise = 0.35;           // sigma = shot_noise x sqrt(DN) (photon noise)
   double read_noise_dn = 1.5;         // sigma in DN
@@ -78,6 +87,11 @@ class CameraRenderer {
   // `agents` (may be null): dynamic agents drawn where they are at true time t_ns.
   CameraFrame Render(const Eigen::Isometry3d& T_world_cam, const CameraConfig& config, bool truth = true,
                      const std::vector<AgentSet>* agents = nullptr, msgs::TimeNs t_ns = 0);
+  // A moving camera: T_world_cam at any true time, for motion blur and rolling shutter; the
+  // frame is taken at t_ns (the middle of the exposure, the first row's readout).
+  using PoseAt = std::function<Eigen::Isometry3d(msgs::TimeNs)>;
+  CameraFrame Render(const PoseAt& pose_at, msgs::TimeNs t_ns, const CameraConfig& config, bool truth = true,
+                     const std::vector<AgentSet>* agents = nullptr);
 
   // A multispectral (R, G, NIR) image from a rendered frame: R and G as rendered; NIR is each
   // pixel's material NIR reflectance times its shading (rendered luminance over the material's
@@ -94,6 +108,11 @@ class CameraRenderer {
   // focal length short enough that every distorted pixel's ray falls inside the pinhole image,
   // and each pixel's source in it.
   static void PrepareRemap(const CameraConfig& config, Remap* map);
+  // The scene seen from T_world_cam at t_ns (culled, levels of detail chosen, front to back,
+  // agents added) with the GL camera's frustum on rows [row0, row1); adds its counts to stats.
+  void Prepare(const Eigen::Isometry3d& T_world_cam, msgs::TimeNs t_ns, const CameraConfig& config,
+               const msgs::CameraIntrinsics& k, int row0, int row1, const std::vector<AgentSet>* agents,
+               CameraFrame* stats);
   CameraFrame Resample(const CameraFrame& pinhole, const Remap& map) const;
   const World& world_;
   EglContext egl_;

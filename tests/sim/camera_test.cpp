@@ -196,6 +196,68 @@ TEST_F(CameraTest, DistortedImagesFollowTheLensModel) {
   EXPECT_GT(pin.depth_m[475 * 640 + 630], 1.1 * f.depth_m[475 * 640 + 630]);
 }
 
+// The middle column of the wall's pixels on a row (-1: none).
+double WallMiddle(const CameraFrame& f, std::uint32_t wall, int row) {
+  int first = -1, last = -1;
+  for (int x = 0; x < f.width; ++x) {
+    if (f.instance[static_cast<std::size_t>(row) * f.width + x] != wall) continue;
+    if (first < 0) first = x;
+    last = x;
+  }
+  return first < 0 ? -1 : 0.5 * (first + last);
+}
+
+TEST_F(CameraTest, RollingShutterSkewsAMovingViewAndLeavesAStillOneAlone) {
+  CameraConfig c;
+  c.rolling_shutter_s = 0.03;
+  const CameraFrame global = renderer_->Render(LookingEast(), CameraConfig{});
+  const CameraFrame still = renderer_->Render(LookingEast(), c);  // bands from the same pose
+  int same = 0;
+  for (std::size_t i = 0; i < still.instance.size(); ++i) same += still.instance[i] == global.instance[i];
+  EXPECT_GT(same, 0.998 * still.instance.size());
+  EXPECT_NEAR(WallMiddle(still, wall_, 60), WallMiddle(still, wall_, 230), 0.5);
+  // Sideways at 20 m/s (world +y is image left): later rows see the scene shifted right by
+  // fx v dt / depth, dt between the middle rows of their bands (75 and 225 of 16 x 30 rows).
+  const double v = 20;
+  const CameraRenderer::PoseAt moving = [&](msgs::TimeNs t) {
+    Eigen::Isometry3d T = LookingEast();
+    T.translation().y() += v * msgs::NsToSeconds(t);
+    return T;
+  };
+  const CameraFrame skewed = renderer_->Render(moving, 0, c);
+  const double dt = c.rolling_shutter_s * (225 - 75) / 480.0, fx = Intrinsics(c).fx;
+  EXPECT_NEAR(WallMiddle(skewed, wall_, 230) - WallMiddle(skewed, wall_, 60), fx * v * dt / 10, 1.0);
+}
+
+TEST_F(CameraTest, MotionBlurSmearsEdgesAlongTheMotion) {
+  CameraConfig c;
+  c.exposure_time_s = 0.02;
+  c.motion_blur_samples = 8;
+  const CameraRenderer::PoseAt moving = [&](msgs::TimeNs t) {
+    Eigen::Isometry3d T = LookingEast();
+    T.translation().y() += 20 * msgs::NsToSeconds(t);  // 0.4 m during the exposure: ~15 px at 10 m
+    return T;
+  };
+  const CameraFrame sharp = renderer_->Render(moving, 0, CameraConfig{});
+  const CameraFrame blurred = renderer_->Render(moving, 0, c);
+  // Row 240 across the wall's left edge: count the pixels between the wall's and the sky's
+  // brightness (a sharp edge has at most a couple).
+  const auto ramp = [](const CameraFrame& f) {
+    const std::size_t row = 200 * 640;
+    const int wall = f.rgb[3 * (row + 320)], sky = f.rgb[3 * (row + 5)];
+    int between = 0;
+    for (int x = 5; x < 320; ++x) {
+      const int v = f.rgb[3 * (row + x)];
+      between += v > std::min(wall, sky) + 8 && v < std::max(wall, sky) - 8;
+    }
+    return between;
+  };
+  EXPECT_LE(ramp(sharp), 3);
+  EXPECT_GE(ramp(blurred), 8);
+  // Truth stays sharp: one sub-exposure's ids.
+  for (std::uint32_t id : blurred.instance) ASSERT_TRUE(id == wall_ || id == 0 || id == kSkyId || id == rock_left_ || id == rock_right_);
+}
+
 TEST_F(CameraTest, CullsWhatIsOutOfViewOrFar) {
   CameraConfig c;
   const CameraFrame f = renderer_->Render(LookingEast(), c);
