@@ -20,6 +20,7 @@
 #include "sim/clock.hpp"
 #include "sim/flight.hpp"
 #include "sim/perturbation.hpp"
+#include "sim/sync_board.hpp"
 #include "sim/vlp32c.hpp"
 
 namespace sylva::eval {
@@ -340,6 +341,13 @@ ExportSummary ExportDataset(const Scenario& s, const std::string& out_dir, std::
   Write(dir / "gnss.nmea", nmea);
   Write(dir / "gnss.csv", fixes);
   Write(dir / "pps.csv", pps);
+  // The sync board's RMC after each edge, as each computer's serial port stamped its last byte.
+  std::string sync = "pps_true_ns,received_true_ns,nuc_ns,jetson_ns,sentence\n";
+  for (const sim::SyncMessage& m : sim::SyncBoardNmea(gnss, s.sensors.sync_board)) {
+    std::string line = m.sentence.substr(0, m.sentence.find_last_not_of("\r\n") + 1);
+    sync += fmt::format("{},{},{},{},\"{}\"\n", m.pps_true_ns, m.received_ns, nuc.Stamp(m.received_ns), jetson.Stamp(m.received_ns), line);
+  }
+  Write(dir / "sync_nmea.csv", sync);
   sum.gnss_fixes = static_cast<long>(gnss.fixes.size());
   sum.perturbations = stats;
   if (s.sensors.cameras.enabled) sum.camera_frames = ExportCameras(s, world, truth, dir, &jetson, log_out, threads);

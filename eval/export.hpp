@@ -9,9 +9,12 @@
 //   imu.csv                   t_ns (IMU clock), accel (m/s^2), gyro (rad/s), body (= IMU) frame
 //   gnss.nmea, gnss.csv       the receiver's NMEA stream; parsed fixes
 //   pps.csv                   PPS edges: true time and as the NUC and the Jetson latched them
+//   sync_nmea.csv             the sync board's RMC after each edge: true times of the edge and of
+//                             the line's last byte, that byte as the NUC and the Jetson stamped it
 //   (gnss.csv stamps in the receiver's clock; gt.tum and lidar_labels are truth, in true time)
 //   gt.tum                    ground-truth body trajectory (TUM), at output.gt_rate_hz
-//   calib.yaml, calib.txt     T_body_lidar, beam table; KITTI-style "Tr" (LiDAR -> IMU)
+//   calib.yaml, calib.txt     T_body_lidar, beam table, IMU noise, cameras (intrinsics,
+//                             distortion, T_body_camera); KITTI-style P2, P3, "Tr" (LiDAR -> IMU)
 //   scenario.yaml             the fully resolved scenario
 // Perturbations (`perturb:` in the scenario) are applied to every stream inside their windows;
 // a LiDAR dropout leaves no scan files for its window (files are numbered consecutively).

@@ -191,6 +191,10 @@ void VisitSensors(V& v, SensorsConfig& s) {
       });
     }
   });
+  v.Section("sync_board", [&](auto& x) {
+    x("nmea_delay_s", s.sync_board.nmea_delay_s);
+    x("baud", s.sync_board.baud);
+  });
   v.Section("clocks", [&](auto& x) {
     const std::pair<const char*, sim::ClockConfig*> clocks[] = {{"lidar", &s.lidar_clock}, {"imu", &s.imu_clock},
                                                                 {"gnss", &s.gnss_clock}, {"nuc", &s.nuc_clock},
@@ -280,6 +284,7 @@ void Validate(const Scenario& s, const ConfigSource& src) {
       {"lidar", &s.sensors.lidar_clock}, {"imu", &s.sensors.imu_clock}, {"gnss", &s.sensors.gnss_clock},
       {"nuc", &s.sensors.nuc_clock}, {"jetson", &s.sensors.jetson_clock}};
   for (const auto& [name, clock] : clocks) Check(src, std::string("sim.clocks.") + name, clock->Validate());
+  Check(src, "sim.sync_board", s.sensors.sync_board.Validate());
   Check(src, "sim.cameras.stereo", s.sensors.cameras.stereo.Validate());
   Check(src, "sim.cameras.multispectral", s.sensors.cameras.multispectral.Validate());
   const auto& cams = s.sensors.cameras;

@@ -8,14 +8,15 @@
 #include <vector>
 
 #include "scenes/stand.hpp"
-#include "sim/controller.hpp"
 #include "sim/camera.hpp"
+#include "sim/controller.hpp"
 #include "sim/clock.hpp"
 #include "sim/flight_plan.hpp"
 #include "sim/gnss.hpp"
 #include "sim/imu.hpp"
 #include "sim/lidar.hpp"
 #include "sim/perturbation.hpp"
+#include "sim/sync_board.hpp"
 #include "sim/uav.hpp"
 
 namespace sylva::eval {
@@ -66,6 +67,7 @@ struct SensorsConfig {
   sim::ClockConfig gnss_clock{0, 0, 0, {}};
   sim::ClockConfig nuc_clock{0.004, 2, 2e-5, {}};       // LiDAR, IMU and SLAM computer
   sim::ClockConfig jetson_clock{-0.011, -3, 5e-5, {}};  // camera computer
+  sim::SyncBoardConfig sync_board;                      // PPS + RMC to the computers
   CamerasConfig cameras;
 };
 

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -66,6 +68,16 @@ TEST(Export, WritesEverySensorStreamInItsFormat) {
   EXPECT_NEAR((nuc - t) * 1e-9, 0.004, 1e-4);      // 4 ms ahead, 20 us jitter
   EXPECT_NEAR((jetson - t) * 1e-9, -0.011, 3e-4);  // 11 ms behind, 50 us jitter
   EXPECT_NE(Slurp(dir / "calib.yaml").find("T_body_lidar"), std::string::npos);
+  // The sync board's RMC per edge, stamped on arrival by both computers.
+  const auto sync = Lines(dir / "sync_nmea.csv");
+  ASSERT_EQ(sync.size(), 1u + 4);
+  long long edge = 0, arrived = 0, nuc_rx = 0, jetson_rx = 0;
+  char sentence[200] = {0};
+  ASSERT_EQ(std::sscanf(sync[2].c_str(), "%lld,%lld,%lld,%lld,\"%199[^\"]\"", &edge, &arrived, &nuc_rx, &jetson_rx, sentence), 5);
+  EXPECT_EQ(edge, t);  // the same edge as pps.csv's
+  EXPECT_NEAR((arrived - edge) * 1e-9, 0.1 + 10.0 * (std::strlen(sentence) + 2) / 9600, 1e-6);
+  EXPECT_NEAR((nuc_rx - arrived) * 1e-9, 0.004, 1e-4);
+  EXPECT_TRUE(sim::NmeaValid(std::string(sentence) + "\r\n")) << sentence;
   fs::remove_all(dir);
 }
 
