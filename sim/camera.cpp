@@ -28,6 +28,8 @@ struct CameraRenderer::Gl {
   std::vector<int> seg_geom;  // scene segid -> model geom id (-1: decor)
   std::vector<mjvGeom> sorted;
   Remap remap;
+  std::vector<unsigned char> rgb, seg;
+  std::vector<float> depth;
   std::vector<std::uint32_t> seg_agent;  // scene segid - seg_geom.size() -> agent instance id
 };
 
@@ -52,15 +54,50 @@ std::string CameraConfig::Validate() const {
   return {};
 }
 
+namespace {
+
+// 65536 standard normal deviates, shifted and scaled to an exact zero mean and unit variance: the
+// imaging noise draws from them by a 16-bit random index, four draws per 64-bit random number
+// (an 8-bit image cannot tell the difference; a polar-method normal per value would cost more
+// than the rendering).
+const std::vector<float>& NormalTable() {
+  static const std::vector<float> table = [] {
+    scenes::Rng rng(0x5eed, "sim.camera.normal_table");
+    std::vector<double> z(65536);
+    double mean = 0, var = 0;
+    for (double& v : z) mean += (v = rng.Normal());
+    mean /= z.size();
+    for (double v : z) var += (v - mean) * (v - mean);
+    const double sd = std::sqrt(var / z.size());
+    std::vector<float> t(z.size());
+    for (std::size_t i = 0; i < z.size(); ++i) t[i] = static_cast<float>((z[i] - mean) / sd);
+    return t;
+  }();
+  return table;
+}
+
+}  // namespace
+
 void ApplyImaging(const CameraConfig& c, std::uint64_t seed, const std::string& camera, int frame,
                   std::vector<std::uint8_t>* rgb) {
   scenes::Rng rng(seed, "sim.camera." + camera + "." + std::to_string(frame));
+  // Per rendered value: the signal in DN and its noise sigma. Shot noise grows with the signal
+  // (Poisson, as a Gaussian); read noise scales with the gain.
   const double scale = c.gain * c.exposure;
+  float signal[256], sigma[256];
+  for (int v = 0; v < 256; ++v) {
+    signal[v] = static_cast<float>(scale * v);
+    sigma[v] = static_cast<float>(std::hypot(c.shot_noise * std::sqrt(scale * v * c.gain), c.read_noise_dn * c.gain));
+  }
+  const std::vector<float>& normal = NormalTable();
+  std::uint64_t bits = 0;
+  int left = 0;
   for (std::uint8_t& v : *rgb) {
-    const double signal = scale * v;
-    // Shot noise grows with the signal (Poisson, as a Gaussian); read noise scales with gain.
-    const double sigma = std::hypot(c.shot_noise * std::sqrt(std::max(signal, 0.0) * c.gain), c.read_noise_dn * c.gain);
-    v = static_cast<std::uint8_t>(std::clamp(std::round(signal + rng.Normal(0, sigma)), 0.0, 255.0));
+    if (left == 0) bits = rng.NextU64(), left = 4;
+    const float z = normal[bits & 0xFFFF];
+    bits >>= 16;
+    --left;
+    v = static_cast<std::uint8_t>(std::clamp(std::nearbyint(signal[v] + sigma[v] * z), 0.0f, 255.0f));
   }
 }
 
@@ -254,8 +291,13 @@ CameraFrame CameraRenderer::Render(const PoseAt& pose_at, msgs::TimeNs t_ns, con
   const int bands = c.rolling_shutter_s > 0 ? c.rolling_shutter_bands : 1;
   const int samples = c.motion_blur_samples, middle = samples / 2;
   const std::size_t n = static_cast<std::size_t>(c.width) * c.height;
-  std::vector<unsigned char> rgb(3 * n), seg(3 * n);
-  std::vector<float> depth(n);
+  // GL read-back buffers, kept between frames.
+  std::vector<unsigned char>& rgb = gl_->rgb;
+  std::vector<unsigned char>& seg = gl_->seg;
+  std::vector<float>& depth = gl_->depth;
+  rgb.resize(3 * n);
+  seg.resize(3 * n);
+  depth.resize(n);
   std::vector<std::uint32_t> sum(samples > 1 ? 3 * n : 0, 0);
   std::vector<Eigen::Isometry3d> row_pose(c.height);  // of the middle sub-exposure
   CameraFrame f;
