@@ -23,6 +23,16 @@ struct Firing {
   int laser;
 };
 
+// Per-thread working buffers of Scan, kept between scans: a scan's rays and hits run to tens of
+// megabytes in dual-return mode, and allocating them afresh each scan costs more in page faults
+// than casting the rays.
+struct ScanScratch {
+  std::vector<Firing> firings;
+  std::vector<std::size_t> cast_order;
+  std::vector<Eigen::Vector3d> origins, dirs, hit_dirs;
+  std::vector<RayHit> cast_hits, hits;
+};
+
 // Sub-beams sampling a beam's footprint for dual returns: the axis and four rays at 0.7 of the
 // half divergence, with the share of the pulse energy each carries.
 constexpr int kSubBeams = 5;
@@ -98,7 +108,9 @@ LidarFrame LidarSimulator::Scan(const Trajectory& truth, int index, const std::v
   // Every firing from the sensor pose at its own time. Rays are cast laser by laser over groups
   // of 8 consecutive sequences (8 rays 0.2 deg apart from almost the same point: coherent packets).
   const long n_seq = k1 - k0;
-  std::vector<Firing> firings(static_cast<std::size_t>(n_seq) * kVlp32cLasers);
+  thread_local ScanScratch scratch;
+  std::vector<Firing>& firings = scratch.firings;
+  firings.resize(static_cast<std::size_t>(n_seq) * kVlp32cLasers);
   // Laser c sits at head azimuth + offset_c + (turn during its pair's delay): a constant angle
   // per laser, so one sincos per sequence serves all 32 (angle sum).
   std::array<double, kVlp32cLasers> cos_el, sin_el, cos_off, sin_off;
@@ -131,14 +143,17 @@ LidarFrame LidarSimulator::Scan(const Trajectory& truth, int index, const std::v
   }
   const int sub = config_.dual_return ? kSubBeams : 1;
   const double spread = 0.7 * 0.5 * config_.divergence_mrad * 1e-3;
-  std::vector<std::size_t> cast_order;  // ray slot -> firing index
-  cast_order.reserve(firings.size());
+  std::vector<std::size_t>& cast_order = scratch.cast_order;  // ray slot -> firing index
+  cast_order.clear();
   for (long block = 0; block < n_seq; block += 8) {
     for (int laser = 0; laser < kVlp32cLasers; ++laser) {
       for (long k = block; k < std::min(block + 8, n_seq); ++k) cast_order.push_back(k * kVlp32cLasers + laser);
     }
   }
-  std::vector<Eigen::Vector3d> origins(firings.size() * sub), dirs(firings.size() * sub);
+  std::vector<Eigen::Vector3d>& origins = scratch.origins;
+  std::vector<Eigen::Vector3d>& dirs = scratch.dirs;
+  origins.resize(firings.size() * sub);
+  dirs.resize(firings.size() * sub);
   for (int j = 0; j < sub; ++j) {
     for (std::size_t slot = 0; slot < cast_order.size(); ++slot) {
       const Firing& f = firings[cast_order[slot]];
@@ -154,11 +169,13 @@ LidarFrame LidarSimulator::Scan(const Trajectory& truth, int index, const std::v
       dirs[j * cast_order.size() + slot] = d;
     }
   }
-  std::vector<RayHit> cast_hits;
+  std::vector<RayHit>& cast_hits = scratch.cast_hits;
   world_.rays().CastBatch(origins, dirs, config_.max_range_m, &cast_hits, /*coherent=*/true);
   // Back to firing order: hits[i * sub + j] is sub-beam j of firing i.
-  std::vector<RayHit> hits(cast_hits.size());
-  std::vector<Eigen::Vector3d> hit_dirs(cast_hits.size());
+  std::vector<RayHit>& hits = scratch.hits;
+  std::vector<Eigen::Vector3d>& hit_dirs = scratch.hit_dirs;
+  hits.resize(cast_hits.size());
+  hit_dirs.resize(cast_hits.size());
   for (int j = 0; j < sub; ++j) {
     for (std::size_t slot = 0; slot < cast_order.size(); ++slot) {
       hits[cast_order[slot] * sub + j] = cast_hits[j * cast_order.size() + slot];
