@@ -1,5 +1,6 @@
 #include "eval/tum.hpp"
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -46,6 +47,11 @@ std::vector<TumPose> ReadTum(const std::string& path) {
     double qx, qy, qz, qw;
     if (!(ss >> p.t_s >> p.p.x() >> p.p.y() >> p.p.z() >> qx >> qy >> qz >> qw))
       throw ConfigError(path + ":" + std::to_string(n) + ": expected 't x y z qx qy qz qw'");
+    const std::string where = path + ":" + std::to_string(n);
+    if (!std::isfinite(p.t_s) || !p.p.allFinite() || !std::isfinite(qx + qy + qz + qw))
+      throw ConfigError(where + ": a value is not a finite number");
+    if (!poses.empty() && !(p.t_s > poses.back().t_s))
+      throw ConfigError(where + ": timestamps must increase (" + std::to_string(p.t_s) + " after " + std::to_string(poses.back().t_s) + ")");
     p.q = Eigen::Quaterniond(qw, qx, qy, qz);
     if (std::abs(p.q.norm() - 1.0) > 1e-3) throw ConfigError(path + ":" + std::to_string(n) + ": quaternion is not unit length");
     poses.push_back(p);

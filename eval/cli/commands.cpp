@@ -11,6 +11,8 @@
 #include "eval/export.hpp"
 #include "eval/run.hpp"
 #include "eval/scenario.hpp"
+#include "eval/trajectory_metrics.hpp"
+#include "eval/tum.hpp"
 #include "scenes/mjcf.hpp"
 #include "scenes/scene_file.hpp"
 #include "scenes/topdown.hpp"
@@ -79,6 +81,26 @@ int Scene(const SceneArgs& a) {
   std::printf("%s %gx%g m seed %llu: %zu trees, %zu objects, %zu parts, generated in %.2f s -> %s/{scene.json, scene.xml, terrain.hfield, topdown.png}\n",
               forest.stand.c_str(), forest.size_x, forest.size_y, static_cast<unsigned long long>(forest.seed),
               forest.trees.size(), forest.objects.size(), forest.PartCount(), seconds, a.out.c_str());
+  return 0;
+}
+
+int Score(const ScoreArgs& a) {
+  ScoreConfig c;
+  c.align = ParseAlignment(a.align, "--align");
+  for (double d : a.deltas) {
+    if (!(d > 0)) throw ConfigError("--delta: segment lengths must be > 0 m, got " + fmt::format("{}", d));
+  }
+  if (!(a.max_dt_s > 0 && a.max_dt_s <= 1)) throw ConfigError("--max-dt: must be in (0, 1] s");
+  c.rpe_deltas_m = a.deltas;
+  c.max_dt_s = a.max_dt_s;
+  const TrajectoryScore s = ScoreTrajectory(ReadTum(a.gt), ReadTum(a.est), c);
+  std::fputs(FormatScore(s).c_str(), stdout);
+  if (!a.json.empty()) {
+    std::FILE* f = std::fopen(a.json.c_str(), "w");
+    if (!f) throw ConfigError("--json: cannot write " + a.json);
+    std::fputs(ScoreJson(s).c_str(), f);
+    std::fclose(f);
+  }
   return 0;
 }
 

@@ -32,6 +32,15 @@ struct ExportArgs {
 };
 int Export(const ExportArgs& args);
 
+struct ScoreArgs {
+  std::string gt, est;                  // TUM files
+  std::string align = "se3";            // se3, sim3, yaw, none
+  std::vector<double> deltas = {10, 20, 50};
+  double max_dt_s = 0.01;
+  std::string json;                     // also write the score here (optional)
+};
+int Score(const ScoreArgs& args);
+
 // Creates an output folder; throws ConfigError naming it when that is impossible.
 void MakeOutputDir(const std::string& dir);
 

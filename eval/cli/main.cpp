@@ -50,9 +50,9 @@ int main(int argc, char** argv) {
       ->allow_extra_args(false)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
 
-  if (argc > 1 && argv[1][0] != '-' && std::string(argv[1]) != "run" && std::string(argv[1]) != "scene" &&
-      std::string(argv[1]) != "export") {
-    return Fail(std::string("unknown command '") + argv[1] + "' (commands: run, scene, export; see sylva --help)");
+  const std::string first = argc > 1 ? argv[1] : "";
+  if (!first.empty() && first[0] != '-' && first != "run" && first != "scene" && first != "export" && first != "score") {
+    return Fail("unknown command '" + first + "' (commands: run, scene, export, score; see sylva --help)");
   }
   ExportArgs exp;
   auto* export_cmd = app.add_subcommand("export", "Write a scenario's payload as a dataset (KITTI .bin, PCD, imu.csv, NMEA, TUM)");
@@ -63,6 +63,15 @@ int main(int argc, char** argv) {
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   export_cmd->add_flag("--quiet,-q", exp.quiet, "No progress on stderr");
   export_cmd->add_option("-j,--threads", exp.threads, "Threads for the LiDAR (output identical for any count)");
+
+  ScoreArgs score;
+  auto* score_cmd = app.add_subcommand("score", "Score a trajectory against ground truth (ATE, RPE, drift; evo's definitions)");
+  score_cmd->add_option("--gt", score.gt, "Ground-truth TUM file")->required()->check(CLI::ExistingFile);
+  score_cmd->add_option("--est", score.est, "Estimated TUM file")->required()->check(CLI::ExistingFile);
+  score_cmd->add_option("--align", score.align, "Alignment: se3 (default), sim3, yaw, none");
+  score_cmd->add_option("--delta", score.deltas, "RPE segment lengths in metres (default 10 20 50)")->delimiter(',');
+  score_cmd->add_option("--max-dt", score.max_dt_s, "Association tolerance in seconds (default 0.01)");
+  score_cmd->add_option("--json", score.json, "Also write the score as JSON to this file");
 
   try {
     app.parse(argc, argv);
@@ -81,6 +90,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand(run_cmd)) return Run(run);
     if (app.got_subcommand(scene_cmd)) return Scene(scene);
     if (app.got_subcommand(export_cmd)) return Export(exp);
+    if (app.got_subcommand(score_cmd)) return Score(score);
   } catch (const sylva::eval::ConfigError& e) {
     return Fail(OneLine(e.what()));
   } catch (const sylva::scenes::SceneFileError& e) {

@@ -36,6 +36,16 @@ TEST(Tum, WritesTheTumLineFormatAndReadsItBack) {
   EXPECT_NEAR(back[0].q.angularDistance(p.q), 0.0, 1e-8);  // then qx qy qz qw
   std::ofstream(path) << "1 2 3\n";
   EXPECT_THROW(ReadTum(path), ConfigError);
+  // Non-finite values and timestamps that do not increase are refused, naming the line.
+  for (const char* bad : {"0 0 0 0 0 0 0 1\n1 nan 0 0 0 0 0 1\n", "0 0 0 0 0 0 0 1\n0 1 0 0 0 0 0 1\n"}) {
+    std::ofstream(path) << bad;
+    try {
+      ReadTum(path);
+      ADD_FAILURE() << bad;
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("sylva_tum_test.tum:2"), std::string::npos) << e.what();
+    }
+  }
   std::filesystem::remove(path);
 }
 

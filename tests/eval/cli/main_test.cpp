@@ -100,4 +100,40 @@ TEST(Cli, RunsAShortScenario) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(Cli, ScoresATrajectoryAgainstTruth) {
+  const auto tmp = std::filesystem::temp_directory_path();
+  const auto gt = tmp / "sylva_cli_gt.tum", est = tmp / "sylva_cli_est.tum", json = tmp / "sylva_cli_score.json";
+  {
+    std::ofstream g(gt), e(est);
+    for (int i = 0; i <= 600; ++i) {
+      // Along x at 1 m/s; the estimate 5 cm off in y and stamped 3 ms late.
+      g << i * 0.1 << " " << i * 0.1 << " 0 10 0 0 0 1\n";
+      e << i * 0.1 + 0.003 << " " << i * 0.1 << " 0.05 10 0 0 0 1\n";
+    }
+  }
+  const Result none = Sylva("score --gt " + gt.string() + " --est " + est.string() + " --align none --delta 5,10 --json " + json.string());
+  EXPECT_EQ(none.code, 0) << none.output;
+  EXPECT_NE(none.output.find("ATE translation        rmse    0.0500"), std::string::npos) << none.output;
+  EXPECT_NE(none.output.find("RPE 5 m translation"), std::string::npos) << none.output;
+  EXPECT_NE(none.output.find("601 matched"), std::string::npos) << none.output;
+  EXPECT_TRUE(std::filesystem::exists(json));
+  const Result aligned = Sylva("score --gt " + gt.string() + " --est " + est.string());
+  EXPECT_EQ(aligned.code, 0);
+  EXPECT_NE(aligned.output.find("rmse    0.0000"), std::string::npos) << aligned.output;  // SE(3) removes the offset
+  // Bad input: exit 2, one line naming what is wrong.
+  std::ofstream(tmp / "sylva_cli_bad.tum") << "0 0 0 0 0 0 0 1\n1 0 0 zero 0 0 0 1\n";
+  for (const auto& [args, needle] : std::vector<std::pair<std::string, std::string>>{
+           {"score --gt " + gt.string() + " --est " + (tmp / "sylva_cli_bad.tum").string(), "sylva_cli_bad.tum:2"},
+           {"score --gt " + gt.string() + " --est " + est.string() + " --align affine", "--align: 'affine'"},
+           {"score --gt " + gt.string() + " --est " + est.string() + " --delta -3", "--delta"},
+           {"score --gt " + gt.string() + " --est " + gt.string() + " --max-dt 0", "--max-dt"},
+       }) {
+    const Result r = Sylva(args);
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.output;
+    EXPECT_EQ(Lines(r.output), 1) << r.output;
+    EXPECT_NE(r.output.find(needle), std::string::npos) << r.output;
+  }
+  for (const auto& f : {gt, est, json, tmp / "sylva_cli_bad.tum"}) std::filesystem::remove(f);
+}
+
 }  // namespace
