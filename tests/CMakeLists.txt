@@ -10,6 +10,11 @@ target_compile_definitions(sylva_test_main PUBLIC SYLVA_SOURCE_DIR="${PROJECT_SO
 # system/
 sylva_test(firewall_test SOURCES system/firewall_test.cpp LIBS sylva::system)
 sylva_test(time_test SOURCES system/msgs/time_test.cpp LIBS sylva::system)
+file(GLOB LIO_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/system/lio/*_test.cpp")
+foreach(src ${LIO_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  sylva_test(lio_${name} SOURCES ${src} LIBS sylva::system)
+endforeach()
 
 # scenes/
 file(GLOB SCENES_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/scenes/*_test.cpp")
