@@ -13,7 +13,8 @@ sylva_test(time_test SOURCES system/msgs/time_test.cpp LIBS sylva::system)
 file(GLOB LIO_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/system/lio/*_test.cpp")
 foreach(src ${LIO_TESTS})
   get_filename_component(name ${src} NAME_WE)
-  sylva_test(lio_${name} SOURCES ${src} LIBS sylva::system)
+  # Some use the simulator to make realistic input (tests are outside the firewall).
+  sylva_test(lio_${name} SOURCES ${src} LIBS sylva::system sylva::sim)
 endforeach()
 
 # scenes/

@@ -1,0 +1,170 @@
+#include "system/lio/scan_matcher.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+
+#include "system/lio/so3.hpp"
+
+namespace sylva::lio {
+
+std::int64_t PointMap::Key(int x, int y, int z) const {
+  return (static_cast<std::int64_t>(x) & 0x1FFFFF) | ((static_cast<std::int64_t>(y) & 0x1FFFFF) << 21) |
+         ((static_cast<std::int64_t>(z) & 0x1FFFFF) << 42);
+}
+
+void PointMap::Add(const Eigen::Vector3f& p) {
+  if (!p.allFinite()) return;
+  const auto c = (p.cast<double>() / cell_).array().floor().cast<int>();
+  cells_[Key(c.x(), c.y(), c.z())].push_back(static_cast<std::uint32_t>(points_.size()));
+  points_.push_back(p);
+}
+
+void PointMap::Add(const std::vector<Eigen::Vector3f>& points, const Eigen::Isometry3d& T) {
+  const Eigen::Isometry3f Tf = T.cast<float>();
+  for (const auto& p : points) Add(Tf * p);
+}
+
+std::vector<Eigen::Vector3f> PointMap::Nearest(const Eigen::Vector3f& q, int k, double max_m) const {
+  std::vector<std::pair<float, std::uint32_t>> found;
+  const auto c = (q.cast<double>() / cell_).array().floor().cast<int>();
+  const int reach = static_cast<int>(std::ceil(max_m / cell_));
+  const float max2 = static_cast<float>(max_m * max_m);
+  for (int dx = -reach; dx <= reach; ++dx) {
+    for (int dy = -reach; dy <= reach; ++dy) {
+      for (int dz = -reach; dz <= reach; ++dz) {
+        const auto it = cells_.find(Key(c.x() + dx, c.y() + dy, c.z() + dz));
+        if (it == cells_.end()) continue;
+        for (std::uint32_t i : it->second) {
+          const float d2 = (points_[i] - q).squaredNorm();
+          if (d2 <= max2) found.push_back({d2, i});
+        }
+      }
+    }
+  }
+  const std::size_t n = std::min<std::size_t>(k, found.size());
+  std::partial_sort(found.begin(), found.begin() + n, found.end());
+  std::vector<Eigen::Vector3f> out;
+  for (std::size_t i = 0; i < n; ++i) out.push_back(points_[found[i].second]);
+  return out;
+}
+
+namespace {
+
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+using Matrix6d = Eigen::Matrix<double, 6, 6>;
+
+struct Neighbourhood {
+  Eigen::Vector3d mean;
+  Eigen::Matrix3d vectors;   // eigenvectors, ascending eigenvalues
+  Eigen::Vector3d values;
+};
+
+Neighbourhood Fit(const std::vector<Eigen::Vector3f>& pts) {
+  Neighbourhood n;
+  n.mean.setZero();
+  for (const auto& p : pts) n.mean += p.cast<double>();
+  n.mean /= static_cast<double>(pts.size());
+  Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+  for (const auto& p : pts) {
+    const Eigen::Vector3d d = p.cast<double>() - n.mean;
+    C += d * d.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(C / static_cast<double>(pts.size()));
+  n.vectors = es.eigenvectors();
+  n.values = es.eigenvalues();
+  return n;
+}
+
+}  // namespace
+
+MatchResult MatchScanToMap(const std::vector<Eigen::Vector3f>& edges, const std::vector<Eigen::Vector3f>& planes,
+                           const PointMap& edge_map, const PointMap& plane_map, const Eigen::Isometry3d& initial,
+                           const MatcherConfig& cfg) {
+  MatchResult r;
+  r.T_map_sensor = initial;
+  Matrix6d projection = Matrix6d::Identity();  // keeps updates out of degenerate directions
+  for (int it = 0; it < cfg.max_iterations; ++it) {
+    Matrix6d H = Matrix6d::Zero();
+    Vector6d g = Vector6d::Zero();
+    double sum2 = 0;
+    int n_edge = 0, n_plane = 0;
+    const Eigen::Matrix3d R = r.T_map_sensor.linear();
+    const Eigen::Vector3d t = r.T_map_sensor.translation();
+    // Residual rows: dr/d(delta) with a left perturbation T <- Exp(delta) T: dp = -[p]x dphi + dt.
+    const auto add = [&](const Eigen::RowVector3d& direction, const Eigen::Vector3d& p, double residual) {
+      Eigen::Matrix<double, 1, 6> J;
+      J.head<3>() = -direction * Skew(p);
+      J.tail<3>() = direction;
+      // Down-weight large residuals (LOAM's 1 - 0.9 |d|), zero beyond 1.1 m.
+      const double w = std::max(0.0, 1.0 - 0.9 * std::abs(residual));
+      H += w * J.transpose() * J;
+      g += w * J.transpose() * residual;
+      sum2 += residual * residual;
+    };
+    for (const auto& e : edges) {
+      const Eigen::Vector3d p = R * e.cast<double>() + t;
+      const auto nn = edge_map.Nearest(p.cast<float>(), 5, cfg.max_neighbour_m);
+      if (nn.size() < 5) continue;
+      const Neighbourhood f = Fit(nn);
+      if (!(f.values[2] > 3 * f.values[1])) continue;  // not a line
+      const Eigen::Vector3d u = f.vectors.col(2);
+      // T-Eq. 4.25: distance to the line; its gradient direction is the perpendicular foot.
+      const Eigen::Vector3d off = (Eigen::Matrix3d::Identity() - u * u.transpose()) * (p - f.mean);
+      const double d = off.norm();
+      if (d < 1e-9) continue;
+      add((off / d).transpose(), p, d);
+      ++n_edge;
+    }
+    for (const auto& q : planes) {
+      const Eigen::Vector3d p = R * q.cast<double>() + t;
+      const auto nn = plane_map.Nearest(p.cast<float>(), 5, cfg.max_neighbour_m);
+      if (nn.size() < 5) continue;
+      const Neighbourhood f = Fit(nn);
+      const Eigen::Vector3d n = f.vectors.col(0);
+      bool flat = true;
+      for (const auto& m : nn) flat = flat && std::abs(n.dot(m.cast<double>() - f.mean)) < cfg.plane_fit_m;
+      if (!flat) continue;
+      // T-Eq. 4.26: signed distance to the plane.
+      add(n.transpose(), p, n.dot(p - f.mean));
+      ++n_plane;
+    }
+    r.edge_matches = n_edge;
+    r.plane_matches = n_plane;
+    r.iterations = it + 1;
+    if (n_edge + n_plane < 10) break;  // nothing to register against: keep the pose
+    r.rms_m = std::sqrt(sum2 / (n_edge + n_plane));
+    r.hessian = H;
+    const Eigen::SelfAdjointEigenSolver<Matrix6d> es(H);
+    r.min_eigenvalue = es.eigenvalues()[0];
+    // Directions with too little information are left to the prior (the IMU's prediction):
+    // decided afresh each iteration, so that a poor first guess with few matches does not
+    // freeze directions that the converged match constrains well.
+    Matrix6d V = es.eigenvectors().transpose(), V2 = V;
+    r.degenerate = false;
+    for (int k = 0; k < 6; ++k) {
+      if (es.eigenvalues()[k] < cfg.degenerate_eigenvalue) {
+        V2.row(k).setZero();
+        r.degenerate = true;
+      }
+    }
+    projection = V.inverse() * V2;
+    // T-Eq. 4.27: the Gauss-Newton step on the summed distances.
+    Vector6d delta = H.ldlt().solve(-g);
+    if (!delta.allFinite()) break;
+    if (r.degenerate) delta = projection * delta;
+    Eigen::Isometry3d step = Eigen::Isometry3d::Identity();
+    step.linear() = Exp(delta.head<3>());
+    step.translation() = delta.tail<3>();
+    const Eigen::Isometry3d next = step * r.T_map_sensor;
+    if (!next.matrix().allFinite()) break;
+    r.T_map_sensor = next;
+    if (delta.head<3>().norm() < cfg.converged_rad && delta.tail<3>().norm() < cfg.converged_m) {
+      r.converged = true;
+      break;
+    }
+  }
+  return r;
+}
+
+}  // namespace sylva::lio

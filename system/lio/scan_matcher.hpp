@@ -1,0 +1,61 @@
+#pragma once
+// Scan-to-map registration (LIO-SAM's mapping step, thesis T-Eq. 4.25-4.27): the scan's edge
+// features matched to lines and its planar features to planes fitted to their five nearest map
+// features, and the pose found by Gauss-Newton on the sum of point-to-line and point-to-plane
+// distances. Degeneracy (a direction the geometry does not constrain, such as along a
+// featureless clearing or a corridor of trunks) is detected from the eigenvalues of the
+// Gauss-Newton Hessian; the update is then kept out of the degenerate directions.
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+namespace sylva::lio {
+
+// Points in a hashed voxel grid, for k-nearest-neighbour queries within a radius.
+class PointMap {
+ public:
+  explicit PointMap(double cell_m = 1.0) : cell_(cell_m) {}
+  void Add(const Eigen::Vector3f& p);
+  void Add(const std::vector<Eigen::Vector3f>& points, const Eigen::Isometry3d& T);
+  // Up to k nearest points within max_m of q, nearest first.
+  std::vector<Eigen::Vector3f> Nearest(const Eigen::Vector3f& q, int k, double max_m) const;
+  std::size_t size() const { return points_.size(); }
+  const std::vector<Eigen::Vector3f>& points() const { return points_; }
+
+ private:
+  std::int64_t Key(int x, int y, int z) const;
+  double cell_;
+  std::vector<Eigen::Vector3f> points_;
+  std::unordered_map<std::int64_t, std::vector<std::uint32_t>> cells_;
+};
+
+struct MatcherConfig {
+  int max_iterations = 30;
+  double max_neighbour_m = 1.0;       // the 5 neighbours must be this close
+  double plane_fit_m = 0.2;           // and within this of their fitted plane
+  // Steps this small end the iterations (correspondences switching keep steps at the mm level).
+  double converged_rad = 0.05 * M_PI / 180, converged_m = 5e-3;
+  double degenerate_eigenvalue = 100; // on the Hessian (J^T J), LIO-SAM's threshold
+};
+
+struct MatchResult {
+  Eigen::Isometry3d T_map_sensor = Eigen::Isometry3d::Identity();
+  int iterations = 0;
+  bool converged = false;
+  bool degenerate = false;            // at the last iteration
+  double min_eigenvalue = 0;          // of the last Hessian
+  int edge_matches = 0, plane_matches = 0;
+  double rms_m = 0;                   // of the last residuals
+  Eigen::Matrix<double, 6, 6> hessian = Eigen::Matrix<double, 6, 6>::Zero();  // rotation, translation
+};
+
+// Registers sensor-frame features to the maps, starting from `initial`. Never returns a
+// non-finite pose: a failed step keeps the last good one.
+MatchResult MatchScanToMap(const std::vector<Eigen::Vector3f>& edges, const std::vector<Eigen::Vector3f>& planes,
+                           const PointMap& edge_map, const PointMap& plane_map, const Eigen::Isometry3d& initial,
+                           const MatcherConfig& config = {});
+
+}  // namespace sylva::lio
