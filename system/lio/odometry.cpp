@@ -1,0 +1,164 @@
+#include "system/lio/odometry.hpp"
+
+#include <chrono>
+
+#include "system/lio/deskew.hpp"
+#include "system/lio/so3.hpp"
+#include "system/msgs/time.hpp"
+
+namespace sylva::lio {
+namespace {
+
+double MsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+Eigen::Isometry3d Pose(const NavState& s) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = s.R;
+  T.translation() = s.p;
+  return T;
+}
+
+}  // namespace
+
+LidarInertialOdometry::LidarInertialOdometry(const Eigen::Isometry3d& T_body_lidar, const OdometryConfig& config)
+    : T_body_lidar_(T_body_lidar), config_(config), edge_map_(1.0), plane_map_(1.0) {}
+
+void LidarInertialOdometry::AddImu(const msgs::ImuSample& s) {
+  if (!s.accel_mps2.allFinite() || !s.gyro_radps.allFinite() || (!imu_.empty() && s.stamp_ns <= imu_.back().stamp_ns)) {
+    ++imu_rejected_;
+    return;
+  }
+  imu_.push_back(s);
+}
+
+void LidarInertialOdometry::Initialise(msgs::TimeNs stamp) {
+  // Roll and pitch from the mean specific force of the samples up to the first scan (the UAV
+  // is assumed near hover there); yaw zero.
+  Eigen::Vector3d f = Eigen::Vector3d::Zero();
+  int n = 0;
+  for (const auto& s : imu_) {
+    if (s.stamp_ns > stamp) break;
+    f += s.accel_mps2;
+    ++n;
+  }
+  state_ = NavState{};
+  if (n > 0 && f.norm() > 1e-6) {
+    // R maps body to world with R (f / |f|) = z (specific force points up at rest).
+    state_.R = Eigen::Quaterniond::FromTwoVectors(f.normalized(), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  }
+  state_stamp_ = stamp;
+  initialised_ = true;
+}
+
+NavState LidarInertialOdometry::Predict(msgs::TimeNs to, Eigen::Vector3d* mean_gyro) const {
+  ImuPreintegration pre(bias_gyro_, bias_accel_, config_.imu_noise);
+  Eigen::Vector3d gyro_sum = Eigen::Vector3d::Zero();
+  double gyro_t = 0;
+  // Each sample holds until the next; the one in force at state_stamp_ starts the interval.
+  for (std::size_t k = 0; k < imu_.size(); ++k) {
+    const msgs::TimeNs start = std::max(imu_[k].stamp_ns, state_stamp_);
+    const msgs::TimeNs end = std::min(k + 1 < imu_.size() ? imu_[k + 1].stamp_ns : to, to);
+    if (end <= start) continue;
+    const double dt = msgs::NsToSeconds(end - start);
+    pre.Integrate(imu_[k].accel_mps2, imu_[k].gyro_radps, dt);
+    gyro_sum += imu_[k].gyro_radps * dt;
+    gyro_t += dt;
+  }
+  if (mean_gyro) *mean_gyro = gyro_t > 0 ? Eigen::Vector3d(gyro_sum / gyro_t) : Eigen::Vector3d::Zero();
+  if (pre.samples() == 0) return state_;
+  if (config_.use_accelerometer) return pre.Predict(state_, bias_gyro_, bias_accel_, GravityVector());
+  // Rotation from the gyro; translation at the registered velocity (constant-velocity model).
+  NavState next = state_;
+  next.R = state_.R * pre.CorrectedDeltaR(bias_gyro_);
+  next.p = state_.p + state_.v * pre.dt();
+  return next;
+}
+
+void LidarInertialOdometry::RebuildMap() {
+  edge_map_ = PointMap(1.0);
+  plane_map_ = PointMap(1.0);
+  for (const auto& [edges, planes] : keyframe_features_) {
+    for (const auto& p : edges) edge_map_.Add(p);
+    for (const auto& p : planes) plane_map_.Add(p);
+  }
+}
+
+ScanEstimate LidarInertialOdometry::AddScan(const msgs::LidarScan& scan) {
+  const auto t0 = std::chrono::steady_clock::now();
+  ScanEstimate e;
+  e.stamp_ns = scan.stamp_ns;
+  if (!initialised_) Initialise(scan.stamp_ns);
+
+  // Predict to the scan stamp, then deskew with the IMU's rotation over the scan.
+  Eigen::Vector3d mean_gyro;
+  const NavState predicted = Predict(scan.stamp_ns, &mean_gyro);
+  auto t = std::chrono::steady_clock::now();
+  const ScanMotion motion(std::vector<msgs::ImuSample>(imu_.begin(), imu_.end()), scan.stamp_ns, config_.scan_duration_s,
+                          bias_gyro_, predicted.R.transpose() * predicted.v, T_body_lidar_);
+  const msgs::LidarScan deskewed = Deskew(scan, motion);
+  e.timing.deskew_ms = MsSince(t);
+  t = std::chrono::steady_clock::now();
+  const ScanFeatures f = ExtractFeatures(deskewed, config_.features);
+  e.edges = static_cast<int>(f.edges.size());
+  e.planes = static_cast<int>(f.planes.size());
+  e.timing.features_ms = MsSince(t);
+
+  // Register against the local map (the first scan starts it).
+  Eigen::Isometry3d T_world_body = Pose(predicted);
+  t = std::chrono::steady_clock::now();
+  if (!keyframe_features_.empty()) {
+    e.match = MatchScanToMap(f.edges, f.planes, edge_map_, plane_map_, T_world_body * T_body_lidar_, config_.matcher);
+    if (e.match.edge_matches + e.match.plane_matches >= 10 && e.match.T_map_sensor.matrix().allFinite()) {
+      T_world_body = e.match.T_map_sensor * T_body_lidar_.inverse();
+      e.registered = true;
+      e.degenerate = e.match.degenerate;
+    }
+  }
+  e.timing.match_ms = MsSince(t);
+
+  // New state: the registered pose; velocity from the motion since the last state (the
+  // prediction's where no time has passed).
+  NavState next = predicted;
+  next.R = T_world_body.linear();
+  next.p = T_world_body.translation();
+  const double dt = msgs::NsToSeconds(scan.stamp_ns - state_stamp_);
+  if (dt > 1e-3 && e.registered) {
+    // Smoothed finite difference of the registered positions (3 cm range noise over 0.1 s
+    // would otherwise make the velocity jitter by tenths of a m/s).
+    next.v = (1 - config_.velocity_smoothing) * ((next.p - state_.p) / dt) + config_.velocity_smoothing * state_.v;
+  }
+  if (!next.R.allFinite() || !next.p.allFinite() || !next.v.allFinite()) next = predicted;
+  state_ = next;
+  state_stamp_ = scan.stamp_ns;
+  e.T_world_body = Pose(state_);
+  e.v_world = state_.v;
+
+  // Keyframe: first scan, or moved 1 m / turned 0.2 rad since the last keyframe.
+  t = std::chrono::steady_clock::now();
+  bool keyframe = keyframes_.empty();
+  if (!keyframe) {
+    const Eigen::Isometry3d d = keyframes_.back().T_world_body.inverse() * e.T_world_body;
+    keyframe = d.translation().norm() >= config_.keyframe_m || Log(d.linear()).norm() >= config_.keyframe_rad;
+  }
+  if (keyframe) {
+    e.keyframe = true;
+    keyframes_.push_back(e);
+    const Eigen::Isometry3f T = (e.T_world_body * T_body_lidar_).cast<float>();
+    std::vector<Eigen::Vector3f> we, wp;
+    for (const auto& p : f.edges) we.push_back(T * p);
+    for (const auto& p : f.planes) wp.push_back(T * p);
+    keyframe_features_.emplace_back(std::move(we), std::move(wp));
+    while (static_cast<int>(keyframe_features_.size()) > config_.local_map_keyframes) keyframe_features_.pop_front();
+    RebuildMap();
+  }
+  e.timing.map_ms = MsSince(t);
+
+  // IMU samples before the new state's stamp are spent (keep the one in force there).
+  while (imu_.size() > 1 && imu_[1].stamp_ns <= state_stamp_) imu_.pop_front();
+  e.timing.total_ms = MsSince(t0);
+  return e;
+}
+
+}  // namespace sylva::lio

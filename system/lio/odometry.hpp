@@ -1,0 +1,84 @@
+#pragma once
+// The LiDAR-inertial front end (LIO-SAM's image projection, feature extraction and mapping
+// steps), scan by scan: the IMU since the last scan predicts the rotation (preintegrated gyro)
+// and the registered velocity the translation, the scan
+// is deskewed with the IMU's rotation and the predicted velocity, its edge and planar features
+// are registered to a local map of recent keyframes, and the scan becomes a keyframe when it has
+// moved 1 m or turned 0.2 rad since the last one. Where registration is degenerate the IMU's
+// prediction holds in the unconstrained directions. Inputs are messages only.
+//
+// World frame: gravity-aligned (z up) at the first scan, origin at the body's first position,
+// yaw zero there. Biases stay at their initial values (the back end estimates them).
+
+#include <Eigen/Geometry>
+#include <deque>
+#include <vector>
+
+#include "system/lio/features.hpp"
+#include "system/lio/imu_preintegration.hpp"
+#include "system/lio/scan_matcher.hpp"
+#include "system/msgs/messages.hpp"
+
+namespace sylva::lio {
+
+struct OdometryConfig {
+  FeatureConfig features;
+  MatcherConfig matcher;
+  ImuNoise imu_noise;
+  double keyframe_m = 1.0, keyframe_rad = 0.2;  // LIO-SAM's defaults
+  int local_map_keyframes = 20;                 // the sliding window of sub-keyframes (T-Eq. 4.22-4.24)
+  double scan_duration_s = 0.1;                 // one revolution at 10 Hz
+  // Translation prediction: false (default) at the velocity of the registered poses; true from
+  // the accelerometer, which needs its bias estimated (the back end's job: uncorrected, a
+  // 0.05 m/s^2 bias is 2.5 cm of error a second and the registration follows it).
+  bool use_accelerometer = false;
+  double velocity_smoothing = 0.5;              // weight of the previous velocity
+};
+
+struct ScanTiming {
+  double deskew_ms = 0, features_ms = 0, match_ms = 0, map_ms = 0, total_ms = 0;
+};
+
+struct ScanEstimate {
+  msgs::TimeNs stamp_ns = 0;
+  Eigen::Isometry3d T_world_body = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d v_world = Eigen::Vector3d::Zero();
+  bool keyframe = false;
+  bool degenerate = false;
+  bool registered = false;       // false: the pose is the IMU's prediction alone
+  int edges = 0, planes = 0;     // features of the scan
+  MatchResult match;
+  ScanTiming timing;
+};
+
+class LidarInertialOdometry {
+ public:
+  LidarInertialOdometry(const Eigen::Isometry3d& T_body_lidar, const OdometryConfig& config = {});
+
+  // IMU samples in time order, in the same clock as the scans.
+  void AddImu(const msgs::ImuSample& sample);
+  // A scan whose IMU has arrived (samples up to the scan's end). Never returns a non-finite pose.
+  ScanEstimate AddScan(const msgs::LidarScan& scan);
+
+  const std::vector<ScanEstimate>& keyframes() const { return keyframes_; }
+  int imu_rejected() const { return imu_rejected_; }
+
+ private:
+  void Initialise(msgs::TimeNs stamp);
+  NavState Predict(msgs::TimeNs to, Eigen::Vector3d* mean_gyro) const;
+  void RebuildMap();
+
+  Eigen::Isometry3d T_body_lidar_;
+  OdometryConfig config_;
+  std::deque<msgs::ImuSample> imu_;
+  bool initialised_ = false;
+  NavState state_;
+  msgs::TimeNs state_stamp_ = 0;
+  Eigen::Vector3d bias_gyro_ = Eigen::Vector3d::Zero(), bias_accel_ = Eigen::Vector3d::Zero();
+  std::vector<ScanEstimate> keyframes_;
+  std::deque<std::pair<std::vector<Eigen::Vector3f>, std::vector<Eigen::Vector3f>>> keyframe_features_;  // world frame
+  PointMap edge_map_, plane_map_;
+  int imu_rejected_ = 0;
+};
+
+}  // namespace sylva::lio
