@@ -75,10 +75,18 @@ std::string Matrix34(const Eigen::Isometry3d& T) {
   return s;
 }
 
+// A pose as a YAML flow list of its 16 row-major matrix entries.
+std::string Matrix44Yaml(const Eigen::Isometry3d& T) {
+  std::string s = "[";
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) s += fmt::format("{}{:.9g}", (r || c) ? ", " : "", T.matrix()(r, c));
+  return s + "]";
+}
+
 std::string CalibYaml(const Scenario& s) {
   const Eigen::Isometry3d& T = s.sensors.lidar.T_body_lidar;
   std::string y = "# Extrinsics are T_body_sensor (sensor frame in the body = IMU frame).\n";
-  y += "T_body_lidar: [" + Matrix34(T) + ", 0, 0, 0, 1]\n";
+  y += "T_body_lidar: " + Matrix44Yaml(T) + "  # row-major 4 x 4\n";
   y += fmt::format("lidar:\n  model: VLP-32C\n  rotation_hz: {}\n  beams:  # laser id: [elevation_deg, azimuth_offset_deg]\n",
                    s.sensors.lidar.rotation_hz);
   for (int i = 0; i < sim::kVlp32cLasers; ++i) {
@@ -96,8 +104,7 @@ std::string CalibYaml(const Scenario& s) {
     const auto camera = [&](const char* name, const sim::CameraConfig& config, const Eigen::Isometry3d& T, double rate_hz,
                             const char* folder) {
       const msgs::CameraIntrinsics k = sim::Intrinsics(config);
-      y += fmt::format("  {}:\n    folder: {}\n    rate_hz: {}\n    T_body_camera: [{}, 0, 0, 0, 1]\n", name, folder, rate_hz,
-                       Matrix34(T));
+      y += fmt::format("  {}:\n    folder: {}\n    rate_hz: {}\n    T_body_camera: {}\n", name, folder, rate_hz, Matrix44Yaml(T));
       y += fmt::format("    resolution: [{}, {}]\n    intrinsics: [{}, {}, {}, {}]  # fx fy cx cy\n", k.width, k.height, k.fx,
                        k.fy, k.cx, k.cy);
       y += fmt::format("    distortion: [{}, {}, {}, {}, {}]\n", k.distortion[0], k.distortion[1], k.distortion[2],

@@ -8,9 +8,11 @@
 #include <regex>
 
 #include "eval/config_error.hpp"
+#include "eval/dataset.hpp"
 #include "eval/export.hpp"
 #include "eval/run.hpp"
 #include "eval/scenario.hpp"
+#include "eval/slam_run.hpp"
 #include "eval/trajectory_metrics.hpp"
 #include "eval/tum.hpp"
 #include "scenes/mjcf.hpp"
@@ -101,6 +103,18 @@ int Score(const ScoreArgs& a) {
     std::fputs(ScoreJson(s).c_str(), f);
     std::fclose(f);
   }
+  return 0;
+}
+
+int Slam(const SlamArgs& a) {
+  const Dataset d = OpenDataset(a.dataset);
+  MakeOutputDir(a.out);
+  const SlamSummary s = RunSlamOnDataset(d, a.out, a.quiet ? nullptr : stderr);
+  std::printf("%s: %d scans, %d keyframes, latency median %.1f ms / p95 %.1f ms, %.1fx real time, %d degenerate%s\n",
+              a.dataset.c_str(), s.scans, s.keyframes, s.latency_ms_median, s.latency_ms_p95, s.realtime_factor, s.degenerate,
+              s.diverged ? ", DIVERGED" : "");
+  if (s.scored) std::printf("ATE %.3f m (SE(3)-aligned), %.3f deg; drift %.2f %% -> %s/metrics.json\n", s.ate_rmse_m,
+                            s.ate_rot_rmse_deg, s.rpe_trans_pct, a.out.c_str());
   return 0;
 }
 

@@ -41,6 +41,13 @@ struct ScoreArgs {
 };
 int Score(const ScoreArgs& args);
 
+struct SlamArgs {
+  std::string dataset;                  // a folder as `sylva export` writes it
+  std::string out;
+  bool quiet = false;
+};
+int Slam(const SlamArgs& args);
+
 // Creates an output folder; throws ConfigError naming it when that is impossible.
 void MakeOutputDir(const std::string& dir);
 

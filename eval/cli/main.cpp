@@ -51,8 +51,9 @@ int main(int argc, char** argv) {
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
 
   const std::string first = argc > 1 ? argv[1] : "";
-  if (!first.empty() && first[0] != '-' && first != "run" && first != "scene" && first != "export" && first != "score") {
-    return Fail("unknown command '" + first + "' (commands: run, scene, export, score; see sylva --help)");
+  if (!first.empty() && first[0] != '-' && first != "run" && first != "scene" && first != "export" && first != "score" &&
+      first != "slam") {
+    return Fail("unknown command '" + first + "' (commands: run, scene, export, slam, score; see sylva --help)");
   }
   ExportArgs exp;
   auto* export_cmd = app.add_subcommand("export", "Write a scenario's payload as a dataset (KITTI .bin, PCD, imu.csv, NMEA, TUM)");
@@ -73,6 +74,12 @@ int main(int argc, char** argv) {
   score_cmd->add_option("--max-dt", score.max_dt_s, "Association tolerance in seconds (default 0.01)");
   score_cmd->add_option("--json", score.json, "Also write the score as JSON to this file");
 
+  SlamArgs slam;
+  auto* slam_cmd = app.add_subcommand("slam", "Run the SLAM stack on a dataset folder (as sylva export writes it)");
+  slam_cmd->add_option("--dataset", slam.dataset, "Dataset folder")->required();
+  slam_cmd->add_option("--out,-o", slam.out, "Output folder")->required();
+  slam_cmd->add_flag("--quiet,-q", slam.quiet, "No progress on stderr");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -91,6 +98,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand(scene_cmd)) return Scene(scene);
     if (app.got_subcommand(export_cmd)) return Export(exp);
     if (app.got_subcommand(score_cmd)) return Score(score);
+    if (app.got_subcommand(slam_cmd)) return Slam(slam);
   } catch (const sylva::eval::ConfigError& e) {
     return Fail(OneLine(e.what()));
   } catch (const sylva::scenes::SceneFileError& e) {

@@ -53,6 +53,8 @@ TEST(Cli, BadInputPrintsOneLineAndExitsTwo) {
       {"scene --out " + (tmp / "x").string() + " --size big", "--size big"},
       {"scene --out " + (tmp / "x").string() + " --size 0x0", "--size 0x0: each side"},
       {"scene --out " + (tmp / "x").string() + " --seed -1", "--seed -1"},
+      {"slam --dataset /nonexistent/dataset --out " + (tmp / "x").string(), "/nonexistent/dataset: not a folder"},
+      {"slam --dataset " + tmp.string() + " --out " + (tmp / "x").string(), "velodyne_pcd: missing"},
       {"run -q --out /dev/null/x", "--out /dev/null/x"},
       {"run -q --set flight.plan=waypoints --set flight.waypoints.points=[[0,0,0.5],[10,0,0.5]] --set scene.size_m=[40,40] --out " +
            (tmp / "sylva_cli_refused").string(), "refused"},

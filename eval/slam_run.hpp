@@ -1,0 +1,32 @@
+#pragma once
+// Running the SLAM stack on a dataset folder (`sylva slam --dataset DIR --out OUT`): the IMU and
+// the scans fed in time order, as they would arrive, and the estimates, per-scan timings and
+// metrics written to OUT. Scores against gt.tum when the dataset has one.
+//   est_scans.tum      every scan's pose (front end), in the stack's gravity-aligned world
+//   est_keyframes.tum  the keyframes (the back end, when it lands, optimises these)
+//   timing.csv         per scan: stage times (ms), features, registered, degenerate
+//   metrics.json       ate_rmse_m, ate_rot_rmse_deg, rpe_trans_pct (SE(3)-aligned, docs/metrics.md),
+//                      latency_ms_median/_p95/_max, realtime_factor, peak_rss_mb, loop_closures,
+//                      degenerate_scans, diverged, and the same errors for the keyframes
+
+#include <cstdio>
+#include <string>
+
+#include "eval/dataset.hpp"
+
+namespace sylva::eval {
+
+struct SlamSummary {
+  int scans = 0, keyframes = 0, degenerate = 0, unregistered = 0;
+  double latency_ms_median = 0, latency_ms_p95 = 0, latency_ms_max = 0;
+  double realtime_factor = 0;      // data seconds per processing second
+  double peak_rss_mb = 0;
+  bool diverged = false;
+  bool scored = false;
+  double ate_rmse_m = 0, ate_rot_rmse_deg = 0, rpe_trans_pct = 0;
+  double keyframe_ate_rmse_m = 0;
+};
+
+SlamSummary RunSlamOnDataset(const Dataset& dataset, const std::string& out_dir, std::FILE* log_out);
+
+}  // namespace sylva::eval

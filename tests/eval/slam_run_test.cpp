@@ -1,0 +1,46 @@
+#include "eval/slam_run.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "eval/export.hpp"
+#include "eval/scenario.hpp"
+#include "eval/tum.hpp"
+#include "tests/file_helpers.hpp"
+
+namespace sylva::eval {
+namespace {
+namespace fs = std::filesystem;
+
+TEST(SlamRun, RunsTheStackOnAnExportedDatasetAndScoresIt) {
+  const fs::path data = fs::temp_directory_path() / "sylva_slam_run_data", out = fs::temp_directory_path() / "sylva_slam_run_out";
+  fs::remove_all(data);
+  fs::remove_all(out);
+  // The first 6 s of the under-canopy loop (hover, then off between the trunks).
+  ExportDataset(LoadScenario(std::string(SYLVA_SOURCE_DIR) + "/scenes/scenarios/under_canopy_loop.yaml", {"duration_s=6"}),
+                data.string(), nullptr);
+  const SlamSummary s = RunSlamOnDataset(OpenDataset(data.string()), out.string(), nullptr);
+  EXPECT_EQ(s.scans, 60);
+  EXPECT_GE(s.keyframes, 2);
+  EXPECT_EQ(ReadTum((out / "est_scans.tum").string()).size(), 60u);
+  EXPECT_EQ(ReadTum((out / "est_keyframes.tum").string()).size(), static_cast<std::size_t>(s.keyframes));
+  EXPECT_EQ(testing::Lines(out / "timing.csv").size(), 61u);
+  const nlohmann::json m = nlohmann::json::parse(testing::Slurp(out / "metrics.json"));
+  for (const char* key : {"ate_rmse_m", "ate_rot_rmse_deg", "rpe_trans_pct", "latency_ms_median", "latency_ms_p95",
+                          "latency_ms_max", "realtime_factor", "peak_rss_mb", "loop_closures", "degenerate_scans", "diverged"}) {
+    EXPECT_TRUE(m.contains(key)) << key;
+  }
+  EXPECT_TRUE(s.scored);
+  EXPECT_FALSE(s.diverged);
+  EXPECT_LT(s.ate_rmse_m, 0.3);  // the front end alone, a few metres under the canopy
+  EXPECT_GT(s.peak_rss_mb, 1);
+  EXPECT_GT(s.latency_ms_max, 0);
+  fs::remove_all(data);
+  fs::remove_all(out);
+}
+
+}  // namespace
+}  // namespace sylva::eval
