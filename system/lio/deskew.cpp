@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "system/lio/so3.hpp"
 #include "system/msgs/time.hpp"
@@ -56,12 +57,16 @@ msgs::LidarScan Deskew(const msgs::LidarScan& scan, const ScanMotion& motion, De
   out.frame = scan.frame;
   out.points.reserve(scan.points.size());
   DeskewStats s;
+  // Points of one firing share its time: the transform is computed once per time.
+  float cached_t = std::numeric_limits<float>::quiet_NaN();
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   for (const msgs::LidarPoint& p : scan.points) {
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z) || !std::isfinite(p.time_offset_s)) {
       ++s.dropped;
       continue;
     }
-    const Eigen::Vector3d q = motion.LidarAt(p.time_offset_s) * Eigen::Vector3d(p.x, p.y, p.z);
+    if (p.time_offset_s != cached_t) T = motion.LidarAt(p.time_offset_s), cached_t = p.time_offset_s;
+    const Eigen::Vector3d q = T * Eigen::Vector3d(p.x, p.y, p.z);
     msgs::LidarPoint d = p;
     d.x = static_cast<float>(q.x());
     d.y = static_cast<float>(q.y());

@@ -79,10 +79,13 @@ NavState LidarInertialOdometry::Predict(msgs::TimeNs to, Eigen::Vector3d* mean_g
 void LidarInertialOdometry::RebuildMap() {
   edge_map_ = PointMap(1.0);
   plane_map_ = PointMap(1.0);
-  for (const auto& [edges, planes] : keyframe_features_) {
-    for (const auto& p : edges) edge_map_.Add(p);
-    for (const auto& p : planes) plane_map_.Add(p);
+  std::vector<Eigen::Vector3f> edges, planes;
+  for (const auto& [e, p] : keyframe_features_) {
+    edges.insert(edges.end(), e.begin(), e.end());
+    planes.insert(planes.end(), p.begin(), p.end());
   }
+  for (const auto& p : VoxelDownsample(edges, config_.edge_leaf_m)) edge_map_.Add(p);
+  for (const auto& p : VoxelDownsample(planes, config_.plane_leaf_m)) plane_map_.Add(p);
 }
 
 ScanEstimate LidarInertialOdometry::AddScan(const msgs::LidarScan& scan) {
@@ -100,7 +103,9 @@ ScanEstimate LidarInertialOdometry::AddScan(const msgs::LidarScan& scan) {
   const msgs::LidarScan deskewed = Deskew(scan, motion);
   e.timing.deskew_ms = MsSince(t);
   t = std::chrono::steady_clock::now();
-  const ScanFeatures f = ExtractFeatures(deskewed, config_.features);
+  ScanFeatures f = ExtractFeatures(deskewed, config_.features);
+  f.edges = VoxelDownsample(f.edges, config_.edge_leaf_m);
+  f.planes = VoxelDownsample(f.planes, config_.plane_leaf_m);
   e.edges = static_cast<int>(f.edges.size());
   e.planes = static_cast<int>(f.planes.size());
   e.timing.features_ms = MsSince(t);

@@ -27,6 +27,8 @@ struct OdometryConfig {
   ImuNoise imu_noise;
   double keyframe_m = 1.0, keyframe_rad = 0.2;  // LIO-SAM's defaults
   int local_map_keyframes = 20;                 // the sliding window of sub-keyframes (T-Eq. 4.22-4.24)
+  // Voxel-grid leaves for the scan's features and the local map (LIO-SAM's mapping leaves).
+  double edge_leaf_m = 0.2, plane_leaf_m = 0.4;
   double scan_duration_s = 0.1;                 // one revolution at 10 Hz
   // Translation prediction: false (default) at the velocity of the registered poses; true from
   // the accelerometer, which needs its bias estimated (the back end's job: uncorrected, a

@@ -26,10 +26,14 @@ void PointMap::Add(const std::vector<Eigen::Vector3f>& points, const Eigen::Isom
 }
 
 std::vector<Eigen::Vector3f> PointMap::Nearest(const Eigen::Vector3f& q, int k, double max_m) const {
-  std::vector<std::pair<float, std::uint32_t>> found;
+  // The best k kept sorted by insertion (k is small: 5 for line and plane fits).
+  constexpr int kMax = 16;
+  k = std::min(k, kMax);
+  std::pair<float, std::uint32_t> best[kMax];
+  int n = 0;
   const auto c = (q.cast<double>() / cell_).array().floor().cast<int>();
   const int reach = static_cast<int>(std::ceil(max_m / cell_));
-  const float max2 = static_cast<float>(max_m * max_m);
+  float worst = static_cast<float>(max_m * max_m);
   for (int dx = -reach; dx <= reach; ++dx) {
     for (int dy = -reach; dy <= reach; ++dy) {
       for (int dz = -reach; dz <= reach; ++dz) {
@@ -37,15 +41,40 @@ std::vector<Eigen::Vector3f> PointMap::Nearest(const Eigen::Vector3f& q, int k, 
         if (it == cells_.end()) continue;
         for (std::uint32_t i : it->second) {
           const float d2 = (points_[i] - q).squaredNorm();
-          if (d2 <= max2) found.push_back({d2, i});
+          if (d2 > worst || (n == k && d2 >= best[n - 1].first)) continue;
+          int j = n < k ? n++ : k - 1;
+          while (j > 0 && best[j - 1].first > d2) best[j] = best[j - 1], --j;
+          best[j] = {d2, i};
+          if (n == k) worst = best[k - 1].first;
         }
       }
     }
   }
-  const std::size_t n = std::min<std::size_t>(k, found.size());
-  std::partial_sort(found.begin(), found.begin() + n, found.end());
   std::vector<Eigen::Vector3f> out;
-  for (std::size_t i = 0; i < n; ++i) out.push_back(points_[found[i].second]);
+  out.reserve(n);
+  for (int i = 0; i < n; ++i) out.push_back(points_[best[i].second]);
+  return out;
+}
+
+std::vector<Eigen::Vector3f> VoxelDownsample(const std::vector<Eigen::Vector3f>& points, double leaf_m) {
+  if (!(leaf_m > 0)) return points;
+  std::unordered_map<std::int64_t, std::size_t> slot;  // voxel -> index in sums
+  std::vector<Eigen::Vector3d> sums;
+  std::vector<int> counts;
+  for (const auto& p : points) {
+    if (!p.allFinite()) continue;
+    const auto c = (p.cast<double>() / leaf_m).array().floor().cast<std::int64_t>();
+    const std::int64_t key = (c.x() & 0x1FFFFF) | ((c.y() & 0x1FFFFF) << 21) | ((c.z() & 0x1FFFFF) << 42);
+    const auto [it, fresh] = slot.emplace(key, sums.size());
+    if (fresh) {
+      sums.emplace_back(Eigen::Vector3d::Zero());
+      counts.push_back(0);
+    }
+    sums[it->second] += p.cast<double>();
+    ++counts[it->second];
+  }
+  std::vector<Eigen::Vector3f> out(sums.size());
+  for (std::size_t i = 0; i < sums.size(); ++i) out[i] = (sums[i] / counts[i]).cast<float>();
   return out;
 }
 

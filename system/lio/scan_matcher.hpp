@@ -32,6 +32,10 @@ class PointMap {
   std::unordered_map<std::int64_t, std::vector<std::uint32_t>> cells_;
 };
 
+// One point per occupied voxel of `leaf_m` (the centroid of the points in it), in order of each
+// voxel's first point: a deterministic voxel-grid filter.
+std::vector<Eigen::Vector3f> VoxelDownsample(const std::vector<Eigen::Vector3f>& points, double leaf_m);
+
 struct MatcherConfig {
   int max_iterations = 30;
   double max_neighbour_m = 1.0;       // the 5 neighbours must be this close
