@@ -1,5 +1,5 @@
 sylva_library(eval
-  SOURCES yaml_config.cpp scenario.cpp progress.cpp tum.cpp trajectory_metrics.cpp dataset.cpp slam_run.cpp run.cpp export.cpp cli/commands.cpp
+  SOURCES yaml_config.cpp scenario.cpp progress.cpp tum.cpp trajectory_metrics.cpp dataset.cpp payload.cpp slam_run.cpp run.cpp export.cpp cli/commands.cpp
   LIBS sylva::sim sylva::scenes sylva::system yaml-cpp Threads::Threads
   PRIVATE_LIBS fmt::fmt nlohmann_json::nlohmann_json PkgConfig::CAIRO)
 

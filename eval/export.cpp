@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "eval/payload.hpp"
 #include "eval/progress.hpp"
 #include "eval/run.hpp"
 #include "eval/tum.hpp"
@@ -283,58 +284,42 @@ ExportSummary ExportDataset(const Scenario& s, const std::string& out_dir, std::
     Write(dir / "calib.txt", "P2: " + p2 + "\nP3: " + p3 + "\nTr: " + Matrix34(s.sensors.lidar.T_body_lidar) + "\n");
   }
 
-  sim::DeviceClock lidar_clock(s.sensors.lidar_clock, s.seed, "lidar"), imu_clock(s.sensors.imu_clock, s.seed, "imu");
   sim::DeviceClock gnss_clock(s.sensors.gnss_clock, s.seed, "gnss"), nuc(s.sensors.nuc_clock, s.seed, "nuc");
   sim::DeviceClock jetson(s.sensors.jetson_clock, s.seed, "jetson");
-  const sim::LidarSimulator lidar(world, s.sensors.lidar, s.seed);
-  const std::vector<sim::AgentSet> agents = sim::MakeAgents(s.perturb, world.forest(), s.seed);
-  sum.scans = lidar.ScanCount(truth);
+  PayloadLidar lidar(s, world, truth);
+  sum.scans = lidar.scan_count();
   std::ofstream times(dir / "times.txt");
   Progress bar("lidar", log_out);
   // Chunks of scans made in parallel, then written in order.
   threads = std::max(1, threads);
   const int chunk = 4 * threads;
-  std::vector<sim::LidarFrame> frames(chunk);
-  sim::PerturbationStats stats;
   int written = 0;
   for (int first = 0; first < sum.scans; first += chunk) {
-    const int n = std::min(chunk, sum.scans - first);
-    std::atomic<int> next{0};
-    auto work = [&] {
-      for (int k; (k = next++) < n;) frames[k] = lidar.Scan(truth, first + k, &agents);
-    };
-    std::vector<std::thread> pool;
-    for (int t = 1; t < threads; ++t) pool.emplace_back(work);
-    work();
-    for (auto& t : pool) t.join();
-    for (int k = 0; k < n; ++k) {
-      sim::LidarFrame& f = frames[k];
-      bool dropped = false;
-      sim::PerturbLidar(s.perturb, s.sensors.lidar, s.seed, first + k, &f, &dropped, &stats);
-      if (dropped) continue;  // the sensor was silent: no scan
+    for (const PayloadScan& p : lidar.Make(first, chunk, threads)) {
+      if (p.dropped) continue;  // the sensor was silent: no scan
+      const sim::LidarFrame& f = p.frame;
       const std::string stem = fmt::format("{:06d}", written++);
       Write(dir / "velodyne" / (stem + ".bin"), KittiBin(f.scan));
       Write(dir / "velodyne_pcd" / (stem + ".pcd"), Pcd(f.scan));
       Write(dir / "lidar_labels" / (stem + ".bin"), Labels(f));
-      const msgs::TimeNs stamp = lidar_clock.Stamp(f.true_stamp_ns) + sim::ClockPerturbation(s.perturb, "lidar", f.true_stamp_ns);
-      times << fmt::format("{:.9f}\n", msgs::NsToSeconds(stamp));
+      times << fmt::format("{:.9f}\n", msgs::NsToSeconds(f.scan.stamp_ns));
       sum.points += static_cast<long>(f.scan.points.size());
     }
-    bar.Update(static_cast<double>(first + n) / sum.scans, fmt::format("scan {}/{}", first + n, sum.scans));
+    bar.Update(static_cast<double>(std::min(first + chunk, sum.scans)) / sum.scans,
+               fmt::format("scan {}/{}", std::min(first + chunk, sum.scans), sum.scans));
   }
   bar.Done();
+  sim::PerturbationStats stats = lidar.stats();
   sum.scans = written;
 
-  sim::ImuRecord imu = sim::SimulateImu(truth, s.sensors.imu, s.seed);
-  sim::PerturbImu(s.perturb, s.sensors.imu, s.seed, &imu, &stats);
+  const std::vector<msgs::ImuSample> imu = PayloadImu(s, truth, &stats);
   std::string csv = "t_ns,ax_mps2,ay_mps2,az_mps2,gx_radps,gy_radps,gz_radps\n";
-  for (const auto& m : imu.samples) {
-    const msgs::TimeNs stamp = imu_clock.Stamp(m.stamp_ns) + sim::ClockPerturbation(s.perturb, "imu", m.stamp_ns);
-    csv += fmt::format("{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", stamp, m.accel_mps2.x(), m.accel_mps2.y(),
+  for (const auto& m : imu) {
+    csv += fmt::format("{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", m.stamp_ns, m.accel_mps2.x(), m.accel_mps2.y(),
                        m.accel_mps2.z(), m.gyro_radps.x(), m.gyro_radps.y(), m.gyro_radps.z());
   }
   Write(dir / "imu.csv", csv);
-  sum.imu_samples = static_cast<long>(imu.samples.size());
+  sum.imu_samples = static_cast<long>(imu.size());
 
   const sim::GnssRecord gnss = sim::SimulateGnss(world, truth, s.sensors.gnss, s.seed, &s.perturb);
   std::string nmea, fixes = "t_ns,lat_deg,lon_deg,alt_m,quality,satellites,hdop,sigma_e_m,sigma_n_m,sigma_u_m\n";

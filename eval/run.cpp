@@ -9,6 +9,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "eval/payload.hpp"
 #include "eval/progress.hpp"
 #include "eval/tum.hpp"
 #include "scenes/generator.hpp"
@@ -139,8 +140,40 @@ RunSummary RunScenario(const Scenario& s, const std::string& out_dir, std::FILE*
   if (fs_.tilt_limited_steps || fs_.thrust_limited_steps)
     log.Line(fmt::format("note: tilt limit active {} steps, thrust limit {} steps", fs_.tilt_limited_steps, fs_.thrust_limited_steps));
 
+  const std::vector<TumPose> gt = Decimate(flight.truth, GtStride(s));
+  if (s.system.enabled && !flight.truth.empty()) {
+    // The stack in lockstep with the payload: scans simulated a few at a time (two threads), the
+    // IMU up to each scan's end delivered first, as the sensors would.
+    t0 = Clock::now();
+    PayloadLidar lidar(s, world, flight.truth);
+    sim::PerturbationStats stats;
+    const std::vector<msgs::ImuSample> imu = PayloadImu(s, flight.truth, &stats);
+    SlamRecorder stack(s.sensors.lidar.T_body_lidar);
+    std::size_t next_imu = 0;
+    Progress sbar("stack", log_out);
+    for (int first = 0; first < lidar.scan_count(); first += 8) {
+      for (const PayloadScan& p : lidar.Make(first, 8, 2)) {
+        if (p.dropped) continue;
+        const msgs::TimeNs end = p.frame.scan.stamp_ns + msgs::SecondsToNs(1.0 / s.sensors.lidar.rotation_hz);
+        while (next_imu < imu.size() && imu[next_imu].stamp_ns <= end) stack.AddImu(imu[next_imu++]);
+        stack.AddScan(p.frame.scan);
+      }
+      sbar.Update(static_cast<double>(std::min(first + 8, lidar.scan_count())) / lidar.scan_count(),
+                  fmt::format("scan {}/{}", std::min(first + 8, lidar.scan_count()), lidar.scan_count()));
+    }
+    sbar.Done();
+    r.slam = stack.Finish(out_dir, &gt);
+    r.stack_ran = true;
+    r.stage_seconds["stack"] = Since(t0);
+    log.Line(fmt::format("stack    {:7.2f} s  {} scans, {} keyframes; ATE {:.3f} m / {:.2f} deg, drift {:.2f} %; latency median {:.1f} ms, "
+                         "p95 {:.1f} ms; {:.1f}x real time; {} degenerate{}",
+                         r.stage_seconds["stack"], r.slam.scans, r.slam.keyframes, r.slam.ate_rmse_m, r.slam.ate_rot_rmse_deg,
+                         r.slam.rpe_trans_pct, r.slam.latency_ms_median, r.slam.latency_ms_p95, r.slam.realtime_factor,
+                         r.slam.degenerate, r.slam.diverged ? "; DIVERGED" : ""));
+  }
+
   t0 = Clock::now();
-  WriteTum(Decimate(flight.truth, GtStride(s)), (dir / "gt.tum").string());
+  WriteTum(gt, (dir / "gt.tum").string());
   scenes::TopdownOptions opt;
   for (std::size_t i = 0; i < flight.truth.size(); i += 100) opt.path.push_back(flight.truth[i].p_world_body);
   if (!flight.truth.empty()) opt.path.push_back(flight.truth.back().p_world_body);

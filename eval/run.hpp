@@ -4,12 +4,15 @@
 //   gt.tum         ground-truth body trajectory (TUM format) at output.gt_rate_hz
 //   topdown.png    the forest with the flown path
 //   run.log        what ran, with timings;  run.json  the same as data
+//   est_scans.tum, est_keyframes.tum, timing.csv, metrics.json   the stack's estimates and their
+//                  score (system.enabled; see eval/slam_run.hpp)
 
 #include <cstdio>
 #include <map>
 #include <string>
 
 #include "eval/scenario.hpp"
+#include "eval/slam_run.hpp"
 #include "scenes/forest.hpp"
 #include "sim/flight.hpp"
 
@@ -20,6 +23,8 @@ struct RunSummary {
   sim::FlightStats flight;
   double plan_length_m = 0, plan_duration_s = 0;
   std::size_t trees = 0, objects = 0, parts = 0, triangles = 0;
+  bool stack_ran = false;
+  SlamSummary slam;
 };
 
 // Builds the scenario's forest (generated from its stand, or loaded from its scene file).

@@ -247,6 +247,7 @@ void VisitScenario(V& v, Scenario& s) {
     x("count", p.count);
     x("speed_mps", p.speed_mps);
   });
+  v.Section("system", [&](auto& x) { x("enabled", s.system.enabled); });
   v.Section("output", [&](auto& x) { x("gt_rate_hz", s.output.gt_rate_hz); });
 }
 

@@ -71,6 +71,11 @@ struct SensorsConfig {
   CamerasConfig cameras;
 };
 
+// The system under test, as `sylva run` drives it.
+struct SystemConfig {
+  bool enabled = true;           // false: simulate and write the truth only
+};
+
 struct OutputConfig {
   double gt_rate_hz = 100;       // rate of gt.tum (the simulation keeps 1 kHz internally)
 };
@@ -86,6 +91,7 @@ struct Scenario {
   PayloadConfig payload;
   SensorsConfig sensors;         // YAML key `sim`
   std::vector<sim::Perturbation> perturb;  // applied in order, each in its window
+  SystemConfig system;
   OutputConfig output;
 };
 

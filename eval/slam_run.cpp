@@ -32,55 +32,64 @@ double Percentile(std::vector<double> v, double q) {
 
 }  // namespace
 
-SlamSummary RunSlamOnDataset(const Dataset& d, const std::string& out_dir, std::FILE* log_out) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  fs::create_directories(out_dir, ec);
-  if (ec) throw ConfigError("--out " + out_dir + ": cannot create (" + ec.message() + ")");
-  SlamSummary sum;
-  lio::LidarInertialOdometry lio(d.T_body_lidar);
+struct SlamRecorder::State {
+  explicit State(const Eigen::Isometry3d& T) : lio(T) {}
+  lio::LidarInertialOdometry lio;
   std::vector<TumPose> scans, keyframes;
   std::vector<double> latency;
   std::string timing =
       "stamp_ns,deskew_ms,features_ms,match_ms,map_ms,total_ms,edges,planes,edge_matches,plane_matches,iterations,"
       "min_eigenvalue,registered,degenerate,keyframe\n";
-  std::size_t next_imu = 0;
-  int unregistered_run = 0, worst_run = 0;
-  Progress bar("slam", log_out);
-  const auto wall0 = std::chrono::steady_clock::now();
-  for (std::size_t k = 0; k < d.scan_files.size(); ++k) {
-    msgs::LidarScan scan = ReadPcd(d.scan_files[k]);
-    scan.stamp_ns = d.scan_stamps_ns[k];
-    // The IMU up to the scan's end (a revolution), as it would have arrived.
-    const msgs::TimeNs end = scan.stamp_ns + 100'000'000;
-    while (next_imu < d.imu.size() && d.imu[next_imu].stamp_ns <= end) lio.AddImu(d.imu[next_imu++]);
-    const lio::ScanEstimate e = lio.AddScan(scan);
-    scans.push_back(ToTum(e.stamp_ns, e.T_world_body));
-    if (e.keyframe) keyframes.push_back(ToTum(e.stamp_ns, e.T_world_body));
-    latency.push_back(e.timing.total_ms);
-    sum.degenerate += e.degenerate;
-    sum.unregistered += !e.registered;
-    unregistered_run = e.registered || k == 0 ? 0 : unregistered_run + 1;
-    worst_run = std::max(worst_run, unregistered_run);
-    timing += fmt::format("{},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{},{},{},{},{},{:.1f},{},{},{}\n", e.stamp_ns, e.timing.deskew_ms,
-                          e.timing.features_ms, e.timing.match_ms, e.timing.map_ms, e.timing.total_ms, e.edges, e.planes,
-                          e.match.edge_matches, e.match.plane_matches, e.match.iterations, e.match.min_eigenvalue,
-                          e.registered ? 1 : 0, e.degenerate ? 1 : 0, e.keyframe ? 1 : 0);
-    bar.Update(static_cast<double>(k + 1) / d.scan_files.size(), fmt::format("scan {}/{}", k + 1, d.scan_files.size()));
-  }
-  bar.Done();
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  sum.scans = static_cast<int>(scans.size());
-  sum.keyframes = static_cast<int>(keyframes.size());
-  WriteTum(scans, (fs::path(out_dir) / "est_scans.tum").string());
-  WriteTum(keyframes, (fs::path(out_dir) / "est_keyframes.tum").string());
-  std::ofstream(fs::path(out_dir) / "timing.csv") << timing;
+  int degenerate = 0, unregistered = 0, run = 0, worst_run = 0;
+  double busy_s = 0;  // time spent in the stack
+};
 
-  sum.latency_ms_median = Percentile(latency, 0.5);
-  sum.latency_ms_p95 = Percentile(latency, 0.95);
-  sum.latency_ms_max = latency.empty() ? 0 : *std::max_element(latency.begin(), latency.end());
-  const double span_s = scans.size() > 1 ? scans.back().t_s - scans.front().t_s + 0.1 : 0;
-  sum.realtime_factor = wall_s > 0 ? span_s / wall_s : 0;
+SlamRecorder::SlamRecorder(const Eigen::Isometry3d& T_body_lidar) : state_(std::make_unique<State>(T_body_lidar)) {}
+SlamRecorder::~SlamRecorder() = default;
+
+void SlamRecorder::AddImu(const msgs::ImuSample& sample) {
+  const auto t0 = std::chrono::steady_clock::now();
+  state_->lio.AddImu(sample);
+  state_->busy_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void SlamRecorder::AddScan(const msgs::LidarScan& scan) {
+  State& st = *state_;
+  const auto t0 = std::chrono::steady_clock::now();
+  const lio::ScanEstimate e = st.lio.AddScan(scan);
+  st.busy_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  st.scans.push_back(ToTum(e.stamp_ns, e.T_world_body));
+  if (e.keyframe) st.keyframes.push_back(ToTum(e.stamp_ns, e.T_world_body));
+  st.latency.push_back(e.timing.total_ms);
+  st.degenerate += e.degenerate;
+  st.unregistered += !e.registered;
+  st.run = e.registered || st.scans.size() == 1 ? 0 : st.run + 1;
+  st.worst_run = std::max(st.worst_run, st.run);
+  st.timing += fmt::format("{},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{},{},{},{},{},{:.1f},{},{},{}\n", e.stamp_ns, e.timing.deskew_ms,
+                           e.timing.features_ms, e.timing.match_ms, e.timing.map_ms, e.timing.total_ms, e.edges, e.planes,
+                           e.match.edge_matches, e.match.plane_matches, e.match.iterations, e.match.min_eigenvalue,
+                           e.registered ? 1 : 0, e.degenerate ? 1 : 0, e.keyframe ? 1 : 0);
+}
+
+SlamSummary SlamRecorder::Finish(const std::string& out_dir, const std::vector<TumPose>* truth) {
+  namespace fs = std::filesystem;
+  const State& st = *state_;
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec) throw ConfigError("--out " + out_dir + ": cannot create (" + ec.message() + ")");
+  SlamSummary sum;
+  sum.scans = static_cast<int>(st.scans.size());
+  sum.keyframes = static_cast<int>(st.keyframes.size());
+  sum.degenerate = st.degenerate;
+  sum.unregistered = st.unregistered;
+  WriteTum(st.scans, (fs::path(out_dir) / "est_scans.tum").string());
+  WriteTum(st.keyframes, (fs::path(out_dir) / "est_keyframes.tum").string());
+  std::ofstream(fs::path(out_dir) / "timing.csv") << st.timing;
+  sum.latency_ms_median = Percentile(st.latency, 0.5);
+  sum.latency_ms_p95 = Percentile(st.latency, 0.95);
+  sum.latency_ms_max = st.latency.empty() ? 0 : *std::max_element(st.latency.begin(), st.latency.end());
+  const double span_s = st.scans.size() > 1 ? st.scans.back().t_s - st.scans.front().t_s + 0.1 : 0;
+  sum.realtime_factor = st.busy_s > 0 ? span_s / st.busy_s : 0;
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   sum.peak_rss_mb = usage.ru_maxrss / 1024.0;  // kilobytes on Linux
@@ -97,10 +106,10 @@ SlamSummary RunSlamOnDataset(const Dataset& d, const std::string& out_dir, std::
                    {"unregistered_scans", sum.unregistered},
                    {"stack", "front end (lio); back end not yet: keyframes are the front end's"}};
   // Diverged: registration lost for over 2 s, or (with truth) an ATE beyond 5 m.
-  sum.diverged = worst_run > 20;
-  if (d.ground_truth && scans.size() >= 3) {
+  sum.diverged = st.worst_run > 20;
+  if (truth && st.scans.size() >= 3) {
     try {
-      const TrajectoryScore s = ScoreTrajectory(*d.ground_truth, scans);
+      const TrajectoryScore s = ScoreTrajectory(*truth, st.scans);
       sum.scored = true;
       sum.ate_rmse_m = s.ate_trans_m.rmse;
       sum.ate_rot_rmse_deg = s.ate_rot_deg.rmse;
@@ -110,8 +119,8 @@ SlamSummary RunSlamOnDataset(const Dataset& d, const std::string& out_dir, std::
       m["ate_rot_rmse_deg"] = s.ate_rot_deg.rmse;
       m["rpe_trans_pct"] = s.drift_pct;
       m["est_scans"] = nlohmann::json::parse(ScoreJson(s));
-      if (keyframes.size() >= 3) {
-        const TrajectoryScore kf = ScoreTrajectory(*d.ground_truth, keyframes);
+      if (st.keyframes.size() >= 3) {
+        const TrajectoryScore kf = ScoreTrajectory(*truth, st.keyframes);
         sum.keyframe_ate_rmse_m = kf.ate_trans_m.rmse;
         m["est_keyframes"] = nlohmann::json::parse(ScoreJson(kf));
       }
@@ -122,6 +131,23 @@ SlamSummary RunSlamOnDataset(const Dataset& d, const std::string& out_dir, std::
   m["diverged"] = sum.diverged;
   std::ofstream(fs::path(out_dir) / "metrics.json") << m.dump(2) << "\n";
   return sum;
+}
+
+SlamSummary RunSlamOnDataset(const Dataset& d, const std::string& out_dir, std::FILE* log_out) {
+  SlamRecorder rec(d.T_body_lidar);
+  std::size_t next_imu = 0;
+  Progress bar("slam", log_out);
+  for (std::size_t k = 0; k < d.scan_files.size(); ++k) {
+    msgs::LidarScan scan = ReadPcd(d.scan_files[k]);
+    scan.stamp_ns = d.scan_stamps_ns[k];
+    // The IMU up to the scan's end (a revolution), as it would have arrived.
+    const msgs::TimeNs end = scan.stamp_ns + 100'000'000;
+    while (next_imu < d.imu.size() && d.imu[next_imu].stamp_ns <= end) rec.AddImu(d.imu[next_imu++]);
+    rec.AddScan(scan);
+    bar.Update(static_cast<double>(k + 1) / d.scan_files.size(), fmt::format("scan {}/{}", k + 1, d.scan_files.size()));
+  }
+  bar.Done();
+  return rec.Finish(out_dir, d.ground_truth ? &*d.ground_truth : nullptr);
 }
 
 }  // namespace sylva::eval

@@ -10,7 +10,9 @@
 //                      degenerate_scans, diverged, and the same errors for the keyframes
 
 #include <cstdio>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include "eval/dataset.hpp"
 
@@ -25,6 +27,26 @@ struct SlamSummary {
   bool scored = false;
   double ate_rmse_m = 0, ate_rot_rmse_deg = 0, rpe_trans_pct = 0;
   double keyframe_ate_rmse_m = 0;
+};
+
+// The stack fed message by message, its estimates and timings kept, and the run's outputs
+// written at the end (what `sylva slam` and `sylva run` share).
+class SlamRecorder {
+ public:
+  explicit SlamRecorder(const Eigen::Isometry3d& T_body_lidar);
+  ~SlamRecorder();
+  SlamRecorder(const SlamRecorder&) = delete;
+  SlamRecorder& operator=(const SlamRecorder&) = delete;
+
+  void AddImu(const msgs::ImuSample& sample);
+  void AddScan(const msgs::LidarScan& scan);
+  // Writes est_scans.tum, est_keyframes.tum, timing.csv and metrics.json into out_dir, scored
+  // against `truth` when given.
+  SlamSummary Finish(const std::string& out_dir, const std::vector<TumPose>* truth);
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
 };
 
 SlamSummary RunSlamOnDataset(const Dataset& dataset, const std::string& out_dir, std::FILE* log_out);

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "eval/tum.hpp"
 #include "sim/flight_plan.hpp"
 
 #include "tests/file_helpers.hpp"
@@ -41,6 +42,26 @@ TEST(Run, WritesTheRunFolder) {
   fs::remove_all(dir);
 }
 
+TEST(Run, RunsTheStackInLockstepAndScoresIt) {
+  const fs::path dir = fs::temp_directory_path() / "sylva_run_stack";
+  fs::remove_all(dir);
+  const RunSummary r = RunScenario(Small(2), dir.string(), nullptr);
+  ASSERT_TRUE(r.stack_ran);
+  for (const char* f : {"est_scans.tum", "est_keyframes.tum", "timing.csv", "metrics.json"}) EXPECT_TRUE(fs::exists(dir / f)) << f;
+  EXPECT_EQ(r.slam.scans, static_cast<int>(ReadTum((dir / "est_scans.tum").string()).size()));
+  EXPECT_NEAR(r.slam.scans, r.flight.sim_seconds * 10, 2);  // every scan of the flight, 10 Hz
+  EXPECT_TRUE(r.slam.scored);
+  EXPECT_NE(Slurp(dir / "run.log").find("stack "), std::string::npos);
+  EXPECT_NE(Slurp(dir / "metrics.json").find("\"ate_rmse_m\""), std::string::npos);
+  // Switched off: the truth only.
+  fs::remove_all(dir);
+  Scenario off = Small(2);
+  off.system.enabled = false;
+  EXPECT_FALSE(RunScenario(off, dir.string(), nullptr).stack_ran);
+  EXPECT_FALSE(fs::exists(dir / "metrics.json"));
+  fs::remove_all(dir);
+}
+
 TEST(Run, SameScenarioAndSeedGiveIdenticalFiles) {
   const fs::path a = fs::temp_directory_path() / "sylva_run_a", b = fs::temp_directory_path() / "sylva_run_b";
   RunScenario(Small(5), a.string(), nullptr);
@@ -48,6 +69,9 @@ TEST(Run, SameScenarioAndSeedGiveIdenticalFiles) {
   EXPECT_EQ(Slurp(a / "gt.tum"), Slurp(b / "gt.tum"));
   EXPECT_EQ(Slurp(a / "scenario.yaml"), Slurp(b / "scenario.yaml"));
   EXPECT_EQ(Slurp(a / "topdown.png"), Slurp(b / "topdown.png"));
+  // The stack's estimates too (its timings are the machine's, not the scenario's).
+  EXPECT_EQ(Slurp(a / "est_scans.tum"), Slurp(b / "est_scans.tum"));
+  EXPECT_EQ(Slurp(a / "est_keyframes.tum"), Slurp(b / "est_keyframes.tum"));
   RunScenario(Small(6), b.string(), nullptr);  // another seed: another forest
   EXPECT_NE(Slurp(a / "topdown.png"), Slurp(b / "topdown.png"));
   fs::remove_all(a);
