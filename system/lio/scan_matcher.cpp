@@ -113,6 +113,7 @@ MatchResult MatchScanToMap(const std::vector<Eigen::Vector3f>& edges, const std:
   MatchResult r;
   r.T_map_sensor = initial;
   Matrix6d projection = Matrix6d::Identity();  // keeps updates out of degenerate directions
+  double previous_rms = 0;
   for (int it = 0; it < cfg.max_iterations; ++it) {
     Matrix6d H = Matrix6d::Zero();
     Vector6d g = Vector6d::Zero();
@@ -192,6 +193,13 @@ MatchResult MatchScanToMap(const std::vector<Eigen::Vector3f>& edges, const std:
       r.converged = true;
       break;
     }
+    // Correspondences switching back and forth make the steps cycle at the mm level without
+    // shrinking; the residual then no longer changes: that is convergence too.
+    if (it >= 3 && std::abs(r.rms_m - previous_rms) < cfg.converged_rms_change * previous_rms) {
+      r.converged = true;
+      break;
+    }
+    previous_rms = r.rms_m;
   }
   return r;
 }

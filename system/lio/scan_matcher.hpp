@@ -42,6 +42,7 @@ struct MatcherConfig {
   double plane_fit_m = 0.2;           // and within this of their fitted plane
   // Steps this small end the iterations (correspondences switching keep steps at the mm level).
   double converged_rad = 0.05 * M_PI / 180, converged_m = 5e-3;
+  double converged_rms_change = 2e-3;  // or, from the fourth iteration, when the RMS residual changes less than this share
   double degenerate_eigenvalue = 100; // on the Hessian (J^T J), LIO-SAM's threshold
 };
 
