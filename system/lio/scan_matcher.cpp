@@ -16,7 +16,7 @@ std::int64_t PointMap::Key(int x, int y, int z) const {
 void PointMap::Add(const Eigen::Vector3f& p) {
   if (!p.allFinite()) return;
   const auto c = (p.cast<double>() / cell_).array().floor().cast<int>();
-  cells_[Key(c.x(), c.y(), c.z())].push_back(static_cast<std::uint32_t>(points_.size()));
+  cells_[Key(c.x(), c.y(), c.z())].push_back(p);
   points_.push_back(p);
 }
 
@@ -26,33 +26,44 @@ void PointMap::Add(const std::vector<Eigen::Vector3f>& points, const Eigen::Isom
 }
 
 std::vector<Eigen::Vector3f> PointMap::Nearest(const Eigen::Vector3f& q, int k, double max_m) const {
-  // The best k kept sorted by insertion (k is small: 5 for line and plane fits).
+  // The best k kept sorted by insertion (k is small: 5 for line and plane fits). Cells are
+  // visited nearest first (own cell, faces, edges, corners) and skipped when their box is
+  // farther than the k-th best so far.
   constexpr int kMax = 16;
   k = std::min(k, kMax);
-  std::pair<float, std::uint32_t> best[kMax];
+  std::pair<float, const Eigen::Vector3f*> best[kMax];
   int n = 0;
-  const auto c = (q.cast<double>() / cell_).array().floor().cast<int>();
+  const Eigen::Vector3d qd = q.cast<double>() / cell_;
+  const Eigen::Vector3i c = qd.array().floor().cast<int>();
+  const Eigen::Vector3d f = qd - c.cast<double>();  // position inside the own cell, 0..1
   const int reach = static_cast<int>(std::ceil(max_m / cell_));
   float worst = static_cast<float>(max_m * max_m);
-  for (int dx = -reach; dx <= reach; ++dx) {
-    for (int dy = -reach; dy <= reach; ++dy) {
-      for (int dz = -reach; dz <= reach; ++dz) {
-        const auto it = cells_.find(Key(c.x() + dx, c.y() + dy, c.z() + dz));
-        if (it == cells_.end()) continue;
-        for (std::uint32_t i : it->second) {
-          const float d2 = (points_[i] - q).squaredNorm();
-          if (d2 > worst || (n == k && d2 >= best[n - 1].first)) continue;
-          int j = n < k ? n++ : k - 1;
-          while (j > 0 && best[j - 1].first > d2) best[j] = best[j - 1], --j;
-          best[j] = {d2, i};
-          if (n == k) worst = best[k - 1].first;
+  for (int ring = 0; ring <= 3 * reach; ++ring) {
+    for (int dx = -reach; dx <= reach; ++dx) {
+      for (int dy = -reach; dy <= reach; ++dy) {
+        for (int dz = -reach; dz <= reach; ++dz) {
+          if (std::abs(dx) + std::abs(dy) + std::abs(dz) != ring) continue;
+          // Squared distance from q to the cell's box.
+          const auto gap = [&](int d, double t) { return d == 0 ? 0.0 : d > 0 ? (d - 1 + 1 - t) : (-d - 1 + t); };
+          const double gx = gap(dx, f.x()), gy = gap(dy, f.y()), gz = gap(dz, f.z());
+          if ((gx * gx + gy * gy + gz * gz) * cell_ * cell_ > worst) continue;
+          const auto it = cells_.find(Key(c.x() + dx, c.y() + dy, c.z() + dz));
+          if (it == cells_.end()) continue;
+          for (const Eigen::Vector3f& p : it->second) {
+            const float d2 = (p - q).squaredNorm();
+            if (d2 > worst || (n == k && d2 >= best[n - 1].first)) continue;
+            int j = n < k ? n++ : k - 1;
+            while (j > 0 && best[j - 1].first > d2) best[j] = best[j - 1], --j;
+            best[j] = {d2, &p};
+            if (n == k) worst = best[k - 1].first;
+          }
         }
       }
     }
   }
   std::vector<Eigen::Vector3f> out;
   out.reserve(n);
-  for (int i = 0; i < n; ++i) out.push_back(points_[best[i].second]);
+  for (int i = 0; i < n; ++i) out.push_back(*best[i].second);
   return out;
 }
 
@@ -99,7 +110,8 @@ Neighbourhood Fit(const std::vector<Eigen::Vector3f>& pts) {
     const Eigen::Vector3d d = p.cast<double>() - n.mean;
     C += d * d.transpose();
   }
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(C / static_cast<double>(pts.size()));
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+  es.computeDirect(C / static_cast<double>(pts.size()));  // closed form for 3 x 3
   n.vectors = es.eigenvectors();
   n.values = es.eigenvalues();
   return n;

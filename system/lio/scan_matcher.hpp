@@ -29,7 +29,7 @@ class PointMap {
   std::int64_t Key(int x, int y, int z) const;
   double cell_;
   std::vector<Eigen::Vector3f> points_;
-  std::unordered_map<std::int64_t, std::vector<std::uint32_t>> cells_;
+  std::unordered_map<std::int64_t, std::vector<Eigen::Vector3f>> cells_;  // points by cell, stored in place
 };
 
 // One point per occupied voxel of `leaf_m` (the centroid of the points in it), in order of each
