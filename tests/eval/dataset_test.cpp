@@ -1,6 +1,7 @@
 #include "eval/dataset.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -13,16 +14,16 @@ namespace sylva::eval {
 namespace {
 namespace fs = std::filesystem;
 
-// A 2 s under-canopy hop exported once for every test here.
+// A 2 s hop exported once per test process (CTest runs each test in a process of its own, two
+// at a time: the folder is the process's).
 const fs::path& Exported() {
-  static const fs::path dir = [] {
-    const fs::path d = fs::temp_directory_path() / "sylva_dataset_test";
-    fs::remove_all(d);
+  static const fs::path dir = fs::temp_directory_path() / ("sylva_dataset_test_" + std::to_string(getpid()));
+  if (!fs::exists(dir / "times.txt")) {
+    fs::remove_all(dir);
     ExportDataset(DefaultScenario({"scene.size_m=[60, 60]", "flight.plan=waypoints",
                                    "flight.waypoints.points=[[-15, 0, 30], [15, 0, 30]]", "flight.hover_s=0.5", "duration_s=2"}),
-                  d.string(), nullptr);
-    return d;
-  }();
+                  dir.string(), nullptr);
+  }
   return dir;
 }
 
@@ -56,10 +57,11 @@ TEST(Dataset, ReadsWhatTheExportWrote) {
   for (const auto& p : s.points) rings |= p.ring > 0, max_time = std::max<double>(max_time, p.time_offset_s);
   EXPECT_TRUE(rings);
   EXPECT_NEAR(max_time, 0.1, 0.002);  // one revolution
+  fs::remove_all(Exported());
 }
 
 TEST(Dataset, BadFilesAreNamedWithTheLineOrByte) {
-  const fs::path bad = fs::temp_directory_path() / "sylva_dataset_bad";
+  const fs::path bad = fs::temp_directory_path() / ("sylva_dataset_bad_" + std::to_string(getpid()));
   fs::remove_all(bad);
   fs::copy(Exported(), bad, fs::copy_options::recursive);
   // A truncated PCD: the error gives the byte where its data starts.
@@ -79,6 +81,7 @@ TEST(Dataset, BadFilesAreNamedWithTheLineOrByte) {
   EXPECT_NE(ErrorOf([&] { OpenDataset(bad.string()); }).find("calib.yaml: T_body_lidar must be 16 numbers"), std::string::npos);
   EXPECT_NE(ErrorOf([&] { OpenDataset((bad / "nothing").string()); }).find("not a folder"), std::string::npos);
   fs::remove_all(bad);
+  fs::remove_all(Exported());
 }
 
 }  // namespace
