@@ -412,28 +412,26 @@ CameraFrame CameraRenderer::Resample(const CameraFrame& p, const Remap& map) con
 
 std::vector<std::uint8_t> CameraRenderer::MultispectralRgn(const CameraFrame& f) const {
   const auto& materials = world_.materials();
+  const auto luminance = [](double r, double g, double b) { return 0.2126 * r + 0.7152 * g + 0.0722 * b; };
   std::vector<std::uint8_t> out(f.rgb.size());
   for (std::size_t i = 0; i < f.geom.size(); ++i) {
     const std::uint8_t* px = &f.rgb[3 * i];
     out[3 * i] = px[0];
     out[3 * i + 1] = px[1];
+    // The surface's visible albedo and NIR reflectance: an agent's, or its material's.
+    double albedo = 0, nir = 0;
     if (f.geom[i] == kAgentGeom) {
-      const double seen = (0.2126 * px[0] + 0.7152 * px[1] + 0.0722 * px[2]) / 255.0;
-      const double albedo = 0.2126 * AgentSet::kRgb[0] + 0.7152 * AgentSet::kRgb[1] + 0.0722 * AgentSet::kRgb[2];
-      const double shading = std::clamp(seen / albedo, 0.0, 2.0);
-      out[3 * i + 2] = static_cast<std::uint8_t>(std::clamp(255.0 * AgentSet::kNir * shading, 0.0, 255.0));
-      continue;
-    }
-    const int m = world_.MaterialOfRenderGeom(f.geom[i]);
-    if (m < 0) {
+      albedo = luminance(AgentSet::kRgb[0], AgentSet::kRgb[1], AgentSet::kRgb[2]);
+      nir = AgentSet::kNir;
+    } else if (const int m = world_.MaterialOfRenderGeom(f.geom[i]); m >= 0) {
+      albedo = luminance(materials[m].rgb[0], materials[m].rgb[1], materials[m].rgb[2]);
+      nir = materials[m].nir;
+    } else {
       out[3 * i + 2] = static_cast<std::uint8_t>(0.5 * (px[0] + px[1]));  // sky: about as bright as in the visible
       continue;
     }
-    const auto& mat = materials[m];
-    const double albedo = 0.2126 * mat.rgb[0] + 0.7152 * mat.rgb[1] + 0.0722 * mat.rgb[2];
-    const double seen = (0.2126 * px[0] + 0.7152 * px[1] + 0.0722 * px[2]) / 255.0;
-    const double shading = std::clamp(seen / std::max(albedo, 1e-3), 0.0, 2.0);
-    out[3 * i + 2] = static_cast<std::uint8_t>(std::clamp(255.0 * mat.nir * shading, 0.0, 255.0));
+    const double shading = std::clamp(luminance(px[0], px[1], px[2]) / 255.0 / std::max(albedo, 1e-3), 0.0, 2.0);
+    out[3 * i + 2] = static_cast<std::uint8_t>(std::clamp(255.0 * nir * shading, 0.0, 255.0));
   }
   return out;
 }

@@ -17,7 +17,7 @@ void PointMap::Add(const Eigen::Vector3f& p) {
   if (!p.allFinite()) return;
   const auto c = (p.cast<double>() / cell_).array().floor().cast<int>();
   cells_[Key(c.x(), c.y(), c.z())].push_back(p);
-  points_.push_back(p);
+  ++size_;
 }
 
 void PointMap::Add(const std::vector<Eigen::Vector3f>& points, const Eigen::Isometry3d& T) {

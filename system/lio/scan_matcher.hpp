@@ -22,13 +22,12 @@ class PointMap {
   void Add(const std::vector<Eigen::Vector3f>& points, const Eigen::Isometry3d& T);
   // Up to k nearest points within max_m of q, nearest first.
   std::vector<Eigen::Vector3f> Nearest(const Eigen::Vector3f& q, int k, double max_m) const;
-  std::size_t size() const { return points_.size(); }
-  const std::vector<Eigen::Vector3f>& points() const { return points_; }
+  std::size_t size() const { return size_; }
 
  private:
   std::int64_t Key(int x, int y, int z) const;
   double cell_;
-  std::vector<Eigen::Vector3f> points_;
+  std::size_t size_ = 0;
   std::unordered_map<std::int64_t, std::vector<Eigen::Vector3f>> cells_;  // points by cell, stored in place
 };
 
