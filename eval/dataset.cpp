@@ -128,6 +128,21 @@ Dataset OpenDataset(const std::string& dir) {
     s.gyro_radps = Eigen::Vector3d(v[3], v[4], v[5]);
     d.imu.push_back(s);
   }
+  if (fs::exists(root / "gnss.csv")) {
+    const std::vector<std::string> gnss = Lines(root / "gnss.csv");
+    for (std::size_t i = 1; i < gnss.size(); ++i) {  // a header line first
+      msgs::GnssFix f;
+      long long t = 0;
+      double e = 0, n = 0, u = 0;
+      if (std::sscanf(gnss[i].c_str(), "%lld,%lf,%lf,%lf,%d,%d,%lf,%lf,%lf,%lf", &t, &f.latitude_deg, &f.longitude_deg,
+                      &f.altitude_m, &f.quality, &f.satellites, &f.hdop, &e, &n, &u) != 10)
+        throw ConfigError((root / "gnss.csv").string() + ":" + std::to_string(i + 1) +
+                          ": expected t_ns,lat_deg,lon_deg,alt_m,quality,satellites,hdop,sigma_e_m,sigma_n_m,sigma_u_m");
+      f.stamp_ns = t;
+      f.sigma_enu_m = Eigen::Vector3d(e, n, u);
+      d.gnss.push_back(f);
+    }
+  }
   const fs::path calib = root / "calib.yaml";
   try {
     const YAML::Node c = YAML::LoadFile(calib.string());

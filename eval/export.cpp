@@ -284,7 +284,7 @@ ExportSummary ExportDataset(const Scenario& s, const std::string& out_dir, std::
     Write(dir / "calib.txt", "P2: " + p2 + "\nP3: " + p3 + "\nTr: " + Matrix34(s.sensors.lidar.T_body_lidar) + "\n");
   }
 
-  sim::DeviceClock gnss_clock(s.sensors.gnss_clock, s.seed, "gnss"), nuc(s.sensors.nuc_clock, s.seed, "nuc");
+  sim::DeviceClock nuc(s.sensors.nuc_clock, s.seed, "nuc");
   sim::DeviceClock jetson(s.sensors.jetson_clock, s.seed, "jetson");
   PayloadLidar lidar(s, world, truth);
   sum.scans = lidar.scan_count();
@@ -324,9 +324,9 @@ ExportSummary ExportDataset(const Scenario& s, const std::string& out_dir, std::
   const sim::GnssRecord gnss = sim::SimulateGnss(world, truth, s.sensors.gnss, s.seed, &s.perturb);
   std::string nmea, fixes = "t_ns,lat_deg,lon_deg,alt_m,quality,satellites,hdop,sigma_e_m,sigma_n_m,sigma_u_m\n";
   std::string pps = "true_ns,nuc_ns,jetson_ns\n";  // the PPS edge as each computer latched it
-  for (const auto& f : gnss.fixes) {
+  for (const auto& f : PayloadGnssFixes(s, gnss)) {
     nmea += f.nmea;
-    fixes += fmt::format("{},{:.9f},{:.9f},{:.4f},{},{},{:.2f},{:.3f},{:.3f},{:.3f}\n", gnss_clock.Stamp(f.stamp_ns) + sim::ClockPerturbation(s.perturb, "gnss", f.stamp_ns), f.latitude_deg, f.longitude_deg,
+    fixes += fmt::format("{},{:.9f},{:.9f},{:.4f},{},{},{:.2f},{:.3f},{:.3f},{:.3f}\n", f.stamp_ns, f.latitude_deg, f.longitude_deg,
                          f.altitude_m, f.quality, f.satellites, f.hdop, f.sigma_enu_m.x(), f.sigma_enu_m.y(), f.sigma_enu_m.z());
   }
   for (const auto& e : gnss.pps) pps += fmt::format("{},{},{}\n", e.stamp_ns, nuc.Stamp(e.stamp_ns), jetson.Stamp(e.stamp_ns));

@@ -45,4 +45,11 @@ std::vector<msgs::ImuSample> PayloadImu(const Scenario& s, const sim::Trajectory
   return out;
 }
 
+std::vector<msgs::GnssFix> PayloadGnssFixes(const Scenario& s, const sim::GnssRecord& record) {
+  sim::DeviceClock clock(s.sensors.gnss_clock, s.seed, "gnss");
+  std::vector<msgs::GnssFix> out = record.fixes;
+  for (msgs::GnssFix& f : out) f.stamp_ns = clock.Stamp(f.stamp_ns) + sim::ClockPerturbation(s.perturb, "gnss", f.stamp_ns);
+  return out;
+}
+
 }  // namespace sylva::eval

@@ -7,6 +7,7 @@
 
 #include "eval/scenario.hpp"
 #include "sim/clock.hpp"
+#include "sim/gnss.hpp"
 #include "sim/lidar.hpp"
 #include "sim/perturbation.hpp"
 #include "sim/world.hpp"
@@ -39,5 +40,9 @@ class PayloadLidar {
 
 // The IMU's samples, perturbed and stamped in the IMU clock; adds to `stats`.
 std::vector<msgs::ImuSample> PayloadImu(const Scenario& scenario, const sim::Trajectory& truth, sim::PerturbationStats* stats);
+
+// The receiver's fixes (from sim::SimulateGnss, true times) stamped in the GNSS clock, as the
+// receiver sends them.
+std::vector<msgs::GnssFix> PayloadGnssFixes(const Scenario& scenario, const sim::GnssRecord& record);
 
 }  // namespace sylva::eval

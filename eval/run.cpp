@@ -148,15 +148,19 @@ RunSummary RunScenario(const Scenario& s, const std::string& out_dir, std::FILE*
     PayloadLidar lidar(s, world, flight.truth);
     sim::PerturbationStats stats;
     const std::vector<msgs::ImuSample> imu = PayloadImu(s, flight.truth, &stats);
-    SlamRecorder stack(s.sensors.lidar.T_body_lidar);
-    std::size_t next_imu = 0;
+    graph::StackConfig config = s.system.stack;
+    config.front_end.scan_duration_s = 1.0 / s.sensors.lidar.rotation_hz;
+    // The receiver's fixes, when the stack uses them.
+    std::vector<msgs::GnssFix> gnss;
+    if (config.back_end.enabled && config.back_end.gps.enabled)
+      gnss = PayloadGnssFixes(s, sim::SimulateGnss(world, flight.truth, s.sensors.gnss, s.seed, &s.perturb));
+    SlamRecorder stack(s.sensors.lidar.T_body_lidar, config);
+    std::size_t next_imu = 0, next_gnss = 0;
     Progress sbar("stack", log_out);
     for (int first = 0; first < lidar.scan_count(); first += 8) {
       for (const PayloadScan& p : lidar.Make(first, 8, 2)) {
         if (p.dropped) continue;
-        const msgs::TimeNs end = p.frame.scan.stamp_ns + msgs::SecondsToNs(1.0 / s.sensors.lidar.rotation_hz);
-        while (next_imu < imu.size() && imu[next_imu].stamp_ns <= end) stack.AddImu(imu[next_imu++]);
-        stack.AddScan(p.frame.scan);
+        stack.AddScanInOrder(p.frame.scan, config.front_end.scan_duration_s, imu, &next_imu, gnss, &next_gnss);
       }
       sbar.Update(static_cast<double>(std::min(first + 8, lidar.scan_count())) / lidar.scan_count(),
                   fmt::format("scan {}/{}", std::min(first + 8, lidar.scan_count()), lidar.scan_count()));
@@ -166,10 +170,11 @@ RunSummary RunScenario(const Scenario& s, const std::string& out_dir, std::FILE*
     r.stack_ran = true;
     r.stage_seconds["stack"] = Since(t0);
     log.Line(fmt::format("stack    {:7.2f} s  {} scans, {} keyframes; ATE {:.3f} m / {:.2f} deg, drift {:.2f} %; latency median {:.1f} ms, "
-                         "p95 {:.1f} ms; {:.1f}x real time; {} degenerate{}",
+                         "p95 {:.1f} ms; {:.1f}x real time; {} degenerate; {} loop closures, {} GPS factors{}",
                          r.stage_seconds["stack"], r.slam.scans, r.slam.keyframes, r.slam.ate_rmse_m, r.slam.ate_rot_rmse_deg,
                          r.slam.rpe_trans_pct, r.slam.latency_ms_median, r.slam.latency_ms_p95, r.slam.realtime_factor,
-                         r.slam.degenerate, r.slam.diverged ? "; DIVERGED" : ""));
+                         r.slam.degenerate, r.slam.back_end.loop_closures, r.slam.back_end.gps_factors,
+                         r.slam.diverged ? "; DIVERGED" : ""));
   }
 
   t0 = Clock::now();

@@ -221,6 +221,64 @@ bool ParseUtc(const std::string& text, sim::UtcTime* t) {
 }
 
 template <class V>
+void VisitKernel(V& v, graph::RobustKernel& k) {
+  std::string name = graph::KernelName(k.kind);
+  v.Choice("kernel", name, {"none", "huber", "cauchy"});
+  graph::ParseKernel(name, &k.kind);
+  v("kernel_scale", k.scale);
+}
+
+template <class V>
+void VisitSystem(V& v, SystemConfig& c) {
+  v("enabled", c.enabled);
+  lio::OdometryConfig& f = c.stack.front_end;
+  graph::BackendConfig& b = c.stack.back_end;
+  v.Section("front_end", [&](auto& x) {
+    x("keyframe_m", f.keyframe_m);
+    x("keyframe_rad", f.keyframe_rad);
+    x("local_map_keyframes", f.local_map_keyframes);
+    x("edge_leaf_m", f.edge_leaf_m);
+    x("plane_leaf_m", f.plane_leaf_m);
+    x("use_accelerometer", f.use_accelerometer);
+    x("degenerate_eigenvalue", f.matcher.degenerate_eigenvalue);
+    x("max_iterations", f.matcher.max_iterations);
+  });
+  v.Section("back_end", [&](auto& x) {
+    x("enabled", b.enabled);
+    x("window_keyframes", b.window_keyframes);
+    x("window_iterations", b.window_iterations);
+    x("global_iterations", b.global_iterations);
+  });
+  v.Section("odometry_factors", [&](auto& x) {
+    x("sigma_rad", b.odometry.sigma_rad);
+    x("sigma_m", b.odometry.sigma_m);
+    x("degenerate_scale", b.odometry.degenerate_scale);
+    VisitKernel(x, b.odometry.robust);
+  });
+  v.Section("imu_factors", [&](auto& x) { x("enabled", b.imu.enabled); });
+  v.Section("gps", [&](auto& x) {
+    x("enabled", b.gps.enabled);
+    x("always", b.gps.always);
+    x("max_sigma_m", b.gps.max_sigma_m);
+    x("min_sigma_m", b.gps.min_sigma_m);
+    x("align_spread_m", b.gps.align_spread_m);
+    x("global_every", b.gps.global_every);
+    x("antenna_in_body", b.gps.antenna_in_body);
+    VisitKernel(x, b.gps.robust);
+  });
+  v.Section("loop_closure", [&](auto& x) {
+    x("enabled", b.loop.enabled);
+    x("search_radius_m", b.loop.search_radius_m);
+    x("min_age_s", b.loop.min_age_s);
+    x("neighbours", b.loop.neighbours);
+    x("fitness_m2", b.loop.fitness_m2);
+    x("interval_s", b.loop.interval_s);
+    x("max_correction_m", b.loop.max_correction_m);
+    VisitKernel(x, b.loop.robust);
+  });
+}
+
+template <class V>
 void VisitScenario(V& v, Scenario& s) {
   v("name", s.name);
   v("seed", s.seed);
@@ -247,7 +305,7 @@ void VisitScenario(V& v, Scenario& s) {
     x("count", p.count);
     x("speed_mps", p.speed_mps);
   });
-  v.Section("system", [&](auto& x) { x("enabled", s.system.enabled); });
+  v.Section("system", [&](auto& x) { VisitSystem(x, s.system); });
   v.Section("output", [&](auto& x) { x("gt_rate_hz", s.output.gt_rate_hz); });
 }
 
@@ -261,7 +319,43 @@ void Check(const ConfigSource& src, const std::string& prefix, const std::string
   src.Fail(field.empty() ? prefix : prefix + "." + field, rule);
 }
 
+void ValidateSystem(const SystemConfig& c, const ConfigSource& src) {
+  const lio::OdometryConfig& f = c.stack.front_end;
+  const graph::BackendConfig& b = c.stack.back_end;
+  const auto positive = [&](const char* key, double v) {
+    if (!(v > 0 && std::isfinite(v))) src.Fail(std::string("system.") + key, "must be a positive number");
+  };
+  positive("front_end.keyframe_m", f.keyframe_m);
+  positive("front_end.keyframe_rad", f.keyframe_rad);
+  positive("front_end.edge_leaf_m", f.edge_leaf_m);
+  positive("front_end.plane_leaf_m", f.plane_leaf_m);
+  positive("front_end.degenerate_eigenvalue", f.matcher.degenerate_eigenvalue);
+  if (f.local_map_keyframes < 1) src.Fail("system.front_end.local_map_keyframes", "must be at least 1");
+  if (f.matcher.max_iterations < 1) src.Fail("system.front_end.max_iterations", "must be at least 1");
+  if (b.window_keyframes < 2) src.Fail("system.back_end.window_keyframes", "must be at least 2");
+  if (b.window_iterations < 1) src.Fail("system.back_end.window_iterations", "must be at least 1");
+  if (b.global_iterations < 1) src.Fail("system.back_end.global_iterations", "must be at least 1");
+  positive("odometry_factors.sigma_rad", b.odometry.sigma_rad);
+  positive("odometry_factors.sigma_m", b.odometry.sigma_m);
+  if (!(b.odometry.degenerate_scale >= 1)) src.Fail("system.odometry_factors.degenerate_scale", "must be at least 1");
+  positive("odometry_factors.kernel_scale", b.odometry.robust.scale);
+  positive("gps.max_sigma_m", b.gps.max_sigma_m);
+  positive("gps.min_sigma_m", b.gps.min_sigma_m);
+  positive("gps.align_spread_m", b.gps.align_spread_m);
+  positive("gps.kernel_scale", b.gps.robust.scale);
+  if (b.gps.global_every < 1) src.Fail("system.gps.global_every", "must be at least 1");
+  if (!b.gps.antenna_in_body.allFinite()) src.Fail("system.gps.antenna_in_body", "must be finite");
+  positive("loop_closure.search_radius_m", b.loop.search_radius_m);
+  if (!(b.loop.min_age_s >= 0)) src.Fail("system.loop_closure.min_age_s", "must be >= 0");
+  if (b.loop.neighbours < 0) src.Fail("system.loop_closure.neighbours", "must be >= 0");
+  positive("loop_closure.fitness_m2", b.loop.fitness_m2);
+  if (!(b.loop.interval_s >= 0)) src.Fail("system.loop_closure.interval_s", "must be >= 0");
+  positive("loop_closure.max_correction_m", b.loop.max_correction_m);
+  positive("loop_closure.kernel_scale", b.loop.robust.scale);
+}
+
 void Validate(const Scenario& s, const ConfigSource& src) {
+  ValidateSystem(s.system, src);
   if (s.name.empty() || s.name.find('/') != std::string::npos) src.Fail("name", "must be a non-empty name without '/'");
   if (!(s.duration_s >= 0 && s.duration_s <= 36000)) src.Fail("duration_s", "must be in [0, 36000] (0: whole plan)");
   for (int i = 0; i < 2; ++i) {

@@ -18,6 +18,7 @@
 #include "sim/perturbation.hpp"
 #include "sim/sync_board.hpp"
 #include "sim/uav.hpp"
+#include "system/graph/lio_sam.hpp"
 
 namespace sylva::eval {
 
@@ -74,6 +75,7 @@ struct SensorsConfig {
 // The system under test, as `sylva run` drives it.
 struct SystemConfig {
   bool enabled = true;           // false: simulate and write the truth only
+  graph::StackConfig stack;      // keys: system.front_end, back_end, odometry_factors, imu_factors, gps, loop_closure
 };
 
 struct OutputConfig {

@@ -12,7 +12,6 @@
 #include "eval/config_error.hpp"
 #include "eval/progress.hpp"
 #include "eval/trajectory_metrics.hpp"
-#include "system/lio/odometry.hpp"
 
 namespace sylva::eval {
 namespace {
@@ -33,42 +32,58 @@ double Percentile(std::vector<double> v, double q) {
 }  // namespace
 
 struct SlamRecorder::State {
-  explicit State(const Eigen::Isometry3d& T) : lio(T) {}
-  lio::LidarInertialOdometry lio;
-  std::vector<TumPose> scans, keyframes;
+  State(const Eigen::Isometry3d& T, const graph::StackConfig& c) : stack(T, c) {}
+  graph::LioSam stack;
+  std::vector<TumPose> scans;
   std::vector<double> latency;
   std::string timing =
-      "stamp_ns,deskew_ms,features_ms,match_ms,map_ms,total_ms,edges,planes,edge_matches,plane_matches,iterations,"
-      "min_eigenvalue,registered,degenerate,keyframe\n";
+      "stamp_ns,deskew_ms,features_ms,match_ms,map_ms,back_end_ms,loop_ms,total_ms,edges,planes,edge_matches,plane_matches,"
+      "iterations,min_eigenvalue,registered,degenerate,keyframe,loop_closed,global\n";
   int degenerate = 0, unregistered = 0, run = 0, worst_run = 0;
   double busy_s = 0;  // time spent in the stack
 };
 
-SlamRecorder::SlamRecorder(const Eigen::Isometry3d& T_body_lidar) : state_(std::make_unique<State>(T_body_lidar)) {}
+SlamRecorder::SlamRecorder(const Eigen::Isometry3d& T_body_lidar, const graph::StackConfig& config)
+    : state_(std::make_unique<State>(T_body_lidar, config)) {}
 SlamRecorder::~SlamRecorder() = default;
 
 void SlamRecorder::AddImu(const msgs::ImuSample& sample) {
   const auto t0 = std::chrono::steady_clock::now();
-  state_->lio.AddImu(sample);
+  state_->stack.AddImu(sample);
   state_->busy_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void SlamRecorder::AddGnss(const msgs::GnssFix& fix) {
+  const auto t0 = std::chrono::steady_clock::now();
+  state_->stack.AddGnss(fix);
+  state_->busy_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void SlamRecorder::AddScanInOrder(const msgs::LidarScan& scan, double scan_s, const std::vector<msgs::ImuSample>& imu,
+                                  std::size_t* next_imu, const std::vector<msgs::GnssFix>& gnss, std::size_t* next_gnss) {
+  const msgs::TimeNs end = scan.stamp_ns + msgs::SecondsToNs(scan_s);
+  while (*next_imu < imu.size() && imu[*next_imu].stamp_ns <= end) AddImu(imu[(*next_imu)++]);
+  while (*next_gnss < gnss.size() && gnss[*next_gnss].stamp_ns <= end) AddGnss(gnss[(*next_gnss)++]);
+  AddScan(scan);
 }
 
 void SlamRecorder::AddScan(const msgs::LidarScan& scan) {
   State& st = *state_;
   const auto t0 = std::chrono::steady_clock::now();
-  const lio::ScanEstimate e = st.lio.AddScan(scan);
+  const graph::StackScan out = st.stack.AddScan(scan);
+  const lio::ScanEstimate& e = out.front;
   st.busy_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   st.scans.push_back(ToTum(e.stamp_ns, e.T_world_body));
-  if (e.keyframe) st.keyframes.push_back(ToTum(e.stamp_ns, e.T_world_body));
-  st.latency.push_back(e.timing.total_ms);
+  st.latency.push_back(out.total_ms);
   st.degenerate += e.degenerate;
   st.unregistered += !e.registered;
   st.run = e.registered || st.scans.size() == 1 ? 0 : st.run + 1;
   st.worst_run = std::max(st.worst_run, st.run);
-  st.timing += fmt::format("{},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{},{},{},{},{},{:.1f},{},{},{}\n", e.stamp_ns, e.timing.deskew_ms,
-                           e.timing.features_ms, e.timing.match_ms, e.timing.map_ms, e.timing.total_ms, e.edges, e.planes,
-                           e.match.edge_matches, e.match.plane_matches, e.match.iterations, e.match.min_eigenvalue,
-                           e.registered ? 1 : 0, e.degenerate ? 1 : 0, e.keyframe ? 1 : 0);
+  st.timing += fmt::format("{},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{},{},{},{},{},{:.1f},{},{},{},{},{}\n", e.stamp_ns,
+                           e.timing.deskew_ms, e.timing.features_ms, e.timing.match_ms, e.timing.map_ms, out.back_end_ms,
+                           out.back.loop_ms, out.total_ms, e.edges, e.planes, e.match.edge_matches, e.match.plane_matches,
+                           e.match.iterations, e.match.min_eigenvalue, e.registered ? 1 : 0, e.degenerate ? 1 : 0,
+                           e.keyframe ? 1 : 0, out.back.loop_closed ? 1 : 0, out.back.global ? 1 : 0);
 }
 
 SlamSummary SlamRecorder::Finish(const std::string& out_dir, const std::vector<TumPose>* truth) {
@@ -78,12 +93,15 @@ SlamSummary SlamRecorder::Finish(const std::string& out_dir, const std::vector<T
   fs::create_directories(out_dir, ec);
   if (ec) throw ConfigError("--out " + out_dir + ": cannot create (" + ec.message() + ")");
   SlamSummary sum;
+  std::vector<TumPose> keyframes;
+  for (const auto& [stamp, T] : st.stack.Keyframes()) keyframes.push_back(ToTum(stamp, T));
   sum.scans = static_cast<int>(st.scans.size());
-  sum.keyframes = static_cast<int>(st.keyframes.size());
+  sum.keyframes = static_cast<int>(keyframes.size());
+  sum.back_end = st.stack.back_end_stats();
   sum.degenerate = st.degenerate;
   sum.unregistered = st.unregistered;
   WriteTum(st.scans, (fs::path(out_dir) / "est_scans.tum").string());
-  WriteTum(st.keyframes, (fs::path(out_dir) / "est_keyframes.tum").string());
+  WriteTum(keyframes, (fs::path(out_dir) / "est_keyframes.tum").string());
   std::ofstream(fs::path(out_dir) / "timing.csv") << st.timing;
   sum.latency_ms_median = Percentile(st.latency, 0.5);
   sum.latency_ms_p95 = Percentile(st.latency, 0.95);
@@ -101,10 +119,27 @@ SlamSummary SlamRecorder::Finish(const std::string& out_dir, const std::vector<T
                    {"latency_ms_max", sum.latency_ms_max},
                    {"realtime_factor", sum.realtime_factor},
                    {"peak_rss_mb", sum.peak_rss_mb},
-                   {"loop_closures", 0},
+                   {"loop_closures", sum.back_end.loop_closures},
                    {"degenerate_scans", sum.degenerate},
-                   {"unregistered_scans", sum.unregistered},
-                   {"stack", "front end (lio); back end not yet: keyframes are the front end's"}};
+                   {"unregistered_scans", sum.unregistered}};
+  const graph::BackendStats& b = sum.back_end;
+  const graph::StackConfig& cfg = st.stack.config();
+  m["stack"] = cfg.back_end.enabled ? "lio front end + Ceres back end" : "lio front end only (back end disabled)";
+  m["back_end"] = {{"enabled", cfg.back_end.enabled},
+                   {"imu_factors", b.imu_factors},
+                   {"odometry_factors", b.odometry_factors},
+                   {"gps_factors", b.gps_factors},
+                   {"gps_aligned", b.gps_aligned},
+                   {"gnss_fixes", b.gnss_fixes},
+                   {"gnss_rejected", b.gnss_rejected},
+                   {"loop_closures", b.loop_closures},
+                   {"loop_attempts", b.loop_attempts},
+                   {"loop_rejected", b.loop_rejected},
+                   {"window_solves", b.window_solves},
+                   {"global_solves", b.global_solves},
+                   {"failed_solves", b.failed_solves},
+                   {"loop_closure_enabled", cfg.back_end.loop.enabled},
+                   {"gps_enabled", cfg.back_end.gps.enabled}};
   // Diverged: registration lost for over 2 s, or (with truth) an ATE beyond 5 m.
   sum.diverged = st.worst_run > 20;
   if (truth && st.scans.size() >= 3) {
@@ -119,8 +154,8 @@ SlamSummary SlamRecorder::Finish(const std::string& out_dir, const std::vector<T
       m["ate_rot_rmse_deg"] = s.ate_rot_deg.rmse;
       m["rpe_trans_pct"] = s.drift_pct;
       m["est_scans"] = nlohmann::json::parse(ScoreJson(s));
-      if (st.keyframes.size() >= 3) {
-        const TrajectoryScore kf = ScoreTrajectory(*truth, st.keyframes);
+      if (keyframes.size() >= 3) {
+        const TrajectoryScore kf = ScoreTrajectory(*truth, keyframes);
         sum.keyframe_ate_rmse_m = kf.ate_trans_m.rmse;
         m["est_keyframes"] = nlohmann::json::parse(ScoreJson(kf));
       }
@@ -133,17 +168,15 @@ SlamSummary SlamRecorder::Finish(const std::string& out_dir, const std::vector<T
   return sum;
 }
 
-SlamSummary RunSlamOnDataset(const Dataset& d, const std::string& out_dir, std::FILE* log_out) {
-  SlamRecorder rec(d.T_body_lidar);
-  std::size_t next_imu = 0;
+SlamSummary RunSlamOnDataset(const Dataset& d, const graph::StackConfig& config, const std::string& out_dir,
+                             std::FILE* log_out) {
+  SlamRecorder rec(d.T_body_lidar, config);
+  std::size_t next_imu = 0, next_gnss = 0;
   Progress bar("slam", log_out);
   for (std::size_t k = 0; k < d.scan_files.size(); ++k) {
     msgs::LidarScan scan = ReadPcd(d.scan_files[k]);
     scan.stamp_ns = d.scan_stamps_ns[k];
-    // The IMU up to the scan's end (a revolution), as it would have arrived.
-    const msgs::TimeNs end = scan.stamp_ns + 100'000'000;
-    while (next_imu < d.imu.size() && d.imu[next_imu].stamp_ns <= end) rec.AddImu(d.imu[next_imu++]);
-    rec.AddScan(scan);
+    rec.AddScanInOrder(scan, config.front_end.scan_duration_s, d.imu, &next_imu, d.gnss, &next_gnss);
     bar.Update(static_cast<double>(k + 1) / d.scan_files.size(), fmt::format("scan {}/{}", k + 1, d.scan_files.size()));
   }
   bar.Done();

@@ -3,8 +3,8 @@
 // the scans fed in time order, as they would arrive, and the estimates, per-scan timings and
 // metrics written to OUT. Scores against gt.tum when the dataset has one.
 //   est_scans.tum      every scan's pose (front end), in the stack's gravity-aligned world
-//   est_keyframes.tum  the keyframes (the back end, when it lands, optimises these)
-//   timing.csv         per scan: stage times (ms), features, registered, degenerate
+//   est_keyframes.tum  the keyframes as the back end optimised them (the front end's when it is off)
+//   timing.csv         per scan: stage times (ms, back end included), features, registered, degenerate
 //   metrics.json       ate_rmse_m, ate_rot_rmse_deg, rpe_trans_pct (SE(3)-aligned, docs/metrics.md),
 //                      latency_ms_median/_p95/_max, realtime_factor, peak_rss_mb, loop_closures,
 //                      degenerate_scans, diverged, and the same errors for the keyframes
@@ -15,11 +15,13 @@
 #include <vector>
 
 #include "eval/dataset.hpp"
+#include "system/graph/lio_sam.hpp"
 
 namespace sylva::eval {
 
 struct SlamSummary {
   int scans = 0, keyframes = 0, degenerate = 0, unregistered = 0;
+  graph::BackendStats back_end;
   double latency_ms_median = 0, latency_ms_p95 = 0, latency_ms_max = 0;
   double realtime_factor = 0;      // data seconds per processing second
   double peak_rss_mb = 0;
@@ -33,13 +35,18 @@ struct SlamSummary {
 // written at the end (what `sylva slam` and `sylva run` share).
 class SlamRecorder {
  public:
-  explicit SlamRecorder(const Eigen::Isometry3d& T_body_lidar);
+  SlamRecorder(const Eigen::Isometry3d& T_body_lidar, const graph::StackConfig& config);
   ~SlamRecorder();
   SlamRecorder(const SlamRecorder&) = delete;
   SlamRecorder& operator=(const SlamRecorder&) = delete;
 
   void AddImu(const msgs::ImuSample& sample);
+  void AddGnss(const msgs::GnssFix& fix);
   void AddScan(const msgs::LidarScan& scan);
+  // A scan after the IMU and GNSS messages stamped up to its end (`scan_s` after its start), as
+  // they would have arrived; next_imu / next_gnss index the first undelivered message.
+  void AddScanInOrder(const msgs::LidarScan& scan, double scan_s, const std::vector<msgs::ImuSample>& imu, std::size_t* next_imu,
+                      const std::vector<msgs::GnssFix>& gnss, std::size_t* next_gnss);
   // Writes est_scans.tum, est_keyframes.tum, timing.csv and metrics.json into out_dir, scored
   // against `truth` when given.
   SlamSummary Finish(const std::string& out_dir, const std::vector<TumPose>* truth);
@@ -49,6 +56,7 @@ class SlamRecorder {
   std::unique_ptr<State> state_;
 };
 
-SlamSummary RunSlamOnDataset(const Dataset& dataset, const std::string& out_dir, std::FILE* log_out);
+SlamSummary RunSlamOnDataset(const Dataset& dataset, const graph::StackConfig& config, const std::string& out_dir,
+                             std::FILE* log_out);
 
 }  // namespace sylva::eval

@@ -9,6 +9,8 @@ PACKAGES=(
   # simulation: physics, ray casting, offscreen rendering (EGL, surfaceless Mesa)
   libmujoco-dev libqhull-dev libembree-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libgles-dev
   # maths, config, CLI, logging, parallelism
+  # the SLAM back end (nonlinear least squares)
+  libceres-dev
   libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev libtbb-dev
   # geodesy (WGS84 <-> local ENU for GNSS)
   libgeographiclib-dev

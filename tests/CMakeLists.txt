@@ -16,6 +16,11 @@ foreach(src ${LIO_TESTS})
   # Some use the simulator to make realistic input (tests are outside the firewall).
   sylva_test(lio_${name} SOURCES ${src} LIBS sylva::system sylva::sim)
 endforeach()
+file(GLOB GRAPH_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/system/graph/*_test.cpp")
+foreach(src ${GRAPH_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  sylva_test(graph_${name} SOURCES ${src} LIBS sylva::system sylva::sim Ceres::ceres)
+endforeach()
 
 # scenes/
 file(GLOB SCENES_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/scenes/*_test.cpp")

@@ -12,7 +12,10 @@
 #include "eval/export.hpp"
 #include "eval/run.hpp"
 #include "eval/scenario.hpp"
+#include <algorithm>
+
 #include "eval/slam_run.hpp"
+#include "system/msgs/time.hpp"
 #include "eval/trajectory_metrics.hpp"
 #include "eval/tum.hpp"
 #include "scenes/mjcf.hpp"
@@ -112,12 +115,25 @@ int Score(const ScoreArgs& a) {
 }
 
 int Slam(const SlamArgs& a) {
+  for (const std::string& o : a.overrides) {
+    if (o.rfind("system.", 0) != 0) throw ConfigError("--set " + o + ": sylva slam takes the stack's keys only (system.*)");
+  }
+  graph::StackConfig config = DefaultScenario(a.overrides).system.stack;
   const Dataset d = OpenDataset(a.dataset);
+  // The LiDAR's revolution from the scan stamps (median spacing).
+  std::vector<msgs::TimeNs> gaps;
+  for (std::size_t k = 1; k < d.scan_stamps_ns.size(); ++k) gaps.push_back(d.scan_stamps_ns[k] - d.scan_stamps_ns[k - 1]);
+  if (!gaps.empty()) {
+    std::nth_element(gaps.begin(), gaps.begin() + gaps.size() / 2, gaps.end());
+    const double period = msgs::NsToSeconds(gaps[gaps.size() / 2]);
+    if (period >= 0.04 && period <= 0.25) config.front_end.scan_duration_s = period;  // 5-20 Hz, else the default
+  }
   MakeOutputDir(a.out);
-  const SlamSummary s = RunSlamOnDataset(d, a.out, a.quiet ? nullptr : stderr);
-  std::printf("%s: %d scans, %d keyframes, latency median %.1f ms / p95 %.1f ms, %.1fx real time, %d degenerate%s\n",
+  const SlamSummary s = RunSlamOnDataset(d, config, a.out, a.quiet ? nullptr : stderr);
+  std::printf("%s: %d scans, %d keyframes, latency median %.1f ms / p95 %.1f ms, %.1fx real time, %d degenerate, "
+              "%d loop closures, %d GPS factors%s\n",
               a.dataset.c_str(), s.scans, s.keyframes, s.latency_ms_median, s.latency_ms_p95, s.realtime_factor, s.degenerate,
-              s.diverged ? ", DIVERGED" : "");
+              s.back_end.loop_closures, s.back_end.gps_factors, s.diverged ? ", DIVERGED" : "");
   if (s.scored) std::printf("ATE %.3f m (SE(3)-aligned), %.3f deg; drift %.2f %% -> %s/metrics.json\n", s.ate_rmse_m,
                             s.ate_rot_rmse_deg, s.rpe_trans_pct, a.out.c_str());
   return 0;

@@ -44,6 +44,7 @@ int Score(const ScoreArgs& args);
 struct SlamArgs {
   std::string dataset;                  // a folder as `sylva export` writes it
   std::string out;
+  std::vector<std::string> overrides;   // --set system.key.path=value (the stack's keys only)
   bool quiet = false;
 };
 int Slam(const SlamArgs& args);

@@ -78,6 +78,9 @@ int main(int argc, char** argv) {
   auto* slam_cmd = app.add_subcommand("slam", "Run the SLAM stack on a dataset folder (as sylva export writes it)");
   slam_cmd->add_option("--dataset", slam.dataset, "Dataset folder")->required();
   slam_cmd->add_option("--out,-o", slam.out, "Output folder")->required();
+  slam_cmd->add_option("--set", slam.overrides, "Override a stack key: system.key.path=value (repeatable)")
+      ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   slam_cmd->add_flag("--quiet,-q", slam.quiet, "No progress on stderr");
 
   try {

@@ -1,5 +1,6 @@
 #include "system/lio/odometry.hpp"
 
+#include <algorithm>
 #include <chrono>
 
 #include "system/lio/deskew.hpp"
@@ -34,14 +35,20 @@ void LidarInertialOdometry::AddImu(const msgs::ImuSample& s) {
 }
 
 void LidarInertialOdometry::Initialise(msgs::TimeNs stamp) {
-  // Roll and pitch from the mean specific force of the samples up to the first scan (the UAV
-  // is assumed near hover there); yaw zero.
+  // Roll and pitch from the mean specific force of the samples up to the first scan (the UAV is
+  // assumed near hover there), or up to its end when a recording starts with the scan and has
+  // (almost) no samples before it; yaw zero.
   Eigen::Vector3d f = Eigen::Vector3d::Zero();
   int n = 0;
-  for (const auto& s : imu_) {
-    if (s.stamp_ns > stamp) break;
-    f += s.accel_mps2;
-    ++n;
+  for (const msgs::TimeNs until : {stamp, stamp + msgs::SecondsToNs(config_.scan_duration_s)}) {
+    f.setZero();
+    n = 0;
+    for (const auto& s : imu_) {
+      if (s.stamp_ns > until) break;
+      f += s.accel_mps2;
+      ++n;
+    }
+    if (n >= 20) break;
   }
   state_ = NavState{};
   if (n > 0 && f.norm() > 1e-6) {
@@ -80,9 +87,10 @@ void LidarInertialOdometry::RebuildMap() {
   edge_map_ = PointMap(1.0);
   plane_map_ = PointMap(1.0);
   std::vector<Eigen::Vector3f> edges, planes;
-  for (const auto& [e, p] : keyframe_features_) {
-    edges.insert(edges.end(), e.begin(), e.end());
-    planes.insert(planes.end(), p.begin(), p.end());
+  for (const std::size_t k : local_map_) {
+    const Eigen::Isometry3f T = (keyframes_[k].T_world_body * T_body_lidar_).cast<float>();
+    for (const auto& p : keyframes_[k].features->edges) edges.push_back(T * p);
+    for (const auto& p : keyframes_[k].features->planes) planes.push_back(T * p);
   }
   for (const auto& p : VoxelDownsample(edges, config_.edge_leaf_m)) edge_map_.Add(p);
   for (const auto& p : VoxelDownsample(planes, config_.plane_leaf_m)) plane_map_.Add(p);
@@ -113,7 +121,7 @@ ScanEstimate LidarInertialOdometry::AddScan(const msgs::LidarScan& scan) {
   // Register against the local map (the first scan starts it).
   Eigen::Isometry3d T_world_body = Pose(predicted);
   t = std::chrono::steady_clock::now();
-  if (!keyframe_features_.empty()) {
+  if (!local_map_.empty()) {
     e.match = MatchScanToMap(f.edges, f.planes, edge_map_, plane_map_, T_world_body * T_body_lidar_, config_.matcher);
     if (e.match.edge_matches + e.match.plane_matches >= 10 && e.match.T_map_sensor.matrix().allFinite()) {
       T_world_body = e.match.T_map_sensor * T_body_lidar_.inverse();
@@ -149,13 +157,13 @@ ScanEstimate LidarInertialOdometry::AddScan(const msgs::LidarScan& scan) {
   }
   if (keyframe) {
     e.keyframe = true;
+    auto kf = std::make_shared<KeyframeFeatures>();
+    kf->edges = std::move(f.edges);
+    kf->planes = std::move(f.planes);
+    e.features = std::move(kf);
     keyframes_.push_back(e);
-    const Eigen::Isometry3f T = (e.T_world_body * T_body_lidar_).cast<float>();
-    std::vector<Eigen::Vector3f> we, wp;
-    for (const auto& p : f.edges) we.push_back(T * p);
-    for (const auto& p : f.planes) wp.push_back(T * p);
-    keyframe_features_.emplace_back(std::move(we), std::move(wp));
-    while (static_cast<int>(keyframe_features_.size()) > config_.local_map_keyframes) keyframe_features_.pop_front();
+    local_map_.push_back(keyframes_.size() - 1);
+    while (static_cast<int>(local_map_.size()) > config_.local_map_keyframes) local_map_.pop_front();
     RebuildMap();
   }
   e.timing.map_ms = MsSince(t);
@@ -164,6 +172,36 @@ ScanEstimate LidarInertialOdometry::AddScan(const msgs::LidarScan& scan) {
   while (imu_.size() > 1 && imu_[1].stamp_ns <= state_stamp_) imu_.pop_front();
   e.timing.total_ms = MsSince(t0);
   return e;
+}
+
+void LidarInertialOdometry::CorrectKeyframes(const std::vector<Eigen::Isometry3d>& poses) {
+  if (keyframes_.empty()) return;
+  const Eigen::Isometry3d last_before = keyframes_.back().T_world_body;
+  bool map_moved = false;
+  const std::size_t n = std::min(poses.size(), keyframes_.size());
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!poses[k].matrix().allFinite()) continue;
+    const Eigen::Isometry3d d = keyframes_[k].T_world_body.inverse() * poses[k];
+    const bool moved = d.translation().norm() > 1e-4 || Log(d.linear()).norm() > 1e-5;
+    if (!moved) continue;
+    keyframes_[k].T_world_body = poses[k];
+    map_moved = map_moved || std::find(local_map_.begin(), local_map_.end(), k) != local_map_.end();
+  }
+  if (map_moved) RebuildMap();
+  // The current state moves rigidly with the last keyframe.
+  const Eigen::Isometry3d C = keyframes_.back().T_world_body * last_before.inverse();
+  NavState next = state_;
+  next.R = Eigen::Quaterniond(C.linear() * state_.R).normalized().toRotationMatrix();
+  next.p = C * state_.p;
+  next.v = C.linear() * state_.v;
+  if (next.R.allFinite() && next.p.allFinite() && next.v.allFinite()) state_ = next;
+}
+
+void LidarInertialOdometry::SetImuState(const Eigen::Vector3d& v, const Eigen::Vector3d& bg, const Eigen::Vector3d& ba) {
+  if (!v.allFinite() || !bg.allFinite() || !ba.allFinite()) return;
+  state_.v = v;
+  bias_gyro_ = bg;
+  bias_accel_ = ba;
 }
 
 }  // namespace sylva::lio

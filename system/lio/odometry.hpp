@@ -8,10 +8,11 @@
 // prediction holds in the unconstrained directions. Inputs are messages only.
 //
 // World frame: gravity-aligned (z up) at the first scan, origin at the body's first position,
-// yaw zero there. Biases stay at their initial values (the back end estimates them).
+// yaw zero there. Biases stay zero until the back end estimates them (SetImuState).
 
 #include <Eigen/Geometry>
 #include <deque>
+#include <memory>
 #include <vector>
 
 #include "system/lio/features.hpp"
@@ -41,6 +42,12 @@ struct ScanTiming {
   double deskew_ms = 0, features_ms = 0, match_ms = 0, map_ms = 0, total_ms = 0;
 };
 
+// A keyframe's deskewed, voxel-filtered features in the LiDAR frame: what its part of the local
+// map and loop closure register against once its pose is known.
+struct KeyframeFeatures {
+  std::vector<Eigen::Vector3f> edges, planes;
+};
+
 struct ScanEstimate {
   msgs::TimeNs stamp_ns = 0;
   Eigen::Isometry3d T_world_body = Eigen::Isometry3d::Identity();
@@ -51,6 +58,7 @@ struct ScanEstimate {
   int edges = 0, planes = 0;     // features of the scan
   MatchResult match;
   ScanTiming timing;
+  std::shared_ptr<const KeyframeFeatures> features;  // keyframes only
 };
 
 class LidarInertialOdometry {
@@ -65,6 +73,13 @@ class LidarInertialOdometry {
   const std::vector<ScanEstimate>& keyframes() const { return keyframes_; }
   int imu_rejected() const { return imu_rejected_; }
 
+  // The back end's estimates of every keyframe so far (in keyframe order, right after the
+  // last keyframe's scan): the local map is rebuilt from them and the current state moves with
+  // the last keyframe. Non-finite poses are ignored.
+  void CorrectKeyframes(const std::vector<Eigen::Isometry3d>& T_world_body);
+  // The back end's velocity at the last keyframe (world) and IMU biases, used from the next scan.
+  void SetImuState(const Eigen::Vector3d& v_world, const Eigen::Vector3d& bias_gyro, const Eigen::Vector3d& bias_accel);
+
  private:
   void Initialise(msgs::TimeNs stamp);
   NavState Predict(msgs::TimeNs to, Eigen::Vector3d* mean_gyro) const;
@@ -78,7 +93,7 @@ class LidarInertialOdometry {
   msgs::TimeNs state_stamp_ = 0;
   Eigen::Vector3d bias_gyro_ = Eigen::Vector3d::Zero(), bias_accel_ = Eigen::Vector3d::Zero();
   std::vector<ScanEstimate> keyframes_;
-  std::deque<std::pair<std::vector<Eigen::Vector3f>, std::vector<Eigen::Vector3f>>> keyframe_features_;  // world frame
+  std::deque<std::size_t> local_map_;  // indices into keyframes_ of the local map's keyframes
   PointMap edge_map_, plane_map_;
   int imu_rejected_ = 0;
 };

@@ -22,7 +22,7 @@ TEST(SlamRun, RunsTheStackOnAnExportedDatasetAndScoresIt) {
   // The first 6 s of the under-canopy loop (hover, then off between the trunks).
   ExportDataset(LoadScenario(std::string(SYLVA_SOURCE_DIR) + "/scenes/scenarios/under_canopy_loop.yaml", {"duration_s=6"}),
                 data.string(), nullptr);
-  const SlamSummary s = RunSlamOnDataset(OpenDataset(data.string()), out.string(), nullptr);
+  const SlamSummary s = RunSlamOnDataset(OpenDataset(data.string()), graph::StackConfig{}, out.string(), nullptr);
   EXPECT_EQ(s.scans, 60);
   EXPECT_GE(s.keyframes, 2);
   EXPECT_EQ(ReadTum((out / "est_scans.tum").string()).size(), 60u);
@@ -35,7 +35,9 @@ TEST(SlamRun, RunsTheStackOnAnExportedDatasetAndScoresIt) {
   }
   EXPECT_TRUE(s.scored);
   EXPECT_FALSE(s.diverged);
-  EXPECT_LT(s.ate_rmse_m, 0.3);  // the front end alone, a few metres under the canopy
+  EXPECT_LT(s.ate_rmse_m, 0.3);  // a few metres under the canopy
+  EXPECT_EQ(m["back_end"]["window_solves"].get<int>(), s.keyframes);  // the back end ran at every keyframe
+  EXPECT_GE(m["back_end"]["gnss_fixes"].get<int>(), 30);              // gnss.csv read: 5 Hz for 6 s
   EXPECT_GT(s.peak_rss_mb, 1);
   EXPECT_GT(s.latency_ms_max, 0);
   fs::remove_all(data);

@@ -89,6 +89,25 @@ TEST(Odometry, TracksASimulatedFlightThroughTheTrunks) {
   EXPECT_EQ(lio.imu_rejected(), 0);
 }
 
+TEST(Odometry, ARecordingThatStartsWithTheScanIsStillGravityAligned) {
+  // A body at rest, pitched 30 deg: the IMU starts with the first scan, so only the samples
+  // during that scan can give gravity's direction.
+  const Eigen::Matrix3d R = Exp(Eigen::Vector3d(0, 30 * M_PI / 180, 0));
+  LidarInertialOdometry lio(Eigen::Isometry3d::Identity());
+  for (int i = 0; i <= 40; ++i) {
+    msgs::ImuSample s;
+    s.stamp_ns = 1'000'000 + i * 2'500'000LL;  // from 1 ms after the scan starts
+    s.accel_mps2 = R.transpose() * Eigen::Vector3d(0, 0, kGravity);
+    lio.AddImu(s);
+  }
+  msgs::LidarScan scan;
+  scan.stamp_ns = 0;
+  const ScanEstimate e = lio.AddScan(scan);
+  // The estimated attitude maps the measured specific force back to straight up.
+  const Eigen::Vector3d up = e.T_world_body.linear() * (R.transpose() * Eigen::Vector3d::UnitZ());
+  EXPECT_NEAR(up.z(), 1.0, 1e-9);
+}
+
 TEST(Odometry, ALidarDropoutFallsBackOnTheImuWithoutNan) {
   const sim::World world(Stand(), sim::testing::NoRender());
   const sim::Trajectory truth = Flight(4);

@@ -1,0 +1,68 @@
+#include "system/graph/factors.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+
+namespace sylva::graph {
+namespace {
+
+lio::NavState State(const double* q, const double* p, const double* v) {
+  lio::NavState s;
+  s.R = Eigen::Quaterniond(q[3], q[0], q[1], q[2]).normalized().toRotationMatrix();
+  s.p = Eigen::Map<const Eigen::Vector3d>(p);
+  s.v = Eigen::Map<const Eigen::Vector3d>(v);
+  return s;
+}
+
+}  // namespace
+
+ImuFactor::ImuFactor(const lio::ImuPreintegration& pre) : pre_(pre) {
+  // Square-root information D^-1/2 V^T from Sigma = V D V^T. A floor on the eigenvalues (and on
+  // the diagonal before) keeps short intervals, whose position variance shrinks as dt^3, from
+  // weights that make the normal equations numerically singular.
+  Eigen::Matrix<double, 9, 9> cov = 0.5 * (pre.covariance() + pre.covariance().transpose());
+  for (int k = 0; k < 3; ++k) {
+    cov(k, k) += kMinSigmaRad * kMinSigmaRad;
+    cov(3 + k, 3 + k) += kMinSigmaV * kMinSigmaV;
+    cov(6 + k, 6 + k) += kMinSigmaP * kMinSigmaP;
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 9, 9>> es(cov);
+  const Eigen::Matrix<double, 9, 1> d = es.eigenvalues().cwiseMax(1e-12);
+  sqrt_information_ = d.cwiseSqrt().cwiseInverse().asDiagonal() * es.eigenvectors().transpose();
+  sigma_bg_ = std::sqrt(pre.gyro_bias_variance()) + 1e-6;
+  sigma_ba_ = std::sqrt(pre.accel_bias_variance()) + 1e-5;
+}
+
+bool ImuFactor::operator()(const double* qi, const double* pi, const double* vi, const double* bgi, const double* bai,
+                           const double* qj, const double* pj, const double* vj, const double* bgj, const double* baj,
+                           double* residual) const {
+  const Eigen::Map<const Eigen::Vector3d> bg_i(bgi), ba_i(bai), bg_j(bgj), ba_j(baj);
+  const lio::Vector9d r = pre_.Residual(State(qi, pi, vi), State(qj, pj, vj), bg_i, ba_i, lio::GravityVector());
+  Eigen::Map<Eigen::Matrix<double, 15, 1>> out(residual);
+  out.head<9>() = sqrt_information_ * r;
+  out.segment<3>(9) = (bg_j - bg_i) / sigma_bg_;
+  out.segment<3>(12) = (ba_j - ba_i) / sigma_ba_;
+  return out.allFinite();
+}
+
+ceres::CostFunction* ImuFactor::Create(const lio::ImuPreintegration& pre) {
+  return new ceres::NumericDiffCostFunction<ImuFactor, ceres::CENTRAL, 15, 4, 3, 3, 3, 3, 4, 3, 3, 3, 3>(new ImuFactor(pre));
+}
+
+BetweenFactor::BetweenFactor(const Eigen::Isometry3d& T_i_j, const Eigen::Matrix<double, 6, 1>& s)
+    : dq(Eigen::Quaterniond(T_i_j.linear()).normalized()), dp(T_i_j.translation()), sigma(s) {}
+
+ceres::CostFunction* BetweenFactor::Create(const Eigen::Isometry3d& T_i_j, const Eigen::Matrix<double, 6, 1>& sigma) {
+  return new ceres::AutoDiffCostFunction<BetweenFactor, 6, 4, 3, 4, 3>(new BetweenFactor(T_i_j, sigma));
+}
+
+ceres::CostFunction* PriorFactor::Create(const PriorFactor& f) {
+  return new ceres::AutoDiffCostFunction<PriorFactor, 15, 4, 3, 3, 3, 3>(new PriorFactor(f));
+}
+
+ceres::CostFunction* GpsFactor::Create(const Eigen::Vector3d& enu, const Eigen::Vector3d& sigma,
+                                       const Eigen::Vector3d& antenna_in_body) {
+  return new ceres::AutoDiffCostFunction<GpsFactor, 3, 4, 3, 4>(new GpsFactor(enu, sigma, antenna_in_body));
+}
+
+}  // namespace sylva::graph

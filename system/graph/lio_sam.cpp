@@ -1,0 +1,58 @@
+#include "system/graph/lio_sam.hpp"
+
+#include <chrono>
+
+namespace sylva::graph {
+
+LioSam::LioSam(const Eigen::Isometry3d& T_body_lidar, const StackConfig& config)
+    : config_(config), front_(T_body_lidar, config.front_end), back_(T_body_lidar, config.back_end) {}
+
+void LioSam::AddImu(const msgs::ImuSample& sample) {
+  front_.AddImu(sample);
+  if (config_.back_end.enabled) back_.AddImu(sample);
+}
+
+void LioSam::AddGnss(const msgs::GnssFix& fix) {
+  if (config_.back_end.enabled) back_.AddGnss(fix);
+}
+
+StackScan LioSam::AddScan(const msgs::LidarScan& scan) {
+  StackScan out;
+  out.front = front_.AddScan(scan);
+  if (out.front.keyframe && config_.back_end.enabled) {
+    const auto t0 = std::chrono::steady_clock::now();
+    KeyframeInput in;
+    in.stamp_ns = out.front.stamp_ns;
+    in.T_world_body = out.front.T_world_body;
+    in.v_world = out.front.v_world;
+    in.degenerate = out.front.degenerate || !out.front.registered;
+    in.features = out.front.features;
+    const auto& kf = front_.keyframes();
+    if (kf.size() >= 2) {
+      in.has_previous = true;
+      in.T_previous = kf[kf.size() - 2].T_world_body;  // as corrected by the back end
+    }
+    out.back = back_.AddKeyframe(in);
+    if (out.back.changed) {
+      front_.CorrectKeyframes(back_.Poses());
+      if (config_.back_end.imu.enabled) front_.SetImuState(back_.LastVelocity(), back_.LastBiasGyro(), back_.LastBiasAccel());
+    }
+    out.back_end_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  }
+  out.total_ms = out.front.timing.total_ms + out.back_end_ms;
+  return out;
+}
+
+std::vector<std::pair<msgs::TimeNs, Eigen::Isometry3d>> LioSam::Keyframes() const {
+  std::vector<std::pair<msgs::TimeNs, Eigen::Isometry3d>> out;
+  if (config_.back_end.enabled) {
+    const auto stamps = back_.Stamps();
+    const auto poses = back_.Poses();
+    for (std::size_t k = 0; k < poses.size(); ++k) out.emplace_back(stamps[k], poses[k]);
+  } else {
+    for (const auto& e : front_.keyframes()) out.emplace_back(e.stamp_ns, e.T_world_body);
+  }
+  return out;
+}
+
+}  // namespace sylva::graph

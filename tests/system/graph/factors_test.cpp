@@ -1,0 +1,116 @@
+#include "system/graph/factors.hpp"
+
+#include <gtest/gtest.h>
+
+#include <memory>
+
+#include "system/lio/so3.hpp"
+
+namespace sylva::graph {
+namespace {
+
+// A body turning about z at w while accelerating at a (world): exact specific force and rate.
+struct Motion {
+  double w = 0.3;
+  Eigen::Vector3d a = Eigen::Vector3d(0.4, -0.2, 0.1);
+  Eigen::Vector3d v0 = Eigen::Vector3d(1.0, 0.5, 0.0);
+  // A tilted start, then a constant body rate about z: R(t) = R0 Exp(w t z).
+  Eigen::Matrix3d R(double t) const { return lio::Exp(Eigen::Vector3d(0.1, -0.05, 0.2)) * lio::Exp(Eigen::Vector3d(0, 0, w * t)); }
+  Eigen::Vector3d p(double t) const { return v0 * t + 0.5 * a * t * t; }
+  Eigen::Vector3d v(double t) const { return v0 + a * t; }
+};
+
+lio::ImuPreintegration Integrate(const Motion& m, double t0, double t1, double rate = 1000) {
+  lio::ImuPreintegration pre(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  const double dt = 1.0 / rate;
+  for (double t = t0; t < t1 - 1e-12; t += dt) {
+    // Mid-interval samples: first-order exact for this motion.
+    const double tm = t + dt / 2;
+    const Eigen::Vector3d f = m.R(tm).transpose() * (m.a - lio::GravityVector());
+    pre.Integrate(f, Eigen::Vector3d(0, 0, m.w), dt);
+  }
+  return pre;
+}
+
+void Pack(const Eigen::Matrix3d& R, double* q) {
+  const Eigen::Quaterniond Q(R);
+  q[0] = Q.x(), q[1] = Q.y(), q[2] = Q.z(), q[3] = Q.w();
+}
+
+TEST(ImuFactor, NearZeroAtTheTrueStatesAndLargeWhenVelocityIsWrong) {
+  const Motion m;
+  const lio::ImuPreintegration pre = Integrate(m, 0, 0.5);
+  std::unique_ptr<ceres::CostFunction> cost(ImuFactor::Create(pre));
+  double qi[4], qj[4], z[3] = {0, 0, 0};
+  Pack(m.R(0), qi);
+  Pack(m.R(0.5), qj);
+  Eigen::Vector3d pi = m.p(0), pj = m.p(0.5), vi = m.v(0), vj = m.v(0.5);
+  const double* params[10] = {qi, pi.data(), vi.data(), z, z, qj, pj.data(), vj.data(), z, z};
+  Eigen::Matrix<double, 15, 1> r;
+  ASSERT_TRUE(cost->Evaluate(params, r.data(), nullptr));
+  EXPECT_LT(r.head<9>().cwiseAbs().maxCoeff(), 1.0) << r.transpose();  // within one sigma
+  EXPECT_EQ(r.tail<6>().norm(), 0.0);
+  vj += Eigen::Vector3d(0.5, 0, 0);
+  ASSERT_TRUE(cost->Evaluate(params, r.data(), nullptr));
+  EXPECT_GT(r.head<9>().norm(), 10.0);  // 0.5 m/s off is many sigmas
+}
+
+TEST(ImuFactor, JacobiansAreFinite) {
+  const Motion m;
+  std::unique_ptr<ceres::CostFunction> cost(ImuFactor::Create(Integrate(m, 0, 0.3)));
+  double qi[4], qj[4], z[3] = {0, 0, 0};
+  Pack(m.R(0), qi);
+  Pack(m.R(0.3), qj);
+  Eigen::Vector3d pi = m.p(0), pj = m.p(0.3), vi = m.v(0), vj = m.v(0.3);
+  const double* params[10] = {qi, pi.data(), vi.data(), z, z, qj, pj.data(), vj.data(), z, z};
+  double r[15];
+  std::vector<std::vector<double>> J;
+  std::vector<double*> Jp;
+  for (int sz : cost->parameter_block_sizes()) J.emplace_back(15 * sz);
+  for (auto& j : J) Jp.push_back(j.data());
+  ASSERT_TRUE(cost->Evaluate(params, r, Jp.data()));
+  for (const auto& j : J) for (double x : j) ASSERT_TRUE(std::isfinite(x));
+}
+
+TEST(BetweenFactor, ZeroAtTheMeasuredMotionAndScaledBySigma) {
+  Eigen::Isometry3d Ti = Eigen::Isometry3d::Identity(), Tj = Eigen::Isometry3d::Identity();
+  Ti.linear() = lio::Exp(Eigen::Vector3d(0.1, 0.2, 0.3));
+  Ti.translation() = Eigen::Vector3d(1, 2, 3);
+  Tj.linear() = lio::Exp(Eigen::Vector3d(-0.2, 0.1, 1.3));
+  Tj.translation() = Eigen::Vector3d(2, 1, 3.5);
+  Eigen::Matrix<double, 6, 1> sigma;
+  sigma << 0.01, 0.01, 0.01, 0.1, 0.1, 0.1;
+  std::unique_ptr<ceres::CostFunction> cost(BetweenFactor::Create(Ti.inverse() * Tj, sigma));
+  double qi[4], qj[4];
+  Pack(Ti.linear(), qi);
+  Pack(Tj.linear(), qj);
+  Eigen::Vector3d pi = Ti.translation(), pj = Tj.translation();
+  const double* params[4] = {qi, pi.data(), qj, pj.data()};
+  Eigen::Matrix<double, 6, 1> r;
+  ASSERT_TRUE(cost->Evaluate(params, r.data(), nullptr));
+  EXPECT_LT(r.norm(), 1e-9);
+  pj += Ti.linear() * Eigen::Vector3d(0.05, 0, 0);  // 5 cm along i's x: half a sigma
+  ASSERT_TRUE(cost->Evaluate(params, r.data(), nullptr));
+  EXPECT_NEAR(r[3], 0.5, 1e-9);
+  EXPECT_NEAR(r.head<3>().norm(), 0, 1e-9);
+}
+
+TEST(GpsFactor, AppliesTheYawAlignmentAndTheAntennaLeverArm) {
+  // World rotated 90 deg from ENU: world x is north.
+  const Eigen::Vector3d antenna(0, 0, 0.25);
+  double q[4] = {0, 0, 0, 1}, p[3] = {10, 0, 5}, align[4] = {M_PI / 2, 100, 200, 3};
+  // ENU of the antenna: Rz(90) (10, 0, 5.25) + (100, 200, 3) = (100, 210, 8.25).
+  std::unique_ptr<ceres::CostFunction> cost(GpsFactor::Create(Eigen::Vector3d(100, 210, 8.25), Eigen::Vector3d(1, 1, 2), antenna));
+  const double* params[3] = {q, p, align};
+  double r[3];
+  ASSERT_TRUE(cost->Evaluate(params, r, nullptr));
+  EXPECT_NEAR(r[0], 0, 1e-9);
+  EXPECT_NEAR(r[1], 0, 1e-9);
+  EXPECT_NEAR(r[2], 0, 1e-9);
+  p[2] = 7;  // 2 m higher: one sigma up
+  ASSERT_TRUE(cost->Evaluate(params, r, nullptr));
+  EXPECT_NEAR(r[2], 1.0, 1e-9);
+}
+
+}  // namespace
+}  // namespace sylva::graph
