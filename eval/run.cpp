@@ -169,9 +169,9 @@ RunSummary RunScenario(const Scenario& s, const std::string& out_dir, std::FILE*
     r.slam = stack.Finish(out_dir, &gt);
     r.stack_ran = true;
     r.stage_seconds["stack"] = Since(t0);
-    log.Line(fmt::format("stack    {:7.2f} s  {} scans, {} keyframes; ATE {:.3f} m / {:.2f} deg, drift {:.2f} %; latency median {:.1f} ms, "
+    log.Line(fmt::format("stack    {:7.2f} s  {} scans, {} keyframes; ATE {:.3f} m / {:.2f} deg (scans {:.3f} m), drift {:.2f} %; latency median {:.1f} ms, "
                          "p95 {:.1f} ms; {:.1f}x real time; {} degenerate; {} loop closures, {} GPS factors{}",
-                         r.stage_seconds["stack"], r.slam.scans, r.slam.keyframes, r.slam.ate_rmse_m, r.slam.ate_rot_rmse_deg,
+                         r.stage_seconds["stack"], r.slam.scans, r.slam.keyframes, r.slam.ate_rmse_m, r.slam.ate_rot_rmse_deg, r.slam.scan_ate_rmse_m,
                          r.slam.rpe_trans_pct, r.slam.latency_ms_median, r.slam.latency_ms_p95, r.slam.realtime_factor,
                          r.slam.degenerate, r.slam.back_end.loop_closures, r.slam.back_end.gps_factors,
                          r.slam.diverged ? "; DIVERGED" : ""));

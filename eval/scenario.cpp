@@ -274,6 +274,8 @@ void VisitSystem(V& v, SystemConfig& c) {
     x("fitness_m2", b.loop.fitness_m2);
     x("interval_s", b.loop.interval_s);
     x("max_correction_m", b.loop.max_correction_m);
+    x("sigma_m", b.loop.sigma_m);
+    x("sigma_rad", b.loop.sigma_rad);
     VisitKernel(x, b.loop.robust);
   });
 }
@@ -351,6 +353,8 @@ void ValidateSystem(const SystemConfig& c, const ConfigSource& src) {
   positive("loop_closure.fitness_m2", b.loop.fitness_m2);
   if (!(b.loop.interval_s >= 0)) src.Fail("system.loop_closure.interval_s", "must be >= 0");
   positive("loop_closure.max_correction_m", b.loop.max_correction_m);
+  positive("loop_closure.sigma_m", b.loop.sigma_m);
+  positive("loop_closure.sigma_rad", b.loop.sigma_rad);
   positive("loop_closure.kernel_scale", b.loop.robust.scale);
 }
 

@@ -144,21 +144,28 @@ SlamSummary SlamRecorder::Finish(const std::string& out_dir, const std::vector<T
   sum.diverged = st.worst_run > 20;
   if (truth && st.scans.size() >= 3) {
     try {
-      const TrajectoryScore s = ScoreTrajectory(*truth, st.scans);
-      sum.scored = true;
-      sum.ate_rmse_m = s.ate_trans_m.rmse;
-      sum.ate_rot_rmse_deg = s.ate_rot_deg.rmse;
-      sum.rpe_trans_pct = s.drift_pct;
-      sum.diverged = sum.diverged || sum.ate_rmse_m > 5;
-      m["ate_rmse_m"] = s.ate_trans_m.rmse;
-      m["ate_rot_rmse_deg"] = s.ate_rot_deg.rmse;
-      m["rpe_trans_pct"] = s.drift_pct;
-      m["est_scans"] = nlohmann::json::parse(ScoreJson(s));
+      // The stack's answer is the optimised keyframes (the back end); every scan's front-end pose
+      // is scored as well. Without the back end the scans are the answer.
+      const TrajectoryScore scans = ScoreTrajectory(*truth, st.scans);
+      m["est_scans"] = nlohmann::json::parse(ScoreJson(scans));
+      TrajectoryScore primary = scans;
+      std::string scored = "est_scans";
       if (keyframes.size() >= 3) {
         const TrajectoryScore kf = ScoreTrajectory(*truth, keyframes);
         sum.keyframe_ate_rmse_m = kf.ate_trans_m.rmse;
         m["est_keyframes"] = nlohmann::json::parse(ScoreJson(kf));
+        if (st.stack.config().back_end.enabled) primary = kf, scored = "est_keyframes";
       }
+      sum.scored = true;
+      sum.scan_ate_rmse_m = scans.ate_trans_m.rmse;
+      sum.ate_rmse_m = primary.ate_trans_m.rmse;
+      sum.ate_rot_rmse_deg = primary.ate_rot_deg.rmse;
+      sum.rpe_trans_pct = primary.drift_pct;
+      sum.diverged = sum.diverged || sum.ate_rmse_m > 5 || sum.scan_ate_rmse_m > 5;
+      m["scored_trajectory"] = scored;
+      m["ate_rmse_m"] = sum.ate_rmse_m;
+      m["ate_rot_rmse_deg"] = sum.ate_rot_rmse_deg;
+      m["rpe_trans_pct"] = sum.rpe_trans_pct;
     } catch (const ConfigError& e) {
       m["score_error"] = e.what();  // e.g. stamps that match no truth: reported, not fatal
     }

@@ -5,7 +5,8 @@
 //   est_scans.tum      every scan's pose (front end), in the stack's gravity-aligned world
 //   est_keyframes.tum  the keyframes as the back end optimised them (the front end's when it is off)
 //   timing.csv         per scan: stage times (ms, back end included), features, registered, degenerate
-//   metrics.json       ate_rmse_m, ate_rot_rmse_deg, rpe_trans_pct (SE(3)-aligned, docs/metrics.md),
+//   metrics.json       ate_rmse_m, ate_rot_rmse_deg, rpe_trans_pct (SE(3)-aligned, docs/metrics.md) of the
+//                      optimised keyframes (the scans without a back end; both also in full),
 //                      latency_ms_median/_p95/_max, realtime_factor, peak_rss_mb, loop_closures,
 //                      degenerate_scans, diverged, and the same errors for the keyframes
 
@@ -27,8 +28,9 @@ struct SlamSummary {
   double peak_rss_mb = 0;
   bool diverged = false;
   bool scored = false;
+  // Of the stack's answer: the optimised keyframes (the scans' front-end poses without a back end).
   double ate_rmse_m = 0, ate_rot_rmse_deg = 0, rpe_trans_pct = 0;
-  double keyframe_ate_rmse_m = 0;
+  double keyframe_ate_rmse_m = 0, scan_ate_rmse_m = 0;
 };
 
 // The stack fed message by message, its estimates and timings kept, and the run's outputs

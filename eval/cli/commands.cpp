@@ -39,9 +39,11 @@ int Run(const RunArgs& a) {
               s.name.c_str(), r.plan_length_m, s.flight.plan.c_str(), r.flight.sim_seconds, r.flight.wall_seconds,
               r.flight.realtime_factor, out.c_str());
   if (r.stack_ran) {
-    std::printf("stack: %d scans, ATE %.3f m / %.2f deg (SE(3)-aligned), drift %.2f %%, latency median %.1f ms, %.1fx real time%s -> %s/metrics.json\n",
-                r.slam.scans, r.slam.ate_rmse_m, r.slam.ate_rot_rmse_deg, r.slam.rpe_trans_pct, r.slam.latency_ms_median,
-                r.slam.realtime_factor, r.slam.diverged ? ", DIVERGED" : "", out.c_str());
+    std::printf("stack: %d scans, %d keyframes, ATE %.3f m / %.2f deg (SE(3)-aligned), drift %.2f %%, latency median %.1f ms, "
+                "%.1fx real time, %d loop closures, %d GPS factors%s -> %s/metrics.json\n",
+                r.slam.scans, r.slam.keyframes, r.slam.ate_rmse_m, r.slam.ate_rot_rmse_deg, r.slam.rpe_trans_pct, r.slam.latency_ms_median,
+                r.slam.realtime_factor, r.slam.back_end.loop_closures, r.slam.back_end.gps_factors, r.slam.diverged ? ", DIVERGED" : "",
+                out.c_str());
   }
   return 0;
 }

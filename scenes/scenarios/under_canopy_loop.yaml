@@ -15,3 +15,7 @@ flight:
   clearance_m: 0.5
 payload:
   mount_pitch_deg: 30
+# No GNSS for the stack (under a dense canopy it would mislead more than help).
+system:
+  gps:
+    enabled: false

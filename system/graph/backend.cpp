@@ -228,9 +228,10 @@ struct Backend::Impl {
   // Closed-form yaw + translation from world to ENU (2-D Kabsch on the horizontal positions).
   bool TryAlign() {
     if (gps_pairs.size() < 5) return false;
-    double spread = 0;
-    for (const auto& [k, g] : gps_pairs) spread = std::max(spread, (g.enu - gps_pairs.front().second.enu).head<2>().norm());
-    if (spread < cfg.gps.align_spread_m) return false;
+    // Spread: the diagonal of the fixes' horizontal bounding box.
+    Eigen::Vector2d lo = gps_pairs.front().second.enu.head<2>(), hi = lo;
+    for (const auto& [k, g] : gps_pairs) lo = lo.cwiseMin(g.enu.head<2>()), hi = hi.cwiseMax(g.enu.head<2>());
+    if ((hi - lo).norm() < cfg.gps.align_spread_m) return false;
     Eigen::Vector3d mw = Eigen::Vector3d::Zero(), me = Eigen::Vector3d::Zero();
     for (const auto& [k, g] : gps_pairs) mw += Antenna(k), me += g.enu;
     mw /= gps_pairs.size(), me /= gps_pairs.size();
@@ -247,13 +248,15 @@ struct Backend::Impl {
     return true;
   }
 
-  // Adds GPS factors for matched keyframes whose propagated variance exceeds the fix's.
-  int AddGpsFactors(std::size_t from_pair) {
+  // Adds GPS factors for matched keyframes whose propagated variance exceeds the fix's (for all
+  // of them with `all`: when the alignment is first known, every keyframe's position in the
+  // ENU frame was unknown).
+  int AddGpsFactors(std::size_t from_pair, bool all) {
     int added = 0;
     for (std::size_t i = from_pair; i < gps_pairs.size(); ++i) {
       const auto& [k, g] = gps_pairs[i];
       const double fix_variance = g.sigma.head<2>().squaredNorm() / 2;
-      if (!cfg.gps.always && position_variance < fix_variance) continue;
+      if (!cfg.gps.always && !all && position_variance < fix_variance) continue;
       AddFactor(FactorKind::kGps, GpsFactor::Create(g.enu, g.sigma, cfg.gps.antenna_in_body), MakeLoss(cfg.gps.robust),
                 {{k, 0}, {k, 1}, {-1, 0}});
       const double shrink = fix_variance / (position_variance + fix_variance);
@@ -321,9 +324,8 @@ struct Backend::Impl {
     }
     // The factor: candidate -> current as registered.
     const Eigen::Isometry3d T_c_k = nodes[best]->Pose().inverse() * T_body;
-    const double sm = std::max(0.02, std::sqrt(fitness));
     Vector6d sigma;
-    sigma << Eigen::Vector3d::Constant(sm * 0.1), Eigen::Vector3d::Constant(sm);
+    sigma << Eigen::Vector3d::Constant(cfg.loop.sigma_rad), Eigen::Vector3d::Constant(cfg.loop.sigma_m);
     AddFactor(FactorKind::kLoop, BetweenFactor::Create(T_c_k, sigma), MakeLoss(cfg.loop.robust), {{best, 0}, {best, 1}, {k, 0}, {k, 1}});
     ++stats.loop_closures;
     up->loop_closed = true;
@@ -442,12 +444,11 @@ KeyframeUpdate Backend::AddKeyframe(const KeyframeInput& in) {
     m.MatchGnss();
     if (!m.stats.gps_aligned) {
       if (m.TryAlign()) {
-        m.position_variance = 1e6;  // the first factors are always taken
-        m.gps_since_global += m.AddGpsFactors(0);
+        m.gps_since_global += m.AddGpsFactors(0, true);
         global = true;
       }
     } else {
-      m.gps_since_global += m.AddGpsFactors(before);
+      m.gps_since_global += m.AddGpsFactors(before, false);
     }
     if (m.gps_since_global >= m.cfg.gps.global_every) global = true;
   }

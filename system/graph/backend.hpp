@@ -63,7 +63,7 @@ struct GpsConfig {
   double min_sigma_m = 0.5;                 // floor on the fix's sigma
   double max_gap_s = 0.5;                   // fixes bracketing a keyframe no farther apart than this
   double align_spread_m = 20;               // fixes spanning this far (horizontally) fix the alignment's yaw
-  int global_every = 10;                    // global optimisation after this many new GPS factors
+  int global_every = 3;                     // global optimisation after this many new GPS factors
   Eigen::Vector3d antenna_in_body = Eigen::Vector3d(0, 0, 0.25);
   RobustKernel robust{Kernel::kHuber, 2.0};
 };
@@ -76,7 +76,9 @@ struct LoopConfig {
   double fitness_m2 = 0.1;                  // accept below this mean squared distance
   double interval_s = 1.0;                  // at most one attempt per interval
   double max_correction_m = 5;              // a registration that moves the keyframe farther is refused
-  RobustKernel robust{Kernel::kCauchy, 1.0};
+  double sigma_m = 0.05, sigma_rad = 0.005; // the loop factor's
+  // Huber: a true loop starts many sigmas off (the drift it corrects); Cauchy would mute it.
+  RobustKernel robust{Kernel::kHuber, 3.0};
 };
 
 struct BackendConfig {

@@ -4,8 +4,19 @@
 
 namespace sylva::graph {
 
+namespace {
+
+// Without the back end nobody estimates the accelerometer bias: the front end then predicts
+// translation at the registered velocity instead.
+StackConfig Resolved(StackConfig c) {
+  if (!c.back_end.enabled || !c.back_end.imu.enabled) c.front_end.use_accelerometer = false;
+  return c;
+}
+
+}  // namespace
+
 LioSam::LioSam(const Eigen::Isometry3d& T_body_lidar, const StackConfig& config)
-    : config_(config), front_(T_body_lidar, config.front_end), back_(T_body_lidar, config.back_end) {}
+    : config_(Resolved(config)), front_(T_body_lidar, config_.front_end), back_(T_body_lidar, config_.back_end) {}
 
 void LioSam::AddImu(const msgs::ImuSample& sample) {
   front_.AddImu(sample);

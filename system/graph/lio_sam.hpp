@@ -15,7 +15,13 @@
 namespace sylva::graph {
 
 struct StackConfig {
-  lio::OdometryConfig front_end;
+  // The front end predicts with the accelerometer here, since the back end estimates its bias
+  // (turned off when the back end or its IMU factors are).
+  lio::OdometryConfig front_end = [] {
+    lio::OdometryConfig c;
+    c.use_accelerometer = true;
+    return c;
+  }();
   BackendConfig back_end;
 };
 
