@@ -73,7 +73,7 @@ struct LoopConfig {
   double search_radius_m = 15;              // LIO-SAM's history keyframe search radius
   double min_age_s = 30;                    // and time difference
   int neighbours = 12;                      // submap: keyframes [c - u, c + u] of the candidate
-  double fitness_m2 = 0.1;                  // accept below this mean squared distance
+  double fitness_m2 = 0.3;                  // accept below this mean squared distance (LIO-SAM's 0.3)
   double interval_s = 1.0;                  // at most one attempt per interval
   double max_correction_m = 5;              // a registration that moves the keyframe farther is refused
   double sigma_m = 0.05, sigma_rad = 0.005; // the loop factor's

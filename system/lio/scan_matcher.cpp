@@ -133,10 +133,12 @@ MatchResult MatchScanToMap(const std::vector<Eigen::Vector3f>& edges, const std:
     int n_edge = 0, n_plane = 0;
     const Eigen::Matrix3d R = r.T_map_sensor.linear();
     const Eigen::Vector3d t = r.T_map_sensor.translation();
-    // Residual rows: dr/d(delta) with a left perturbation T <- Exp(delta) T: dp = -[p]x dphi + dt.
+    // Residual rows: dr/d(delta) for a rotation about the sensor's position, R <- Exp(dphi) R,
+    // t <- t + dt: dp = -[p - t]x dphi + dt. (About the world origin, far from it, the rotation
+    // columns would grow with that distance and the eigenvalues mix radians with metres.)
     const auto add = [&](const Eigen::RowVector3d& direction, const Eigen::Vector3d& p, double residual) {
       Eigen::Matrix<double, 1, 6> J;
-      J.head<3>() = -direction * Skew(p);
+      J.head<3>() = -direction * Skew(p - t);
       J.tail<3>() = direction;
       // Down-weight large residuals (LOAM's 1 - 0.9 |d|), zero beyond 1.1 m.
       const double w = std::max(0.0, 1.0 - 0.9 * std::abs(residual));
@@ -195,10 +197,9 @@ MatchResult MatchScanToMap(const std::vector<Eigen::Vector3f>& edges, const std:
     Vector6d delta = H.ldlt().solve(-g);
     if (!delta.allFinite()) break;
     if (r.degenerate) delta = projection * delta;
-    Eigen::Isometry3d step = Eigen::Isometry3d::Identity();
-    step.linear() = Exp(delta.head<3>());
-    step.translation() = delta.tail<3>();
-    const Eigen::Isometry3d next = step * r.T_map_sensor;
+    Eigen::Isometry3d next = r.T_map_sensor;
+    next.linear() = Exp(delta.head<3>()) * R;
+    next.translation() = t + delta.tail<3>();
     if (!next.matrix().allFinite()) break;
     r.T_map_sensor = next;
     if (delta.head<3>().norm() < cfg.converged_rad && delta.tail<3>().norm() < cfg.converged_m) {
