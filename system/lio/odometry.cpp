@@ -140,7 +140,13 @@ ScanEstimate LidarInertialOdometry::AddScan(const msgs::LidarScan& scan) {
   if (dt > 1e-3 && e.registered) {
     // Smoothed finite difference of the registered positions (3 cm range noise over 0.1 s
     // would otherwise make the velocity jitter by tenths of a m/s).
-    next.v = (1 - config_.velocity_smoothing) * ((next.p - state_.p) / dt) + config_.velocity_smoothing * state_.v;
+    if (config_.use_accelerometer) {
+      // The IMU's velocity, nudged by the registration's correction of the predicted position
+      // (nothing in directions the registration left to the prediction).
+      next.v = predicted.v + (1 - config_.velocity_smoothing) * ((next.p - predicted.p) / dt);
+    } else {
+      next.v = (1 - config_.velocity_smoothing) * ((next.p - state_.p) / dt) + config_.velocity_smoothing * state_.v;
+    }
   }
   if (!next.R.allFinite() || !next.p.allFinite() || !next.v.allFinite()) next = predicted;
   state_ = next;
