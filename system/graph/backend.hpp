@@ -84,7 +84,7 @@ struct LoopConfig {
 struct BackendConfig {
   bool enabled = true;                      // false: the front end's keyframes are the output
   int window_keyframes = 10;
-  int window_iterations = 10, global_iterations = 20;
+  int window_iterations = 6, global_iterations = 20;
   OdometryFactorConfig odometry;
   ImuFactorConfig imu;
   GpsConfig gps;

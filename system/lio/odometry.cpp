@@ -120,6 +120,12 @@ ScanEstimate LidarInertialOdometry::AddScan(const msgs::LidarScan& scan) {
 
   // Register against the local map (the first scan starts it).
   Eigen::Isometry3d T_world_body = Pose(predicted);
+  if (map_dirty_) {  // a new keyframe or a back-end correction since the last scan
+    t = std::chrono::steady_clock::now();
+    RebuildMap();
+    map_dirty_ = false;
+    e.timing.map_ms = MsSince(t);
+  }
   t = std::chrono::steady_clock::now();
   if (!local_map_.empty()) {
     e.match = MatchScanToMap(f.edges, f.planes, edge_map_, plane_map_, T_world_body * T_body_lidar_, config_.matcher);
@@ -170,9 +176,9 @@ ScanEstimate LidarInertialOdometry::AddScan(const msgs::LidarScan& scan) {
     keyframes_.push_back(e);
     local_map_.push_back(keyframes_.size() - 1);
     while (static_cast<int>(local_map_.size()) > config_.local_map_keyframes) local_map_.pop_front();
-    RebuildMap();
+    map_dirty_ = true;  // rebuilt before the next registration (after any back-end correction)
   }
-  e.timing.map_ms = MsSince(t);
+  e.timing.map_ms += MsSince(t);
 
   // IMU samples before the new state's stamp are spent (keep the one in force there).
   while (imu_.size() > 1 && imu_[1].stamp_ns <= state_stamp_) imu_.pop_front();
@@ -193,7 +199,7 @@ void LidarInertialOdometry::CorrectKeyframes(const std::vector<Eigen::Isometry3d
     keyframes_[k].T_world_body = poses[k];
     map_moved = map_moved || std::find(local_map_.begin(), local_map_.end(), k) != local_map_.end();
   }
-  if (map_moved) RebuildMap();
+  if (map_moved) map_dirty_ = true;
   // The current state moves rigidly with the last keyframe.
   const Eigen::Isometry3d C = keyframes_.back().T_world_body * last_before.inverse();
   NavState next = state_;

@@ -95,6 +95,7 @@ class LidarInertialOdometry {
   std::vector<ScanEstimate> keyframes_;
   std::deque<std::size_t> local_map_;  // indices into keyframes_ of the local map's keyframes
   PointMap edge_map_, plane_map_;
+  bool map_dirty_ = false;
   int imu_rejected_ = 0;
 };
 
