@@ -39,6 +39,9 @@ TEST(Scenario, BadFilesGiveTheirExpectedErrors) {
       {"scene:\n  size_m: [100]\n", {}, "bad.yaml:2: scene.size_m: expected a list of 2 numbers"},
       {"scene:\n  size_m: [5, 100]\n", {}, "bad.yaml:2: scene.size_m: each side must be in [10, 1000] m"},
       {"flight: 3\n", {}, "bad.yaml:1: flight: expected a map of keys"},
+      {"system:\n  loop_closure:\n    kernel: tukey\n", {}, "bad.yaml:3: system.loop_closure.kernel: expected one of none, huber, cauchy"},
+      {"system:\n  back_end:\n    window_keyframes: 1\n", {}, "bad.yaml:3: system.back_end.window_keyframes: must be at least 2"},
+      {"system:\n  gps:\n    min_sigma_m: -1\n", {}, "bad.yaml:3: system.gps.min_sigma_m: must be a positive number"},
       {"flight:\n  plan: spiral\n", {}, "bad.yaml:2: flight.plan: expected one of lawnmower, loop, waypoints, got 'spiral'"},
       {"scene:\n  params:\n    dbh_mean_cm: 500\n", {}, "bad.yaml:3: scene.params.dbh_mean_cm: must be in [dbh_min_cm, dbh_max_cm]"},
       {"scene:\n  params:\n    species:\n      - {species: baobab, fraction: 1}\n", {},
@@ -101,6 +104,11 @@ TEST(Scenario, OverridesReachAnyKeyAndTheStandPresetFollowsTheStand) {
   EXPECT_EQ(s.scene.size_m[1], 60);
   EXPECT_EQ(s.flight.loop.centre.y(), 4);
   EXPECT_EQ(s.uav.inertia_kgm2.z(), 3);
+  // The stack's keys: the ablation switch and a kernel.
+  const Scenario t = DefaultScenario({"system.loop_closure.enabled=false", "system.gps.kernel=cauchy"});
+  EXPECT_FALSE(t.system.stack.back_end.loop.enabled);
+  EXPECT_EQ(t.system.stack.back_end.gps.robust.kind, graph::Kernel::kCauchy);
+  EXPECT_TRUE(t.system.stack.back_end.gps.enabled);
 }
 
 TEST(Scenario, TheResolvedYamlParsesBackToTheSameScenario) {
