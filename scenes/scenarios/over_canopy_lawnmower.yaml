@@ -1,5 +1,7 @@
 # Over-canopy survey (thesis ch. 6: ~30 m altitude, 3 m/s, 20 m line spacing) over the default
-# 1 ha mixed broadleaf forest. This is also what `sylva run` does with no file.
+# 1 ha mixed broadleaf forest. This is also the flight `sylva run` makes with no file; the stack
+# here keeps the LiDAR's weaker directions over the canopy (degeneracy threshold 10, not 100:
+# ATE about half), which the default does not (on a bare clearing they would mislead).
 name: over_canopy_lawnmower
 seed: 1
 scene:
@@ -14,3 +16,6 @@ flight:
     margin_m: 10
 payload:
   mount_pitch_deg: 30
+system:
+  front_end:
+    degenerate_eigenvalue: 10

@@ -42,7 +42,11 @@ struct MatcherConfig {
   // Steps this small end the iterations (correspondences switching keep steps at the mm level).
   double converged_rad = 0.05 * M_PI / 180, converged_m = 5e-3;
   double converged_rms_change = 2e-3;  // or, from the fourth iteration, when the RMS residual changes less than this share
-  double degenerate_eigenvalue = 100; // on the Hessian (J^T J), LIO-SAM's threshold
+  // On the Hessian (J^T J, rotation about the sensor), LIO-SAM's 100. Over the canopy every scan
+  // is then degenerate (eigenvalues 3-12 along the spin axis, 40-90 next) and 10 halves the ATE
+  // there; but on a flat clearing 10 lets ground-ring artefacts hold the sensor in place, so the
+  // over-canopy scenario sets 10 and the default stays 100.
+  double degenerate_eigenvalue = 100;
 };
 
 struct MatchResult {
