@@ -28,7 +28,6 @@ struct Node {
   double p[3] = {0, 0, 0}, v[3] = {0, 0, 0}, bg[3] = {0, 0, 0}, ba[3] = {0, 0, 0};
   Eigen::Isometry3d T_frontend = Eigen::Isometry3d::Identity();
   std::shared_ptr<const lio::KeyframeFeatures> features;
-  bool gps_checked = false;
 
   Eigen::Isometry3d Pose() const {
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
@@ -105,6 +104,7 @@ struct Backend::Impl {
   double position_variance = 0;             // along the chain since the last GPS factor
   double heading_variance = 0;
   int gps_since_global = 0;
+  int next_gps_node = 0;                    // the first keyframe not yet paired with the fixes
   msgs::TimeNs last_loop_attempt = 0;
   bool attempted_loop = false;
 
@@ -124,19 +124,6 @@ struct Backend::Impl {
   }
 
   double* BlockPtr(const std::pair<int, int>& nb) { return nb.first < 0 ? align : nodes[nb.first]->Block(nb.second); }
-
-  // Preintegrates the buffered IMU over [from, to] with the given biases.
-  lio::ImuPreintegration Preintegrate(msgs::TimeNs from, msgs::TimeNs to, const Eigen::Vector3d& bg,
-                                      const Eigen::Vector3d& ba) const {
-    lio::ImuPreintegration pre(bg, ba, cfg.imu.noise);
-    for (std::size_t k = 0; k < imu.size(); ++k) {
-      const msgs::TimeNs start = std::max(imu[k].stamp_ns, from);
-      const msgs::TimeNs end = std::min(k + 1 < imu.size() ? imu[k + 1].stamp_ns : to, to);
-      if (end <= start) continue;
-      pre.Integrate(imu[k].accel_mps2, imu[k].gyro_radps, msgs::NsToSeconds(end - start));
-    }
-    return pre;
-  }
 
   // Optimises nodes [first, end) with every factor that touches one of them (others held fixed).
   bool Solve(int first, int iterations, bool align_free) {
@@ -202,11 +189,10 @@ struct Backend::Impl {
 
   // GNSS: interpolated fixes for keyframes whose stamp the fixes now bracket.
   void MatchGnss() {
-    for (int k = 0; k < static_cast<int>(nodes.size()); ++k) {
-      Node& nd = *nodes[k];
-      if (nd.gps_checked) continue;
+    for (; next_gps_node < static_cast<int>(nodes.size()); ++next_gps_node) {
+      const int k = next_gps_node;
+      const Node& nd = *nodes[k];
       if (gnss.empty() || gnss.back().stamp < nd.stamp) break;  // wait for a later fix
-      nd.gps_checked = true;
       for (std::size_t i = 1; i < gnss.size(); ++i) {
         const GnssPoint& a = gnss[i - 1];
         const GnssPoint& b = gnss[i];
@@ -369,7 +355,6 @@ void Backend::AddGnss(const msgs::GnssFix& f) {
 KeyframeUpdate Backend::AddKeyframe(const KeyframeInput& in) {
   Impl& m = *impl_;
   KeyframeUpdate up;
-  const auto t0 = std::chrono::steady_clock::now();
   if (!in.T_world_body.matrix().allFinite() || !in.v_world.allFinite() ||
       (!m.nodes.empty() && in.stamp_ns <= m.nodes.back()->stamp)) {
     return up;  // the front end never sends these; refused rather than poisoning the graph
@@ -398,7 +383,7 @@ KeyframeUpdate Backend::AddKeyframe(const KeyframeInput& in) {
     const Eigen::Isometry3d T_i_j = T_i.inverse() * in.T_world_body;  // T-Eq. 4.28
     node->SetPose(prev.Pose() * T_i_j);
     const Eigen::Vector3d bg(prev.bg), ba(prev.ba);
-    const lio::ImuPreintegration pre = m.Preintegrate(prev.stamp, in.stamp_ns, bg, ba);
+    const lio::ImuPreintegration pre = lio::PreintegrateHeld(m.imu, prev.stamp, in.stamp_ns, bg, ba, m.cfg.imu.noise);
     // Velocity: the IMU's prediction from the previous state where there is IMU, else the front end's.
     Eigen::Vector3d v = in.v_world;
     if (m.cfg.imu.enabled && pre.samples() > 0) {
@@ -465,7 +450,6 @@ KeyframeUpdate Backend::AddKeyframe(const KeyframeInput& in) {
     up.global = true;
   }
   up.changed = true;
-  up.solve_ms = MsSince(t0) - up.loop_ms;
   return up;
 }
 

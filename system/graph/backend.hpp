@@ -116,7 +116,7 @@ struct KeyframeUpdate {
   bool changed = false;        // the estimates moved (the front end should follow)
   bool loop_closed = false;
   bool global = false;         // a global optimisation ran
-  double solve_ms = 0, loop_ms = 0;
+  double loop_ms = 0;           // the loop-closure attempt's share of the time
 };
 
 class Backend {

@@ -1,8 +1,10 @@
 #include "system/lio/imu_preintegration.hpp"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 
 #include "system/lio/so3.hpp"
+#include "system/msgs/time.hpp"
 
 namespace sylva::lio {
 
@@ -82,6 +84,18 @@ Vector9d ImuPreintegration::Residual(const NavState& i, const NavState& j, const
   r.segment<3>(3) = i.R.transpose() * (j.v - i.v - g * dt_) - CorrectedDeltaV(bg, ba);
   r.segment<3>(6) = i.R.transpose() * (j.p - i.p - i.v * dt_ - 0.5 * g * dt_ * dt_) - CorrectedDeltaP(bg, ba);
   return r;
+}
+
+ImuPreintegration PreintegrateHeld(const std::deque<msgs::ImuSample>& imu, msgs::TimeNs from, msgs::TimeNs to,
+                                   const Eigen::Vector3d& bias_gyro, const Eigen::Vector3d& bias_accel, const ImuNoise& noise) {
+  ImuPreintegration pre(bias_gyro, bias_accel, noise);
+  for (std::size_t k = 0; k < imu.size(); ++k) {
+    const msgs::TimeNs start = std::max(imu[k].stamp_ns, from);
+    const msgs::TimeNs end = std::min(k + 1 < imu.size() ? imu[k + 1].stamp_ns : to, to);
+    if (end <= start) continue;
+    pre.Integrate(imu[k].accel_mps2, imu[k].gyro_radps, msgs::NsToSeconds(end - start));
+  }
+  return pre;
 }
 
 }  // namespace sylva::lio

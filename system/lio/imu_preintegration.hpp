@@ -8,6 +8,9 @@
 // the body frame.
 
 #include <Eigen/Core>
+#include <deque>
+
+#include "system/msgs/messages.hpp"
 
 namespace sylva::lio {
 
@@ -79,6 +82,11 @@ class ImuPreintegration {
   Eigen::Matrix3d dp_dbg_ = Eigen::Matrix3d::Zero(), dp_dba_ = Eigen::Matrix3d::Zero();
   Matrix9d cov_ = Matrix9d::Zero();
 };
+
+// Preintegrates time-ordered samples over [from, to] with the given biases, each sample held
+// until the next (the one in force at `from` starts the interval).
+ImuPreintegration PreintegrateHeld(const std::deque<msgs::ImuSample>& imu, msgs::TimeNs from, msgs::TimeNs to,
+                                   const Eigen::Vector3d& bias_gyro, const Eigen::Vector3d& bias_accel, const ImuNoise& noise);
 
 constexpr double kGravity = 9.80665;
 inline Eigen::Vector3d GravityVector() { return {0, 0, -kGravity}; }

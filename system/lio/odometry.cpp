@@ -59,21 +59,8 @@ void LidarInertialOdometry::Initialise(msgs::TimeNs stamp) {
   initialised_ = true;
 }
 
-NavState LidarInertialOdometry::Predict(msgs::TimeNs to, Eigen::Vector3d* mean_gyro) const {
-  ImuPreintegration pre(bias_gyro_, bias_accel_, config_.imu_noise);
-  Eigen::Vector3d gyro_sum = Eigen::Vector3d::Zero();
-  double gyro_t = 0;
-  // Each sample holds until the next; the one in force at state_stamp_ starts the interval.
-  for (std::size_t k = 0; k < imu_.size(); ++k) {
-    const msgs::TimeNs start = std::max(imu_[k].stamp_ns, state_stamp_);
-    const msgs::TimeNs end = std::min(k + 1 < imu_.size() ? imu_[k + 1].stamp_ns : to, to);
-    if (end <= start) continue;
-    const double dt = msgs::NsToSeconds(end - start);
-    pre.Integrate(imu_[k].accel_mps2, imu_[k].gyro_radps, dt);
-    gyro_sum += imu_[k].gyro_radps * dt;
-    gyro_t += dt;
-  }
-  if (mean_gyro) *mean_gyro = gyro_t > 0 ? Eigen::Vector3d(gyro_sum / gyro_t) : Eigen::Vector3d::Zero();
+NavState LidarInertialOdometry::Predict(msgs::TimeNs to) const {
+  const ImuPreintegration pre = PreintegrateHeld(imu_, state_stamp_, to, bias_gyro_, bias_accel_, config_.imu_noise);
   if (pre.samples() == 0) return state_;
   if (config_.use_accelerometer) return pre.Predict(state_, bias_gyro_, bias_accel_, GravityVector());
   // Rotation from the gyro; translation at the registered velocity (constant-velocity model).
@@ -103,8 +90,7 @@ ScanEstimate LidarInertialOdometry::AddScan(const msgs::LidarScan& scan) {
   if (!initialised_) Initialise(scan.stamp_ns);
 
   // Predict to the scan stamp, then deskew with the IMU's rotation over the scan.
-  Eigen::Vector3d mean_gyro;
-  const NavState predicted = Predict(scan.stamp_ns, &mean_gyro);
+  const NavState predicted = Predict(scan.stamp_ns);
   auto t = std::chrono::steady_clock::now();
   const ScanMotion motion(std::vector<msgs::ImuSample>(imu_.begin(), imu_.end()), scan.stamp_ns, config_.scan_duration_s,
                           bias_gyro_, predicted.R.transpose() * predicted.v, T_body_lidar_);

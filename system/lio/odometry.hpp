@@ -82,7 +82,7 @@ class LidarInertialOdometry {
 
  private:
   void Initialise(msgs::TimeNs stamp);
-  NavState Predict(msgs::TimeNs to, Eigen::Vector3d* mean_gyro) const;
+  NavState Predict(msgs::TimeNs to) const;
   void RebuildMap();
 
   Eigen::Isometry3d T_body_lidar_;
