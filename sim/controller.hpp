@@ -45,6 +45,4 @@ class Controller {
 // Aerodynamic drag force on the airframe (world frame, N).
 Eigen::Vector3d DragForce(const UavConfig& uav, const Eigen::Vector3d& v_world);
 
-constexpr double kGravity = 9.81;
-
 }  // namespace sylva::sim

@@ -51,7 +51,7 @@ struct ImuRecord {
   long saturated = 0;                    // samples with an axis clipped at the range
 };
 
-// Specific force (IMU frame) of a body state: R_world_body^T (a - g), g = (0, 0, -9.81).
+// Specific force (IMU frame) of a body state: R_world_body^T (a - g), g = (0, 0, -kGravity).
 Eigen::Vector3d SpecificForce(const BodyState& s);
 
 // The IMU as a stream: one call per sample, in time order (the bias walk advances per call).

@@ -25,7 +25,7 @@ std::string UavConfig::Validate() const {
 
 std::string UavPhysicsMjcf(const UavConfig& u, double dt_s) {
   return fmt::format(R"(<mujoco model="sylva_uav_physics">
-  <option timestep="{:.9g}" gravity="0 0 -9.81" integrator="Euler">
+  <option timestep="{:.9g}" gravity="0 0 {:.9g}" integrator="Euler">
     <flag contact="disable"/>
   </option>
   <worldbody>
@@ -37,7 +37,7 @@ std::string UavPhysicsMjcf(const UavConfig& u, double dt_s) {
   </worldbody>
 </mujoco>
 )",
-                     dt_s, u.mass_kg, u.inertia_kgm2.x(), u.inertia_kgm2.y(), u.inertia_kgm2.z(),
+                     dt_s, -kGravity, u.mass_kg, u.inertia_kgm2.x(), u.inertia_kgm2.y(), u.inertia_kgm2.z(),
                      u.radius_m);
 }
 

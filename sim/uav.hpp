@@ -8,6 +8,10 @@
 
 namespace sylva::sim {
 
+// Standard gravity (m/s^2): the world's, MuJoCo's and the IMU model's, and the value the payload's
+// consumers assume (system/lio).
+constexpr double kGravity = 9.80665;
+
 struct UavConfig {
   double mass_kg = 12.5;                 // M600 Pro 9.5 kg + ~3 kg payload (thesis, table 3.1)
   Eigen::Vector3d inertia_kgm2{0.9, 0.9, 1.6};  // principal moments about the body axes

@@ -398,8 +398,16 @@ KeyframeUpdate Backend::AddKeyframe(const KeyframeInput& in) {
     const double s = in.degenerate ? m.cfg.odometry.degenerate_scale : 1.0;
     Vector6d sigma;
     sigma << Eigen::Vector3d::Constant(m.cfg.odometry.sigma_rad * s), Eigen::Vector3d::Constant(m.cfg.odometry.sigma_m * s);
-    m.AddFactor(FactorKind::kOdometry, BetweenFactor::Create(T_i_j, sigma), MakeLoss(m.cfg.odometry.robust),
-                {{k - 1, 0}, {k - 1, 1}, {k, 0}, {k, 1}});
+    ceres::CostFunction* odometry = nullptr;
+    if (m.cfg.odometry.from_registration && in.registration_hessian.allFinite() && !in.registration_hessian.isZero()) {
+      Vector6d floor;
+      floor << Eigen::Vector3d::Constant(m.cfg.odometry.sigma_rad), Eigen::Vector3d::Constant(m.cfg.odometry.sigma_m);
+      odometry = BetweenFactor::Create(T_i_j, RegistrationSqrtInformation(in.registration_hessian, m.cfg.odometry.residual_sigma_m,
+                                                                         in.T_world_body.linear(), floor));
+    } else {
+      odometry = BetweenFactor::Create(T_i_j, sigma);
+    }
+    m.AddFactor(FactorKind::kOdometry, odometry, MakeLoss(m.cfg.odometry.robust), {{k - 1, 0}, {k - 1, 1}, {k, 0}, {k, 1}});
     ++m.stats.odometry_factors;
     // Chain propagation: heading error accumulates, and moves later steps sideways.
     m.heading_variance += std::pow(m.cfg.odometry.sigma_rad * s, 2);

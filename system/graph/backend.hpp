@@ -45,6 +45,13 @@ const char* KernelName(Kernel kind);
 struct OdometryFactorConfig {
   double sigma_rad = 2e-3, sigma_m = 2e-2;  // per keyframe step
   double degenerate_scale = 10;             // sigmas times this where the registration was degenerate
+  // Weight each step by its registration's information (the matcher's Hessian over residuals of
+  // this sigma) on top of the sigmas above as a floor, where the front end passes the Hessian;
+  // degenerate_scale then does not apply. Off by default: over the canopy it changed ATE little
+  // (0.255 -> 0.240 m, seed 1), and on a bare clearing it hands the weak horizontal directions to
+  // the IMU, which drifts there (6.6 m against 1.2 m).
+  bool from_registration = false;
+  double residual_sigma_m = 0.1;
   RobustKernel robust;
 };
 
@@ -101,6 +108,8 @@ struct KeyframeInput {
   Eigen::Isometry3d T_previous = Eigen::Isometry3d::Identity();
   Eigen::Vector3d v_world = Eigen::Vector3d::Zero();
   bool degenerate = false;
+  // The registration's Gauss-Newton Hessian (lio::MatchResult::hessian); zero: none.
+  Eigen::Matrix<double, 6, 6> registration_hessian = Eigen::Matrix<double, 6, 6>::Zero();
   std::shared_ptr<const lio::KeyframeFeatures> features;
 };
 

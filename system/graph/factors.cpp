@@ -50,10 +50,38 @@ ceres::CostFunction* ImuFactor::Create(const lio::ImuPreintegration& pre) {
 }
 
 BetweenFactor::BetweenFactor(const Eigen::Isometry3d& T_i_j, const Eigen::Matrix<double, 6, 1>& s)
-    : dq(Eigen::Quaterniond(T_i_j.linear()).normalized()), dp(T_i_j.translation()), sigma(s) {}
+    : BetweenFactor(T_i_j, Eigen::Matrix<double, 6, 6>(s.cwiseInverse().asDiagonal())) {}
+
+BetweenFactor::BetweenFactor(const Eigen::Isometry3d& T_i_j, const Eigen::Matrix<double, 6, 6>& sqrt_information)
+    : dq(Eigen::Quaterniond(T_i_j.linear()).normalized()), dp(T_i_j.translation()), L(sqrt_information) {}
 
 ceres::CostFunction* BetweenFactor::Create(const Eigen::Isometry3d& T_i_j, const Eigen::Matrix<double, 6, 1>& sigma) {
   return new ceres::AutoDiffCostFunction<BetweenFactor, 6, 4, 3, 4, 3>(new BetweenFactor(T_i_j, sigma));
+}
+
+ceres::CostFunction* BetweenFactor::Create(const Eigen::Isometry3d& T_i_j,
+                                           const Eigen::Matrix<double, 6, 6>& sqrt_information) {
+  return new ceres::AutoDiffCostFunction<BetweenFactor, 6, 4, 3, 4, 3>(new BetweenFactor(T_i_j, sqrt_information));
+}
+
+Eigen::Matrix<double, 6, 6> RegistrationSqrtInformation(const Eigen::Matrix<double, 6, 6>& H, double residual_sigma_m,
+                                                        const Eigen::Matrix3d& R_j,
+                                                        const Eigen::Matrix<double, 6, 1>& sigma) {
+  using Matrix6d = Eigen::Matrix<double, 6, 6>;
+  // The step's residual is (R_j^T dphi, R_j^T dt) to first order for a world-frame error
+  // (dphi, dt) of keyframe j (the sensor's lever arm to the body origin neglected).
+  Matrix6d A = Matrix6d::Zero();
+  A.topLeftCorner<3, 3>() = R_j.transpose();
+  A.bottomRightCorner<3, 3>() = R_j.transpose();
+  const Matrix6d info = A * (0.5 * (H + H.transpose())) * A.transpose() / (residual_sigma_m * residual_sigma_m);
+  const Eigen::SelfAdjointEigenSolver<Matrix6d> es(info);
+  // Covariance: the registration's (eigenvalues floored: a direction it did not see at all has
+  // a variance of 1e6) plus the floor's; information is its inverse.
+  const Eigen::Matrix<double, 6, 1> variance = es.eigenvalues().cwiseMax(1e-6).cwiseInverse();
+  const Matrix6d cov = es.eigenvectors() * variance.asDiagonal() * es.eigenvectors().transpose() +
+                       Matrix6d(sigma.cwiseAbs2().asDiagonal());
+  const Eigen::SelfAdjointEigenSolver<Matrix6d> ec(cov);
+  return ec.eigenvalues().cwiseMax(1e-18).cwiseInverse().cwiseSqrt().asDiagonal() * ec.eigenvectors().transpose();
 }
 
 ceres::CostFunction* PriorFactor::Create(const PriorFactor& f) {

@@ -40,6 +40,8 @@ class ImuFactor {
 // Blocks: q_i p_i q_j p_j.
 struct BetweenFactor {
   BetweenFactor(const Eigen::Isometry3d& T_i_j, const Eigen::Matrix<double, 6, 1>& sigma);
+  // With a full square-root information L (residual L [rotation error; translation error]).
+  BetweenFactor(const Eigen::Isometry3d& T_i_j, const Eigen::Matrix<double, 6, 6>& sqrt_information);
   template <typename T>
   bool operator()(const T* qi, const T* pi, const T* qj, const T* pj, T* residual) const {
     const Eigen::Map<const Eigen::Quaternion<T>> Qi(qi), Qj(qj);
@@ -48,17 +50,27 @@ struct BetweenFactor {
     // 2 vec(e) is the rotation vector to first order (exact enough for factors near their optimum).
     const T sign = e.w() < T(0) ? T(-1) : T(1);
     const Eigen::Matrix<T, 3, 1> dp_est = Qi.conjugate() * (Pj - Pi);
-    for (int k = 0; k < 3; ++k) {
-      residual[k] = T(2) * sign * e.vec()[k] / T(sigma[k]);
-      residual[3 + k] = (dp_est[k] - T(dp[k])) / T(sigma[3 + k]);
-    }
+    Eigen::Matrix<T, 6, 1> r;
+    for (int k = 0; k < 3; ++k) r[k] = T(2) * sign * e.vec()[k], r[3 + k] = dp_est[k] - T(dp[k]);
+    Eigen::Map<Eigen::Matrix<T, 6, 1>> out(residual);
+    out = L.cast<T>() * r;
     return true;
   }
   static ceres::CostFunction* Create(const Eigen::Isometry3d& T_i_j, const Eigen::Matrix<double, 6, 1>& sigma);
+  static ceres::CostFunction* Create(const Eigen::Isometry3d& T_i_j, const Eigen::Matrix<double, 6, 6>& sqrt_information);
   Eigen::Quaterniond dq;
   Eigen::Vector3d dp;
-  Eigen::Matrix<double, 6, 1> sigma;  // rotation (rad), translation (m)
+  Eigen::Matrix<double, 6, 6> L;  // square-root information on (rotation (rad), translation (m))
 };
+
+// The square-root information of a relative-pose step from a scan registration's Gauss-Newton
+// Hessian `H` (unit-weight distances, world-frame rotation about the sensor then translation,
+// residual sigma `residual_sigma_m`) of keyframe j, whose body-to-world rotation is `R_j`,
+// with the step's own floor `sigma` added as covariance: directions the registration
+// constrained weakly get little weight, none gets more than the floor allows.
+Eigen::Matrix<double, 6, 6> RegistrationSqrtInformation(const Eigen::Matrix<double, 6, 6>& H, double residual_sigma_m,
+                                                        const Eigen::Matrix3d& R_j,
+                                                        const Eigen::Matrix<double, 6, 1>& sigma);
 
 // Absolute pose, velocity and bias prior (the first keyframe anchors the gauge).
 // Blocks: q p v bg ba; residual 15.

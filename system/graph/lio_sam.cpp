@@ -37,6 +37,7 @@ StackScan LioSam::AddScan(const msgs::LidarScan& scan) {
     in.T_world_body = out.front.T_world_body;
     in.v_world = out.front.v_world;
     in.degenerate = out.front.degenerate || !out.front.registered;
+    if (out.front.registered) in.registration_hessian = out.front.match.hessian;
     in.features = out.front.features;
     const auto& kf = front_.keyframes();
     if (kf.size() >= 2) {

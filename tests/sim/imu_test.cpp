@@ -5,6 +5,8 @@
 #include <Eigen/Dense>
 #include <cmath>
 
+#include "sim/uav.hpp"  // kGravity
+
 namespace sylva::sim {
 namespace {
 
@@ -27,13 +29,13 @@ TEST(Imu, AnIdealImuReadsGravityAndRotation) {
   ImuSimulator imu(Ideal(), 1);
   BodyState s = At(0);
   msgs::ImuSample m = imu.Sample(s, nullptr, nullptr);
-  EXPECT_NEAR((m.accel_mps2 - Eigen::Vector3d(0, 0, 9.81)).norm(), 0, 1e-12);  // level, at rest
+  EXPECT_NEAR((m.accel_mps2 - Eigen::Vector3d(0, 0, kGravity)).norm(), 0, 1e-12);  // level, at rest
   s.q_world_body = Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()));
   s.omega_body = {0.1, -0.2, 0.3};
   s.a_world = {1, 0, 0};
   m = imu.Sample(s, nullptr, nullptr);
-  // Rolled 90 deg about x: world up is body -y... R^T (a + g) = (1, 9.81, 0).
-  EXPECT_NEAR((m.accel_mps2 - Eigen::Vector3d(1, 9.81, 0)).norm(), 0, 1e-12);
+  // Rolled 90 deg about x: world up is body -y... R^T (a + g) = (1, g, 0).
+  EXPECT_NEAR((m.accel_mps2 - Eigen::Vector3d(1, kGravity, 0)).norm(), 0, 1e-12);
   EXPECT_NEAR((m.gyro_radps - s.omega_body).norm(), 0, 1e-15);
 }
 
@@ -83,7 +85,7 @@ TEST(Imu, VibrationAddsItsPower) {
   const int n = 40000;
   for (int k = 0; k < n; ++k) {
     const msgs::ImuSample m = imu.Sample(At(k / 400.0), nullptr, nullptr);
-    power += (m.accel_mps2 - Eigen::Vector3d(0, 0, 9.81)).squaredNorm();
+    power += (m.accel_mps2 - Eigen::Vector3d(0, 0, kGravity)).squaredNorm();
   }
   // Two tones of amplitude 0.3 along unit directions: mean square 2 * 0.3^2 / 2.
   EXPECT_NEAR(power / n, 0.09, 0.09 * 0.02);
@@ -135,7 +137,7 @@ TEST(Imu, AllanDeviationOfAStaticRecordRecoversTheNoiseModel) {
   std::vector<std::vector<double>> theta(6, std::vector<double>(samples + 1, 0.0));
   for (long k = 0; k < samples; ++k) {
     const msgs::ImuSample m = imu.Sample(At(k * dt), nullptr, nullptr);
-    const Eigen::Vector3d a = m.accel_mps2 - Eigen::Vector3d(0, 0, 9.81);
+    const Eigen::Vector3d a = m.accel_mps2 - Eigen::Vector3d(0, 0, kGravity);
     for (int i = 0; i < 3; ++i) {
       theta[i][k + 1] = theta[i][k] + a[i] * dt;
       theta[3 + i][k + 1] = theta[3 + i][k] + m.gyro_radps[i] * dt;

@@ -95,6 +95,37 @@ TEST(BetweenFactor, ZeroAtTheMeasuredMotionAndScaledBySigma) {
   EXPECT_NEAR(r.head<3>().norm(), 0, 1e-9);
 }
 
+TEST(BetweenFactor, RegistrationInformationWeighsWeakDirectionsLess) {
+  // A registration that saw x well, y ten times less, z not at all (unit-weight Hessian, residual
+  // sigma 0.1 m), rotation well; keyframe j yawed by 90 degrees (world x is its -y).
+  Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
+  H.topLeftCorner<3, 3>() = 1e6 * Eigen::Matrix3d::Identity();
+  H(3, 3) = 1e4, H(4, 4) = 1e2, H(5, 5) = 0;
+  const Eigen::Matrix3d Rj = lio::Exp(Eigen::Vector3d(0, 0, M_PI / 2));
+  Eigen::Matrix<double, 6, 1> floor;
+  floor << 2e-3, 2e-3, 2e-3, 0.02, 0.02, 0.02;
+  const Eigen::Matrix<double, 6, 6> L = RegistrationSqrtInformation(H, 0.1, Rj, floor);
+  const Eigen::Matrix<double, 6, 6> cov = (L.transpose() * L).inverse();
+  // World x (j's -y): sigma from 0.1 / sqrt(1e4) = 1 mm plus the 2 cm floor.
+  EXPECT_NEAR(std::sqrt(cov(4, 4)), std::hypot(1e-3, 0.02), 1e-6);
+  // World y (j's x): 0.1 / sqrt(100) = 1 cm with the floor.
+  EXPECT_NEAR(std::sqrt(cov(3, 3)), std::hypot(0.01, 0.02), 1e-6);
+  // World z unseen: essentially free (the 1e-6 eigenvalue floor: 100 m).
+  EXPECT_GT(std::sqrt(cov(5, 5)), 10.0);
+  // Rotation: the floor dominates.
+  EXPECT_NEAR(std::sqrt(cov(0, 0)), std::hypot(1e-4, 2e-3), 1e-7);
+
+  // The factor with that information whitens like the diagonal one would.
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  std::unique_ptr<ceres::CostFunction> cost(BetweenFactor::Create(T, L));
+  double q[4] = {0, 0, 0, 1};
+  Eigen::Vector3d pi = Eigen::Vector3d::Zero(), pj(0, 0.05, 0);  // 5 cm along i's y (= j's x here)
+  const double* params[4] = {q, pi.data(), q, pj.data()};
+  Eigen::Matrix<double, 6, 1> r;
+  ASSERT_TRUE(cost->Evaluate(params, r.data(), nullptr));
+  EXPECT_NEAR(r.squaredNorm(), 0.05 * 0.05 * (L.transpose() * L)(4, 4), 1e-9);
+}
+
 TEST(GpsFactor, AppliesTheYawAlignmentAndTheAntennaLeverArm) {
   // World rotated 90 deg from ENU: world x is north.
   const Eigen::Vector3d antenna(0, 0, 0.25);
