@@ -9,6 +9,7 @@ find_package(embree 3 REQUIRED)
 find_package(mujoco REQUIRED)
 find_package(Threads REQUIRED)
 find_package(Ceres 2.1 REQUIRED)  # the SLAM back end
+find_package(SQLite3 REQUIRED)    # sweep results (SQLite::SQLite3)
 find_package(OpenGL REQUIRED COMPONENTS EGL OpenGL)  # headless rendering: EGL + Mesa
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)

@@ -253,6 +253,8 @@ void VisitSystem(V& v, SystemConfig& c) {
     x("sigma_rad", b.odometry.sigma_rad);
     x("sigma_m", b.odometry.sigma_m);
     x("degenerate_scale", b.odometry.degenerate_scale);
+    x("from_registration", b.odometry.from_registration);
+    x("residual_sigma_m", b.odometry.residual_sigma_m);
     VisitKernel(x, b.odometry.robust);
   });
   v.Section("imu_factors", [&](auto& x) { x("enabled", b.imu.enabled); });
@@ -405,7 +407,7 @@ Scenario FromNode(YAML::Node root, const std::string& source_name, const std::ve
   ConfigSource src(source_name);
   if (!root || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
   if (!root.IsMap()) throw ConfigError(source_name + ": a scenario is a map of keys (name, seed, scene, flight, ...)");
-  for (const auto& o : overrides) ApplyOverride(o, &root, &src);
+  for (const auto& o : overrides) ApplyOverride(o, &root, &src, {"perturb"});
   Scenario s;
   if (!default_name.empty() && !root["name"]) s.name = default_name;
   YamlIn in(root, "", &src);

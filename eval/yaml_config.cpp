@@ -1,5 +1,6 @@
 #include "eval/yaml_config.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -38,7 +39,8 @@ void ConfigSource::Fail(const std::string& key_path, const std::string& message)
   throw ConfigError(Locate(key_path) + ": " + key_path + ": " + message);
 }
 
-void ApplyOverride(const std::string& assignment, YAML::Node* root, ConfigSource* source) {
+void ApplyOverride(const std::string& assignment, YAML::Node* root, ConfigSource* source,
+                   const std::vector<std::string>& typed_lists) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
     throw ConfigError("--set " + assignment + ": expected key.path=value");
@@ -59,6 +61,38 @@ void ApplyOverride(const std::string& assignment, YAML::Node* root, ConfigSource
   std::vector<YAML::Node> chain{*root};
   for (std::size_t i = 0; i + 1 < keys.size(); ++i) {
     YAML::Node next = chain.back()[keys[i]];
+    if (next && next.IsSequence() && i + 2 < keys.size()) {
+      // A list of typed items (perturb): the next key is an index or a type, the first item of
+      // that type, appended when there is none (perturb.outliers.ratio=0.1).
+      const std::string& which = keys[++i];
+      std::size_t index = next.size();
+      if (!which.empty() && std::all_of(which.begin(), which.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+        index = std::stoul(which);
+        if (index >= next.size())
+          throw ConfigError("--set " + assignment + ": '" + keys[i - 1] + "' has " + std::to_string(next.size()) +
+                            " items, no item " + which);
+      } else {
+        for (std::size_t k = 0; k < next.size() && index == next.size(); ++k) {
+          const YAML::Node t = next[k].IsMap() ? next[k]["type"] : YAML::Node();
+          if (t && t.IsScalar() && t.Scalar() == which) index = k;
+        }
+        if (index == next.size()) {
+          YAML::Node fresh(YAML::NodeType::Map);
+          fresh["type"] = which;
+          next.push_back(fresh);
+        }
+      }
+      if (!next[index].IsMap()) throw ConfigError("--set " + assignment + ": item '" + which + "' is not a map of keys");
+      chain.push_back(next);
+      chain.push_back(next[index]);
+      continue;
+    }
+    if (!next && i + 2 < keys.size() && std::find(typed_lists.begin(), typed_lists.end(), keys[i]) != typed_lists.end()) {
+      // A typed list not there yet: start it.
+      chain.back()[keys[i]] = YAML::Node(YAML::NodeType::Sequence);
+      --i;
+      continue;
+    }
     if (next && !next.IsMap() && !next.IsNull())
       throw ConfigError("--set " + assignment + ": '" + keys[i] + "' is not a map of keys");
     if (!next || next.IsNull()) {

@@ -36,8 +36,12 @@ class ConfigSource {
   std::map<std::string, std::string> overrides_;
 };
 
-// Applies "a.b.c=value" (value parsed as YAML) to `root`, creating maps as needed.
-void ApplyOverride(const std::string& assignment, YAML::Node* root, ConfigSource* source);
+// Applies "a.b.c=value" (value parsed as YAML) to `root`, creating maps as needed. In a list of
+// maps the key after the list's is an index or a `type`: "perturb.outliers.ratio=0.1" sets the
+// first item of type outliers, appended when there is none; `typed_lists` names the top-level
+// keys that hold such lists, so that a missing one is started as a list.
+void ApplyOverride(const std::string& assignment, YAML::Node* root, ConfigSource* source,
+                   const std::vector<std::string>& typed_lists = {});
 
 class YamlIn {
  public:

@@ -9,15 +9,19 @@ PACKAGES=(
   # simulation: physics, ray casting, offscreen rendering (EGL, surfaceless Mesa)
   libmujoco-dev libqhull-dev libembree-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libgles-dev
   # maths, config, CLI, logging, parallelism
+  libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev libtbb-dev
   # the SLAM back end (nonlinear least squares)
   libceres-dev
-  libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev libtbb-dev
+  # sweep results database
+  libsqlite3-dev sqlite3
   # geodesy (WGS84 <-> local ENU for GNSS)
   libgeographiclib-dev
   # pictures (top-down maps with legend and scale bar)
   libcairo2-dev libpng-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
+  # reports: plots and the headless browser that checks them
+  python3-matplotlib chromium
 )
 
 missing=()

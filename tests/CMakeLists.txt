@@ -46,3 +46,7 @@ sylva_test(eval_cli_commands_test SOURCES eval/cli/commands_test.cpp LIBS sylva:
 sylva_test(eval_cli_main_test SOURCES eval/cli/main_test.cpp LIBS sylva::eval)
 target_compile_definitions(eval_cli_main_test PRIVATE SYLVA_CLI="$<TARGET_FILE:sylva>")
 add_dependencies(eval_cli_main_test sylva)
+target_link_libraries(eval_results_db_test PRIVATE SQLite::SQLite3)
+# The runner starts real `sylva run` processes.
+target_compile_definitions(eval_sweep_runner_test PRIVATE SYLVA_CLI="$<TARGET_FILE:sylva>")
+add_dependencies(eval_sweep_runner_test sylva)

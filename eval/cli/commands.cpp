@@ -15,6 +15,12 @@
 #include <algorithm>
 
 #include "eval/slam_run.hpp"
+#include "eval/sweep.hpp"
+#include "eval/gate.hpp"
+#include "eval/curves.hpp"
+#include "eval/results_db.hpp"
+#include "eval/report.hpp"
+#include "eval/sweep_runner.hpp"
 #include "system/msgs/time.hpp"
 #include "eval/trajectory_metrics.hpp"
 #include "eval/tum.hpp"
@@ -29,6 +35,20 @@ void MakeOutputDir(const std::string& dir) {
   std::filesystem::create_directories(dir, ec);
   if (ec || !std::filesystem::is_directory(dir)) throw ConfigError("--out " + dir + ": cannot make a folder there (" + ec.message() + ")");
 }
+
+namespace {
+
+// A report that cannot be made is a warning: the results it would show are written.
+void ReportOrWarn(ReportKind kind, const std::string& dir) {
+  const std::string error = WriteReport(kind, dir);
+  if (error.empty()) {
+    std::printf("report: %s/report/index.html\n", dir.c_str());
+  } else {
+    std::fprintf(stderr, "sylva: warning: no report: %s\n", error.c_str());
+  }
+}
+
+}  // namespace
 
 int Run(const RunArgs& a) {
   const Scenario s = a.scenario.empty() ? DefaultScenario(a.overrides) : LoadScenario(a.scenario, a.overrides);
@@ -45,6 +65,7 @@ int Run(const RunArgs& a) {
                 r.slam.realtime_factor, r.slam.back_end.loop_closures, r.slam.back_end.gps_factors, r.slam.diverged ? ", DIVERGED" : "",
                 out.c_str());
   }
+  if (a.report) ReportOrWarn(ReportKind::kRun, out);
   return 0;
 }
 
@@ -139,6 +160,62 @@ int Slam(const SlamArgs& a) {
   if (s.scored) std::printf("ATE %.3f m (SE(3)-aligned), %.3f deg; drift %.2f %% -> %s/metrics.json\n", s.ate_rmse_m,
                             s.ate_rot_rmse_deg, s.rpe_trans_pct, a.out.c_str());
   return 0;
+}
+
+int Sweep(const SweepArgs& a) {
+  const eval::Sweep sweep = LoadSweep(a.file);
+  const std::string out = a.out.empty() ? "sweeps/" + sweep.name : a.out;
+  if (a.dry_run) {
+    ListSweep(sweep, out, stdout);
+    return 0;
+  }
+  if (a.jobs < 1 || a.jobs > 256) throw ConfigError("-j " + std::to_string(a.jobs) + ": expected 1 to 256 parallel runs");
+  MakeOutputDir(out);
+  SweepOptions opt;
+  opt.out = out;
+  opt.jobs = a.jobs;
+  opt.retry_failed = a.retry_failed;
+  opt.log = a.quiet ? nullptr : stderr;
+  const SweepOutcome o = RunSweep(sweep, opt);
+  std::printf("%s: %d runs: %d ran now (%d ok, %d failed), %d finished before; %.1f s wall, %.1f s in runs -> %s/results.sqlite\n",
+              sweep.name.c_str(), o.total, o.ok + o.failed, o.ok, o.failed, o.skipped, o.wall_s, o.run_wall_s, out.c_str());
+  if (a.report) ReportOrWarn(ReportKind::kSweep, out);
+  return 0;
+}
+
+int Gate(const GateArgs& a) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const eval::Gate gate = LoadGate(a.file);
+  const std::string out = a.out.empty() ? "sweeps/" + gate.sweep.name : a.out;
+  if (a.jobs < 1 || a.jobs > 256) throw ConfigError("-j " + std::to_string(a.jobs) + ": expected 1 to 256 parallel runs");
+  MakeOutputDir(out);
+  SweepOptions opt;
+  opt.out = out;
+  opt.jobs = a.jobs;
+  opt.log = a.quiet ? nullptr : stderr;
+  RunSweep(gate.sweep, opt);
+  ResultsDb db(out + "/results.sqlite");
+  const auto records = db.Records();
+  const auto results = EvaluateGate(gate, records, ComputeCurves(gate.sweep, records));
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  int failed = 0;
+  for (const auto& r : results) {
+    std::printf("%s  %s: %s\n", r.passed ? "PASS" : "FAIL", r.name.c_str(), r.message.c_str());
+    failed += r.passed ? 0 : 1;
+  }
+  if (!a.junit.empty()) {
+    const std::filesystem::path p(a.junit);
+    if (p.has_parent_path()) MakeOutputDir(p.parent_path().string());
+    std::FILE* f = std::fopen(a.junit.c_str(), "w");
+    if (!f) throw ConfigError("--junit " + a.junit + ": cannot write");
+    const std::string xml = GateJUnit(gate, results, seconds);
+    std::fwrite(xml.data(), 1, xml.size(), f);
+    std::fclose(f);
+  }
+  if (a.report) ReportOrWarn(ReportKind::kSweep, out);
+  std::printf("gate %s: %zu criteria, %d failed%s\n", gate.name.c_str(), results.size(), failed,
+              a.junit.empty() ? "" : (" -> " + a.junit).c_str());
+  return failed ? 1 : 0;
 }
 
 }  // namespace sylva::eval::cli

@@ -11,6 +11,7 @@ struct RunArgs {
   std::string out;                      // empty: runs/<scenario name>
   std::vector<std::string> overrides;   // --set key.path=value
   bool quiet = false;
+  bool report = true;                   // write OUT/report/index.html
 };
 int Run(const RunArgs& args);
 
@@ -48,6 +49,29 @@ struct SlamArgs {
   bool quiet = false;
 };
 int Slam(const SlamArgs& args);
+
+struct SweepArgs {
+  std::string file;                     // the sweep YAML
+  std::string out;                      // empty: sweeps/<sweep name>
+  int jobs = 1;
+  bool dry_run = false;                 // list the runs and stop
+  bool retry_failed = false;
+  bool quiet = false;
+  bool report = true;                   // write OUT/report/index.html
+};
+// Exit code 0 when every run finished (failed runs included: they are results), 2 for bad input.
+int Sweep(const SweepArgs& args);
+
+struct GateArgs {
+  std::string file;                     // the gate YAML
+  std::string junit;                    // JUnit XML to write (optional)
+  std::string out;                      // the study's folder; empty: sweeps/<sweep name>
+  int jobs = 1;
+  bool quiet = false;
+  bool report = true;
+};
+// Exit code 0 when every criterion passes, 1 when one fails, 2 for bad input.
+int Gate(const GateArgs& args);
 
 // Creates an output folder; throws ConfigError naming it when that is impossible.
 void MakeOutputDir(const std::string& dir);

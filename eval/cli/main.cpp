@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "eval/cli/commands.hpp"
+#include "eval/results_db.hpp"
 #include "eval/config_error.hpp"
 #include "scenes/scene_file.hpp"
 #include "scenes/stand.hpp"
@@ -39,6 +40,7 @@ int main(int argc, char** argv) {
       ->allow_extra_args(false)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   run_cmd->add_flag("--quiet,-q", run.quiet, "No progress or log on stderr");
+  run_cmd->add_flag("!--no-report", run.report, "Do not write OUT/report/index.html");
 
   SceneArgs scene;
   auto* scene_cmd = app.add_subcommand("scene", "Generate a forest: scene.json, scene.xml (MJCF) and topdown.png");
@@ -50,11 +52,7 @@ int main(int argc, char** argv) {
       ->allow_extra_args(false)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
 
-  const std::string first = argc > 1 ? argv[1] : "";
-  if (!first.empty() && first[0] != '-' && first != "run" && first != "scene" && first != "export" && first != "score" &&
-      first != "slam") {
-    return Fail("unknown command '" + first + "' (commands: run, scene, export, slam, score; see sylva --help)");
-  }
+
   ExportArgs exp;
   auto* export_cmd = app.add_subcommand("export", "Write a scenario's payload as a dataset (KITTI .bin, PCD, imu.csv, NMEA, TUM)");
   export_cmd->add_option("scenario", exp.scenario, "Scenario YAML file")->check(CLI::ExistingFile);
@@ -83,6 +81,35 @@ int main(int argc, char** argv) {
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   slam_cmd->add_flag("--quiet,-q", slam.quiet, "No progress on stderr");
 
+  SweepArgs sweep;
+  auto* sweep_cmd = app.add_subcommand("sweep", "Run a sweep (grid over scenario keys x seeds) into a results database");
+  sweep_cmd->add_option("file", sweep.file, "Sweep YAML file")->required()->check(CLI::ExistingFile);
+  sweep_cmd->add_option("--out,-o", sweep.out, "Sweep folder (default: sweeps/<sweep name>)");
+  sweep_cmd->add_option("-j,--jobs", sweep.jobs, "Runs at a time (separate processes)");
+  sweep_cmd->add_flag("--dry-run", sweep.dry_run, "List the runs (and which are finished) and stop");
+  sweep_cmd->add_flag("--retry-failed", sweep.retry_failed, "Run failed runs again");
+  sweep_cmd->add_flag("--quiet,-q", sweep.quiet, "No progress on stderr");
+  sweep_cmd->add_flag("!--no-report", sweep.report, "Do not write OUT/report/index.html");
+
+  GateArgs gate;
+  auto* gate_cmd = app.add_subcommand("gate", "Run a study and check its thresholds (JUnit XML, exit code 1 on a failure)");
+  gate_cmd->add_option("file", gate.file, "Gate YAML file")->required()->check(CLI::ExistingFile);
+  gate_cmd->add_option("--junit", gate.junit, "Write JUnit XML here");
+  gate_cmd->add_option("--out,-o", gate.out, "The study's folder (default: sweeps/<sweep name>)");
+  gate_cmd->add_option("-j,--jobs", gate.jobs, "Runs at a time (separate processes)");
+  gate_cmd->add_flag("--quiet,-q", gate.quiet, "No progress on stderr");
+  gate_cmd->add_flag("!--no-report", gate.report, "Do not write the study's report");
+
+  // An unknown first word: one line naming the commands (CLI11 would take it as an extra argument).
+  const std::string first = argc > 1 ? argv[1] : "";
+  std::string names;
+  bool known = false;
+  for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+    names += (names.empty() ? "" : ", ") + sub->get_name();
+    known = known || sub->get_name() == first;
+  }
+  if (!first.empty() && first[0] != '-' && !known) return Fail("unknown command '" + first + "' (commands: " + names + "; see sylva --help)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -102,12 +129,17 @@ int main(int argc, char** argv) {
     if (app.got_subcommand(export_cmd)) return Export(exp);
     if (app.got_subcommand(score_cmd)) return Score(score);
     if (app.got_subcommand(slam_cmd)) return Slam(slam);
+    if (app.got_subcommand(sweep_cmd)) return Sweep(sweep);
+    if (app.got_subcommand(gate_cmd)) return Gate(gate);
   } catch (const sylva::eval::ConfigError& e) {
     return Fail(OneLine(e.what()));
   } catch (const sylva::scenes::SceneFileError& e) {
     return Fail(OneLine(e.what()));
   } catch (const sylva::sim::PlanError& e) {
     return Fail(OneLine(e.what()));
+  } catch (const sylva::eval::DbError& e) {
+    std::fprintf(stderr, "sylva: failed: %s\n", OneLine(e.what()).c_str());
+    return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "sylva: failed: %s\n", OneLine(e.what()).c_str());
     return 1;

@@ -53,6 +53,25 @@ TEST(YamlConfig, LocatesKeysByLineAndOverrides) {
   EXPECT_EQ(root["b"]["d"].as<int>(), 5);
 }
 
+TEST(YamlConfig, OverridesReachListItemsByTypeOrIndex) {
+  ConfigSource src("t.yaml");
+  YAML::Node root = YAML::Load("perturb:\n  - {type: noise, scale: 2}\n  - {type: outliers, ratio: 0.1}\n");
+  ApplyOverride("perturb.outliers.ratio=0.3", &root, &src, {"perturb"});
+  EXPECT_DOUBLE_EQ(root["perturb"][1]["ratio"].as<double>(), 0.3);
+  ApplyOverride("perturb.0.scale=4", &root, &src, {"perturb"});
+  EXPECT_DOUBLE_EQ(root["perturb"][0]["scale"].as<double>(), 4);
+  ApplyOverride("perturb.dropout.start_s=5", &root, &src, {"perturb"});  // no such item: appended
+  ASSERT_EQ(root["perturb"].size(), 3u);
+  EXPECT_EQ(root["perturb"][2]["type"].Scalar(), "dropout");
+  EXPECT_THROW(ApplyOverride("perturb.7.scale=1", &root, &src, {"perturb"}), ConfigError);
+  // A typed list not there yet is started as a list.
+  YAML::Node empty(YAML::NodeType::Map);
+  ApplyOverride("perturb.noise.scale=3", &empty, &src, {"perturb"});
+  ASSERT_TRUE(empty["perturb"].IsSequence());
+  EXPECT_EQ(empty["perturb"][0]["type"].Scalar(), "noise");
+  EXPECT_DOUBLE_EQ(empty["perturb"][0]["scale"].as<double>(), 3);
+}
+
 TEST(YamlConfig, WrongTypesAndUnknownKeysAreErrors) {
   ConfigSource src("toy.yaml");
   EXPECT_THROW(Read("count: 2.5\n", &src), ConfigError);

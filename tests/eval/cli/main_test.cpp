@@ -99,7 +99,47 @@ TEST(Cli, RunsAShortScenario) {
   const Result r = Sylva("run -q --set scene.size_m=[40,40] --set flight.lawnmower.margin_m=5 --set duration_s=10 --out " + dir.string());
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_TRUE(std::filesystem::exists(dir / "gt.tum"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "report" / "index.html")) << r.output;
   std::filesystem::remove_all(dir);
+}
+
+TEST(Cli, SweepsAndGates) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "sylva_cli_sweep";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "tiny.yaml") << "name: tiny\nscene: {size_m: [40, 40]}\nduration_s: 3\n";
+  std::ofstream(dir / "sweep.yaml") << "name: s\nbase: tiny.yaml\naxes:\n  - {key: sim.lidar.range_sigma_m, values: [0.01, 0.05]}\n";
+  std::ofstream(dir / "pass.yaml") << "sweep: sweep.yaml\ncriteria:\n  - {name: all succeed, metric: success, min: 1}\n";
+  std::ofstream(dir / "fail.yaml") << "sweep: sweep.yaml\ncriteria:\n  - {name: all succeed, metric: success, min: 1}\n"
+                                   << "  - {name: exact, metric: ate_rmse_m, level: 0.05, max: 0.000001}\n";
+  std::ofstream(dir / "bad.yaml") << "name: s\nbase: tiny.yaml\naxes:\n  - {key: sim.lidar.range_sigma_m, values: [-1]}\n";
+  const std::string out = (dir / "out").string();
+
+  Result r = Sylva("sweep " + (dir / "sweep.yaml").string() + " --out " + out + " -j 2 -q --no-report");
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("2 ran now (2 ok, 0 failed)"), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::exists(dir / "out" / "results.sqlite"));
+  r = Sylva("sweep " + (dir / "sweep.yaml").string() + " --out " + out + " --dry-run");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.output.find("2 runs"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("to run"), std::string::npos) << r.output;  // both done
+
+  r = Sylva("gate " + (dir / "pass.yaml").string() + " --out " + out + " -q --no-report --junit " + (dir / "pass.xml").string());
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("PASS  all succeed"), std::string::npos) << r.output;
+  r = Sylva("gate " + (dir / "fail.yaml").string() + " --out " + out + " -q --no-report --junit " + (dir / "fail.xml").string());
+  EXPECT_EQ(r.code, 1) << r.output;
+  std::ifstream xml(dir / "fail.xml");
+  const std::string text((std::istreambuf_iterator<char>(xml)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("tests=\"2\" failures=\"1\""), std::string::npos) << text;
+  EXPECT_NE(text.find("<failure message=\"ate_rmse_m at sim.lidar.range_sigma_m=0.05"), std::string::npos) << text;
+
+  r = Sylva("sweep " + (dir / "bad.yaml").string() + " --out " + out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(Lines(r.output), 1) << r.output;
+  EXPECT_NE(r.output.find("bad.yaml:4: axes[0] (sim.lidar.range_sigma_m)"), std::string::npos) << r.output;
+  fs::remove_all(dir);
 }
 
 TEST(Cli, ScoresATrajectoryAgainstTruth) {
