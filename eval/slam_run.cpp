@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -36,6 +37,8 @@ struct SlamRecorder::State {
   graph::LioSam stack;
   std::vector<TumPose> scans;
   std::vector<double> latency;
+  std::vector<msgs::TimeNs> stamps;
+  std::vector<int> features, matched;  // offered to the registration, and with a correspondence
   std::string timing =
       "stamp_ns,deskew_ms,features_ms,match_ms,map_ms,back_end_ms,loop_ms,total_ms,edges,planes,edge_matches,plane_matches,"
       "iterations,min_eigenvalue,registered,degenerate,keyframe,loop_closed,global\n";
@@ -75,6 +78,9 @@ void SlamRecorder::AddScan(const msgs::LidarScan& scan) {
   st.busy_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   st.scans.push_back(ToTum(e.stamp_ns, e.T_world_body));
   st.latency.push_back(out.total_ms);
+  st.stamps.push_back(e.stamp_ns);
+  st.features.push_back(e.edges + e.planes);
+  st.matched.push_back(e.match.edge_matches + e.match.plane_matches);
   st.degenerate += e.degenerate;
   st.unregistered += !e.registered;
   st.run = e.registered || st.scans.size() == 1 ? 0 : st.run + 1;
@@ -84,6 +90,47 @@ void SlamRecorder::AddScan(const msgs::LidarScan& scan) {
                            out.back.loop_ms, out.total_ms, e.edges, e.planes, e.match.edge_matches, e.match.plane_matches,
                            e.match.iterations, e.match.min_eigenvalue, e.registered ? 1 : 0, e.degenerate ? 1 : 0,
                            e.keyframe ? 1 : 0, out.back.loop_closed ? 1 : 0, out.back.global ? 1 : 0);
+}
+
+double Resilience(const std::vector<msgs::TimeNs>& stamps, const std::vector<int>& features, const std::vector<int>& matched,
+                  double window_s, double kappa) {
+  // P-Eq. 12 over windows of window_s: eps_i, the share of the window's features the
+  // registration found no correspondence for.
+  double sum = 0;
+  int windows = 0;
+  std::size_t k = 0;
+  while (k < stamps.size()) {
+    const msgs::TimeNs end = stamps[k] + msgs::SecondsToNs(window_s);
+    long offered = 0, kept = 0;
+    for (; k < stamps.size() && stamps[k] < end; ++k) {
+      if (k == 0) continue;  // the first scan starts the map: nothing to match
+      offered += features[k];
+      kept += std::min(matched[k], features[k]);
+    }
+    if (offered == 0) continue;
+    sum += std::exp(-kappa * (1.0 - static_cast<double>(kept) / static_cast<double>(offered)));
+    ++windows;
+  }
+  return windows ? sum / windows : 0.0;
+}
+
+double Throughput(const std::vector<msgs::TimeNs>& stamps, const std::vector<double>& latency_ms, double period_s) {
+  // P-Eq. 13 with the measured latencies replayed at the sensor's rate: scan k arrives a period
+  // after its stamp, waits for the previous one, takes its latency; the share done a period
+  // after the last arrival.
+  if (stamps.empty()) return 0;
+  const double t0 = msgs::NsToSeconds(stamps.front());
+  double busy_until = 0, last_arrival = 0;
+  std::vector<double> done(stamps.size());
+  for (std::size_t k = 0; k < stamps.size(); ++k) {
+    const double arrival = msgs::NsToSeconds(stamps[k]) - t0 + period_s;
+    busy_until = std::max(busy_until, arrival) + latency_ms[k] / 1000.0;
+    done[k] = busy_until;
+    last_arrival = arrival;
+  }
+  const double by = last_arrival + period_s;
+  const auto n = std::count_if(done.begin(), done.end(), [&](double d) { return d <= by; });
+  return static_cast<double>(n) / static_cast<double>(stamps.size());
 }
 
 SlamSummary SlamRecorder::Finish(const std::string& out_dir, const std::vector<TumPose>* truth) {
@@ -108,6 +155,8 @@ SlamSummary SlamRecorder::Finish(const std::string& out_dir, const std::vector<T
   sum.latency_ms_max = st.latency.empty() ? 0 : *std::max_element(st.latency.begin(), st.latency.end());
   const double span_s = st.scans.size() > 1 ? st.scans.back().t_s - st.scans.front().t_s + 0.1 : 0;
   sum.realtime_factor = st.busy_s > 0 ? span_s / st.busy_s : 0;
+  sum.resilience = Resilience(st.stamps, st.features, st.matched);
+  sum.throughput = Throughput(st.stamps, st.latency, st.stack.config().front_end.scan_duration_s);
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   sum.peak_rss_mb = usage.ru_maxrss / 1024.0;  // kilobytes on Linux
@@ -119,6 +168,8 @@ SlamSummary SlamRecorder::Finish(const std::string& out_dir, const std::vector<T
                    {"latency_ms_max", sum.latency_ms_max},
                    {"realtime_factor", sum.realtime_factor},
                    {"peak_rss_mb", sum.peak_rss_mb},
+                   {"resilience", sum.resilience},
+                   {"throughput", sum.throughput},
                    {"loop_closures", sum.back_end.loop_closures},
                    {"degenerate_scans", sum.degenerate},
                    {"unregistered_scans", sum.unregistered}};

@@ -26,12 +26,26 @@ struct SlamSummary {
   double latency_ms_median = 0, latency_ms_p95 = 0, latency_ms_max = 0;
   double realtime_factor = 0;      // data seconds per processing second
   double peak_rss_mb = 0;
+  double resilience = 0;           // P-Eq. 12 (see Resilience)
+  double throughput = 0;           // P-Eq. 13 (see Throughput)
   bool diverged = false;
   bool scored = false;
   // Of the stack's answer: the optimised keyframes (the scans' front-end poses without a back end).
   double ate_rmse_m = 0, ate_rot_rmse_deg = 0, rpe_trans_pct = 0;
   double keyframe_ate_rmse_m = 0, scan_ate_rmse_m = 0;
 };
+
+// P-Eq. 12 resilience Xi = (1/N) sum_i exp(-kappa eps_i) over windows of `window_s`, eps_i the
+// share of the window's scan features (edges and planes offered to the registration) that found
+// no correspondence: the registration's rejected outliers (the stack has no landmark association
+// yet, whose rejections the paper counts). 1: nothing rejected.
+double Resilience(const std::vector<msgs::TimeNs>& stamps, const std::vector<int>& features, const std::vector<int>& matched,
+                  double window_s = 1.0, double kappa = 1.0);
+// P-Eq. 13 throughput Psi = N_proc(t) / N_in(t) with the scans arriving in real time (a period after
+// their stamps) and processed one after another with their measured latencies, at t one period
+// after the last arrival: 1 when the stack keeps up with the sensor, the share it got through
+// otherwise.
+double Throughput(const std::vector<msgs::TimeNs>& stamps, const std::vector<double>& latency_ms, double period_s);
 
 // The stack fed message by message, its estimates and timings kept, and the run's outputs
 // written at the end (what `sylva slam` and `sylva run` share).

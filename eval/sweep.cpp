@@ -69,7 +69,7 @@ const std::vector<std::string>& KnownMetrics() {
   static const std::vector<std::string> names = {
       "ate_rmse_m", "ate_rot_rmse_deg", "rpe_trans_pct", "diverged", "degenerate_scans", "unregistered_scans",
       "keyframes", "scans", "loop_closures", "latency_ms_median", "latency_ms_p95", "latency_ms_max", "peak_rss_mb",
-      "realtime_factor", "success", "wall_s"};
+      "realtime_factor", "resilience", "throughput", "success", "wall_s"};
   return names;
 }
 

@@ -23,6 +23,8 @@ PACKAGES=(
   # reports: plots and the headless browser that checks them
   python3-matplotlib chromium
 )
+# Opt-in: a real single-node Slurm for the Slurm test (SYLVA_SLURM=1; scripts/slurm_local.sh).
+if [[ "${SYLVA_SLURM:-0}" == 1 ]]; then PACKAGES+=(slurm-wlm munge); fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -163,8 +163,32 @@ int Slam(const SlamArgs& a) {
 }
 
 int Sweep(const SweepArgs& a) {
+  if (!a.merge.empty()) {
+    if (!std::filesystem::is_directory(a.merge)) throw ConfigError("--merge " + a.merge + ": not a folder");
+    const SweepOutcome o = MergeRecords(a.merge, a.file);
+    std::printf("merged %d of %d runs (%d ok, %d failed) -> %s/results.sqlite\n", o.ok + o.failed, o.total, o.ok, o.failed,
+                a.merge.c_str());
+    if (a.report) ReportOrWarn(ReportKind::kSweep, a.merge);
+    return 0;
+  }
+  if (a.file.empty()) throw ConfigError("sylva sweep: give a sweep file (or --merge DIR)");
   const eval::Sweep sweep = LoadSweep(a.file);
   const std::string out = a.out.empty() ? "sweeps/" + sweep.name : a.out;
+  if (a.slurm) {
+    MakeOutputDir(out);
+    SlurmOptions so;
+    so.partition = a.slurm_partition;
+    so.time_limit = a.slurm_time;
+    const std::string script = WriteSlurmScript(sweep, a.file, out, "", so);
+    std::printf("%s: %d array tasks (grid points) x %zu seeds -> %s\nsubmit: sbatch %s\nthen:   sylva sweep --merge %s\n",
+                sweep.name.c_str(), GridPoints(sweep), sweep.seeds.size(), script.c_str(), script.c_str(), out.c_str());
+    return 0;
+  }
+  if (a.task >= 0) {
+    MakeOutputDir(out);
+    RunSlurmTask(sweep, out, a.task, "");
+    return 0;
+  }
   if (a.dry_run) {
     ListSweep(sweep, out, stdout);
     return 0;

@@ -58,6 +58,10 @@ struct SweepArgs {
   bool retry_failed = false;
   bool quiet = false;
   bool report = true;                   // write OUT/report/index.html
+  bool slurm = false;                   // write OUT/slurm/sweep.sbatch instead of running
+  std::string slurm_partition, slurm_time = "02:00:00";
+  int task = -1;                        // run one grid point (a Slurm array task)
+  std::string merge;                    // build DIR/results.sqlite from DIR/records
 };
 // Exit code 0 when every run finished (failed runs included: they are results), 2 for bad input.
 int Sweep(const SweepArgs& args);

@@ -83,13 +83,18 @@ int main(int argc, char** argv) {
 
   SweepArgs sweep;
   auto* sweep_cmd = app.add_subcommand("sweep", "Run a sweep (grid over scenario keys x seeds) into a results database");
-  sweep_cmd->add_option("file", sweep.file, "Sweep YAML file")->required()->check(CLI::ExistingFile);
+  sweep_cmd->add_option("file", sweep.file, "Sweep YAML file")->check(CLI::ExistingFile);
   sweep_cmd->add_option("--out,-o", sweep.out, "Sweep folder (default: sweeps/<sweep name>)");
   sweep_cmd->add_option("-j,--jobs", sweep.jobs, "Runs at a time (separate processes)");
   sweep_cmd->add_flag("--dry-run", sweep.dry_run, "List the runs (and which are finished) and stop");
   sweep_cmd->add_flag("--retry-failed", sweep.retry_failed, "Run failed runs again");
   sweep_cmd->add_flag("--quiet,-q", sweep.quiet, "No progress on stderr");
   sweep_cmd->add_flag("!--no-report", sweep.report, "Do not write OUT/report/index.html");
+  sweep_cmd->add_flag("--slurm", sweep.slurm, "Write OUT/slurm/sweep.sbatch (a job array, a task per grid point) and stop");
+  sweep_cmd->add_option("--slurm-partition", sweep.slurm_partition, "Partition for --slurm (default: the cluster's)");
+  sweep_cmd->add_option("--slurm-time", sweep.slurm_time, "Time limit per array task for --slurm (default 02:00:00)");
+  sweep_cmd->add_option("--task", sweep.task, "Run grid point N only, records to OUT/records (what a Slurm task does)");
+  sweep_cmd->add_option("--merge", sweep.merge, "Build DIR/results.sqlite from the Slurm tasks' records in DIR/records");
 
   GateArgs gate;
   auto* gate_cmd = app.add_subcommand("gate", "Run a study and check its thresholds (JUnit XML, exit code 1 on a failure)");

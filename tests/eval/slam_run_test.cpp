@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -42,6 +43,29 @@ TEST(SlamRun, RunsTheStackOnAnExportedDatasetAndScoresIt) {
   EXPECT_GT(s.latency_ms_max, 0);
   fs::remove_all(data);
   fs::remove_all(out);
+}
+
+TEST(SlamRun, ResilienceFromRejectedFeatureShares) {
+  // 2 s of 10 Hz scans; 100 features each; the first second matches 90, the second 50.
+  std::vector<msgs::TimeNs> stamps;
+  std::vector<int> features, matched;
+  for (int k = 0; k < 20; ++k) {
+    stamps.push_back(k * 100'000'000LL);
+    features.push_back(100);
+    matched.push_back(k < 10 ? 90 : 50);
+  }
+  EXPECT_NEAR(Resilience(stamps, features, matched, 1.0, 1.0), 0.5 * (std::exp(-0.1) + std::exp(-0.5)), 1e-12);
+  EXPECT_NEAR(Resilience(stamps, features, features, 1.0, 3.0), 1.0, 1e-12);  // nothing rejected
+  EXPECT_EQ(Resilience({}, {}, {}), 0.0);
+}
+
+TEST(SlamRun, ThroughputReplaysLatenciesAtTheSensorRate) {
+  std::vector<msgs::TimeNs> stamps;
+  for (int k = 0; k < 100; ++k) stamps.push_back(k * 100'000'000LL);
+  EXPECT_DOUBLE_EQ(Throughput(stamps, std::vector<double>(100, 30.0), 0.1), 1.0);  // keeps up
+  // 200 ms per 100 ms scan: by 10.1 s it has done about half (the queue started at 0.1 s).
+  EXPECT_NEAR(Throughput(stamps, std::vector<double>(100, 200.0), 0.1), 0.5, 0.02);
+  EXPECT_EQ(Throughput({}, {}, 0.1), 0.0);
 }
 
 }  // namespace
