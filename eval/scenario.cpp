@@ -242,6 +242,10 @@ void VisitSystem(V& v, SystemConfig& c) {
     x("use_accelerometer", f.use_accelerometer);
     x("degenerate_eigenvalue", f.matcher.degenerate_eigenvalue);
     x("max_iterations", f.matcher.max_iterations);
+    x("edge_threshold", f.features.edge_threshold);
+    x("plane_threshold", f.features.plane_threshold);
+    x("max_edges_per_subregion", f.features.max_edges_per_subregion);
+    x("max_planes_per_subregion", f.features.max_planes_per_subregion);
   });
   v.Section("back_end", [&](auto& x) {
     x("enabled", b.enabled);
@@ -336,6 +340,12 @@ void ValidateSystem(const SystemConfig& c, const ConfigSource& src) {
   positive("front_end.degenerate_eigenvalue", f.matcher.degenerate_eigenvalue);
   if (f.local_map_keyframes < 1) src.Fail("system.front_end.local_map_keyframes", "must be at least 1");
   if (f.matcher.max_iterations < 1) src.Fail("system.front_end.max_iterations", "must be at least 1");
+  positive("front_end.edge_threshold", f.features.edge_threshold);
+  positive("front_end.plane_threshold", f.features.plane_threshold);
+  if (f.features.max_edges_per_subregion < 0 || f.features.max_edges_per_subregion > 1000)
+    src.Fail("system.front_end.max_edges_per_subregion", "must be in [0, 1000]");
+  if (f.features.max_planes_per_subregion < 1 || f.features.max_planes_per_subregion > 1000)
+    src.Fail("system.front_end.max_planes_per_subregion", "must be in [1, 1000]");
   if (b.window_keyframes < 2) src.Fail("system.back_end.window_keyframes", "must be at least 2");
   if (b.window_iterations < 1) src.Fail("system.back_end.window_iterations", "must be at least 1");
   if (b.global_iterations < 1) src.Fail("system.back_end.global_iterations", "must be at least 1");

@@ -217,6 +217,7 @@ SweepOutcome RunSweep(const Sweep& sweep, const SweepOptions& opt) {
     Clock::time_point start;
   };
   std::map<pid_t, Running> running;
+  const bool tty = opt.log && isatty(fileno(opt.log));
   std::size_t next = 0;
   int done = 0;
   while (next < todo.size() || !running.empty()) {
@@ -259,9 +260,16 @@ SweepOutcome RunSweep(const Sweep& sweep, const SweepOptions& opt) {
       }
       std::string params;
       for (const auto& [axis, label] : r.params) params += axis + "=" + label + " ";
+      if (tty) std::fprintf(opt.log, "\r\033[K");  // over the bar
       std::fprintf(opt.log, "[%d/%zu] %s %sseed=%llu: %s %.1f s%s  (%d failed, %zu running, ETA %s)\n", done, todo.size(),
                    r.id.c_str(), params.c_str(), static_cast<unsigned long long>(r.seed), rec.status.c_str(), wall, what.c_str(),
                    o.failed, running.size(), Minutes(eta).c_str());
+      if (tty && static_cast<std::size_t>(done) < todo.size()) {
+        // A bar under the lines on a terminal: done, failed, running, ETA.
+        const int width = 30, filled = static_cast<int>(width * done / static_cast<double>(todo.size()));
+        std::fprintf(opt.log, "sweep [%s%s] %d/%zu done, %d failed, %zu running, ETA %s", std::string(filled, '#').c_str(),
+                     std::string(width - filled, ' ').c_str(), done, todo.size(), o.failed, running.size(), Minutes(eta).c_str());
+      }
       std::fflush(opt.log);
     }
   }

@@ -42,6 +42,8 @@ TEST(Scenario, BadFilesGiveTheirExpectedErrors) {
       {"system:\n  loop_closure:\n    kernel: tukey\n", {}, "bad.yaml:3: system.loop_closure.kernel: expected one of none, huber, cauchy"},
       {"system:\n  back_end:\n    window_keyframes: 1\n", {}, "bad.yaml:3: system.back_end.window_keyframes: must be at least 2"},
       {"system:\n  gps:\n    min_sigma_m: -1\n", {}, "bad.yaml:3: system.gps.min_sigma_m: must be a positive number"},
+      {"system:\n  front_end:\n    max_edges_per_subregion: -1\n", {}, "bad.yaml:3: system.front_end.max_edges_per_subregion: must be in [0, 1000]"},
+      {"", {"perturb.7.ratio=0.1"}, "--set perturb.7.ratio=0.1: 'perturb' has 0 items, no item 7"},
       {"flight:\n  plan: spiral\n", {}, "bad.yaml:2: flight.plan: expected one of lawnmower, loop, waypoints, got 'spiral'"},
       {"scene:\n  params:\n    dbh_mean_cm: 500\n", {}, "bad.yaml:3: scene.params.dbh_mean_cm: must be in [dbh_min_cm, dbh_max_cm]"},
       {"scene:\n  params:\n    species:\n      - {species: baobab, fraction: 1}\n", {},
@@ -105,6 +107,13 @@ TEST(Scenario, OverridesReachAnyKeyAndTheStandPresetFollowsTheStand) {
   EXPECT_EQ(s.flight.loop.centre.y(), 4);
   EXPECT_EQ(s.uav.inertia_kgm2.z(), 3);
   // The stack's keys: the ablation switch and a kernel.
+  const Scenario p = DefaultScenario({"perturb.outliers.ratio=0.2", "perturb.noise.range_noise_pct=3", "perturb.outliers.start_s=5"});
+  ASSERT_EQ(p.perturb.size(), 2u);
+  EXPECT_EQ(p.perturb[0].type, "outliers");
+  EXPECT_DOUBLE_EQ(p.perturb[0].ratio, 0.2);
+  EXPECT_DOUBLE_EQ(p.perturb[0].start_s, 5);
+  EXPECT_DOUBLE_EQ(p.perturb[1].range_noise_pct, 3);
+  EXPECT_EQ(DefaultScenario({"system.front_end.max_edges_per_subregion=0"}).system.stack.front_end.features.max_edges_per_subregion, 0);
   const Scenario t = DefaultScenario({"system.loop_closure.enabled=false", "system.gps.kernel=cauchy"});
   EXPECT_FALSE(t.system.stack.back_end.loop.enabled);
   EXPECT_EQ(t.system.stack.back_end.gps.robust.kind, graph::Kernel::kCauchy);
