@@ -1,5 +1,6 @@
 # The gate the project's CI runs after the test suite (scripts/test.sh): the stack under the
-# canopy must track nominally, hold up to 1 % range noise and keep up with the sensor.
+# canopy must track nominally and hold up to 1 % range noise. (No timing criterion: CI machines
+# are shared; speed is checked by the benchmarks under bench/.)
 name: ci
 sweep: ../sweeps/ci-quick.yaml
 criteria:
@@ -14,9 +15,6 @@ criteria:
     metric: ate_rmse_m
     level: 1
     max: 0.3
-  - name: keeps up with the sensor
-    summary: throughput
-    min: 1.0
   - name: registration keeps its correspondences (P-Eq. 12)
     summary: resilience
     min: 0.5
