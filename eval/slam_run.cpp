@@ -212,9 +212,10 @@ SlamSummary SlamRecorder::Finish(const std::string& out_dir, const std::vector<T
       sum.ate_rmse_m = primary.ate_trans_m.rmse;
       sum.ate_rot_rmse_deg = primary.ate_rot_deg.rmse;
       sum.rpe_trans_pct = primary.drift_pct;
-      // Lost: 5 m of ATE, or 10 degrees of it where enough poses fix the alignment's rotation.
+      // Lost: 5 m of ATE, or 10 degrees of it where a path of 10 m or more fixes the alignment's
+      // rotation (over a few centimetres of hover any rotation aligns the positions).
       sum.diverged = sum.diverged || sum.ate_rmse_m > 5 || sum.scan_ate_rmse_m > 5 ||
-                     (primary.matched >= 10 && sum.ate_rot_rmse_deg > 10);
+                     (primary.path_length_m >= 10 && sum.ate_rot_rmse_deg > 10);
       m["scored_trajectory"] = scored;
       m["ate_rmse_m"] = sum.ate_rmse_m;
       m["ate_rot_rmse_deg"] = sum.ate_rot_rmse_deg;

@@ -29,7 +29,7 @@ struct SlamSummary {
   double resilience = 0;           // P-Eq. 12 (see Resilience)
   double throughput = 0;           // P-Eq. 13 (see Throughput)
   // More than 20 scans in a row unregistered, an ATE over 5 m (keyframes or scans), or over 10
-  // degrees (with 10 or more poses scored).
+  // degrees (on a scored path of 10 m or more).
   bool diverged = false;
   bool scored = false;
   // Of the stack's answer: the optimised keyframes (the scans' front-end poses without a back end).
