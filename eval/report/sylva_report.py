@@ -384,11 +384,19 @@ def sweep_section_curves(page, con, tables):
     figs = []
     for k, ((metric, axis), variants) in enumerate(sorted(groups.items())):
         fig, ax = plt.subplots(figsize=(6, 4))
+        means = [p[1] for pts in variants.values() for p in pts if p[1] is not None and p[1] > 0]
+        # An error that explodes past a failure (metres to tens of metres) reads on a log axis.
+        log = bool(means) and all(p[1] is None or p[1] > 0 for pts in variants.values() for p in pts) \
+            and max(means) / min(means) > 50
         for i, (var, pts) in enumerate(sorted(variants.items())):
             x, mean, lo, hi = (np.array([np.nan if v is None else v for v in col], float) for col in zip(*pts))
+            if log:
+                lo = np.maximum(lo, mean / 10)  # a band reaching below zero: cut at a decade
             ax.plot(x, mean, marker="o", ms=3, color=f"C{i % 10}", label=var)
             ax.fill_between(x, lo, hi, color=f"C{i % 10}", alpha=0.2, lw=0)
-        ax.set_xlabel(axis), ax.set_ylabel(metric), ax.legend(fontsize=7)
+        if log:
+            ax.set_yscale("log")
+        ax.set_xlabel(axis), ax.set_ylabel(metric + (" (log)" if log else "")), ax.legend(fontsize=7)
         ax.set_title(f"{metric} vs {axis} (mean, 95 % band over seeds)", fontsize=9)
         fig.tight_layout()
         figs.append(page.figure(fig, f"curve_{k:03d}.png", f"{metric} versus {axis}"))
