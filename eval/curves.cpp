@@ -33,10 +33,6 @@ double Trapezoid(const std::vector<double>& x, const std::vector<double>& y) {
   return a;
 }
 
-bool IsError(const std::string& metric) {
-  return metric == "ate_rmse_m" || metric == "ate_rot_rmse_deg" || metric == "rpe_trans_pct" ||
-         metric.rfind("latency_ms", 0) == 0;
-}
 
 struct Cell {
   double level = 0;
@@ -62,6 +58,11 @@ std::pair<double, double> MeanInterval(const std::vector<double>& v) {
   for (const double x : v) ss += (x - mean) * (x - mean);
   const double sd = std::sqrt(ss / static_cast<double>(v.size() - 1));
   return {mean, T95(static_cast<int>(v.size()) - 1) * sd / std::sqrt(static_cast<double>(v.size()))};
+}
+
+bool IsErrorMetric(const std::string& metric) {
+  return metric == "ate_rmse_m" || metric == "ate_rot_rmse_deg" || metric == "rpe_trans_pct" ||
+         metric.rfind("latency_ms", 0) == 0;
 }
 
 bool IsLevelAxis(const SweepAxis& axis, std::vector<double>* levels) {
@@ -108,11 +109,14 @@ Curves ComputeCurves(const Sweep& sweep, const std::vector<RunRecord>& records) 
       c.level = level_of[r.steps[L]];
       c.label = axis.labels[r.steps[L]];
       c.runs.push_back(it->second);
-      if (!sweep.baseline.empty()) {
+      // A baseline on the level axis itself names no variant of this axis: no CE along it.
+      const bool baseline_here = std::any_of(sweep.baseline.begin(), sweep.baseline.end(),
+                                             [&](const auto& b) { return b.first != axis.name; });
+      if (baseline_here) {
         auto params = r.params;
         for (auto& [axis_name, label] : params) {
           for (const auto& [base_axis, base_label] : sweep.baseline) {
-            if (axis_name == base_axis) label = base_label;
+            if (axis_name == base_axis && base_axis != axis.name) label = base_label;
           }
         }
         baseline_of[v] = VariantOf(sweep, params, L);
@@ -185,9 +189,10 @@ Curves ComputeCurves(const Sweep& sweep, const std::vector<RunRecord>& records) 
         shares.push_back(static_cast<double>(n) / static_cast<double>(ates.size()));
       }
       add("eth3d_auc", Trapezoid(taus, shares) / tau_max);
-      add("first_failure", first_failure);
+      // Nothing failed: no level fails, +inf (a gate's "min" then passes).
+      add("first_failure", first_failure.value_or(std::numeric_limits<double>::infinity()));
       for (const std::string& m : metrics) {
-        if (!IsError(m)) continue;
+        if (!IsErrorMetric(m)) continue;
         const auto& mine = means[variant][m];
         // Relative robustness: clean (lowest level) over the mean of the others.
         if (mine.size() >= 2) {

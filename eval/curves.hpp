@@ -11,9 +11,11 @@
 //   eth3d_auc      ETH3D's SLAM-benchmark score: the area under "share of runs with ATE <= tau"
 //                  for tau from 0 to the sweep's success threshold, over that threshold (1: every
 //                  run exact)
-//   first_failure  the lowest level at which a run did not succeed (absent: none failed)
+//   first_failure  the lowest level at which a run did not succeed (+inf: none failed)
 //   ce:<metric>    Robo3D's corruption error against the baseline variant: sum over levels of
-//                  the variant's mean error over the baseline's (1: as good; lower is better)
+//                  the variant's mean error over the baseline's (1: as good; lower is better);
+//                  error metrics (ATE, RPE, latency) only, and only along level axes the
+//                  baseline does not name
 //   rr:<metric>    Robo3D's relative robustness for an error: the clean level's (lowest) mean
 //                  over the mean of the other levels (1: no degradation; lower: degrades)
 //   resilience, throughput   means of the runs' P-Eq. 12 and P-Eq. 13 figures (metrics.json)
@@ -36,6 +38,8 @@ struct Curves {
 // for one value).
 std::pair<double, double> MeanInterval(const std::vector<double>& values);
 
+// The metrics that get ce: and rr: (lower is better): ATE, RPE, latency.
+bool IsErrorMetric(const std::string& metric);
 // Whether an axis's labels are all numbers (then its levels go to `levels`).
 bool IsLevelAxis(const SweepAxis& axis, std::vector<double>* levels = nullptr);
 // The variant of a run's parameters (axis -> label, in axis order) on level axis `level_axis`.

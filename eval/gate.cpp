@@ -59,16 +59,20 @@ std::string XmlEscape(const std::string& s) {
   return out;
 }
 
-bool KnownSummary(const std::string& name, const std::vector<std::string>& metrics) {
+// Empty when the sweep computes the summary, else why not.
+std::string SummaryProblem(const std::string& name, const Sweep& sweep) {
   static const std::set<std::string> plain = {"auc_success", "eth3d_auc", "first_failure", "resilience", "throughput"};
-  if (plain.count(name)) return true;
-  for (const char* prefix : {"ce:", "rr:"}) {
-    if (name.rfind(prefix, 0) == 0) {
-      const std::string m = name.substr(3);
-      return std::find(metrics.begin(), metrics.end(), m) != metrics.end();
-    }
-  }
-  return false;
+  if (plain.count(name)) return "";
+  const bool ce = name.rfind("ce:", 0) == 0, rr = name.rfind("rr:", 0) == 0;
+  if (!ce && !rr)
+    return "unknown summary '" + name + "' (auc_success, eth3d_auc, first_failure, resilience, throughput, "
+           "ce:<metric>, rr:<metric>)";
+  const std::string m = name.substr(3);
+  if (std::find(sweep.metrics.begin(), sweep.metrics.end(), m) == sweep.metrics.end())
+    return "the sweep does not collect '" + m + "' (add it to its metrics)";
+  if (!IsErrorMetric(m)) return name.substr(0, 2) + " is computed for error metrics only (ATE, RPE, latency), not " + m;
+  if (ce && sweep.baseline.empty()) return "ce needs the sweep's baseline (baseline: {axis: label})";
+  return "";
 }
 
 }  // namespace
@@ -124,10 +128,10 @@ Gate LoadGate(const std::string& path) {
     if (c["summary"]) k.summary = Text(path, c["summary"], where + ".summary");
     if (c["metric"]) k.metric = Text(path, c["metric"], where + ".metric");
     if (k.summary.empty() == k.metric.empty()) Fail(path, c, where, "give either summary or metric");
-    if (!k.summary.empty() && !KnownSummary(k.summary, metrics))
-      Fail(path, c["summary"], where + ".summary",
-           "unknown summary '" + k.summary + "' (auc_success, eth3d_auc, first_failure, resilience, throughput, "
-           "ce:<metric>, rr:<metric> for a metric of the sweep)");
+    if (!k.summary.empty()) {
+      if (const std::string why = SummaryProblem(k.summary, g.sweep); !why.empty()) Fail(path, c["summary"], where + ".summary", why);
+      if (c["level"]) Fail(path, c["level"], where + ".level", "a summary covers every level: no level with summary");
+    }
     if (!k.metric.empty() && std::find(metrics.begin(), metrics.end(), k.metric) == metrics.end())
       Fail(path, c["metric"], where + ".metric", "the sweep does not collect '" + k.metric + "' (add it to its metrics)");
     if (c["min"]) k.min = Number(path, c["min"], where + ".min");

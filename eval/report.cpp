@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -34,7 +35,9 @@ std::string WriteReport(ReportKind kind, const std::string& dir) {
     dup2(null_fd, STDIN_FILENO);
     dup2(null_fd, STDOUT_FILENO);
     dup2(err[1], STDERR_FILENO);
+    close(null_fd);
     close(err[0]);
+    close(err[1]);
     const std::string mode = kind == ReportKind::kRun ? "run" : "sweep";
     std::vector<char*> argv = {const_cast<char*>(python.c_str()), const_cast<char*>(script.c_str()),
                                const_cast<char*>(mode.c_str()), const_cast<char*>(dir.c_str()), nullptr};
@@ -47,7 +50,9 @@ std::string WriteReport(ReportKind kind, const std::string& dir) {
   for (ssize_t n; (n = read(err[0], buf, sizeof buf)) > 0;) text.append(buf, static_cast<std::size_t>(n));
   close(err[0]);
   int status = 0;
-  waitpid(pid, &status, 0);
+  while (waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) return "cannot wait for the report script";
+  }
   if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return "";
   // The last non-empty line: the script's one-line error.
   while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();

@@ -48,7 +48,7 @@ struct CurvePoint {
 
 struct CurveSummary {
   std::string level_axis, variant, name;
-  std::optional<double> value;   // absent: undefined (first_failure when nothing failed)
+  std::optional<double> value;   // absent: undefined (NULL in the database)
 };
 
 class DbError : public std::runtime_error {

@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -96,6 +97,12 @@ Sweep ParseSweep(const std::string& yaml_text, const std::string& source_name, c
   Sweep sw;
   sw.file = source_name;
   sw.name = root["name"] ? ScalarText(src, root["name"], "name") : fs::path(source_name).stem().string();
+  // The name becomes a folder and a Slurm job name.
+  if (sw.name.empty() || !std::all_of(sw.name.begin(), sw.name.end(), [](char c) {
+        return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
+      }))
+    throw ConfigError(source_name + (root["name"] ? ":" + std::to_string(root["name"].Mark().line + 1) : "") +
+                      ": name: '" + sw.name + "': letters, digits, '.', '_' and '-' only");
   if (!root["base"]) throw ConfigError(source_name + ": base: missing (the base scenario file)");
   const std::string base = ScalarText(src, root["base"], "base");
   sw.base = fs::path(base).is_absolute() ? base : (fs::path(base_dir) / base).lexically_normal().string();
@@ -150,6 +157,15 @@ Sweep ParseSweep(const std::string& yaml_text, const std::string& source_name, c
     }
     if (!names.insert(ax.name).second) src.Fail(a, where + ".name", "two axes are named " + ax.name);
     const std::size_t steps = ax.values.front().size();
+    {
+      // Two steps with the same values would be one run under two labels.
+      std::set<std::string> tuples;
+      for (std::size_t st = 0; st < steps; ++st) {
+        std::string t;
+        for (std::size_t k = 0; k < ax.keys.size(); ++k) t += ax.keys[k] + "=" + ax.values[k][st] + "\n";
+        if (!tuples.insert(t).second) src.Fail(a, where, "step " + std::to_string(st + 1) + " repeats an earlier step's values");
+      }
+    }
     if (const YAML::Node l = a["labels"]) {
       ax.labels = ScalarList(src, l, where + ".labels");
       if (ax.labels.size() != steps)
@@ -179,8 +195,8 @@ Sweep ParseSweep(const std::string& yaml_text, const std::string& source_name, c
     } else if (s.IsSequence() && s.size() > 0) {
       for (std::size_t i = 0; i < s.size(); ++i) {
         const std::string t = ScalarText(src, s[i], "seeds[" + std::to_string(i) + "]");
-        if (t.empty() || !std::all_of(t.begin(), t.end(), [](char c) { return c >= '0' && c <= '9'; }))
-          src.Fail(s[i], "seeds[" + std::to_string(i) + "]", "expected a non-negative integer, got '" + t + "'");
+        if (t.empty() || t.size() > 19 || !std::all_of(t.begin(), t.end(), [](char c) { return c >= '0' && c <= '9'; }))
+          src.Fail(s[i], "seeds[" + std::to_string(i) + "]", "expected a non-negative integer below 10^19, got '" + t + "'");
         sw.seeds.push_back(std::stoull(t));
       }
       if (std::set<std::uint64_t>(sw.seeds.begin(), sw.seeds.end()).size() != sw.seeds.size()) src.Fail(s, "seeds", "seeds repeat");
@@ -219,7 +235,7 @@ Sweep ParseSweep(const std::string& yaml_text, const std::string& source_name, c
       } catch (const YAML::Exception&) {
         src.Fail(a, "success.ate_max_m", "expected a number");
       }
-      if (!(sw.success_ate_max_m > 0)) src.Fail(a, "success.ate_max_m", "must be positive");
+      if (!(sw.success_ate_max_m > 0 && std::isfinite(sw.success_ate_max_m))) src.Fail(a, "success.ate_max_m", "must be a positive number");
     }
   }
 

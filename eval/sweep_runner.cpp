@@ -10,6 +10,8 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <csignal>
+#include <cstring>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -87,7 +89,10 @@ pid_t Launch(const std::string& exe, const std::vector<std::string>& args, const
     close(fd);
   }
   const int null_in = open("/dev/null", O_RDONLY);
-  if (null_in >= 0) dup2(null_in, STDIN_FILENO);
+  if (null_in >= 0) {
+    dup2(null_in, STDIN_FILENO);
+    close(null_in);
+  }
   execv(exe.c_str(), argv.data());
   std::fprintf(stderr, "sylva sweep: cannot execute %s\n", exe.c_str());
   _exit(127);
@@ -122,7 +127,10 @@ RunRecord FinishRun(const Sweep& sweep, const SweepRun& r, const fs::path& out, 
                                      : "exit code " + std::to_string(rec.exit_code);
     const std::string last = LastLine(folder / "stderr.log");
     if (!last.empty()) rec.reason += ": " + last;
-  } else if (fs::exists(folder / "metrics.json")) {
+  } else if (!fs::exists(folder / "metrics.json")) {
+    rec.status = "failed";
+    rec.reason = "exit code 0 but no metrics.json (the stack did not run: system.enabled false?)";
+  } else {
     rec.metrics_json = ReadFile(folder / "metrics.json");
     rec.metrics = FlattenMetrics(rec.metrics_json);
     if (rec.metrics.empty()) {
@@ -136,6 +144,7 @@ RunRecord FinishRun(const Sweep& sweep, const SweepRun& r, const fs::path& out, 
       rec.metrics["success"] = ok ? 1 : 0;
     }
   }
+  if (rec.status != "ok") rec.metrics["success"] = 0;
   rec.metrics["wall_s"] = wall;
   return rec;
 }
@@ -211,6 +220,7 @@ SweepOutcome RunSweep(const Sweep& sweep, const SweepOptions& opt) {
                  o.total, o.skipped, todo.size(), opt.jobs, (out / "results.sqlite").c_str());
   }
   const std::string exe = opt.sylva.empty() ? SelfExe() : opt.sylva;
+  std::signal(SIGCHLD, SIG_DFL);  // an inherited SIG_IGN would reap the runs before waitpid sees them
 
   struct Running {
     const SweepRun* run;
@@ -230,7 +240,7 @@ SweepOutcome RunSweep(const Sweep& sweep, const SweepOptions& opt) {
     const pid_t pid = waitpid(-1, &status, 0);
     if (pid < 0) {
       if (errno == EINTR) continue;
-      break;
+      throw DbError(std::string("sylva sweep: waiting for the runs failed: ") + std::strerror(errno));
     }
     const auto it = running.find(pid);
     if (it == running.end()) continue;
@@ -336,6 +346,7 @@ std::string WriteSlurmScript(const Sweep& sweep, const std::string& sweep_file, 
   const std::string exe = fs::absolute(sylva.empty() ? SelfExe() : sylva).string();
   const std::string file = fs::absolute(sweep_file).string();
   std::ofstream(dir / "slurm" / "sweep_file") << file << "\n";
+  std::ofstream(dir / "slurm" / "fingerprint") << SweepFingerprint(sweep) << "\n";
   const fs::path script = dir / "slurm" / "sweep.sbatch";
   std::ofstream f(script);
   f << "#!/bin/bash\n"
@@ -356,7 +367,18 @@ std::string WriteSlurmScript(const Sweep& sweep, const std::string& sweep_file, 
   return script.string();
 }
 
+// The records in OUT/records belong to the sweep that --slurm wrote OUT/slurm for.
+void CheckSlurmFingerprint(const Sweep& sweep, const std::string& out) {
+  std::ifstream in(fs::path(out) / "slurm" / "fingerprint");
+  std::string fingerprint;
+  std::getline(in, fingerprint);
+  if (fingerprint.empty()) throw ConfigError(out + ": no slurm/fingerprint (not a folder written by sylva sweep --slurm)");
+  if (fingerprint != SweepFingerprint(sweep))
+    throw ConfigError(out + ": its records are of another sweep (another base scenario or set); use a new --out folder");
+}
+
 int RunSlurmTask(const Sweep& sweep, const std::string& out, int task, const std::string& sylva) {
+  CheckSlurmFingerprint(sweep, out);
   const auto runs = ExpandSweep(sweep);
   const int points = GridPoints(sweep);
   if (task < 0 || task >= points)
@@ -371,7 +393,8 @@ int RunSlurmTask(const Sweep& sweep, const std::string& out, int task, const std
     const auto start = Clock::now();
     const pid_t pid = StartRun(sweep, r, dir, exe);
     int status = 0;
-    while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    while (waitpid(pid, &status, 0) < 0) {
+      if (errno != EINTR) throw DbError(std::string("sylva sweep: waiting for the run failed: ") + std::strerror(errno));
     }
     const RunRecord rec = FinishRun(sweep, r, dir, status, std::chrono::duration<double>(Clock::now() - start).count());
     WriteRecordFile(dir / "records", rec);
@@ -392,6 +415,7 @@ SweepOutcome MergeRecords(const std::string& out, const std::string& sweep_file)
     if (file.empty()) throw ConfigError(out + ": no slurm/sweep_file (not a folder written by sylva sweep --slurm)");
   }
   const Sweep sweep = LoadSweep(file);
+  CheckSlurmFingerprint(sweep, out);
   ResultsDb db((dir / "results.sqlite").string());
   ClaimDatabase(db, sweep, out);
   std::set<std::string> ids;

@@ -46,7 +46,8 @@ struct SlurmOptions {
 std::string WriteSlurmScript(const Sweep& sweep, const std::string& sweep_file, const std::string& out,
                              const std::string& sylva, const SlurmOptions& options);
 int GridPoints(const Sweep& sweep);
-// Runs grid point `task`'s runs that have no record yet. Returns the number that failed.
+// Runs grid point `task`'s runs that have no record yet. Returns the number that failed. Throws
+// ConfigError when OUT/slurm was written for another sweep.
 int RunSlurmTask(const Sweep& sweep, const std::string& out, int task, const std::string& sylva);
 // OUT/records/*.json -> OUT/results.sqlite (+ curves). The sweep file is the one --slurm wrote
 // down in OUT/slurm/sweep_file when `sweep_file` is empty.

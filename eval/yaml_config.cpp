@@ -17,16 +17,21 @@ std::string Show(const YAML::Node& n) {
 
 }  // namespace
 
+std::string ConfigSource::Shown(const std::string& key_path) const {
+  const auto a = aliases_.find(key_path);
+  return "--set " + (a == aliases_.end() ? key_path : a->second) + "=" + overrides_.at(key_path);
+}
+
 std::string ConfigSource::Locate(const std::string& key_path) const {
-  if (auto it = overrides_.find(key_path); it != overrides_.end()) return "--set " + key_path + "=" + it->second;
+  if (auto it = overrides_.find(key_path); it != overrides_.end()) return Shown(key_path);
   // A map made by an override of one of its keys.
   for (const auto& [k, v] : overrides_) {
-    if (k.rfind(key_path + ".", 0) == 0 && !lines_.count(key_path)) return "--set " + k + "=" + v;
+    if (k.rfind(key_path + ".", 0) == 0 && !lines_.count(key_path)) return Shown(k);
   }
   // A key inside an overridden subtree, or a key without its own line: the nearest parent.
   std::string p = key_path;
   while (true) {
-    if (auto it = overrides_.find(p); it != overrides_.end()) return "--set " + p + "=" + it->second;
+    if (auto it = overrides_.find(p); it != overrides_.end()) return Shown(p);
     if (auto it = lines_.find(p); it != lines_.end()) return file_ + ":" + std::to_string(it->second);
     const auto dot = p.find_last_of(".[");
     if (dot == std::string::npos) break;
@@ -67,7 +72,7 @@ void ApplyOverride(const std::string& assignment, YAML::Node* root, ConfigSource
       const std::string& which = keys[++i];
       std::size_t index = next.size();
       if (!which.empty() && std::all_of(which.begin(), which.end(), [](char c) { return c >= '0' && c <= '9'; })) {
-        index = std::stoul(which);
+        index = which.size() > 9 ? next.size() + 1000000000 : std::stoul(which);
         if (index >= next.size())
           throw ConfigError("--set " + assignment + ": '" + keys[i - 1] + "' has " + std::to_string(next.size()) +
                             " items, no item " + which);
@@ -83,6 +88,12 @@ void ApplyOverride(const std::string& assignment, YAML::Node* root, ConfigSource
         }
       }
       if (!next[index].IsMap()) throw ConfigError("--set " + assignment + ": item '" + which + "' is not a map of keys");
+      // The parser names the item by its index: errors there point back at this override.
+      std::string bracketed;
+      for (std::size_t k = 0; k + 1 < i; ++k) bracketed += keys[k] + ".";
+      bracketed += keys[i - 1] + "[" + std::to_string(index) + "]";
+      for (std::size_t k = i + 1; k < keys.size(); ++k) bracketed += "." + keys[k];
+      source->RecordOverride(bracketed, text, path);
       chain.push_back(next);
       chain.push_back(next[index]);
       continue;

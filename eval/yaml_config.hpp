@@ -24,7 +24,12 @@ class ConfigSource {
   void RecordLine(const std::string& key_path, int line) {
     if (line > 0) lines_[key_path] = line;  // nodes made by --set have no line
   }
-  void RecordOverride(const std::string& key_path, const std::string& text) { overrides_[key_path] = text; }
+  // `shown_as`: the path as the user wrote it, when it differs (perturb.outliers.ratio for
+  // perturb[0].ratio).
+  void RecordOverride(const std::string& key_path, const std::string& text, const std::string& shown_as = "") {
+    overrides_[key_path] = text;
+    if (!shown_as.empty()) aliases_[key_path] = shown_as;
+  }
   // "file.yaml:12", "--set a.b=3", or the file alone when the key has no line.
   std::string Locate(const std::string& key_path) const;
   [[noreturn]] void Fail(const std::string& key_path, const std::string& message) const;
@@ -33,7 +38,9 @@ class ConfigSource {
  private:
   std::string file_;
   std::map<std::string, int> lines_;
+  std::string Shown(const std::string& key_path) const;  // "--set path=value" as written
   std::map<std::string, std::string> overrides_;
+  std::map<std::string, std::string> aliases_;
 };
 
 // Applies "a.b.c=value" (value parsed as YAML) to `root`, creating maps as needed. In a list of

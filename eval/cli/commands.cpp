@@ -184,6 +184,7 @@ int Sweep(const SweepArgs& a) {
                 sweep.name.c_str(), GridPoints(sweep), sweep.seeds.size(), script.c_str(), script.c_str(), out.c_str());
     return 0;
   }
+  if (a.task < -1) throw ConfigError("--task " + std::to_string(a.task) + ": expected a grid point number (0 or more)");
   if (a.task >= 0) {
     MakeOutputDir(out);
     RunSlurmTask(sweep, out, a.task, "");

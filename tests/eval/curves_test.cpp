@@ -60,13 +60,21 @@ TEST(Curves, PointsPerVariantAndLevel) {
   EXPECT_NEAR(FindPoint(c, "ate_rmse_m", "noise", "stack=nn", 20).value(), 0.62, 1e-12);
   EXPECT_NEAR(FindPoint(c, "success", "noise", "stack=full", 20).value(), 0.5, 1e-12);
   EXPECT_FALSE(FindPoint(c, "ate_rmse_m", "noise", "stack=full", 5).has_value());
+  int checked = 0;
   for (const auto& p : c.points) {
-    EXPECT_LE(p.ci_low, p.mean);
-    EXPECT_GE(p.ci_high, p.mean);
     if (p.metric == "ate_rmse_m" && p.variant == "stack=full" && p.level == "0") {
-      EXPECT_NEAR(p.ci_high - p.mean, 0.12706, 1e-4);
+      EXPECT_EQ(p.n, 2);
+      EXPECT_NEAR(p.ci_high - p.mean, 0.12706, 1e-4);  // t(1) 12.706 x sd 0.01414 / sqrt(2)
+      EXPECT_NEAR(p.mean - p.ci_low, 0.12706, 1e-4);
+      ++checked;
+    }
+    if (p.metric == "ate_rmse_m" && p.variant == "stack=full" && p.level == "20") {
+      EXPECT_EQ(p.n, 1);  // one seed failed
+      EXPECT_EQ(p.ci_high, p.mean);
+      ++checked;
     }
   }
+  EXPECT_EQ(checked, 2);
   // The stack axis is not numeric: no curves along it.
   for (const auto& p : c.points) EXPECT_EQ(p.level_axis, "noise");
 }
@@ -78,7 +86,7 @@ TEST(Curves, Summaries) {
   EXPECT_NEAR(FindSummary(c, "noise", "stack=full", "auc_success").value(), 0.875, 1e-12);
   EXPECT_NEAR(FindSummary(c, "noise", "stack=nn", "auc_success").value(), 1.0, 1e-12);
   EXPECT_NEAR(FindSummary(c, "noise", "stack=full", "first_failure").value(), 20.0, 1e-12);
-  EXPECT_FALSE(FindSummary(c, "noise", "stack=nn", "first_failure").has_value());
+  EXPECT_TRUE(std::isinf(FindSummary(c, "noise", "stack=nn", "first_failure").value()));  // nothing failed
   // Corruption error against nn: (0.11 + 0.21 + 0.30) / (0.22 + 0.42 + 0.62).
   EXPECT_NEAR(FindSummary(c, "noise", "stack=full", "ce:ate_rmse_m").value(), 0.62 / 1.26, 1e-12);
   EXPECT_NEAR(FindSummary(c, "noise", "stack=nn", "ce:ate_rmse_m").value(), 1.0, 1e-12);
@@ -87,6 +95,14 @@ TEST(Curves, Summaries) {
   // ETH3D: mean of (1 - ATE) over runs whose ATE is under the 1 m threshold.
   EXPECT_NEAR(FindSummary(c, "noise", "stack=nn", "eth3d_auc").value(), 1 - 0.42, 0.005);
   EXPECT_LT(FindSummary(c, "noise", "stack=full", "eth3d_auc").value(), 1 - 0.21 * 5 / 6);  // the failed run scores 0
+}
+
+TEST(Curves, ABaselineOnTheLevelAxisGivesNoCorruptionError) {
+  Sweep s = HandSweep();
+  s.baseline = {{"noise", "0"}};
+  const Curves c = ComputeCurves(s, HandRecords(s));
+  EXPECT_FALSE(FindSummary(c, "noise", "stack=full", "ce:ate_rmse_m").has_value());
+  EXPECT_TRUE(FindSummary(c, "noise", "stack=full", "rr:ate_rmse_m").has_value());
 }
 
 TEST(Curves, MissingRunsAreLeftOut) {

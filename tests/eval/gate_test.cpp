@@ -99,6 +99,22 @@ TEST(Gate, ErrorsNameFileLineAndKey) {
   EXPECT_NE(error("  - {summary: auc_success, variant: stack=x, min: 1}\n").find("no variant 'stack=x' (there are: all)"),
             std::string::npos);
   EXPECT_NE(error("  - {metric: ate_rmse_m, max: 1, colour: red}\n").find("criteria[0].colour: unknown key"), std::string::npos);
+  EXPECT_NE(error("  - {summary: ce:ate_rmse_m, max: 1}\n").find("ce needs the sweep's baseline"), std::string::npos);
+  EXPECT_NE(error("  - {summary: auc_success, level: 10, min: 1}\n").find("criteria[0].level: a summary covers every level"),
+            std::string::npos);
+}
+
+TEST(Gate, FirstFailureWithNothingFailedPassesAMinimum) {
+  GateFiles f;
+  const Gate g = LoadGate(f.Gate("  - {summary: first_failure, min: 10}\n"));
+  auto recs = Records(g.sweep, 0.1, 0.2);
+  auto res = EvaluateGate(g, recs, ComputeCurves(g.sweep, recs));
+  ASSERT_EQ(res.size(), 1u);
+  EXPECT_TRUE(res[0].passed) << res[0].message;
+  recs = Records(g.sweep, 3.0, 0.2);  // level 0 fails
+  res = EvaluateGate(g, recs, ComputeCurves(g.sweep, recs));
+  EXPECT_FALSE(res[0].passed);
+  EXPECT_DOUBLE_EQ(res[0].value.value(), 0.0);
 }
 
 }  // namespace

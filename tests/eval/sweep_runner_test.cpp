@@ -134,21 +134,27 @@ TEST(SweepRunner, FailedRunIsRecordedWithItsReasonAndTheSweepGoesOn) {
       "axes:\n"
       "  - name: plan\n"
       "    zip:\n"
-      "      flight.plan: [lawnmower, waypoints]\n"
-      "      flight.waypoints.points: ['[[0,0,10],[10,0,10]]', '[[0,0,0.5],[10,0,0.5]]']\n"
-      "    labels: [good, refused]\n");
+      "      flight.plan: [lawnmower, waypoints, lawnmower]\n"
+      "      flight.waypoints.points: ['[[0,0,10],[10,0,10]]', '[[0,0,0.5],[10,0,0.5]]', '[[0,0,10],[10,0,10]]']\n"
+      "      system.enabled: [true, true, false]\n"
+      "    labels: [good, refused, no_stack]\n");
   const SweepOutcome o = RunSweep(sweep, f.Options(1));
   EXPECT_EQ(o.ok, 1);
-  EXPECT_EQ(o.failed, 1);
+  EXPECT_EQ(o.failed, 2);
   const auto recs = ResultsDb(f.Options(1).out + "/results.sqlite").Records();
-  ASSERT_EQ(recs.size(), 2u);
+  ASSERT_EQ(recs.size(), 3u);
   for (const auto& r : recs) {
-    if (r.params[0].second == "refused") {
+    if (r.params[0].second == "no_stack") {  // exits 0 with nothing to score
+      EXPECT_EQ(r.status, "failed");
+      EXPECT_EQ(r.exit_code, 0);
+      EXPECT_NE(r.reason.find("no metrics.json"), std::string::npos) << r.reason;
+      EXPECT_EQ(r.metrics.at("success"), 0.0);
+    } else if (r.params[0].second == "refused") {
       EXPECT_EQ(r.status, "failed");
       EXPECT_EQ(r.exit_code, 2);
       EXPECT_NE(r.reason.find("exit code 2: sylva: error:"), std::string::npos) << r.reason;
       EXPECT_NE(r.reason.find("refused"), std::string::npos) << r.reason;
-      EXPECT_DOUBLE_EQ(r.metrics.count("success"), 0);
+      EXPECT_EQ(r.metrics.at("success"), 0.0);
     } else {
       EXPECT_EQ(r.status, "ok");
       EXPECT_EQ(r.metrics.at("success"), 1.0);
@@ -206,6 +212,10 @@ void CheckSlurmAgainstLocal(const Folder& f, const std::function<void(const std:
   // Merging again duplicates nothing.
   MergeRecords(slurm_out);
   EXPECT_EQ(ResultsDb(slurm_out + "/results.sqlite").Records().size(), 4u);
+  // Records of this sweep are not taken for another one's (another set).
+  EXPECT_THROW(RunSlurmTask(f.Load("set: {duration_s: 2}\naxes:\n  - {key: sim.lidar.range_sigma_m, values: [0.01, 0.03]}\nseeds: 2\n"),
+                            slurm_out, 0, SYLVA_CLI),
+               ConfigError);
 }
 
 TEST(SweepRunner, SlurmArrayTasksAndMergeMatchALocalRun) {

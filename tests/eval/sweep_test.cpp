@@ -63,7 +63,7 @@ TEST(Sweep, IdsAreStableAndIndependentOfAxisOrder) {
   EXPECT_NE(RunId({"a=1"}, 1), RunId({"a=1"}, 2));
   EXPECT_NE(RunId({"a=1"}, 1), RunId({"a=2"}, 1));
   EXPECT_EQ(RunId({"a=1"}, 1).size(), 17u);
-  EXPECT_EQ(RunId({"a=1"}, 1), RunId({"a=1"}, 1));
+  EXPECT_EQ(RunId({"a=1", "b=2"}, 1), RunId({"b=2", "a=1"}, 1));
 }
 
 TEST(Sweep, PerturbationKeysAddressListItemsByType) {
@@ -106,6 +106,15 @@ TEST(Sweep, ErrorsNameFileLineAndKey) {
             std::string::npos)
       << ErrorOf("set: {sim.lidar.range_sigma_m: -1}\n");
   EXPECT_NE(ErrorOf("baseline: {stack: nn}\n").find("baseline.stack: no axis"), std::string::npos);
+  // Two labels on the same values would be one run.
+  EXPECT_NE(ErrorOf("axes:\n  - {key: duration_s, values: [30, 30], labels: [a, b]}\n").find("step 2 repeats"), std::string::npos);
+  EXPECT_NE(ErrorOf("seeds: [99999999999999999999]\n").find("seeds[0]: expected a non-negative integer"), std::string::npos);
+  EXPECT_NE(ErrorOf("name: noise study\n").find("name: 'noise study': letters"), std::string::npos);
+  EXPECT_NE(ErrorOf("success: {ate_max_m: .inf}\n").find("success.ate_max_m"), std::string::npos);
+  // A bad value for a perturb item is named at the axis that set it.
+  const std::string p = ErrorOf("axes:\n  - key: perturb.outliers.ratio\n    values: [0, 2]\n");
+  EXPECT_NE(p.find("test_sweep.yaml:3: axes[0] (perturb.outliers.ratio): --set perturb.outliers.ratio=2"), std::string::npos) << p;
+  EXPECT_NE(ErrorOf("axes:\n  - {key: perturb.99999999999.ratio, values: [0]}\n").find("no item 99999999999"), std::string::npos);
   try {
     ParseSweep("base: nothing_here.yaml\n", "s.yaml", kScenarios);
     FAIL();
