@@ -53,7 +53,10 @@ std::string XmlEscape(const std::string& s) {
       case '>': out += "&gt;"; break;
       case '"': out += "&quot;"; break;
       case '\'': out += "&apos;"; break;
-      default: out += c;
+      default:
+        // Control characters are not allowed in XML 1.0 (tab, newline, return are).
+        if (static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\n' && c != '\r') out += ' ';
+        else out += c;
     }
   }
   return out;
@@ -89,6 +92,7 @@ Gate LoadGate(const std::string& path) {
     throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
   }
   if (!root.IsMap()) throw ConfigError(path + ": a gate is a map of keys (name, sweep, criteria)");
+  CheckDuplicateKeys(root, path, "");
   for (auto it = root.begin(); it != root.end(); ++it) {
     const std::string k = it->first.Scalar();
     if (k != "name" && k != "sweep" && k != "criteria") Fail(path, it->first, k, "unknown key (known here: criteria, name, sweep)");

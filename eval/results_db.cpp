@@ -93,12 +93,24 @@ ResultsDb::ResultsDb(const std::string& path) : path_(path) {
     throw DbError(path + ": cannot open the results database: " + msg);
   }
   sqlite3_busy_timeout(db_, 10000);
-  // Rollback journal with full syncs: a commit survives the process being killed (and power loss).
-  Exec("PRAGMA synchronous = FULL;");
-  Exec(kSchema);
+  try {
+    // Rollback journal with full syncs: a commit survives the process being killed (and power loss).
+    Exec("PRAGMA synchronous = FULL;");
+    Exec(kSchema);
+  } catch (...) {
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw;
+  }
 }
 
 ResultsDb::~ResultsDb() { sqlite3_close(db_); }
+
+void ResultsDb::Rollback() const {
+  // SQLite may have rolled back already (a full disk, an I/O error): then there is nothing to do,
+  // and the error that got here is the one to report.
+  if (!sqlite3_get_autocommit(db_)) sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+}
 
 void ResultsDb::Exec(const std::string& sql) const {
   char* err = nullptr;
@@ -123,7 +135,7 @@ void ResultsDb::SetMeta(const std::map<std::string, std::string>& values) {
     for (const auto& [k, v] : values) s.Bind(1, k).Bind(2, v).Run();
     Exec("COMMIT");
   } catch (...) {
-    Exec("ROLLBACK");
+    Rollback();
     throw;
   }
 }
@@ -146,7 +158,7 @@ void ResultsDb::Record(const RunRecord& r) {
     for (const auto& [name, value] : r.metrics) m.Bind(1, r.id).Bind(2, name).Bind(3, value).Run();
     Exec("COMMIT");
   } catch (...) {
-    Exec("ROLLBACK");
+    Rollback();
     throw;
   }
 }
@@ -212,7 +224,7 @@ void ResultsDb::ReplaceCurves(const std::vector<CurvePoint>& points, const std::
     }
     Exec("COMMIT");
   } catch (...) {
-    Exec("ROLLBACK");
+    Rollback();
     throw;
   }
 }

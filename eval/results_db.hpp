@@ -76,6 +76,7 @@ class ResultsDb {
 
  private:
   void Exec(const std::string& sql) const;
+  void Rollback() const;
   sqlite3* db_ = nullptr;
   std::string path_;
 };

@@ -47,6 +47,24 @@ void CheckKeys(const Source& src, const YAML::Node& map, const std::string& wher
   }
 }
 
+}  // namespace
+
+void CheckDuplicateKeys(const YAML::Node& n, const std::string& file, const std::string& where) {
+  if (n.IsMap()) {
+    std::set<std::string> seen;
+    for (auto it = n.begin(); it != n.end(); ++it) {
+      const std::string k = it->first.Scalar(), path = where.empty() ? k : where + "." + k;
+      if (!seen.insert(k).second)
+        throw ConfigError(file + ":" + std::to_string(it->first.Mark().line + 1) + ": " + path + ": duplicate key");
+      CheckDuplicateKeys(it->second, file, path);
+    }
+  } else if (n.IsSequence()) {
+    for (std::size_t i = 0; i < n.size(); ++i) CheckDuplicateKeys(n[i], file, where + "[" + std::to_string(i) + "]");
+  }
+}
+
+namespace {
+
 bool ValidKeyPath(const std::string& k) {
   if (k.empty() || k.front() == '.' || k.back() == '.' || k.find("..") != std::string::npos) return false;
   return std::all_of(k.begin(), k.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.'; });
@@ -93,6 +111,7 @@ Sweep ParseSweep(const std::string& yaml_text, const std::string& source_name, c
     throw ConfigError(source_name + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
   }
   if (!root.IsMap()) throw ConfigError(source_name + ": a sweep is a map of keys (name, base, axes, seeds, metrics)");
+  CheckDuplicateKeys(root, source_name, "");
   CheckKeys(src, root, "", {"name", "base", "set", "axes", "seeds", "metrics", "success", "baseline"});
   Sweep sw;
   sw.file = source_name;
@@ -152,6 +171,8 @@ Sweep ParseSweep(const std::string& yaml_text, const std::string& source_name, c
     if (a["name"]) ax.name = ScalarText(src, a["name"], where + ".name");
     for (const auto& k : ax.keys) {
       if (!ValidKeyPath(k)) src.Fail(a, where, "'" + k + "' is not a dotted key path");
+      if (std::any_of(sw.set.begin(), sw.set.end(), [&](const std::string& o) { return o.rfind(k + "=", 0) == 0; }))
+        src.Fail(a, where, "key " + k + " is in set too (the axis would override it)");
       if (k == "seed") src.Fail(a, where, "seeds come from the sweep's `seeds`, not an axis");
       if (!keys.insert(k).second) src.Fail(a, where, "key " + k + " is on two axes");
     }
@@ -254,7 +275,13 @@ Sweep ParseSweep(const std::string& yaml_text, const std::string& source_name, c
 
   // Every run's scenario must resolve: an axis key or value the scenario rejects is the sweep's
   // error, named at the axis.
-  for (const SweepRun& run : ExpandSweep(sw)) {
+  std::size_t grid = 1;
+  for (const auto& ax : sw.axes) grid *= ax.steps();
+  if (grid * sw.seeds.size() > 100000)
+    throw ConfigError(source_name + ": " + std::to_string(grid * sw.seeds.size()) + " runs: a sweep has at most 100000");
+  const std::vector<SweepRun> all = ExpandSweep(sw);
+  for (std::size_t r = 0; r < all.size(); r += sw.seeds.size()) {  // the seed changes nothing here
+    const SweepRun& run = all[r];
     try {
       LoadScenario(sw.base, run.overrides);
     } catch (const ConfigError& e) {

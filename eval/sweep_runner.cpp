@@ -1,6 +1,7 @@
 #include "eval/sweep_runner.hpp"
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
@@ -163,6 +164,26 @@ void ClaimDatabase(ResultsDb& db, const Sweep& sweep, const std::string& out) {
   }
 }
 
+// An exclusive lock on DIR/.lock for as long as it lives: two runners on one folder would run
+// the same runs into the same folders.
+class FolderLock {
+ public:
+  explicit FolderLock(const fs::path& dir) {
+    fd_ = open((dir / ".lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw ConfigError(dir.string() + ": cannot create its .lock");
+    if (flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      close(fd_);
+      throw ConfigError(dir.string() + ": another sylva sweep is running in this folder");
+    }
+  }
+  ~FolderLock() { close(fd_); }
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
 }  // namespace
 
 std::string SweepFingerprint(const Sweep& sweep) {
@@ -198,6 +219,7 @@ SweepOutcome RunSweep(const Sweep& sweep, const SweepOptions& opt) {
   const auto t0 = Clock::now();
   const fs::path out(opt.out);
   fs::create_directories(out / "runs");
+  const FolderLock lock(out);
   ResultsDb db((out / "results.sqlite").string());
   ClaimDatabase(db, sweep, opt.out);
 

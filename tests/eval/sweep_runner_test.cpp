@@ -168,6 +168,29 @@ TEST(SweepRunner, RefusesAFolderOfAnotherSweep) {
   EXPECT_THROW(RunSweep(f.Load("set: {duration_s: 2}\n"), f.Options(1)), ConfigError);
 }
 
+TEST(SweepRunner, RefusesAFolderAnotherRunnerHolds) {
+  Folder f;
+  const Sweep sweep = f.Load("axes:\n  - {key: sim.lidar.range_sigma_m, values: [0.01, 0.02, 0.03, 0.04]}\n");
+  const SweepOptions opt = f.Options(1);
+  const pid_t runner = fork();
+  ASSERT_GE(runner, 0);
+  if (runner == 0) {
+    try {
+      RunSweep(sweep, opt);
+    } catch (...) {
+    }
+    _exit(0);
+  }
+  // Once the first runner has started a run, a second one on the folder is refused.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (ProcessesMentioning(opt.out + "/runs/") == 0 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  EXPECT_THROW(RunSweep(sweep, opt), ConfigError);
+  int status = 0;
+  waitpid(runner, &status, 0);
+  EXPECT_EQ(RunSweep(sweep, opt).skipped, 4);  // free again once it is done
+}
+
 // The runs' metrics by id, without the wall times (which differ between runs of the same run).
 std::map<std::string, std::map<std::string, double>> MetricsById(const std::vector<RunRecord>& recs) {
   std::map<std::string, std::map<std::string, double>> out;

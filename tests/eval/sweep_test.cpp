@@ -115,6 +115,9 @@ TEST(Sweep, ErrorsNameFileLineAndKey) {
   const std::string p = ErrorOf("axes:\n  - key: perturb.outliers.ratio\n    values: [0, 2]\n");
   EXPECT_NE(p.find("test_sweep.yaml:3: axes[0] (perturb.outliers.ratio): --set perturb.outliers.ratio=2"), std::string::npos) << p;
   EXPECT_NE(ErrorOf("axes:\n  - {key: perturb.99999999999.ratio, values: [0]}\n").find("no item 99999999999"), std::string::npos);
+  EXPECT_NE(ErrorOf("seeds: 2\nseeds: 3\n").find("test_sweep.yaml:3: seeds: duplicate key"), std::string::npos);
+  EXPECT_NE(ErrorOf("set: {duration_s: 5}\naxes:\n  - {key: duration_s, values: [1, 2]}\n").find("key duration_s is in set too"),
+            std::string::npos);
   try {
     ParseSweep("base: nothing_here.yaml\n", "s.yaml", kScenarios);
     FAIL();
