@@ -117,5 +117,15 @@ TEST(Gate, FirstFailureWithNothingFailedPassesAMinimum) {
   EXPECT_DOUBLE_EQ(res[0].value.value(), 0.0);
 }
 
+TEST(Gate, EveryShippedGateIsValid) {
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(std::string(SYLVA_SOURCE_DIR) + "/scenes/gates")) {
+    if (e.path().extension() != ".yaml") continue;
+    EXPECT_FALSE(LoadGate(e.path().string()).criteria.empty()) << e.path();
+    ++n;
+  }
+  EXPECT_GE(n, 1);
+}
+
 }  // namespace
 }  // namespace sylva::eval

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <set>
 #include <string>
 
@@ -124,6 +125,17 @@ TEST(Sweep, ErrorsNameFileLineAndKey) {
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("s.yaml:1: base: no such scenario file"), std::string::npos);
   }
+}
+
+TEST(Sweep, EveryShippedSweepIsValid) {
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(std::string(SYLVA_SOURCE_DIR) + "/scenes/sweeps")) {
+    if (e.path().extension() != ".yaml") continue;
+    const Sweep s = LoadSweep(e.path().string());
+    EXPECT_FALSE(ExpandSweep(s).empty()) << e.path();
+    ++n;
+  }
+  EXPECT_GE(n, 11);  // 5 studies, their quick variants, ci-quick
 }
 
 }  // namespace
