@@ -99,6 +99,9 @@ Curves ComputeCurves(const Sweep& sweep, const std::vector<RunRecord>& records) 
     std::vector<double> level_of;
     if (!IsLevelAxis(axis, &level_of)) continue;
 
+    // A baseline on the level axis itself names no variant of this axis: no CE along it.
+    const bool baseline_here = std::any_of(sweep.baseline.begin(), sweep.baseline.end(),
+                                           [&](const auto& b) { return b.first != axis.name; });
     std::map<std::string, std::map<std::size_t, Cell>> cells;
     std::map<std::string, std::string> baseline_of;
     for (const SweepRun& r : runs) {
@@ -109,9 +112,6 @@ Curves ComputeCurves(const Sweep& sweep, const std::vector<RunRecord>& records) 
       c.level = level_of[r.steps[L]];
       c.label = axis.labels[r.steps[L]];
       c.runs.push_back(it->second);
-      // A baseline on the level axis itself names no variant of this axis: no CE along it.
-      const bool baseline_here = std::any_of(sweep.baseline.begin(), sweep.baseline.end(),
-                                             [&](const auto& b) { return b.first != axis.name; });
       if (baseline_here) {
         auto params = r.params;
         for (auto& [axis_name, label] : params) {

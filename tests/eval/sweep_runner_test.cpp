@@ -63,21 +63,27 @@ int ProcessesMentioning(const std::string& needle) {
   return n;
 }
 
-TEST(SweepRunner, KilledSweepResumesWithoutLossOrDuplicates) {
-  Folder f;
-  const Sweep sweep = f.Load("axes:\n  - {key: sim.lidar.range_sigma_m, values: [0.01, 0.02, 0.03]}\nseeds: 2\n");
-  const SweepOptions opt = f.Options(2);
-  const std::string db_path = opt.out + "/results.sqlite";
-
-  const pid_t runner = fork();
-  ASSERT_GE(runner, 0);
-  if (runner == 0) {
+// RunSweep in a child process (a runner the test can kill); its pid.
+pid_t StartRunner(const Sweep& sweep, const SweepOptions& opt) {
+  const pid_t pid = fork();
+  if (pid == 0) {
     try {
       RunSweep(sweep, opt);
     } catch (...) {
     }
     _exit(0);
   }
+  return pid;
+}
+
+TEST(SweepRunner, KilledSweepResumesWithoutLossOrDuplicates) {
+  Folder f;
+  const Sweep sweep = f.Load("axes:\n  - {key: sim.lidar.range_sigma_m, values: [0.01, 0.02, 0.03]}\nseeds: 2\n");
+  const SweepOptions opt = f.Options(2);
+  const std::string db_path = opt.out + "/results.sqlite";
+
+  const pid_t runner = StartRunner(sweep, opt);
+  ASSERT_GE(runner, 0);
   // Kill the runner (SIGKILL: no clean-up) once a run is recorded and others are under way.
   std::vector<RunRecord> before;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
@@ -172,15 +178,8 @@ TEST(SweepRunner, RefusesAFolderAnotherRunnerHolds) {
   Folder f;
   const Sweep sweep = f.Load("axes:\n  - {key: sim.lidar.range_sigma_m, values: [0.01, 0.02, 0.03, 0.04]}\n");
   const SweepOptions opt = f.Options(1);
-  const pid_t runner = fork();
+  const pid_t runner = StartRunner(sweep, opt);
   ASSERT_GE(runner, 0);
-  if (runner == 0) {
-    try {
-      RunSweep(sweep, opt);
-    } catch (...) {
-    }
-    _exit(0);
-  }
   // Once the first runner has started a run, a second one on the folder is refused.
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
   while (ProcessesMentioning(opt.out + "/runs/") == 0 && std::chrono::steady_clock::now() < deadline)
