@@ -195,9 +195,10 @@ long ExportCameras(const Scenario& s, const sim::World& world, const sim::Trajec
         job.kind == Kind::kLeft ? mounts.left : job.kind == Kind::kRight ? mounts.right : mounts.multispectral;
     // The camera's pose at any time of its exposure and readout (motion blur, rolling shutter).
     const sim::CameraRenderer::PoseAt pose_at = [&](msgs::TimeNs t) { return Pose(sim::Interpolate(truth, t)) * mount; };
-    sim::CameraFrame f = renderer->Render(pose_at, job.t, config, job.kind != Kind::kRight, stereo ? &stereo_agents : &ms_agents);
+    // Truth for the left camera only; the multispectral camera records R, G and NIR.
+    sim::CameraFrame f = renderer->Render(pose_at, job.t, config, job.kind == Kind::kLeft, stereo ? &stereo_agents : &ms_agents,
+                                          stereo ? sim::Bands::kRgb : sim::Bands::kRgn);
     sim::OccludeImage(s.perturb, camera, job.t, sim::Intrinsics(config), &f);
-    if (job.kind == Kind::kMultispectral) f.rgb = renderer->MultispectralRgn(f);
     sim::ApplyImaging(config, s.seed, job.kind == Kind::kLeft ? "left" : job.kind == Kind::kRight ? "right" : "multispectral",
                       job.index, &f.rgb);
     sim::BlurImage(s.perturb, camera, job.t, f.width, f.height, &f.rgb);
@@ -215,7 +216,7 @@ long ExportCameras(const Scenario& s, const sim::World& world, const sim::Trajec
     std::mutex error_mutex;
     auto work = [&](int thread) {
       try {
-        if (!renderers[thread]) renderers[thread] = std::make_unique<sim::CameraRenderer>(world);
+        if (!renderers[thread]) renderers[thread] = std::make_unique<sim::CameraRenderer>(world, thread, threads);
         for (std::size_t k; (k = next++) < n;) frames[k] = render(jobs[first + k], renderers[thread].get());
         renderers[thread]->Release();
       } catch (const std::exception& e) {

@@ -50,7 +50,7 @@ std::string ForestToMjcf(const Forest& f, const MjcfOptions& opt) {
   const Terrain& t = f.terrain;
   const double extent = std::max(f.size_x, f.size_y);
   std::string out;
-  out.reserve(200 * f.PartCount() + 16 * t.heights.size() + 4096);
+  out.reserve(200 * f.PartCount() + 16 * t.heights.size() + opt.extra_assets.size() + opt.extra_worldbody.size() + 4096);
   out += fmt::format("<mujoco model=\"{}\">\n", opt.model_name);
   out += "  <compiler angle=\"radian\"/>\n";
   out += "  <option timestep=\"0.001\"><flag contact=\"disable\"/></option>\n";
@@ -60,8 +60,12 @@ std::string ForestToMjcf(const Forest& f, const MjcfOptions& opt) {
       "    <headlight ambient=\"0.35 0.35 0.35\" diffuse=\"0.4 0.4 0.4\"/>\n  </visual>\n",
       opt.offscreen_width, opt.offscreen_height, 4 * extent);
   out += "  <asset>\n";
-  out += "    <texture name=\"sky\" type=\"skybox\" builtin=\"gradient\" rgb1=\"0.55 0.7 0.9\" "
-         "rgb2=\"0.9 0.93 0.97\" width=\"256\" height=\"256\"/>\n";
+  out += fmt::format(
+      "    <texture name=\"sky\" type=\"skybox\" builtin=\"gradient\" rgb1=\"{} {} {}\" rgb2=\"{} {} {}\" width=\"256\" "
+      "height=\"256\"/>\n",
+      kSkyZenithRgb[0], kSkyZenithRgb[1], kSkyZenithRgb[2], kSkyHorizonRgb[0], kSkyHorizonRgb[1], kSkyHorizonRgb[2]);
+  // Bark, leaves, litter, soil and rock are nearly matte (MuJoCo's default specular, 0.5, is a plastic's).
+  out += fmt::format("    <material name=\"{}\" specular=\"0.05\" shininess=\"0.1\"/>\n", kMatteMaterial);
   AppendHfield(t, opt.hfield_file, &out);
   out += opt.extra_assets;
   out += "  </asset>\n  <worldbody>\n";
@@ -72,8 +76,8 @@ std::string ForestToMjcf(const Forest& f, const MjcfOptions& opt) {
   const Material& ground = f.materials.at(t.material);
   out += fmt::format(
       "    <geom name=\"terrain\" type=\"hfield\" hfield=\"terrain\" pos=\"{:.9g} {:.9g} {:.9g}\" "
-      "rgba=\"{}\" group=\"0\"/>\n",
-      t.x0 + 0.5 * t.size_x(), t.y0 + 0.5 * t.size_y(), t.MinHeight(), MjcfRgba(ground));
+      "material=\"{}\" rgba=\"{}\" group=\"0\"/>\n",
+      t.x0 + 0.5 * t.size_x(), t.y0 + 0.5 * t.size_y(), t.MinHeight(), kMatteMaterial, MjcfRgba(ground));
   for (const Object& o : opt.include_parts ? f.objects : std::vector<Object>{}) {
     for (const Part& p : o.parts) {
       out += fmt::format(
@@ -85,7 +89,7 @@ std::string ForestToMjcf(const Forest& f, const MjcfOptions& opt) {
       } else {
         out += fmt::format("size=\"{:.7g} {:.7g}\"", p.size.x(), p.size.y());
       }
-      out += fmt::format(" rgba=\"{}\" group=\"{}\" contype=\"0\" conaffinity=\"0\"/>\n",
+      out += fmt::format(" material=\"{}\" rgba=\"{}\" group=\"{}\" contype=\"0\" conaffinity=\"0\"/>\n", kMatteMaterial,
                          MjcfRgba(f.materials.at(p.material)), o.cls == SemanticClass::kCanopy ? 1 : 0);
     }
   }

@@ -26,6 +26,14 @@ struct MjcfOptions {
 // elevations normalised to [0, 1] (MuJoCo 2.2 has no inline elevation attribute).
 std::string TerrainHfield(const Terrain& terrain);
 
+// The sky: linear RGB at the zenith and at the horizon (the MJCF's gradient skybox, and the sky
+// the cameras paint where they see no geometry).
+constexpr double kSkyZenithRgb[3] = {0.55, 0.7, 0.9};
+constexpr double kSkyHorizonRgb[3] = {0.9, 0.93, 0.97};
+
+// The MJCF material every forest geom uses (nearly matte; colours come from each geom's rgba).
+constexpr const char* kMatteMaterial = "matte";
+
 // A material's colour as an MJCF rgba attribute value.
 std::string MjcfRgba(const Material& material);
 

@@ -1,5 +1,6 @@
 #include "sim/camera.hpp"
 
+#include "scenes/mjcf.hpp"
 #include "scenes/rng.hpp"
 
 #include <mujoco/mujoco.h>
@@ -8,6 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <thread>
 
 namespace sylva::sim {
 
@@ -31,6 +33,7 @@ struct CameraRenderer::Gl {
   std::vector<unsigned char> rgb, seg;
   std::vector<float> depth;
   std::vector<std::uint32_t> seg_agent;  // scene segid - seg_geom.size() -> agent instance id
+  std::vector<std::int8_t> group_level;  // per level-of-detail group: the level drawn (-1: undecided)
 };
 
 std::string CameraConfig::Validate() const {
@@ -156,7 +159,17 @@ void CameraRenderer::PrepareRemap(const CameraConfig& c, Remap* map) {
   }
 }
 
-CameraRenderer::CameraRenderer(const World& world) : world_(world), gl_(std::make_unique<Gl>()) {
+namespace {
+
+int RasterThreads(int renderers) {
+  if (renderers <= 1) return 0;
+  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / renderers);
+}
+
+}  // namespace
+
+CameraRenderer::CameraRenderer(const World& world, int slot, int renderers)
+    : world_(world), egl_(slot, RasterThreads(renderers)), gl_(std::make_unique<Gl>()) {
   const mjModel* m = world_.render_model();
   if (!m) throw std::runtime_error("camera: the world was built without its render model");
   InstallMujocoHandlers();
@@ -171,6 +184,10 @@ CameraRenderer::CameraRenderer(const World& world) : world_(world), gl_(std::mak
   for (int g = 0; g < mjNGROUP; ++g) gl_->option.geomgroup[g] = g < 3;  // not the UAV (group 3)
   gl_->scene.flags[mjRND_SHADOW] = 0;
   gl_->scene.flags[mjRND_REFLECTION] = 0;
+  // The sky is painted after the readback, where no geometry was drawn: MuJoCo's skybox shades
+  // every pixel once more, which costs a CPU renderer a tenth of its time. No horizon haze.
+  gl_->scene.flags[mjRND_SKYBOX] = 0;
+  gl_->scene.flags[mjRND_HAZE] = 0;
 }
 
 CameraRenderer::~CameraRenderer() {
@@ -184,44 +201,75 @@ CameraRenderer::~CameraRenderer() {
 }
 
 CameraFrame CameraRenderer::Render(const Eigen::Isometry3d& T_world_cam, const CameraConfig& c, bool truth,
-                                   const std::vector<AgentSet>* agents, msgs::TimeNs t_ns) {
-  return Render([&](msgs::TimeNs) { return T_world_cam; }, t_ns, c, truth, agents);
+                                   const std::vector<AgentSet>* agents, msgs::TimeNs t_ns, Bands bands) {
+  return Render([&](msgs::TimeNs) { return T_world_cam; }, t_ns, c, truth, agents, bands);
 }
 
 void CameraRenderer::Prepare(const Eigen::Isometry3d& T_world_cam, msgs::TimeNs t_ns, const CameraConfig& c,
                              const msgs::CameraIntrinsics& k, int row0, int row1, const std::vector<AgentSet>* agents,
-                             CameraFrame* stats) {
+                             bool truth_pass, Bands bands, CameraFrame* stats) {
   const mjModel* m = world_.render_model();
   mjvScene& scn = gl_->scene;
   mjvCamera free_camera;
   mjv_defaultCamera(&free_camera);
   mjv_updateScene(m, gl_->data.get(), &gl_->option, nullptr, &free_camera, mjCAT_ALL, &scn);
 
-  // Cull: keep the terrain, and geoms whose bounding sphere is within the far distance and
-  // inside the view cone (half angle: the image diagonal's, plus the sphere's own angle); of the
-  // two levels of detail of a surface keep the one its distance calls for.
+  // Cull: keep the geoms of this pass; of those the terrain, and geoms whose bounding sphere is
+  // within the far distance and inside the view cone (half angle: the image diagonal's, plus the
+  // sphere's own angle). The level of detail is chosen per group, from the near side of the
+  // group's bounding sphere, so that both passes draw the same surfaces.
   const Eigen::Vector3d eye = T_world_cam.translation(), axis = T_world_cam.linear().col(2);
   const double half_diag = std::atan(std::hypot(0.5 * c.width, 0.5 * c.height) / k.fx);
-  const double coarse_from_m = world_.config().render.coarse.max_error_m * k.fx / std::max(c.lod_pixel_error, 1e-9);
+  const std::vector<TessellationConfig>& levels = world_.config().render.levels;
+  const double pixel_error = c.lod_pixel_error;
+  const std::vector<LodGroup>& groups = world_.render_groups();
+  gl_->group_level.assign(groups.size(), -1);
+  const std::uint8_t pass = truth_pass ? kTruthPass : kColourPass;
+  const std::vector<scenes::Material>& materials = world_.materials();
   gl_->seg_geom.assign(scn.ngeom, -1);
   int kept = 0, coarse = 0;
+  long triangles = 0;
   for (int i = 0; i < scn.ngeom; ++i) {
     mjvGeom& g = scn.geoms[i];
     gl_->seg_geom[g.segid >= 0 && g.segid < scn.ngeom ? g.segid : i] = g.objtype == mjOBJ_GEOM ? g.objid : -1;
-    bool keep = true;
-    if (g.objtype == mjOBJ_GEOM && g.type != mjGEOM_HFIELD) {
+    const RenderGeom* info = g.objtype == mjOBJ_GEOM ? world_.RenderGeomInfo(g.objid) : nullptr;
+    bool keep = !info || (info->passes & pass);
+    if (keep && info && info->group >= 0) {
+      std::int8_t& level = gl_->group_level[info->group];
+      if (level < 0) {
+        // The coarsest level whose chord error, at the group's nearest point, stays in budget.
+        const double near = groups[info->group].Distance(eye);
+        level = 0;
+        for (int l = static_cast<int>(levels.size()) - 1; l > 0; --l) {
+          if (levels[l].max_error_m * k.fx <= pixel_error * near) {
+            level = static_cast<std::int8_t>(l);
+            break;
+          }
+        }
+      }
+      keep = info->lod == level;
+    }
+    if (keep && g.objtype == mjOBJ_GEOM && g.type != mjGEOM_HFIELD) {
       const Eigen::Vector3d to = Eigen::Vector3d(g.pos[0], g.pos[1], g.pos[2]) - eye;
       const double r = m->geom_rbound[g.objid], d = to.norm();
-      const Lod lod = world_.LodOfRenderGeom(g.objid);
-      if (d - r > c.max_distance_m || (lod != Lod::kNone && (lod == Lod::kCoarse) != (d - r >= coarse_from_m))) {
+      if (d - r > c.max_distance_m) {
         keep = false;
       } else if (d > r) {
         const double angle = std::acos(std::clamp(to.dot(axis) / d, -1.0, 1.0));
         keep = angle - std::asin(std::min(1.0, r / d)) <= half_diag;
       }
-      if (keep && lod == Lod::kCoarse) ++coarse;
     }
-    if (keep) scn.geoms[kept++] = g;
+    if (!keep) continue;
+    if (info && info->lod > 0) ++coarse;
+    if (g.objtype == mjOBJ_GEOM && g.type == mjGEOM_MESH) triangles += m->mesh_facenum[m->geom_dataid[g.objid]];
+    // The multispectral camera: R, G and NIR reflectance in the three channels, lit alike.
+    if (bands == Bands::kRgn && info && info->material != kMixedMaterial) {
+      const scenes::Material& mat = materials[info->material];
+      g.rgba[0] = static_cast<float>(mat.rgb[0]);
+      g.rgba[1] = static_cast<float>(mat.rgb[1]);
+      g.rgba[2] = static_cast<float>(mat.nir);
+    }
+    scn.geoms[kept++] = g;
   }
   // Front to back, so that the depth test rejects hidden fragments before they are shaded (the
   // canopy overdraws itself many times); the terrain, the largest, last.
@@ -237,7 +285,7 @@ void CameraRenderer::Prepare(const Eigen::Isometry3d& T_world_cam, msgs::TimeNs 
   for (int i = 0; i < kept; ++i) scn.geoms[i] = gl_->sorted[order[i].second];
   // Dynamic agents: upright capsules, with segment ids of their own past the model's.
   gl_->seg_agent.clear();
-  const float agent_rgba[4] = {AgentSet::kRgb[0], AgentSet::kRgb[1], AgentSet::kRgb[2], 1.0f};
+  const float agent_rgba[4] = {AgentSet::kRgb[0], AgentSet::kRgb[1], bands == Bands::kRgn ? static_cast<float>(AgentSet::kNir) : AgentSet::kRgb[2], 1.0f};
   for (const AgentSet& set : agents ? *agents : std::vector<AgentSet>{}) {
     if (!set.Present(t_ns)) continue;
     for (int a = 0; a < set.size() && kept < scn.maxgeom && static_cast<int>(gl_->seg_agent.size()) < kMaxDrawnAgents; ++a) {
@@ -256,6 +304,7 @@ void CameraRenderer::Prepare(const Eigen::Isometry3d& T_world_cam, msgs::TimeNs 
     stats->geoms_drawn += kept;
     stats->geoms_culled += scn.ngeom - kept;
     stats->geoms_coarse += coarse;
+    stats->triangles_drawn += triangles;
   }
   scn.ngeom = kept;
 
@@ -277,7 +326,7 @@ void CameraRenderer::Prepare(const Eigen::Isometry3d& T_world_cam, msgs::TimeNs 
 }
 
 CameraFrame CameraRenderer::Render(const PoseAt& pose_at, msgs::TimeNs t_ns, const CameraConfig& c, bool truth,
-                                   const std::vector<AgentSet>* agents) {
+                                   const std::vector<AgentSet>* agents, Bands bands) {
   if (std::string e = c.Validate(); !e.empty()) throw std::invalid_argument("camera." + e);
   egl_.MakeCurrent();
   mjvScene& scn = gl_->scene;
@@ -288,7 +337,7 @@ CameraFrame CameraRenderer::Render(const PoseAt& pose_at, msgs::TimeNs t_ns, con
 
   // Sub-exposures spread over the exposure time (motion blur: their mean), each read out in
   // bands of rows, each band at its own time (rolling shutter). Truth: the middle sub-exposure.
-  const int bands = c.rolling_shutter_s > 0 ? c.rolling_shutter_bands : 1;
+  const int bands_n = c.rolling_shutter_s > 0 ? c.rolling_shutter_bands : 1;
   const int samples = c.motion_blur_samples, middle = samples / 2;
   const std::size_t n = static_cast<std::size_t>(c.width) * c.height;
   // GL read-back buffers, kept between frames.
@@ -300,6 +349,7 @@ CameraFrame CameraRenderer::Render(const PoseAt& pose_at, msgs::TimeNs t_ns, con
   depth.resize(n);
   std::vector<std::uint32_t> sum(samples > 1 ? 3 * n : 0, 0);
   std::vector<Eigen::Isometry3d> row_pose(c.height);  // of the middle sub-exposure
+  std::vector<Eigen::Isometry3d> sample_pose(c.height);  // of the sub-exposure being rendered
   CameraFrame f;
   for (int sample = 0; sample < samples; ++sample) {
     const msgs::TimeNs ts = t_ns + msgs::SecondsToNs(c.exposure_time_s * ((sample + 0.5) / samples - 0.5));
@@ -307,19 +357,21 @@ CameraFrame CameraRenderer::Render(const PoseAt& pose_at, msgs::TimeNs t_ns, con
     for (int segment = 0; segment <= (with_truth ? 1 : 0); ++segment) {
       scn.flags[mjRND_SEGMENT] = static_cast<mjtByte>(segment);
       scn.flags[mjRND_IDCOLOR] = static_cast<mjtByte>(segment);
-      for (int b = 0; b < bands; ++b) {
-        const int row0 = b * c.height / bands, row1 = (b + 1) * c.height / bands;
+      for (int b = 0; b < bands_n; ++b) {
+        const int row0 = b * c.height / bands_n, row1 = (b + 1) * c.height / bands_n;
         const msgs::TimeNs tb = ts + msgs::SecondsToNs(c.rolling_shutter_s * 0.5 * (row0 + row1) / c.height);
         const Eigen::Isometry3d T = pose_at(tb);
-        // One band and the scene already prepared for the colour pass: the Truth pass reuses it.
-        if (bands > 1 || segment == 0) Prepare(T, tb, c, k, row0, row1, agents, sample == middle && segment == 0 ? &f : nullptr);
+        // The colour pass draws the merged tiles, the Truth pass one geom per object.
+        Prepare(T, tb, c, k, row0, row1, agents, segment == 1, bands, sample == middle && segment == 0 ? &f : nullptr);
+        std::fill(sample_pose.begin() + row0, sample_pose.begin() + row1, T);
         if (sample == middle) std::fill(row_pose.begin() + row0, row_pose.begin() + row1, T);
         const mjrRect viewport = {0, c.height - row1, c.width, row1 - row0};
         mjr_render(viewport, &scn, &gl_->context);
       }
       const mjrRect whole = {0, 0, c.width, c.height};
       if (segment == 0) {
-        mjr_readPixels(rgb.data(), with_truth ? depth.data() : nullptr, whole, &gl_->context);
+        mjr_readPixels(rgb.data(), depth.data(), whole, &gl_->context);
+        PaintSky(depth, sample_pose, k, bands, &rgb);
       } else {
         mjr_readPixels(seg.data(), nullptr, whole, &gl_->context);
       }
@@ -359,7 +411,7 @@ CameraFrame CameraRenderer::Render(const PoseAt& pose_at, msgs::TimeNs t_ns, con
       }
       const int geom = id >= 0 && id < n_model ? gl_->seg_geom[id] : -1;
       std::int64_t object = geom >= 0 ? world_.ObjectOfRenderGeom(geom) : -1;
-      // The skybox has a depth of its own: sky pixels get none.
+      // Sky pixels (nothing drawn, or an id of no geom) get no depth.
       const double z = (object < 0 || d >= 1.0) ? 0.0 : zn * zf / (zf - d * (zf - zn));
       if (object == kTileObject) {
         const Eigen::Vector3d ray((x + 0.5 - k.cx) / k.fx, (y + 0.5 - k.cy) / k.fy, 1.0);
@@ -373,6 +425,30 @@ CameraFrame CameraRenderer::Render(const PoseAt& pose_at, msgs::TimeNs t_ns, con
   return distorted ? Resample(f, gl_->remap) : f;
 }
 
+void CameraRenderer::PaintSky(const std::vector<float>& depth, const std::vector<Eigen::Isometry3d>& row_pose,
+                              const msgs::CameraIntrinsics& k, Bands bands, std::vector<unsigned char>* rgb) {
+  // A gradient from the horizon to the zenith by the sine of the ray's elevation (the horizon
+  // colour below it); the multispectral camera's NIR of the sky is the mean of its R and G.
+  const int width = k.width, height = k.height;
+  for (int y_gl = 0; y_gl < height; ++y_gl) {
+    const int y = height - 1 - y_gl;  // OpenGL rows run bottom-up
+    const std::size_t row = static_cast<std::size_t>(y_gl) * width;
+    const Eigen::Matrix3d& R = row_pose[y].linear();
+    const Eigen::Vector3d base = R * Eigen::Vector3d(-k.cx / k.fx, (y + 0.5 - k.cy) / k.fy, 1.0), step = R.col(0) / k.fx;
+    for (int x = 0; x < width; ++x) {
+      if (depth[row + x] < 1.0f) continue;
+      const Eigen::Vector3d ray = base + (x + 0.5) * step;
+      const double t = std::max(0.0, ray.z() / ray.norm());
+      unsigned char* px = &(*rgb)[3 * (row + x)];
+      for (int ch = 0; ch < 3; ++ch) {
+        const double v = scenes::kSkyHorizonRgb[ch] + t * (scenes::kSkyZenithRgb[ch] - scenes::kSkyHorizonRgb[ch]);
+        px[ch] = static_cast<unsigned char>(std::lround(255.0 * v));
+      }
+      if (bands == Bands::kRgn) px[2] = static_cast<unsigned char>((px[0] + px[1] + 1) / 2);
+    }
+  }
+}
+
 CameraFrame CameraRenderer::Resample(const CameraFrame& p, const Remap& map) const {
   CameraFrame f;
   f.width = p.width;
@@ -380,6 +456,7 @@ CameraFrame CameraRenderer::Resample(const CameraFrame& p, const Remap& map) con
   f.geoms_drawn = p.geoms_drawn;
   f.geoms_culled = p.geoms_culled;
   f.geoms_coarse = p.geoms_coarse;
+  f.triangles_drawn = p.triangles_drawn;
   const std::size_t n = static_cast<std::size_t>(f.width) * f.height;
   const bool truth = !p.depth_m.empty();
   f.rgb.assign(3 * n, 0);
@@ -408,32 +485,6 @@ CameraFrame CameraRenderer::Resample(const CameraFrame& p, const Remap& map) con
     }
   }
   return f;
-}
-
-std::vector<std::uint8_t> CameraRenderer::MultispectralRgn(const CameraFrame& f) const {
-  const auto& materials = world_.materials();
-  const auto luminance = [](double r, double g, double b) { return 0.2126 * r + 0.7152 * g + 0.0722 * b; };
-  std::vector<std::uint8_t> out(f.rgb.size());
-  for (std::size_t i = 0; i < f.geom.size(); ++i) {
-    const std::uint8_t* px = &f.rgb[3 * i];
-    out[3 * i] = px[0];
-    out[3 * i + 1] = px[1];
-    // The surface's visible albedo and NIR reflectance: an agent's, or its material's.
-    double albedo = 0, nir = 0;
-    if (f.geom[i] == kAgentGeom) {
-      albedo = luminance(AgentSet::kRgb[0], AgentSet::kRgb[1], AgentSet::kRgb[2]);
-      nir = AgentSet::kNir;
-    } else if (const int m = world_.MaterialOfRenderGeom(f.geom[i]); m >= 0) {
-      albedo = luminance(materials[m].rgb[0], materials[m].rgb[1], materials[m].rgb[2]);
-      nir = materials[m].nir;
-    } else {
-      out[3 * i + 2] = static_cast<std::uint8_t>(0.5 * (px[0] + px[1]));  // sky: about as bright as in the visible
-      continue;
-    }
-    const double shading = std::clamp(luminance(px[0], px[1], px[2]) / 255.0 / std::max(albedo, 1e-3), 0.0, 2.0);
-    out[3 * i + 2] = static_cast<std::uint8_t>(std::clamp(255.0 * nir * shading, 0.0, 255.0));
-  }
-  return out;
 }
 
 }  // namespace sylva::sim

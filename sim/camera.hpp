@@ -1,8 +1,10 @@
 #pragma once
-// Camera rendering through MuJoCo's offscreen renderer on a headless EGL context: RGB as the
-// sensor sends it, and as Truth the metric depth and the instance id of every pixel. Geoms beyond
-// the far distance or outside the view are culled before drawing (the forest has tens of
-// thousands of them and the CPU renders). Camera frame: OpenCV (x right, y down, z forward).
+// Camera rendering through MuJoCo's offscreen renderer on a headless EGL context: RGB (or a
+// multispectral camera's R, G, NIR) as the sensor sends it, and as Truth the metric depth and the
+// instance id of every pixel. The colour pass draws the render model's tile meshes, the Truth
+// pass its per-object meshes (see render_model.hpp); geoms beyond the far distance or outside the
+// view are culled before drawing (the CPU renders). The sky is painted where nothing was drawn.
+// Camera frame: OpenCV (x right, y down, z forward).
 
 #include <Eigen/Geometry>
 #include <array>
@@ -28,8 +30,8 @@ struct CameraConfig {
   std::array<double, 5> distortion{};
   double near_m = 0.05;
   double max_distance_m = 80;         // far plane and culling distance
-  // Level of detail: a geom is drawn coarse where the coarse mesh's chord error projects to at
-  // most this many pixels (at the near side of its bounding sphere), fine otherwise.
+  // Level of detail: each tile of the render model is drawn at the coarsest level whose chord
+  // error projects to at most this many pixels at the tile's nearest point (the finest otherwise).
   double lod_pixel_error = 3.0;
   // Imaging: digital numbers = gain x exposure x rendered + shot noise + read noise, clipped.
   double exposure = 1.0;              // relative exposure (low light: < 1)
@@ -71,14 +73,24 @@ struct CameraFrame {
   std::vector<float> depth_m;           // Truth: z along the optical axis (0 for sky)
   std::vector<std::uint32_t> instance;  // Truth: instance id (0 terrain, kSkyId sky)
   std::vector<std::int32_t> geom;       // Truth: render-model geom id (-1 sky, kAgentGeom an agent)
-  int geoms_drawn = 0, geoms_culled = 0, geoms_coarse = 0;  // coarse: drawn at the coarse level
+  // Of the colour pass: geoms drawn, culled and drawn at a level coarser than the finest, and the
+  // triangles of the meshes drawn.
+  int geoms_drawn = 0, geoms_culled = 0, geoms_coarse = 0;
+  long triangles_drawn = 0;
 };
+
+// What a colour pass records: the visible R, G, B, or a multispectral camera's R, G and NIR (the
+// Survey3W's bands). NIR is each surface's NIR reflectance lit as its colours are (agents:
+// AgentSet::kNir); the sky's NIR is the mean of its R and G.
+enum class Bands { kRgb, kRgn };
 
 class CameraRenderer {
  public:
   // Opens an EGL context and MuJoCo's GL resources for the world's render model; throws
-  // std::runtime_error when the world has none or EGL fails.
-  explicit CameraRenderer(const World& world);
+  // std::runtime_error when the world has none or EGL fails. `slot` of `renderers` working at
+  // once: each slot its own display where there are several, and the cores shared out among
+  // their rasterisers (see EglContext).
+  explicit CameraRenderer(const World& world, int slot = 0, int renderers = 1);
   ~CameraRenderer();
   CameraRenderer(const CameraRenderer&) = delete;
   CameraRenderer& operator=(const CameraRenderer&) = delete;
@@ -86,17 +98,13 @@ class CameraRenderer {
   // truth = false: RGB only (one pass instead of two; depth, instance and geom stay empty).
   // `agents` (may be null): dynamic agents drawn where they are at true time t_ns.
   CameraFrame Render(const Eigen::Isometry3d& T_world_cam, const CameraConfig& config, bool truth = true,
-                     const std::vector<AgentSet>* agents = nullptr, msgs::TimeNs t_ns = 0);
+                     const std::vector<AgentSet>* agents = nullptr, msgs::TimeNs t_ns = 0, Bands bands = Bands::kRgb);
   // A moving camera: T_world_cam at any true time, for motion blur and rolling shutter; the
   // frame is taken at t_ns (the middle of the exposure, the first row's readout).
   using PoseAt = std::function<Eigen::Isometry3d(msgs::TimeNs)>;
   CameraFrame Render(const PoseAt& pose_at, msgs::TimeNs t_ns, const CameraConfig& config, bool truth = true,
-                     const std::vector<AgentSet>* agents = nullptr);
+                     const std::vector<AgentSet>* agents = nullptr, Bands bands = Bands::kRgb);
 
-  // A multispectral (R, G, NIR) image from a rendered frame: R and G as rendered; NIR is each
-  // pixel's material NIR reflectance times its shading (rendered luminance over the material's
-  // albedo luminance), as a Survey3W-style three-channel image. Agents: AgentSet::kNir.
-  std::vector<std::uint8_t> MultispectralRgn(const CameraFrame& frame) const;
   const std::string& gl_renderer() const { return egl_.renderer(); }
   // Releases the GL context from the calling thread; the next Render (on any thread) takes it.
   void Release() const { egl_.Release(); }
@@ -108,12 +116,17 @@ class CameraRenderer {
   // focal length short enough that every distorted pixel's ray falls inside the pinhole image,
   // and each pixel's source in it.
   static void PrepareRemap(const CameraConfig& config, Remap* map);
-  // The scene seen from T_world_cam at t_ns (culled, levels of detail chosen, front to back,
-  // agents added) with the GL camera's frustum on rows [row0, row1); adds its counts to stats.
+  // The scene of one pass (colour or Truth) seen from T_world_cam at t_ns (culled, levels of
+  // detail chosen, front to back, agents added, colours for `bands`) with the GL camera's frustum
+  // on rows [row0, row1); adds its counts to stats.
   void Prepare(const Eigen::Isometry3d& T_world_cam, msgs::TimeNs t_ns, const CameraConfig& config,
                const msgs::CameraIntrinsics& k, int row0, int row1, const std::vector<AgentSet>* agents,
-               CameraFrame* stats);
+               bool truth_pass, Bands bands, CameraFrame* stats);
   CameraFrame Resample(const CameraFrame& pinhole, const Remap& map) const;
+  // The sky, where a colour pass drew nothing (depth 1), in an OpenGL-ordered image; `row_pose`
+  // is the camera pose of each image row (top first), `k` the intrinsics rendered.
+  static void PaintSky(const std::vector<float>& depth, const std::vector<Eigen::Isometry3d>& row_pose,
+                       const msgs::CameraIntrinsics& k, Bands bands, std::vector<unsigned char>* rgb);
   const World& world_;
   EglContext egl_;
   std::unique_ptr<Gl> gl_;

@@ -4,8 +4,11 @@
 #include <EGL/eglext.h>
 #include <GL/gl.h>
 
+#include <cstdlib>
+#include <mutex>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace sylva::sim {
 namespace {
@@ -16,28 +19,67 @@ std::string Hex(EGLint e) {
   return buf;
 }
 
-EGLDisplay OpenDisplay() {
-  auto get_platform_display =
-      reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
-  if (!get_platform_display) throw std::runtime_error("EGL: eglGetPlatformDisplayEXT is missing");
-  EGLDisplay d = get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
-  EGLint major = 0, minor = 0;
-  if (d != EGL_NO_DISPLAY && eglInitialize(d, &major, &minor)) return d;
-  // Fall back to the first device (NVIDIA and other EGL device drivers).
-  auto query_devices = reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
-  EGLDeviceEXT devices[8];
-  EGLint n = 0;
-  if (query_devices && query_devices(8, devices, &n) && n > 0) {
-    d = get_platform_display(EGL_PLATFORM_DEVICE_EXT, devices[0], nullptr);
-    if (d != EGL_NO_DISPLAY && eglInitialize(d, &major, &minor)) return d;
+// The headless displays, opened on first use: Mesa's surfaceless platform, then each EGL device
+// (on Mesa, its software device; elsewhere the GPUs). Each is its own driver screen.
+class Displays {
+ public:
+  static Displays& Get() {
+    static Displays displays;
+    return displays;
   }
-  throw std::runtime_error("EGL: no surfaceless Mesa display and no EGL device (" + Hex(eglGetError()) + ")");
-}
+  // The display of `slot` (modulo the displays there are), initialised with `raster_threads`
+  // llvmpipe threads when it is the first to open it (0: llvmpipe's default; the LP_NUM_THREADS
+  // of the environment wins).
+  EGLDisplay Open(int slot, int raster_threads) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    for (int tries = 0; tries < static_cast<int>(candidates_.size()); ++tries) {
+      Candidate& c = candidates_[static_cast<std::size_t>(slot + tries) % candidates_.size()];
+      if (c.state == kUnopened) {
+        c.state = kFailed;
+        EGLDisplay d = get_platform_display_(c.platform, c.native, nullptr);
+        if (d == EGL_NO_DISPLAY) continue;
+        if (raster_threads > 0 && !user_threads_) setenv("LP_NUM_THREADS", std::to_string(raster_threads).c_str(), 1);
+        EGLint major = 0, minor = 0;
+        if (!eglInitialize(d, &major, &minor)) continue;
+        c.display = d;
+        c.state = kOpen;
+      }
+      if (c.state == kOpen) return c.display;
+    }
+    throw std::runtime_error("EGL: no surfaceless Mesa display and no EGL device (" + Hex(eglGetError()) + ")");
+  }
+
+ private:
+  enum State { kUnopened, kOpen, kFailed };
+  struct Candidate {
+    EGLenum platform;
+    void* native;
+    State state = kUnopened;
+    EGLDisplay display = EGL_NO_DISPLAY;
+  };
+  Displays() : user_threads_(std::getenv("LP_NUM_THREADS") != nullptr) {
+    get_platform_display_ = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
+    if (!get_platform_display_) throw std::runtime_error("EGL: eglGetPlatformDisplayEXT is missing");
+    candidates_.push_back({EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY});
+    auto query_devices = reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
+    EGLDeviceEXT devices[8];
+    EGLint n = 0;
+    if (query_devices && query_devices(8, devices, &n)) {
+      for (EGLint i = 0; i < n; ++i) candidates_.push_back({EGL_PLATFORM_DEVICE_EXT, devices[i]});
+    }
+  }
+  PFNEGLGETPLATFORMDISPLAYEXTPROC get_platform_display_ = nullptr;
+  std::vector<Candidate> candidates_;
+  const bool user_threads_;
+  std::mutex mutex_;
+};
 
 }  // namespace
 
-EglContext::EglContext() {
-  EGLDisplay d = OpenDisplay();
+namespace {
+
+// A context on `d`, current on the calling thread; its GL_RENDERER string in *renderer.
+EGLContext CreateContext(EGLDisplay d, std::string* renderer) {
   const EGLint attributes[] = {EGL_RED_SIZE, 8, EGL_GREEN_SIZE, 8, EGL_BLUE_SIZE, 8, EGL_ALPHA_SIZE, 8, EGL_DEPTH_SIZE, 24,
                                EGL_STENCIL_SIZE, 8, EGL_COLOR_BUFFER_TYPE, EGL_RGB_BUFFER, EGL_SURFACE_TYPE, EGL_PBUFFER_BIT,
                                EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
@@ -47,11 +89,48 @@ EglContext::EglContext() {
   if (!eglBindAPI(EGL_OPENGL_API)) throw std::runtime_error("EGL: cannot bind the OpenGL API");
   EGLContext c = eglCreateContext(d, config, EGL_NO_CONTEXT, nullptr);
   if (c == EGL_NO_CONTEXT) throw std::runtime_error("EGL: cannot create a context (" + Hex(eglGetError()) + ")");
+  if (!eglMakeCurrent(d, EGL_NO_SURFACE, EGL_NO_SURFACE, c)) {
+    eglDestroyContext(d, c);
+    throw std::runtime_error("EGL: cannot make the context current (" + Hex(eglGetError()) + ")");
+  }
+  const auto* r = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+  *renderer = r ? r : "unknown";
+  return c;
+}
+
+}  // namespace
+
+EglContext::EglContext(int slot, int raster_threads) {
+  // Slot 0's display sets the renderer every other slot must match: images must not depend on
+  // which renderer drew them (a GPU device beside Mesa's software one would draw other pixels).
+  EGLDisplay first = Displays::Get().Open(0, raster_threads);
+  EGLDisplay d = slot == 0 ? first : Displays::Get().Open(slot, raster_threads);
+  EGLContext c = CreateContext(d, &renderer_);
+  if (d != first) {
+    static std::mutex mutex;
+    static std::string reference;
+    std::string reference_renderer;
+    {
+      const std::lock_guard<std::mutex> lock(mutex);
+      if (reference.empty()) {
+        eglMakeCurrent(d, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+        EGLContext probe = CreateContext(first, &reference);
+        eglMakeCurrent(first, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+        eglDestroyContext(first, probe);
+        if (!eglMakeCurrent(d, EGL_NO_SURFACE, EGL_NO_SURFACE, c))
+          throw std::runtime_error("EGL: cannot make the context current (" + Hex(eglGetError()) + ")");
+      }
+      reference_renderer = reference;
+    }
+    if (renderer_ != reference_renderer) {
+      eglMakeCurrent(d, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+      eglDestroyContext(d, c);
+      d = first;
+      c = CreateContext(d, &renderer_);
+    }
+  }
   display_ = d;
   context_ = c;
-  MakeCurrent();
-  const auto* r = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
-  renderer_ = r ? r : "unknown";
 }
 
 EglContext::~EglContext() {

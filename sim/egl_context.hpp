@@ -1,7 +1,11 @@
 #pragma once
-// A headless OpenGL context for MuJoCo's offscreen rendering: EGL on Mesa's surfaceless
-// platform, or the first EGL device by enumeration (EGL_DEFAULT_DISPLAY fails on a machine
-// without a display). One per thread that renders; made current on construction.
+// A headless OpenGL context for MuJoCo's offscreen rendering, on one of the headless EGL displays:
+// Mesa's surfaceless platform, then each EGL device by enumeration (EGL_DEFAULT_DISPLAY fails on
+// a machine without a display). One per thread that renders; made current on construction.
+// Contexts of different slots get different displays where there are several: Mesa's llvmpipe
+// rasterises one scene at a time per display (its screen holds one rasteriser behind a lock), so
+// two renderers on one display wait for each other, and on two (surfaceless and the software
+// device) they do not.
 
 #include <string>
 
@@ -9,7 +13,10 @@ namespace sylva::sim {
 
 class EglContext {
  public:
-  EglContext();  // throws std::runtime_error saying which step failed
+  // slot: which display, modulo the displays there are. raster_threads: llvmpipe's rasteriser
+  // threads for a display this context is the first to open (0: llvmpipe's default, one per
+  // core; the environment's LP_NUM_THREADS wins). Throws std::runtime_error saying which step failed.
+  explicit EglContext(int slot = 0, int raster_threads = 0);
   ~EglContext();
   EglContext(const EglContext&) = delete;
   EglContext& operator=(const EglContext&) = delete;

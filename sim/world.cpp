@@ -28,10 +28,8 @@ World::World(scenes::Forest forest, const WorldConfig& config)
     t0 = std::chrono::steady_clock::now();
     RenderMjcf mjcf = BuildRenderMjcf(forest_, UavVisualMjcf(config_.uav, config_.payload_pitch_deg), config_.render);
     render_model_ = LoadMjcfString(mjcf.xml, "render model", mjcf.files);
-    geom_object_ = std::move(mjcf.geom_object);
-    geom_material_ = std::move(mjcf.geom_material);
-    geom_lod_ = std::move(mjcf.geom_lod);
-    geom_members_ = std::move(mjcf.geom_members);
+    render_geoms_ = std::move(mjcf.geoms);
+    render_groups_ = std::move(mjcf.groups);
     stats_.render_model_seconds = SecondsSince(t0);
     stats_.render_geoms = render_model_->ngeom;
     stats_.render_triangles = mjcf.triangles;
@@ -41,25 +39,25 @@ World::World(scenes::Forest forest, const WorldConfig& config)
   stats_.physics_model_seconds = SecondsSince(t0);
 }
 
+const RenderGeom* World::RenderGeomInfo(int geom) const {
+  return geom >= 0 && geom < static_cast<int>(render_geoms_.size()) ? &render_geoms_[geom] : nullptr;
+}
+
 int World::MaterialOfRenderGeom(int geom) const {
-  if (geom < 0 || geom >= static_cast<int>(geom_material_.size())) return -1;
-  return geom_material_[geom];
+  const RenderGeom* g = RenderGeomInfo(geom);
+  return g && g->material != kMixedMaterial ? g->material : -1;
 }
 
 std::int64_t World::ObjectAtRenderGeom(int geom, const Eigen::Vector3d& p) const {
-  if (geom < 0 || geom >= static_cast<int>(geom_object_.size())) return -1;
-  if (geom_object_[geom] != kTileObject) return geom_object_[geom];
-  return NearestMember(geom_members_[geom], p);
-}
-
-Lod World::LodOfRenderGeom(int geom) const {
-  if (geom < 0 || geom >= static_cast<int>(geom_lod_.size())) return Lod::kNone;
-  return geom_lod_[geom];
+  const RenderGeom* g = RenderGeomInfo(geom);
+  if (!g) return -1;
+  if (g->object != kTileObject) return g->object;
+  return g->members.empty() ? -1 : NearestMember(g->members, p);
 }
 
 std::int64_t World::ObjectOfRenderGeom(int geom) const {
-  if (geom < 0 || geom >= static_cast<int>(geom_object_.size())) return -1;
-  return geom_object_[geom];
+  const RenderGeom* g = RenderGeomInfo(geom);
+  return g ? static_cast<std::int64_t>(g->object) : -1;
 }
 
 }  // namespace sylva::sim

@@ -46,15 +46,19 @@ class World {
 
   double GroundHeight(double x, double y) const { return forest_.terrain.Height(x, y); }
   // Instance id of a render-model geom (0 = terrain, -1 = not part of the forest, kTileObject =
-  // a tile of several small objects).
+  // a geom of several objects).
   std::int64_t ObjectOfRenderGeom(int geom) const;
   // Instance id of the surface point `p` (world frame) seen on a render-model geom: the geom's
   // object, or for a tile the object nearest p (-1 = not part of the forest).
   std::int64_t ObjectAtRenderGeom(int geom, const Eigen::Vector3d& p) const;
-  // Material index of a render-model geom (-1 = not part of the forest).
+  // Material index of a render-model geom (-1 = not part of the forest, or several materials).
   int MaterialOfRenderGeom(int geom) const;
-  // Level of detail of a render-model geom (kNone: drawn at every distance).
-  Lod LodOfRenderGeom(int geom) const;
+  // What a render-model geom is (null: not part of the forest).
+  const RenderGeom* RenderGeomInfo(int geom) const;
+  // Level of detail of a render-model geom (0: finest; -1: drawn at every distance).
+  int LodOfRenderGeom(int geom) const { const RenderGeom* g = RenderGeomInfo(geom); return g ? g->lod : -1; }
+  // The level-of-detail groups of the render model (RenderGeom::group indexes them).
+  const std::vector<LodGroup>& render_groups() const { return render_groups_; }
 
  private:
   scenes::Forest forest_;
@@ -62,10 +66,8 @@ class World {
   std::unique_ptr<RayCaster> rays_;
   MjModelPtr render_model_;
   MjModelPtr physics_model_;
-  std::vector<std::uint32_t> geom_object_;  // render geom id -> instance id
-  std::vector<std::uint16_t> geom_material_;  // render geom id -> material index
-  std::vector<Lod> geom_lod_;                 // render geom id -> level of detail
-  std::vector<std::vector<TileMember>> geom_members_;  // render geom id -> a tile's parts
+  std::vector<RenderGeom> render_geoms_;    // render geom id -> what it is
+  std::vector<LodGroup> render_groups_;
   WorldBuildStats stats_;
 };
 

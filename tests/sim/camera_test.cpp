@@ -5,6 +5,7 @@
 #include <array>
 #include <utility>
 
+#include "scenes/mjcf.hpp"
 #include "test_forests.hpp"
 
 namespace sylva::sim {
@@ -80,13 +81,39 @@ TEST(CameraNir, FoliageIsBrightInNirAndDarkInRed) {
   const World w(f, WorldConfig{});
   CameraRenderer r(w);
   const CameraFrame frame = r.Render(LookingEast(), CameraConfig{});
-  const std::vector<std::uint8_t> rgn = r.MultispectralRgn(frame);
+  const std::vector<std::uint8_t> rgn = r.Render(LookingEast(), CameraConfig{}, false, nullptr, 0, Bands::kRgn).rgb;
   // Image left is world +y: the foliage disc; image right: the ash disc.
-  const std::size_t leaf_px = 240 * 640 + 200, ash_px = 240 * 640 + 440;
+  const std::size_t leaf_px = 240 * 640 + 200, ash_px = 240 * 640 + 440, sky_px = 320;
   ASSERT_EQ(frame.instance[leaf_px], crown);
   EXPECT_GT(rgn[3 * leaf_px + 2], 3 * rgn[3 * leaf_px]);   // NIR 0.50 against red 0.06
   EXPECT_GT(rgn[3 * leaf_px + 2], 3 * rgn[3 * ash_px + 2]);  // ash is dark in NIR (0.06)
-  EXPECT_EQ(rgn[3 * leaf_px + 1], frame.rgb[3 * leaf_px + 1]);  // G as rendered
+  EXPECT_EQ(rgn[3 * leaf_px + 1], frame.rgb[3 * leaf_px + 1]);  // R and G as rendered
+  EXPECT_EQ(rgn[3 * ash_px], frame.rgb[3 * ash_px]);
+  // The sky: R and G as in the visible, NIR their mean.
+  ASSERT_EQ(frame.instance[sky_px], kSkyId);
+  EXPECT_EQ(rgn[3 * sky_px], frame.rgb[3 * sky_px]);
+  EXPECT_EQ(rgn[3 * sky_px + 2], (rgn[3 * sky_px] + rgn[3 * sky_px + 1] + 1) / 2);
+}
+
+TEST(CameraSky, SkyIsAGradientFromTheHorizonToTheZenith) {
+  const World w(testing::FlatForest(100), WorldConfig{});
+  CameraRenderer r(w);
+  const auto colour = [](double t, int ch) {
+    return std::lround(255 * (scenes::kSkyHorizonRgb[ch] + t * (scenes::kSkyZenithRgb[ch] - scenes::kSkyHorizonRgb[ch])));
+  };
+  // Level, looking east from 2 m: the image centre row is the horizon (the flat forest is 100 m
+  // wide and its far side beyond the far plane), the top row is 32 deg up.
+  const CameraFrame level = r.Render(LookingEast(), CameraConfig{});
+  const msgs::CameraIntrinsics k = Intrinsics(CameraConfig{});
+  const double up = std::atan((k.cy - 0.5) / k.fy);
+  for (int ch = 0; ch < 3; ++ch) EXPECT_NEAR(level.rgb[3 * 320 + ch], colour(std::sin(up), ch), 1) << ch;
+  // Straight up: the zenith's colour in the middle of the image.
+  Eigen::Isometry3d T = LookingEast();
+  T.linear() = Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix() * T.linear();
+  const CameraFrame zenith = r.Render(T, CameraConfig{});
+  const std::size_t centre = 240 * 640 + 320;
+  EXPECT_EQ(zenith.instance[centre], kSkyId);
+  for (int ch = 0; ch < 3; ++ch) EXPECT_NEAR(zenith.rgb[3 * centre + ch], colour(1.0, ch), 1) << ch;
 }
 
 TEST(CameraImaging, NoiseAndExposureFollowTheModel) {
@@ -155,7 +182,7 @@ TEST(CameraAgents, WalkersAreDrawnInsideTheirWindowWithTheirOwnInstances) {
   EXPECT_EQ(seen.instance[centre], kAgentIdBase);
   EXPECT_EQ(seen.geom[centre], kAgentGeom);
   EXPECT_NEAR(seen.depth_m[centre], 5 - agents[0].radius(), 0.02);
-  const std::vector<std::uint8_t> rgn = renderer.MultispectralRgn(seen);
+  const std::vector<std::uint8_t> rgn = renderer.Render(T, CameraConfig{}, false, &agents, inside, Bands::kRgn).rgb;
   EXPECT_GT(rgn[3 * centre + 2], 20);  // the agent has an NIR of its own
   const CameraFrame gone = renderer.Render(T, CameraConfig{}, true, &agents, after);
   EXPECT_EQ(gone.instance[centre], kSkyId);  // nothing behind it but the sky at eye height
