@@ -119,20 +119,25 @@ LidarFrame LidarSimulator::Scan(const Trajectory& truth, int index, const std::v
     cos_el[c] = std::cos(beams[c].elevation_deg * kDeg), sin_el[c] = std::sin(beams[c].elevation_deg * kDeg);
     cos_off[c] = std::cos(off), sin_off[c] = std::sin(off);
   }
-  BodyState next = Interpolate(truth, origin_ns + msgs::SecondsToNs(k0 * kSequenceS));
+  // The sensor's pose (rotation, origin) at a sequence's start.
+  const auto sensor_pose = [&](long k) {
+    const BodyState b = Interpolate(truth, origin_ns + msgs::SecondsToNs(k * kSequenceS));
+    const Eigen::Matrix3d R = b.q_world_body.toRotationMatrix();
+    return std::make_pair(Eigen::Matrix3d(R * config_.T_body_lidar.linear()), Eigen::Vector3d(b.p_world_body + R * config_.T_body_lidar.translation()));
+  };
+  auto next = sensor_pose(k0);
   for (long k = k0; k < k1; ++k) {
     // Poses at this sequence's start and the next; each firing pair in between is interpolated
-    // (positions linearly, orientations by normalised lerp: exact to ~1e-9 rad over 55 us).
-    const BodyState a = next;
-    next = Interpolate(truth, origin_ns + msgs::SecondsToNs((k + 1) * kSequenceS));
+    // linearly (the sensor turns by ~1e-5 rad in a 55 us sequence: the rotation's lerp is off
+    // orthonormal by ~1e-10).
+    const auto a = next;
+    next = sensor_pose(k + 1);
     const double head = 2 * M_PI * std::fmod(config_.rotation_hz * k * kSequenceS, 1.0);
     const double ch = std::cos(head), sh = std::sin(head);
     for (int pair = 0; pair < kVlp32cLasers / 2; ++pair) {
       const double w = pair * kPairS / kSequenceS;
-      const Eigen::Quaterniond q = Eigen::Quaterniond(a.q_world_body.coeffs() * (1 - w) + next.q_world_body.coeffs() * w).normalized();
-      const Eigen::Vector3d p = a.p_world_body + w * (next.p_world_body - a.p_world_body);
-      const Eigen::Matrix3d R_world_lidar = q.toRotationMatrix() * config_.T_body_lidar.linear();
-      const Eigen::Vector3d o = p + q * config_.T_body_lidar.translation();
+      const Eigen::Matrix3d R_world_lidar = a.first + w * (next.first - a.first);
+      const Eigen::Vector3d o = a.second + w * (next.second - a.second);
       const double t = k * kSequenceS + pair * kPairS;
       for (int laser = 2 * pair; laser < 2 * pair + 2; ++laser) {
         const double ca = ch * cos_off[laser] - sh * sin_off[laser], sa = sh * cos_off[laser] + ch * sin_off[laser];
