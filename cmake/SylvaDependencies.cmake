@@ -13,6 +13,7 @@ find_package(SQLite3 REQUIRED)    # sweep results (SQLite::SQLite3)
 find_package(OpenGL REQUIRED COMPONENTS EGL OpenGL)  # headless rendering: EGL + Mesa
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+find_package(PNG REQUIRED)       # dataset images (PNG::PNG), written at zlib's fastest level
 # GeographicLib (Debian ships a find module, not a config): WGS84 <-> ECEF <-> local ENU.
 find_library(GEOGRAPHICLIB_LIBRARY NAMES GeographicLib REQUIRED)
 find_path(GEOGRAPHICLIB_INCLUDE_DIR GeographicLib/LocalCartesian.hpp REQUIRED)

@@ -1,7 +1,7 @@
 #include "eval/export.hpp"
 
-#include <cairo.h>
 #include <fmt/format.h>
+#include <png.h>
 
 #include <atomic>
 #include <chrono>
@@ -119,21 +119,30 @@ std::string CalibYaml(const Scenario& s) {
 }
 
 // 8-bit RGB (top row first) as PNG, through cairo's xRGB surfaces.
+// An 8-bit RGB PNG at zlib's fastest setting (Huffman coding of the Sub filter's differences): a
+// camera image with sensor noise hardly compresses anyway, and libpng's default (adaptive filters,
+// level 6) costs more than rendering it.
 void WritePng(const fs::path& path, int w, int h, const std::vector<std::uint8_t>& rgb) {
-  cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_RGB24, w, h);
-  unsigned char* data = cairo_image_surface_get_data(surface);
-  const int stride = cairo_image_surface_get_stride(surface);
-  for (int y = 0; y < h; ++y) {
-    auto* row = reinterpret_cast<std::uint32_t*>(data + static_cast<std::size_t>(y) * stride);
-    for (int x = 0; x < w; ++x) {
-      const std::uint8_t* p = &rgb[3 * (static_cast<std::size_t>(y) * w + x)];
-      row[x] = (static_cast<std::uint32_t>(p[0]) << 16) | (static_cast<std::uint32_t>(p[1]) << 8) | p[2];
-    }
+  std::FILE* file = std::fopen(path.c_str(), "wb");
+  if (!file) throw std::runtime_error("cannot write " + path.string());
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png ? png_create_info_struct(png) : nullptr;
+  bool ok = png && info;
+  if (ok && setjmp(png_jmpbuf(png))) ok = false;  // libpng reports errors by longjmp
+  if (ok) {
+    png_init_io(png, file);
+    png_set_IHDR(png, info, static_cast<png_uint_32>(w), static_cast<png_uint_32>(h), 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
+                 PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_set_compression_level(png, 1);
+    png_set_compression_strategy(png, 2);  // Z_HUFFMAN_ONLY: no string matching (noise has none to find)
+    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
+    png_write_info(png, info);
+    for (int y = 0; y < h; ++y) png_write_row(png, &rgb[3 * static_cast<std::size_t>(y) * w]);
+    png_write_end(png, nullptr);
   }
-  cairo_surface_mark_dirty(surface);
-  const cairo_status_t status = cairo_surface_write_to_png(surface, path.c_str());
-  cairo_surface_destroy(surface);
-  if (status != CAIRO_STATUS_SUCCESS) throw std::runtime_error("cannot write " + path.string());
+  png_destroy_write_struct(png ? &png : nullptr, info ? &info : nullptr);
+  const bool closed = std::fclose(file) == 0;
+  if (!ok || !closed) throw std::runtime_error("cannot write " + path.string());
 }
 
 template <class T>
@@ -149,9 +158,10 @@ Eigen::Isometry3d Pose(const sim::BodyState& s) {
 }
 
 // Stereo (image_2 left, image_3 right, with Truth depth and instances of the left camera) and
-// multispectral (nir: R, G, NIR) images, stamped by the Jetson's clock. Frames are rendered in
-// chunks by `threads` renderers (one EGL context each) and written in order; every frame's noise
-// has its own seed, so the files do not depend on the thread count.
+// multispectral (nir: R, G, NIR) images, stamped by the Jetson's clock. Frames are rendered and
+// written by `threads` renderers (one EGL context each), each taking the next job; every frame's
+// noise has its own seed and its file name comes from the job list, so the files do not depend on
+// the thread count.
 long ExportCameras(const Scenario& s, const sim::World& world, const sim::Trajectory& truth, const fs::path& dir,
                    sim::DeviceClock* jetson, std::FILE* log_out, int threads) {
   const CamerasConfig& c = s.sensors.cameras;
@@ -165,6 +175,7 @@ long ExportCameras(const Scenario& s, const sim::World& world, const sim::Trajec
     Kind kind;
     int index;  // frame index of its camera (seeds its noise)
     msgs::TimeNs t;
+    int file = 0;  // file number in its folder (consecutive: dropouts leave no gap)
   };
   std::vector<Job> jobs;
   const int n_stereo = static_cast<int>(std::floor(duration * c.stereo_rate_hz + 1e-9)) + 1;
@@ -185,7 +196,6 @@ long ExportCameras(const Scenario& s, const sim::World& world, const sim::Trajec
   const std::vector<sim::AgentSet> stereo_agents = sim::MakeAgents(s.perturb, world.forest(), s.seed, "stereo");
   const std::vector<sim::AgentSet> ms_agents = sim::MakeAgents(s.perturb, world.forest(), s.seed, "multispectral");
   std::vector<std::unique_ptr<sim::CameraRenderer>> renderers(threads);
-  std::vector<sim::CameraFrame> frames(4 * threads);
   auto render = [&](const Job& job, sim::CameraRenderer* renderer) {
     const bool stereo = job.kind != Kind::kMultispectral;
     const std::string camera = stereo ? "stereo" : "multispectral";
@@ -205,55 +215,61 @@ long ExportCameras(const Scenario& s, const sim::World& world, const sim::Trajec
     return f;
   };
 
-  long written = 0;
-  int written_stereo = 0, written_ms = 0;
+  // File numbers and stamps in job order (the Jetson's clock is stamped in that order).
+  int stereo_files = 0, ms_files = 0;
   std::string times_cam, times_nir;
-  Progress bar("cameras", log_out);
-  for (std::size_t first = 0; first < jobs.size(); first += frames.size()) {
-    const std::size_t n = std::min(frames.size(), jobs.size() - first);
-    std::atomic<std::size_t> next{0};
-    std::string error;
-    std::mutex error_mutex;
-    auto work = [&](int thread) {
-      try {
-        if (!renderers[thread]) renderers[thread] = std::make_unique<sim::CameraRenderer>(world, thread, threads);
-        for (std::size_t k; (k = next++) < n;) frames[k] = render(jobs[first + k], renderers[thread].get());
-        renderers[thread]->Release();
-      } catch (const std::exception& e) {
-        if (renderers[thread]) renderers[thread]->Release();
-        const std::lock_guard<std::mutex> lock(error_mutex);
-        error = e.what();
-        next = n;
-      }
-    };
-    std::vector<std::thread> pool;
-    for (int t = 1; t < threads; ++t) pool.emplace_back(work, t);
-    work(0);
-    for (auto& t : pool) t.join();
-    if (!error.empty()) throw std::runtime_error(error);
-    for (std::size_t k = 0; k < n; ++k) {
-      const Job& job = jobs[first + k];
-      const sim::CameraFrame& f = frames[k];
-      if (job.kind == Kind::kLeft) {
-        const std::string stem = fmt::format("{:06d}", written_stereo);
-        WritePng(dir / "image_2" / (stem + ".png"), f.width, f.height, f.rgb);
-        Write(dir / "image_2_depth" / (stem + ".bin"), Raw(f.depth_m));
-        Write(dir / "image_2_instances" / (stem + ".bin"), Raw(f.instance));
-      } else if (job.kind == Kind::kRight) {
-        WritePng(dir / "image_3" / fmt::format("{:06d}.png", written_stereo++), f.width, f.height, f.rgb);
+  for (Job& job : jobs) {
+    if (job.kind == Kind::kMultispectral) {
+      job.file = ms_files++;
+      times_nir += fmt::format("{:.9f}\n", msgs::NsToSeconds(jetson->Stamp(job.t)));
+    } else {
+      job.file = stereo_files;
+      if (job.kind == Kind::kRight) {
+        ++stereo_files;
         times_cam += fmt::format("{:.9f}\n", msgs::NsToSeconds(jetson->Stamp(job.t)));
-      } else {
-        WritePng(dir / "nir" / fmt::format("{:06d}.png", written_ms++), f.width, f.height, f.rgb);
-        times_nir += fmt::format("{:.9f}\n", msgs::NsToSeconds(jetson->Stamp(job.t)));
       }
-      ++written;
     }
-    bar.Update(static_cast<double>(first + n) / jobs.size(), fmt::format("image {}/{}", first + n, jobs.size()));
   }
+  // Each renderer renders a job and writes its files (PNG encoding runs in parallel too).
+  auto write = [&](const Job& job, const sim::CameraFrame& f) {
+    const std::string stem = fmt::format("{:06d}", job.file);
+    if (job.kind == Kind::kLeft) {
+      WritePng(dir / "image_2" / (stem + ".png"), f.width, f.height, f.rgb);
+      Write(dir / "image_2_depth" / (stem + ".bin"), Raw(f.depth_m));
+      Write(dir / "image_2_instances" / (stem + ".bin"), Raw(f.instance));
+    } else {
+      WritePng(dir / (job.kind == Kind::kRight ? "image_3" : "nir") / (stem + ".png"), f.width, f.height, f.rgb);
+    }
+  };
+  Progress bar("cameras", log_out);
+  std::atomic<std::size_t> next{0}, done{0};
+  std::string error;
+  std::mutex error_mutex;
+  auto work = [&](int thread) {
+    try {
+      if (!renderers[thread]) renderers[thread] = std::make_unique<sim::CameraRenderer>(world, thread, threads);
+      for (std::size_t k; (k = next++) < jobs.size();) {
+        write(jobs[k], render(jobs[k], renderers[thread].get()));
+        const std::size_t n = ++done;
+        if (thread == 0) bar.Update(static_cast<double>(n) / jobs.size(), fmt::format("image {}/{}", n, jobs.size()));
+      }
+      renderers[thread]->Release();
+    } catch (const std::exception& e) {
+      if (renderers[thread]) renderers[thread]->Release();
+      const std::lock_guard<std::mutex> lock(error_mutex);
+      if (error.empty()) error = e.what();
+      next = jobs.size();
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work, t);
+  work(0);
+  for (auto& t : pool) t.join();
+  if (!error.empty()) throw std::runtime_error(error);
   bar.Done();
   Write(dir / "times_cam.txt", times_cam);
   Write(dir / "times_nir.txt", times_nir);
-  return written;
+  return static_cast<long>(jobs.size());
 }
 
 }  // namespace
