@@ -31,7 +31,7 @@ struct CameraRenderer::Gl {
   std::vector<mjvGeom> sorted;
   Remap remap;
   std::vector<unsigned char> rgb, seg;
-  std::vector<float> depth;
+  std::vector<float> depth, sample_depth;  // of the Truth sub-exposure; of any other
   std::vector<std::uint32_t> seg_agent;  // scene segid - seg_geom.size() -> agent instance id
   std::vector<std::int8_t> group_level;  // per level-of-detail group: the level drawn (-1: undecided)
 };
@@ -370,8 +370,11 @@ CameraFrame CameraRenderer::Render(const PoseAt& pose_at, msgs::TimeNs t_ns, con
       }
       const mjrRect whole = {0, 0, c.width, c.height};
       if (segment == 0) {
-        mjr_readPixels(rgb.data(), depth.data(), whole, &gl_->context);
-        PaintSky(depth, sample_pose, k, bands, &rgb);
+        // Depth always (the sky goes where it is 1); Truth keeps the middle sub-exposure's.
+        std::vector<float>& d = with_truth ? depth : gl_->sample_depth;
+        d.resize(n);
+        mjr_readPixels(rgb.data(), d.data(), whole, &gl_->context);
+        PaintSky(d, sample_pose, k, bands, &rgb);
       } else {
         mjr_readPixels(seg.data(), nullptr, whole, &gl_->context);
       }

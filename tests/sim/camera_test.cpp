@@ -281,8 +281,11 @@ TEST_F(CameraTest, MotionBlurSmearsEdgesAlongTheMotion) {
   };
   EXPECT_LE(ramp(sharp), 3);
   EXPECT_GE(ramp(blurred), 8);
-  // Truth stays sharp: one sub-exposure's ids.
+  // Truth stays sharp: the middle sub-exposure's (the 5th of 8, at 1.25 ms), ids and depths.
   for (std::uint32_t id : blurred.instance) ASSERT_TRUE(id == wall_ || id == 0 || id == kSkyId || id == rock_left_ || id == rock_right_);
+  const CameraFrame middle = renderer_->Render(moving, msgs::SecondsToNs(0.02 * (4.5 / 8 - 0.5)), CameraConfig{});
+  EXPECT_EQ(blurred.instance, middle.instance);
+  EXPECT_EQ(blurred.depth_m, middle.depth_m);
 }
 
 TEST_F(CameraTest, CullsWhatIsOutOfViewOrFar) {
