@@ -190,6 +190,7 @@ RenderMjcf BuildRenderMjcf(const scenes::Forest& f, const std::string& extra_wor
   r.geoms.push_back(terrain);  // geom 0: the terrain heightfield
   std::string geoms;
   auto add_geom = [&](const std::string& name, const TriangleMesh& mesh, std::uint16_t material, bool canopy, RenderGeom g) {
+    if (mesh.num_triangles() == 0) return;  // wholly hidden (buried): nothing to draw, and MuJoCo wants faces
     r.triangles += mesh.num_triangles();
     AppendInlineMesh(name, mesh, &opt.extra_assets);
     // A Truth geom's colour is never seen (the Truth pass colours by segment id).

@@ -116,10 +116,16 @@ TEST(RenderModel, HiddenTrianglesAreLeftOut) {
     if (r.geoms[g].passes == kTruthPass) tris[r.geoms[g].object] += m->mesh_facenum[m->geom_dataid[g]];
   }
   const long sphere = static_cast<long>(alone.num_triangles());
-  ASSERT_EQ(tris.size(), 2u);
+  ASSERT_EQ(tris.size(), 2u);  // a wholly buried object would have none
   EXPECT_LT(tris.begin()->second, 2 * sphere * 85 / 100);  // the overlap lens is gone from both
   EXPECT_GT(tris.begin()->second, sphere);                 // the outer shells stay
   EXPECT_LT(tris.rbegin()->second, sphere * 60 / 100);     // the buried half is gone
+
+  // A wholly buried object gets no geom at all (MuJoCo refuses a mesh without faces).
+  testing::AddObject(&f, scenes::SemanticClass::kCanopy, "buried", scenes::EllipsoidPart({-8, -8, -3}, {1, 1, 1}, 0, leaf));
+  const RenderMjcf buried = BuildRenderMjcf(f, "", config);
+  for (const RenderGeom& g : buried.geoms) EXPECT_NE(g.object, f.objects.back().id);
+  EXPECT_EQ(LoadMjcfString(buried.xml, "render model", buried.files)->ngeom, static_cast<int>(buried.geoms.size()));
 }
 
 TEST(RenderModel, PartDistanceIsExactOnSpheresCapsulesAndCylinders) {
