@@ -216,8 +216,8 @@ void CameraRenderer::Prepare(const Eigen::Isometry3d& T_world_cam, msgs::TimeNs 
 
   // Cull: keep the geoms of this pass; of those the terrain, and geoms whose bounding sphere is
   // within the far distance and inside the view cone (half angle: the image diagonal's, plus the
-  // sphere's own angle). The level of detail is chosen per group, from the near side of the
-  // group's bounding sphere, so that both passes draw the same surfaces.
+  // sphere's own angle). The level of detail is chosen per group (tile), from the nearest point
+  // of the group's box, so that both passes draw the same surfaces.
   const Eigen::Vector3d eye = T_world_cam.translation(), axis = T_world_cam.linear().col(2);
   const double half_diag = std::atan(std::hypot(0.5 * c.width, 0.5 * c.height) / k.fx);
   const std::vector<TessellationConfig>& levels = world_.config().render.levels;
