@@ -19,6 +19,26 @@ std::string Hex(EGLint e) {
   return buf;
 }
 
+// A context on `d`, current on the calling thread; its GL_RENDERER string in *renderer.
+EGLContext CreateContext(EGLDisplay d, std::string* renderer) {
+  const EGLint attributes[] = {EGL_RED_SIZE, 8, EGL_GREEN_SIZE, 8, EGL_BLUE_SIZE, 8, EGL_ALPHA_SIZE, 8, EGL_DEPTH_SIZE, 24,
+                               EGL_STENCIL_SIZE, 8, EGL_COLOR_BUFFER_TYPE, EGL_RGB_BUFFER, EGL_SURFACE_TYPE, EGL_PBUFFER_BIT,
+                               EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
+  EGLConfig config;
+  EGLint n = 0;
+  if (!eglChooseConfig(d, attributes, &config, 1, &n) || n < 1) throw std::runtime_error("EGL: no RGBA8 + depth24 config");
+  if (!eglBindAPI(EGL_OPENGL_API)) throw std::runtime_error("EGL: cannot bind the OpenGL API");
+  EGLContext c = eglCreateContext(d, config, EGL_NO_CONTEXT, nullptr);
+  if (c == EGL_NO_CONTEXT) throw std::runtime_error("EGL: cannot create a context (" + Hex(eglGetError()) + ")");
+  if (!eglMakeCurrent(d, EGL_NO_SURFACE, EGL_NO_SURFACE, c)) {
+    eglDestroyContext(d, c);
+    throw std::runtime_error("EGL: cannot make the context current (" + Hex(eglGetError()) + ")");
+  }
+  const auto* r = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+  *renderer = r ? r : "unknown";
+  return c;
+}
+
 // The headless displays, opened on first use: Mesa's surfaceless platform, then each EGL device
 // (on Mesa, its software device; elsewhere the GPUs). Each is its own driver screen.
 class Displays {
@@ -49,6 +69,22 @@ class Displays {
     throw std::runtime_error("EGL: no surfaceless Mesa display and no EGL device (" + Hex(eglGetError()) + ")");
   }
 
+  // The GL renderer of an open display (a probe context, once per display; afterwards the
+  // calling thread has no current context).
+  std::string RendererOf(EGLDisplay d) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    for (Candidate& c : candidates_) {
+      if (c.display != d) continue;
+      if (c.renderer.empty()) {
+        EGLContext probe = CreateContext(d, &c.renderer);
+        eglMakeCurrent(d, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+        eglDestroyContext(d, probe);
+      }
+      return c.renderer;
+    }
+    return {};
+  }
+
  private:
   enum State { kUnopened, kOpen, kFailed };
   struct Candidate {
@@ -56,16 +92,17 @@ class Displays {
     void* native;
     State state = kUnopened;
     EGLDisplay display = EGL_NO_DISPLAY;
+    std::string renderer;  // GL_RENDERER, once probed
   };
   Displays() : user_threads_(std::getenv("LP_NUM_THREADS") != nullptr) {
     get_platform_display_ = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
     if (!get_platform_display_) throw std::runtime_error("EGL: eglGetPlatformDisplayEXT is missing");
-    candidates_.push_back({EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY});
+    candidates_.push_back({EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, kUnopened, EGL_NO_DISPLAY, {}});
     auto query_devices = reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
     EGLDeviceEXT devices[8];
     EGLint n = 0;
     if (query_devices && query_devices(8, devices, &n)) {
-      for (EGLint i = 0; i < n; ++i) candidates_.push_back({EGL_PLATFORM_DEVICE_EXT, devices[i]});
+      for (EGLint i = 0; i < n; ++i) candidates_.push_back({EGL_PLATFORM_DEVICE_EXT, devices[i], kUnopened, EGL_NO_DISPLAY, {}});
     }
   }
   PFNEGLGETPLATFORMDISPLAYEXTPROC get_platform_display_ = nullptr;
@@ -76,61 +113,15 @@ class Displays {
 
 }  // namespace
 
-namespace {
-
-// A context on `d`, current on the calling thread; its GL_RENDERER string in *renderer.
-EGLContext CreateContext(EGLDisplay d, std::string* renderer) {
-  const EGLint attributes[] = {EGL_RED_SIZE, 8, EGL_GREEN_SIZE, 8, EGL_BLUE_SIZE, 8, EGL_ALPHA_SIZE, 8, EGL_DEPTH_SIZE, 24,
-                               EGL_STENCIL_SIZE, 8, EGL_COLOR_BUFFER_TYPE, EGL_RGB_BUFFER, EGL_SURFACE_TYPE, EGL_PBUFFER_BIT,
-                               EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
-  EGLConfig config;
-  EGLint n = 0;
-  if (!eglChooseConfig(d, attributes, &config, 1, &n) || n < 1) throw std::runtime_error("EGL: no RGBA8 + depth24 config");
-  if (!eglBindAPI(EGL_OPENGL_API)) throw std::runtime_error("EGL: cannot bind the OpenGL API");
-  EGLContext c = eglCreateContext(d, config, EGL_NO_CONTEXT, nullptr);
-  if (c == EGL_NO_CONTEXT) throw std::runtime_error("EGL: cannot create a context (" + Hex(eglGetError()) + ")");
-  if (!eglMakeCurrent(d, EGL_NO_SURFACE, EGL_NO_SURFACE, c)) {
-    eglDestroyContext(d, c);
-    throw std::runtime_error("EGL: cannot make the context current (" + Hex(eglGetError()) + ")");
-  }
-  const auto* r = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
-  *renderer = r ? r : "unknown";
-  return c;
-}
-
-}  // namespace
-
 EglContext::EglContext(int slot, int raster_threads) {
-  // Slot 0's display sets the renderer every other slot must match: images must not depend on
-  // which renderer drew them (a GPU device beside Mesa's software one would draw other pixels).
-  EGLDisplay first = Displays::Get().Open(0, raster_threads);
-  EGLDisplay d = slot == 0 ? first : Displays::Get().Open(slot, raster_threads);
-  EGLContext c = CreateContext(d, &renderer_);
-  if (d != first) {
-    static std::mutex mutex;
-    static std::string reference;
-    std::string reference_renderer;
-    {
-      const std::lock_guard<std::mutex> lock(mutex);
-      if (reference.empty()) {
-        eglMakeCurrent(d, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
-        EGLContext probe = CreateContext(first, &reference);
-        eglMakeCurrent(first, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
-        eglDestroyContext(first, probe);
-        if (!eglMakeCurrent(d, EGL_NO_SURFACE, EGL_NO_SURFACE, c))
-          throw std::runtime_error("EGL: cannot make the context current (" + Hex(eglGetError()) + ")");
-      }
-      reference_renderer = reference;
-    }
-    if (renderer_ != reference_renderer) {
-      eglMakeCurrent(d, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
-      eglDestroyContext(d, c);
-      d = first;
-      c = CreateContext(d, &renderer_);
-    }
-  }
+  // Another slot's display only where its renderer is slot 0's: images must not depend on which
+  // renderer drew them (a GPU device beside Mesa's software one would draw other pixels).
+  Displays& displays = Displays::Get();
+  EGLDisplay first = displays.Open(0, raster_threads);
+  EGLDisplay d = slot == 0 ? first : displays.Open(slot, raster_threads);
+  if (d != first && displays.RendererOf(d) != displays.RendererOf(first)) d = first;
   display_ = d;
-  context_ = c;
+  context_ = CreateContext(d, &renderer_);
 }
 
 EglContext::~EglContext() {

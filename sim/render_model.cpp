@@ -114,14 +114,13 @@ void TessellateVisible(const std::vector<scenes::Part>& parts, std::size_t self,
       }
     }
   }
-  TriangleMesh kept;
-  kept.vertices = mesh.vertices;
+  const auto base = static_cast<std::uint32_t>(out->num_vertices());
+  out->vertices.insert(out->vertices.end(), mesh.vertices.begin(), mesh.vertices.end());
   for (std::size_t t = 0; t < mesh.num_triangles(); ++t) {
     const std::uint32_t* tri = &mesh.indices[3 * t];
     if (hidden[tri[0]] && hidden[tri[1]] && hidden[tri[2]]) continue;
-    kept.indices.insert(kept.indices.end(), tri, tri + 3);
+    for (int k = 0; k < 3; ++k) out->indices.push_back(base + tri[k]);
   }
-  AppendMesh(kept, out);
 }
 
 bool Tiled(const scenes::Object& o) { return o.cls == scenes::SemanticClass::kFuel || o.cls == scenes::SemanticClass::kRock; }

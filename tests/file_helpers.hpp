@@ -1,5 +1,8 @@
 #pragma once
-// Reading files back in tests.
+// Test folders, and reading files back in tests.
+
+#include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -8,6 +11,17 @@
 #include <vector>
 
 namespace sylva::testing {
+
+// A fresh, empty folder under the system's temporary folder, named by `prefix`, this process and
+// the running test (CTest runs tests two at a time, each in a process of its own).
+inline std::filesystem::path FreshTestFolder(const std::string& prefix) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    (prefix + "_" + std::to_string(getpid()) + "_" +
+                                     ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
 
 // The whole file, bytes as they are.
 inline std::string Slurp(const std::filesystem::path& p) {

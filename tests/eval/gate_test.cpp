@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "eval/config_error.hpp"
+#include "tests/file_helpers.hpp"
 
 namespace sylva::eval {
 namespace {
@@ -17,9 +18,7 @@ namespace fs = std::filesystem;
 struct GateFiles {
   fs::path dir;
   GateFiles() {
-    dir = fs::temp_directory_path() / ("sylva_gate_" + std::to_string(getpid()) + "_" +
-                                       ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir);
+    dir = testing::FreshTestFolder("sylva_gate");
     std::ofstream(dir / "sweep.yaml") << "name: g\nbase: " << SYLVA_SOURCE_DIR << "/scenes/scenarios/under_canopy_loop.yaml\n"
                                       << "axes:\n  - {key: perturb.noise.range_noise_pct, values: [0, 10], name: noise}\n"
                                       << "seeds: 2\nmetrics: [ate_rmse_m]\n";

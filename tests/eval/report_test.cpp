@@ -16,18 +16,13 @@
 #include "eval/results_db.hpp"
 #include "eval/run.hpp"
 #include "eval/scenario.hpp"
+#include "tests/file_helpers.hpp"
 
 namespace sylva::eval {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path TempDir(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("sylva_report_" + name + "_" + std::to_string(getpid()));
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
 
 // Chromium's DOM after load: the page's script puts the loaded and total image counts on <body>.
 std::pair<int, int> RenderedImages(const fs::path& html) {
@@ -45,7 +40,7 @@ std::pair<int, int> RenderedImages(const fs::path& html) {
 }
 
 TEST(Report, RunReportRendersWithItsImages) {
-  const fs::path dir = TempDir("run");
+  const fs::path dir = testing::FreshTestFolder("sylva_report_run");
   const Scenario s = DefaultScenario({"scene.size_m=[40,40]", "duration_s=3"});
   RunScenario(s, dir.string(), nullptr);
   ASSERT_EQ(WriteReport(ReportKind::kRun, dir.string()), "");
@@ -63,7 +58,7 @@ TEST(Report, RunReportRendersWithItsImages) {
 }
 
 TEST(Report, SweepReportRendersCurvesFromTheDatabase) {
-  const fs::path dir = TempDir("sweep");
+  const fs::path dir = testing::FreshTestFolder("sylva_report_sweep");
   {
     ResultsDb db((dir / "results.sqlite").string());
     db.SetMeta({{"name", "hand"}, {"file", "hand.yaml"}, {"base", "base.yaml"}});

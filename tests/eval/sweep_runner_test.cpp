@@ -19,6 +19,7 @@
 
 #include "eval/config_error.hpp"
 #include "eval/results_db.hpp"
+#include "tests/file_helpers.hpp"
 
 namespace sylva::eval {
 namespace {
@@ -28,10 +29,7 @@ namespace fs = std::filesystem;
 struct Folder {
   fs::path dir;
   Folder() {
-    dir = fs::temp_directory_path() / ("sylva_runner_" + std::to_string(getpid()) + "_" +
-                                       ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir);
-    fs::create_directories(dir);
+    dir = testing::FreshTestFolder("sylva_runner");
     // A 3 s flight over a small forest: a run takes a second or two.
     std::ofstream(dir / "tiny.yaml") << "name: tiny\nscene: {size_m: [40, 40]}\nduration_s: 3\n";
   }
