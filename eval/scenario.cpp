@@ -246,6 +246,10 @@ void VisitSystem(V& v, SystemConfig& c) {
     x("plane_threshold", f.features.plane_threshold);
     x("max_edges_per_subregion", f.features.max_edges_per_subregion);
     x("max_planes_per_subregion", f.features.max_planes_per_subregion);
+    x("all_plane_points", f.features.all_plane_points);
+    std::string anchor = f.matcher.anchor == lio::ResidualAnchor::kNearest ? "nearest" : "centroid";
+    x.Choice("residual_anchor", anchor, {"nearest", "centroid"});
+    f.matcher.anchor = anchor == "nearest" ? lio::ResidualAnchor::kNearest : lio::ResidualAnchor::kCentroid;
   });
   v.Section("back_end", [&](auto& x) {
     x("enabled", b.enabled);

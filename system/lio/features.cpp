@@ -59,7 +59,7 @@ ScanFeatures ExtractFeatures(const msgs::LidarScan& scan, const FeatureConfig& c
         ++out.parallel;
       }
     }
-    // Per subregion: sharpest first as edges, smoothest first as planes, neighbours suppressed.
+    // Per subregion: sharpest first as edges, then the planes.
     for (int s = 0; s < cfg.subregions; ++s) {
       const int lo = n * s / cfg.subregions, hi = n * (s + 1) / cfg.subregions;
       std::vector<int> order;
@@ -79,14 +79,20 @@ ScanFeatures ExtractFeatures(const msgs::LidarScan& scan, const FeatureConfig& c
         ++edges;
         suppress(i);
       }
-      int planes = 0;
-      for (auto it = order.rbegin(); it != order.rend(); ++it) {
-        const int i = *it;
-        if (planes >= cfg.max_planes_per_subregion || pts[i].c >= cfg.plane_threshold) break;
-        if (pts[i].excluded || used[i]) continue;
-        out.planes.push_back(pts[i].p);
-        ++planes;
-        suppress(i);
+      if (cfg.all_plane_points) {
+        for (int i = lo; i < hi; ++i) {  // edges are sharper than edge_threshold
+          if (!pts[i].excluded && pts[i].c <= cfg.edge_threshold) out.planes.push_back(pts[i].p);
+        }
+      } else {
+        int planes = 0;
+        for (auto it = order.rbegin(); it != order.rend(); ++it) {
+          const int i = *it;
+          if (planes >= cfg.max_planes_per_subregion || pts[i].c >= cfg.plane_threshold) break;
+          if (pts[i].excluded || used[i]) continue;
+          out.planes.push_back(pts[i].p);
+          ++planes;
+          suppress(i);
+        }
       }
     }
   }

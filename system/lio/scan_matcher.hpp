@@ -2,7 +2,7 @@
 // Scan-to-map registration (LIO-SAM's mapping step, thesis T-Eq. 4.25-4.27): the scan's edge
 // features matched to lines and its planar features to planes fitted to their five nearest map
 // features, and the pose found by Gauss-Newton on the sum of point-to-line and point-to-plane
-// distances. Degeneracy (a direction the geometry does not constrain, such as along a
+// distances, each measured from the nearest map feature (see MatcherConfig::anchor). Degeneracy (a direction the geometry does not constrain, such as along a
 // featureless clearing or a corridor of trunks) is detected from the eigenvalues of the
 // Gauss-Newton Hessian; the update is then kept out of the degenerate directions.
 
@@ -35,8 +35,21 @@ class PointMap {
 // voxel's first point: a deterministic voxel-grid filter.
 std::vector<Eigen::Vector3f> VoxelDownsample(const std::vector<Eigen::Vector3f>& points, double leaf_m);
 
+// Where a point's distance to its fitted line or plane is measured from.
+// - kNearest (default): the line or plane through the nearest of the five neighbours, with the
+//   fitted direction or normal: point-to-plane ICP's residual. On a curved surface the nearest
+//   neighbour lies on the surface, a tenth of the neighbourhood's width from the point, so the
+//   residual's curvature bias is small.
+// - kCentroid: through the five neighbours' centroid, as LOAM and LIO-SAM measure it. On a convex
+//   surface the centroid lies inside it by about the neighbourhood's sag, so every point seems
+//   to lie outside by as much. Seen from one side, as tree crowns are from above, those biases
+//   all push the same way: over the canopy a scan registered 1-4 cm low and pitched 0.02-0.06 deg,
+//   even re-registered from its own pose, and the odometry sank by about 1 cm per keyframe.
+enum class ResidualAnchor { kNearest, kCentroid };
+
 struct MatcherConfig {
   int max_iterations = 30;
+  ResidualAnchor anchor = ResidualAnchor::kNearest;
   double max_neighbour_m = 1.0;       // the 5 neighbours must be this close
   double plane_fit_m = 0.2;           // and within this of their fitted plane
   // Steps this small end the iterations (correspondences switching keep steps at the mm level).

@@ -96,6 +96,26 @@ TEST(Features, OcclusionBoundariesAndGrazingSurfacesGiveNoFeatures) {
   for (const auto& p : f.planes) EXPECT_FALSE(std::abs(p.y() + 2) < 1e-3 && p.norm() > 15) << p.transpose();
 }
 
+TEST(Features, AllPlanePointsKeepsEveryReliableSmoothPoint) {
+  const Scene s = MakeScan();
+  FeatureConfig all;
+  all.all_plane_points = true;
+  const ScanFeatures capped = ExtractFeatures(s.scan), f = ExtractFeatures(s.scan, all);
+  EXPECT_EQ(f.edges.size(), capped.edges.size());  // edges as before
+  // Far more planes than the cap allows (8 rings x 6 subregions x 40), yet every one on a
+  // surface, none at the corner, none beyond 15 m on the grazed wall.
+  EXPECT_GT(f.planes.size(), 8u * 6 * 40);
+  EXPECT_LT(f.planes.size(), s.scan.points.size() - f.edges.size());  // the unreliable are left out
+  for (const auto& p : f.planes) {
+    ASSERT_LT(DistanceToSurface(p), 1e-3) << p.transpose();
+    EXPECT_GT(std::hypot(p.x() - 10, p.y() - 8), 0.1);
+    EXPECT_FALSE(std::abs(p.y() + 2) < 1e-3 && p.norm() > 15) << p.transpose();
+  }
+  for (const auto& e : f.edges) {
+    for (const auto& p : f.planes) ASSERT_NE(e, p);
+  }
+}
+
 TEST(Features, GapsAndNonFinitePointsBreakTheNeighbourhood) {
   Scene s = MakeScan();
   // Remove 3 degrees of ring 4 on the wall x = 10 and spoil a point: nothing crosses the hole.

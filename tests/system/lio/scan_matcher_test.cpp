@@ -60,6 +60,54 @@ TEST_F(ScanMatcherTest, ConvergesOnAForestScanFromHalfAMetreAndFiveDegreesOff) {
   EXPECT_LT(r.rms_m, 0.2);  // all matched residuals, outliers included (3 cm range noise)
 }
 
+// Seen from above, tree crowns curve away on every side. Fitted to five map neighbours, their
+// planes and lines lie inside the crown by about the neighbourhood's sag; measured from there, a
+// scan registered from its own true pose sank by 2-4 cm (and the odometry by about 1 cm per
+// keyframe over the canopy). Measured from the nearest neighbour, it must not.
+double MeanHeightErrorOverTheCanopy(const sim::World& w, ResidualAnchor anchor) {
+  sim::LidarConfig lc;
+  lc.range_sigma_m = 0;  // geometry alone: the bias is not noise
+  lc.T_body_lidar.linear() = Eigen::AngleAxisd(30 * M_PI / 180, Eigen::Vector3d::UnitY()).toRotationMatrix();  // pitched down
+  const sim::LidarSimulator lidar(w, lc, 7);
+  const Eigen::Vector3d p(0, 0, w.GroundHeight(0, 0) + 28);
+  const sim::Trajectory hover = sim::testing::Hover(p, 1.0);
+  const Eigen::Isometry3d T = At(p) * lc.T_body_lidar;  // the sensor's true pose
+  FeatureConfig fc;
+  fc.all_plane_points = true;
+  const auto features = [&](int scan) {
+    ScanFeatures f = ExtractFeatures(lidar.Scan(hover, scan).scan, fc);
+    f.edges = VoxelDownsample(f.edges, 0.2);
+    f.planes = VoxelDownsample(f.planes, 0.4);
+    return f;
+  };
+  // The map as the odometry builds it: a keyframe's filtered features, placed and filtered again.
+  const ScanFeatures key = features(0);
+  PointMap edge_map(1.0), plane_map(1.0);
+  std::vector<Eigen::Vector3f> edges, planes;
+  for (const auto& q : key.edges) edges.push_back((T.cast<float>() * q));
+  for (const auto& q : key.planes) planes.push_back((T.cast<float>() * q));
+  for (const auto& q : VoxelDownsample(edges, 0.2)) edge_map.Add(q);
+  for (const auto& q : VoxelDownsample(planes, 0.4)) plane_map.Add(q);
+  MatcherConfig mc;
+  mc.anchor = anchor;
+  double sum = 0;
+  const int n = 6;
+  for (int k = 1; k <= n; ++k) {
+    const ScanFeatures f = features(k);
+    const MatchResult r = MatchScanToMap(f.edges, f.planes, edge_map, plane_map, T, mc);
+    EXPECT_GT(r.plane_matches, 300) << r.edge_matches;
+    sum += r.T_map_sensor.translation().z() - T.translation().z();
+  }
+  return sum / n;
+}
+
+TEST_F(ScanMatcherTest, ACanopySeenFromAboveRegistersAtItsOwnHeight) {
+  const double nearest = MeanHeightErrorOverTheCanopy(*world_, ResidualAnchor::kNearest);
+  const double centroid = MeanHeightErrorOverTheCanopy(*world_, ResidualAnchor::kCentroid);
+  EXPECT_LT(std::abs(nearest), 0.005) << nearest;   // -0.2 cm
+  EXPECT_LT(centroid, -0.01) << centroid;          // -1.6 cm: the bias the nearest anchor removes
+}
+
 TEST(ScanMatcher, AFlatClearingIsDegenerateAndTheUpdateStaysOutOfItsFreeDirections) {
   // Only the ground: nothing fixes x, y or yaw. The matcher must say so and leave them alone.
   PointMap edges(1.0), plane_map(1.0);
