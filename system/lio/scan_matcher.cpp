@@ -25,46 +25,64 @@ void PointMap::Add(const std::vector<Eigen::Vector3f>& points, const Eigen::Isom
   for (const auto& p : points) Add(Tf * p);
 }
 
+namespace {
+
+// The cells within `reach` of a cell on every axis, nearest first (own cell, faces, edges,
+// corners): visited in this order, cells farther than the k-th best so far are skipped.
+std::vector<Eigen::Vector3i> CellOffsets(int reach) {
+  std::vector<Eigen::Vector3i> out;
+  for (int ring = 0; ring <= 3 * reach; ++ring) {
+    for (int dx = -reach; dx <= reach; ++dx) {
+      for (int dy = -reach; dy <= reach; ++dy) {
+        for (int dz = -reach; dz <= reach; ++dz) {
+          if (std::abs(dx) + std::abs(dy) + std::abs(dz) == ring) out.emplace_back(dx, dy, dz);
+        }
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
 std::vector<Eigen::Vector3f> PointMap::Nearest(const Eigen::Vector3f& q, int k, double max_m) const {
+  Eigen::Vector3f found[kMaxNearest];
+  const int n = Nearest(q, k, max_m, found);
+  return std::vector<Eigen::Vector3f>(found, found + n);
+}
+
+int PointMap::Nearest(const Eigen::Vector3f& q, int k, double max_m, Eigen::Vector3f* out) const {
   // The best k kept sorted by insertion (k is small: 5 for line and plane fits). Cells are
   // visited nearest first (own cell, faces, edges, corners) and skipped when their box is
   // farther than the k-th best so far.
-  constexpr int kMax = 16;
-  k = std::min(k, kMax);
-  std::pair<float, const Eigen::Vector3f*> best[kMax];
+  k = std::max(0, std::min(k, kMaxNearest));
+  std::pair<float, const Eigen::Vector3f*> best[kMaxNearest];
   int n = 0;
   const Eigen::Vector3d qd = q.cast<double>() / cell_;
   const Eigen::Vector3i c = qd.array().floor().cast<int>();
   const Eigen::Vector3d f = qd - c.cast<double>();  // position inside the own cell, 0..1
   const int reach = static_cast<int>(std::ceil(max_m / cell_));
+  static const std::vector<Eigen::Vector3i> kReach1 = CellOffsets(1);  // the usual case
+  const std::vector<Eigen::Vector3i> other = reach == 1 ? std::vector<Eigen::Vector3i>() : CellOffsets(reach);
   float worst = static_cast<float>(max_m * max_m);
-  for (int ring = 0; ring <= 3 * reach; ++ring) {
-    for (int dx = -reach; dx <= reach; ++dx) {
-      for (int dy = -reach; dy <= reach; ++dy) {
-        for (int dz = -reach; dz <= reach; ++dz) {
-          if (std::abs(dx) + std::abs(dy) + std::abs(dz) != ring) continue;
-          // Squared distance from q to the cell's box.
-          const auto gap = [&](int d, double t) { return d == 0 ? 0.0 : d > 0 ? (d - 1 + 1 - t) : (-d - 1 + t); };
-          const double gx = gap(dx, f.x()), gy = gap(dy, f.y()), gz = gap(dz, f.z());
-          if ((gx * gx + gy * gy + gz * gz) * cell_ * cell_ > worst) continue;
-          const auto it = cells_.find(Key(c.x() + dx, c.y() + dy, c.z() + dz));
-          if (it == cells_.end()) continue;
-          for (const Eigen::Vector3f& p : it->second) {
-            const float d2 = (p - q).squaredNorm();
-            if (d2 > worst || (n == k && d2 >= best[n - 1].first)) continue;
-            int j = n < k ? n++ : k - 1;
-            while (j > 0 && best[j - 1].first > d2) best[j] = best[j - 1], --j;
-            best[j] = {d2, &p};
-            if (n == k) worst = best[k - 1].first;
-          }
-        }
-      }
+  // Squared distance from q to a neighbouring cell's box, in cells, per axis.
+  const auto gap = [](int d, double t) { return d == 0 ? 0.0 : d > 0 ? (d - 1 + 1 - t) : (-d - 1 + t); };
+  for (const Eigen::Vector3i& o : reach == 1 ? kReach1 : other) {
+    const double gx = gap(o.x(), f.x()), gy = gap(o.y(), f.y()), gz = gap(o.z(), f.z());
+    if ((gx * gx + gy * gy + gz * gz) * cell_ * cell_ > worst) continue;
+    const auto it = cells_.find(Key(c.x() + o.x(), c.y() + o.y(), c.z() + o.z()));
+    if (it == cells_.end()) continue;
+    for (const Eigen::Vector3f& p : it->second) {
+      const float d2 = (p - q).squaredNorm();
+      if (d2 > worst || (n == k && d2 >= best[n - 1].first)) continue;
+      int j = n < k ? n++ : k - 1;
+      while (j > 0 && best[j - 1].first > d2) best[j] = best[j - 1], --j;
+      best[j] = {d2, &p};
+      if (n == k) worst = best[k - 1].first;
     }
   }
-  std::vector<Eigen::Vector3f> out;
-  out.reserve(n);
-  for (int i = 0; i < n; ++i) out.push_back(*best[i].second);
-  return out;
+  for (int i = 0; i < n; ++i) out[i] = *best[i].second;
+  return n;
 }
 
 std::vector<Eigen::Vector3f> VoxelDownsample(const std::vector<Eigen::Vector3f>& points, double leaf_m) {
@@ -100,18 +118,18 @@ struct Neighbourhood {
   Eigen::Vector3d values;
 };
 
-Neighbourhood Fit(const std::vector<Eigen::Vector3f>& pts) {
+Neighbourhood Fit(const Eigen::Vector3f* pts, int count) {
   Neighbourhood n;
   n.mean.setZero();
-  for (const auto& p : pts) n.mean += p.cast<double>();
-  n.mean /= static_cast<double>(pts.size());
+  for (int i = 0; i < count; ++i) n.mean += pts[i].cast<double>();
+  n.mean /= static_cast<double>(count);
   Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
-  for (const auto& p : pts) {
-    const Eigen::Vector3d d = p.cast<double>() - n.mean;
+  for (int i = 0; i < count; ++i) {
+    const Eigen::Vector3d d = pts[i].cast<double>() - n.mean;
     C += d * d.transpose();
   }
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
-  es.computeDirect(C / static_cast<double>(pts.size()));  // closed form for 3 x 3
+  es.computeDirect(C / static_cast<double>(count));  // closed form for 3 x 3
   n.vectors = es.eigenvectors();
   n.values = es.eigenvalues();
   return n;
@@ -146,14 +164,14 @@ MatchResult MatchScanToMap(const std::vector<Eigen::Vector3f>& edges, const std:
       g += w * J.transpose() * residual;
       sum2 += residual * residual;
     };
-    const auto anchor = [&](const std::vector<Eigen::Vector3f>& nn, const Neighbourhood& f) -> Eigen::Vector3d {
+    Eigen::Vector3f nn[5];
+    const auto anchor = [&](const Eigen::Vector3f* nn, const Neighbourhood& f) -> Eigen::Vector3d {
       return cfg.anchor == ResidualAnchor::kNearest ? nn[0].cast<double>() : f.mean;  // nn: nearest first
     };
     for (const auto& e : edges) {
       const Eigen::Vector3d p = R * e.cast<double>() + t;
-      const auto nn = edge_map.Nearest(p.cast<float>(), 5, cfg.max_neighbour_m);
-      if (nn.size() < 5) continue;
-      const Neighbourhood f = Fit(nn);
+      if (edge_map.Nearest(p.cast<float>(), 5, cfg.max_neighbour_m, nn) < 5) continue;
+      const Neighbourhood f = Fit(nn, 5);
       if (!(f.values[2] > 3 * f.values[1])) continue;  // not a line
       const Eigen::Vector3d u = f.vectors.col(2);
       // T-Eq. 4.25: distance to the line; its gradient direction is the perpendicular foot.
@@ -165,9 +183,8 @@ MatchResult MatchScanToMap(const std::vector<Eigen::Vector3f>& edges, const std:
     }
     for (const auto& q : planes) {
       const Eigen::Vector3d p = R * q.cast<double>() + t;
-      const auto nn = plane_map.Nearest(p.cast<float>(), 5, cfg.max_neighbour_m);
-      if (nn.size() < 5) continue;
-      const Neighbourhood f = Fit(nn);
+      if (plane_map.Nearest(p.cast<float>(), 5, cfg.max_neighbour_m, nn) < 5) continue;
+      const Neighbourhood f = Fit(nn, 5);
       const Eigen::Vector3d n = f.vectors.col(0);
       bool flat = true;
       for (const auto& m : nn) flat = flat && std::abs(n.dot(m.cast<double>() - f.mean)) < cfg.plane_fit_m;

@@ -20,8 +20,11 @@ class PointMap {
   explicit PointMap(double cell_m = 1.0) : cell_(cell_m) {}
   void Add(const Eigen::Vector3f& p);
   void Add(const std::vector<Eigen::Vector3f>& points, const Eigen::Isometry3d& T);
-  // Up to k nearest points within max_m of q, nearest first.
+  static constexpr int kMaxNearest = 16;
+  // Up to k (at most kMaxNearest) nearest points within max_m of q, nearest first.
   std::vector<Eigen::Vector3f> Nearest(const Eigen::Vector3f& q, int k, double max_m) const;
+  // The same into out[0 .. returned count), without allocating.
+  int Nearest(const Eigen::Vector3f& q, int k, double max_m, Eigen::Vector3f* out) const;
   std::size_t size() const { return size_; }
 
  private:

@@ -2,8 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "../../sim/test_forests.hpp"
 #include "scenes/generator.hpp"
+#include "scenes/rng.hpp"
 #include "sim/lidar.hpp"
 #include "system/lio/features.hpp"
 #include "system/lio/so3.hpp"
@@ -106,6 +109,33 @@ TEST_F(ScanMatcherTest, ACanopySeenFromAboveRegistersAtItsOwnHeight) {
   const double centroid = MeanHeightErrorOverTheCanopy(*world_, ResidualAnchor::kCentroid);
   EXPECT_LT(std::abs(nearest), 0.005) << nearest;   // -0.2 cm
   EXPECT_LT(centroid, -0.01) << centroid;          // -1.6 cm: the bias the nearest anchor removes
+}
+
+TEST(PointMap, NearestAgreesWithABruteForceSearch) {
+  // Random points in a 6 m cube with 1 m cells; queries anywhere in it, k of 1, 5 and 16, radii
+  // that reach one or two cells.
+  scenes::Rng rng(3, "scan_matcher_test.nearest");
+  std::vector<Eigen::Vector3f> points;
+  PointMap map(1.0);
+  for (int i = 0; i < 2000; ++i) {
+    points.emplace_back(rng.Uniform(-3, 3), rng.Uniform(-3, 3), rng.Uniform(-3, 3));
+    map.Add(points.back());
+  }
+  for (int t = 0; t < 300; ++t) {
+    const Eigen::Vector3f q(rng.Uniform(-3.5, 3.5), rng.Uniform(-3.5, 3.5), rng.Uniform(-3.5, 3.5));
+    for (const int k : {1, 5, 16}) {
+      for (const double radius : {0.3, 1.0, 1.7}) {
+        std::vector<std::pair<float, Eigen::Vector3f>> all;
+        for (const auto& p : points) {
+          if ((p - q).norm() <= radius) all.emplace_back((p - q).squaredNorm(), p);
+        }
+        std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+        const std::vector<Eigen::Vector3f> got = map.Nearest(q, k, radius);
+        ASSERT_EQ(got.size(), std::min<std::size_t>(k, all.size())) << "k " << k << " radius " << radius;
+        for (std::size_t i = 0; i < got.size(); ++i) ASSERT_FLOAT_EQ((got[i] - q).squaredNorm(), all[i].first) << i;
+      }
+    }
+  }
 }
 
 TEST(ScanMatcher, AFlatClearingIsDegenerateAndTheUpdateStaysOutOfItsFreeDirections) {
