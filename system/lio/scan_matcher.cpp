@@ -164,9 +164,9 @@ MatchResult MatchScanToMap(const std::vector<Eigen::Vector3f>& edges, const std:
       g += w * J.transpose() * residual;
       sum2 += residual * residual;
     };
-    Eigen::Vector3f nn[5];
-    const auto anchor = [&](const Eigen::Vector3f* nn, const Neighbourhood& f) -> Eigen::Vector3d {
-      return cfg.anchor == ResidualAnchor::kNearest ? nn[0].cast<double>() : f.mean;  // nn: nearest first
+    Eigen::Vector3f nn[5];  // a feature's neighbours in the map, nearest first
+    const auto anchor = [&](const Neighbourhood& f) -> Eigen::Vector3d {
+      return cfg.anchor == ResidualAnchor::kNearest ? nn[0].cast<double>() : f.mean;
     };
     for (const auto& e : edges) {
       const Eigen::Vector3d p = R * e.cast<double>() + t;
@@ -175,7 +175,7 @@ MatchResult MatchScanToMap(const std::vector<Eigen::Vector3f>& edges, const std:
       if (!(f.values[2] > 3 * f.values[1])) continue;  // not a line
       const Eigen::Vector3d u = f.vectors.col(2);
       // T-Eq. 4.25: distance to the line; its gradient direction is the perpendicular foot.
-      const Eigen::Vector3d off = (Eigen::Matrix3d::Identity() - u * u.transpose()) * (p - anchor(nn, f));
+      const Eigen::Vector3d off = (Eigen::Matrix3d::Identity() - u * u.transpose()) * (p - anchor(f));
       const double d = off.norm();
       if (d < 1e-9) continue;
       add((off / d).transpose(), p, d);
@@ -190,7 +190,7 @@ MatchResult MatchScanToMap(const std::vector<Eigen::Vector3f>& edges, const std:
       for (const auto& m : nn) flat = flat && std::abs(n.dot(m.cast<double>() - f.mean)) < cfg.plane_fit_m;
       if (!flat) continue;
       // T-Eq. 4.26: signed distance to the plane.
-      add(n.transpose(), p, n.dot(p - anchor(nn, f)));
+      add(n.transpose(), p, n.dot(p - anchor(f)));
       ++n_plane;
     }
     r.edge_matches = n_edge;
