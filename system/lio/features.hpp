@@ -34,10 +34,11 @@ struct FeatureConfig {
   // false: the max_planes_per_subregion smoothest of each subregion. Picking the smoothest skews
   // which points are kept (on a curved crown, those whose noise flattens it) and leaves the
   // canopy a few hundred of them; over the canopy all of them halve the spread of the per-scan
-  // registration error and make degenerate scans rare, so the over-canopy scenario turns this
-  // on. Off by default: on open ground the many more ground-ring points (five neighbours along
-  // one ring's arc fit any plane through it) raise the Hessian past the degeneracy threshold and
-  // pin the horizontal position (a bare clearing: 2.9 m of error in 6 s against 0.6 m).
+  // registration error and make degenerate scans rare, so both issue scenarios (over and under
+  // the canopy) turn this on. Off by default: on open ground the many more ground-ring points
+  // (five neighbours along one ring's arc fit any plane through it) raise the Hessian past the
+  // degeneracy threshold and pin the horizontal position (a bare clearing: 2.9 m of error in
+  // 6 s against 0.6 m).
   bool all_plane_points = false;
 };
 
