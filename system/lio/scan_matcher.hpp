@@ -2,9 +2,10 @@
 // Scan-to-map registration (LIO-SAM's mapping step, thesis T-Eq. 4.25-4.27): the scan's edge
 // features matched to lines and its planar features to planes fitted to their five nearest map
 // features, and the pose found by Gauss-Newton on the sum of point-to-line and point-to-plane
-// distances, each measured from the nearest map feature (see MatcherConfig::anchor). Degeneracy (a direction the geometry does not constrain, such as along a
-// featureless clearing or a corridor of trunks) is detected from the eigenvalues of the
-// Gauss-Newton Hessian; the update is then kept out of the degenerate directions.
+// distances, each measured from the nearest map feature (see ResidualAnchor). Degeneracy (a
+// direction the geometry does not constrain, such as along a featureless clearing or a corridor
+// of trunks) is detected from the eigenvalues of the Gauss-Newton Hessian; the update is then
+// kept out of the degenerate directions.
 
 #include <Eigen/Geometry>
 #include <cmath>
