@@ -65,7 +65,7 @@ TEST_F(ScanMatcherTest, ConvergesOnAForestScanFromHalfAMetreAndFiveDegreesOff) {
 
 // Seen from above, tree crowns curve away on every side. Fitted to five map neighbours, their
 // planes and lines lie inside the crown by about the neighbourhood's sag; measured from there, a
-// scan registered from its own true pose sank by 2-4 cm (and the odometry by about 1 cm per
+// scan registered from its own true pose sank by 1-4 cm (and the odometry by about 1 cm per
 // keyframe over the canopy). Measured from the nearest neighbour, it must not.
 double MeanHeightErrorOverTheCanopy(const sim::World& w, ResidualAnchor anchor) {
   sim::LidarConfig lc;
@@ -86,9 +86,10 @@ double MeanHeightErrorOverTheCanopy(const sim::World& w, ResidualAnchor anchor) 
   // The map as the odometry builds it: a keyframe's filtered features, placed and filtered again.
   const ScanFeatures key = features(0);
   PointMap edge_map(1.0), plane_map(1.0);
+  const Eigen::Isometry3f Tf = T.cast<float>();
   std::vector<Eigen::Vector3f> edges, planes;
-  for (const auto& q : key.edges) edges.push_back((T.cast<float>() * q));
-  for (const auto& q : key.planes) planes.push_back((T.cast<float>() * q));
+  for (const auto& q : key.edges) edges.push_back(Tf * q);
+  for (const auto& q : key.planes) planes.push_back(Tf * q);
   for (const auto& q : VoxelDownsample(edges, 0.2)) edge_map.Add(q);
   for (const auto& q : VoxelDownsample(planes, 0.4)) plane_map.Add(q);
   MatcherConfig mc;
