@@ -265,7 +265,12 @@ void VisitSystem(V& v, SystemConfig& c) {
     x("residual_sigma_m", b.odometry.residual_sigma_m);
     VisitKernel(x, b.odometry.robust);
   });
-  v.Section("imu_factors", [&](auto& x) { x("enabled", b.imu.enabled); });
+  v.Section("imu_factors", [&](auto& x) {
+    x("enabled", b.imu.enabled);
+    x("min_sigma_rad", b.imu.min_sigma_rad);
+    x("min_sigma_v", b.imu.min_sigma_v);
+    x("min_sigma_m", b.imu.min_sigma_m);
+  });
   v.Section("gps", [&](auto& x) {
     x("enabled", b.gps.enabled);
     x("always", b.gps.always);
@@ -357,6 +362,9 @@ void ValidateSystem(const SystemConfig& c, const ConfigSource& src) {
   positive("odometry_factors.sigma_m", b.odometry.sigma_m);
   if (!(b.odometry.degenerate_scale >= 1)) src.Fail("system.odometry_factors.degenerate_scale", "must be at least 1");
   positive("odometry_factors.kernel_scale", b.odometry.robust.scale);
+  positive("imu_factors.min_sigma_rad", b.imu.min_sigma_rad);
+  positive("imu_factors.min_sigma_v", b.imu.min_sigma_v);
+  positive("imu_factors.min_sigma_m", b.imu.min_sigma_m);
   positive("gps.max_sigma_m", b.gps.max_sigma_m);
   positive("gps.min_sigma_m", b.gps.min_sigma_m);
   positive("gps.align_spread_m", b.gps.align_spread_m);

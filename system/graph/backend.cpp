@@ -413,7 +413,8 @@ KeyframeUpdate Backend::AddKeyframe(const KeyframeInput& in) {
     m.heading_variance += std::pow(m.cfg.odometry.sigma_rad * s, 2);
     m.position_variance += std::pow(m.cfg.odometry.sigma_m * s, 2) + m.heading_variance * T_i_j.translation().squaredNorm();
     if (m.cfg.imu.enabled && pre.samples() > 0 && pre.dt() > 1e-3) {
-      m.AddFactor(FactorKind::kImu, ImuFactor::Create(pre), nullptr,
+      m.AddFactor(FactorKind::kImu, ImuFactor::Create(pre, m.cfg.imu.min_sigma_rad, m.cfg.imu.min_sigma_v, m.cfg.imu.min_sigma_m),
+                  nullptr,
                   {{k - 1, 0}, {k - 1, 1}, {k - 1, 2}, {k - 1, 3}, {k - 1, 4}, {k, 0}, {k, 1}, {k, 2}, {k, 3}, {k, 4}});
       ++m.stats.imu_factors;
     } else {

@@ -16,15 +16,16 @@ lio::NavState State(const double* q, const double* p, const double* v) {
 
 }  // namespace
 
-ImuFactor::ImuFactor(const lio::ImuPreintegration& pre) : pre_(pre) {
+ImuFactor::ImuFactor(const lio::ImuPreintegration& pre, double min_sigma_rad, double min_sigma_v, double min_sigma_p)
+    : pre_(pre) {
   // Square-root information D^-1/2 V^T from Sigma = V D V^T. A floor on the eigenvalues (and on
   // the diagonal before) keeps short intervals, whose position variance shrinks as dt^3, from
   // weights that make the normal equations numerically singular.
   Eigen::Matrix<double, 9, 9> cov = 0.5 * (pre.covariance() + pre.covariance().transpose());
   for (int k = 0; k < 3; ++k) {
-    cov(k, k) += kMinSigmaRad * kMinSigmaRad;
-    cov(3 + k, 3 + k) += kMinSigmaV * kMinSigmaV;
-    cov(6 + k, 6 + k) += kMinSigmaP * kMinSigmaP;
+    cov(k, k) += min_sigma_rad * min_sigma_rad;
+    cov(3 + k, 3 + k) += min_sigma_v * min_sigma_v;
+    cov(6 + k, 6 + k) += min_sigma_p * min_sigma_p;
   }
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 9, 9>> es(cov);
   const Eigen::Matrix<double, 9, 1> d = es.eigenvalues().cwiseMax(1e-12);
@@ -45,8 +46,10 @@ bool ImuFactor::operator()(const double* qi, const double* pi, const double* vi,
   return out.allFinite();
 }
 
-ceres::CostFunction* ImuFactor::Create(const lio::ImuPreintegration& pre) {
-  return new ceres::NumericDiffCostFunction<ImuFactor, ceres::CENTRAL, 15, 4, 3, 3, 3, 3, 4, 3, 3, 3, 3>(new ImuFactor(pre));
+ceres::CostFunction* ImuFactor::Create(const lio::ImuPreintegration& pre, double min_sigma_rad, double min_sigma_v,
+                                       double min_sigma_p) {
+  return new ceres::NumericDiffCostFunction<ImuFactor, ceres::CENTRAL, 15, 4, 3, 3, 3, 3, 4, 3, 3, 3, 3>(
+      new ImuFactor(pre, min_sigma_rad, min_sigma_v, min_sigma_p));
 }
 
 BetweenFactor::BetweenFactor(const Eigen::Isometry3d& T_i_j, const Eigen::Matrix<double, 6, 1>& s)

@@ -19,15 +19,17 @@ namespace sylva::graph {
 // differences) through ImuPreintegration::Residual, so the residual has one definition.
 class ImuFactor {
  public:
-  explicit ImuFactor(const lio::ImuPreintegration& pre);
   // Floors added to the increments' standard deviations (rad, m/s, m): what the white-noise
   // model leaves out (scale factor, misalignment, vibration, a gravity slightly off) at keyframe
-  // intervals of about a second.
+  // intervals of about a second. The defaults are ImuFactorConfig's (backend.hpp).
   static constexpr double kMinSigmaRad = 5e-4, kMinSigmaV = 1e-2, kMinSigmaP = 1e-2;
+  explicit ImuFactor(const lio::ImuPreintegration& pre, double min_sigma_rad = kMinSigmaRad,
+                     double min_sigma_v = kMinSigmaV, double min_sigma_p = kMinSigmaP);
   bool operator()(const double* qi, const double* pi, const double* vi, const double* bgi, const double* bai,
                   const double* qj, const double* pj, const double* vj, const double* bgj, const double* baj,
                   double* residual) const;
-  static ceres::CostFunction* Create(const lio::ImuPreintegration& pre);
+  static ceres::CostFunction* Create(const lio::ImuPreintegration& pre, double min_sigma_rad = kMinSigmaRad,
+                                     double min_sigma_v = kMinSigmaV, double min_sigma_p = kMinSigmaP);
 
  private:
   lio::ImuPreintegration pre_;

@@ -42,6 +42,7 @@ TEST(Scenario, BadFilesGiveTheirExpectedErrors) {
       {"system:\n  loop_closure:\n    kernel: tukey\n", {}, "bad.yaml:3: system.loop_closure.kernel: expected one of none, huber, cauchy"},
       {"system:\n  back_end:\n    window_keyframes: 1\n", {}, "bad.yaml:3: system.back_end.window_keyframes: must be at least 2"},
       {"system:\n  gps:\n    min_sigma_m: -1\n", {}, "bad.yaml:3: system.gps.min_sigma_m: must be a positive number"},
+      {"system:\n  imu_factors:\n    min_sigma_rad: 0\n", {}, "bad.yaml:3: system.imu_factors.min_sigma_rad: must be a positive number"},
       {"system:\n  front_end:\n    max_edges_per_subregion: -1\n", {}, "bad.yaml:3: system.front_end.max_edges_per_subregion: must be in [0, 1000]"},
       {"", {"perturb.7.ratio=0.1"}, "--set perturb.7.ratio=0.1: 'perturb' has 0 items, no item 7"},
       {"flight:\n  plan: spiral\n", {}, "bad.yaml:2: flight.plan: expected one of lawnmower, loop, waypoints, got 'spiral'"},
@@ -118,6 +119,7 @@ TEST(Scenario, OverridesReachAnyKeyAndTheStandPresetFollowsTheStand) {
   EXPECT_FALSE(t.system.stack.back_end.loop.enabled);
   EXPECT_EQ(t.system.stack.back_end.gps.robust.kind, graph::Kernel::kCauchy);
   EXPECT_TRUE(t.system.stack.back_end.gps.enabled);
+  EXPECT_DOUBLE_EQ(DefaultScenario({"system.imu_factors.min_sigma_rad=0.002"}).system.stack.back_end.imu.min_sigma_rad, 0.002);
 }
 
 TEST(Scenario, TheResolvedYamlParsesBackToTheSameScenario) {

@@ -55,6 +55,25 @@ TEST(ImuFactor, NearZeroAtTheTrueStatesAndLargeWhenVelocityIsWrong) {
   EXPECT_GT(r.head<9>().norm(), 10.0);  // 0.5 m/s off is many sigmas
 }
 
+// The rotation floor is what a rotation error is weighed against: four times the floor, about
+// a quarter of the whitened residual, while the velocity's stays.
+TEST(ImuFactor, TheRotationFloorSetsTheRotationWeight) {
+  const Motion m;
+  const lio::ImuPreintegration pre = Integrate(m, 0, 0.5);
+  double qi[4], qj[4], z[3] = {0, 0, 0};
+  Pack(m.R(0), qi);
+  Pack(m.R(0.5) * lio::Exp(Eigen::Vector3d(0, 0, 5e-3)), qj);  // 5 mrad off in yaw
+  Eigen::Vector3d pi = m.p(0), pj = m.p(0.5), vi = m.v(0), vj = m.v(0.5);
+  const double* params[10] = {qi, pi.data(), vi.data(), z, z, qj, pj.data(), vj.data(), z, z};
+  Eigen::Matrix<double, 15, 1> tight, loose;
+  std::unique_ptr<ceres::CostFunction> a(ImuFactor::Create(pre, 5e-4));
+  std::unique_ptr<ceres::CostFunction> b(ImuFactor::Create(pre, 2e-3));
+  ASSERT_TRUE(a->Evaluate(params, tight.data(), nullptr));
+  ASSERT_TRUE(b->Evaluate(params, loose.data(), nullptr));
+  EXPECT_GT(tight.head<9>().norm(), 8.0);  // 5 mrad against a 0.5 mrad floor: about 10 sigmas
+  EXPECT_NEAR(loose.head<9>().norm() / tight.head<9>().norm(), 0.25, 0.03);
+}
+
 TEST(ImuFactor, JacobiansAreFinite) {
   const Motion m;
   std::unique_ptr<ceres::CostFunction> cost(ImuFactor::Create(Integrate(m, 0, 0.3)));
