@@ -3,7 +3,8 @@
 // payload's, pitched 30 deg)
 // and along the default under-canopy loop, on the default 1 ha forest; single and dual return.
 // Target (issue 3): one VLP-32C at 10 Hz at least 10x faster than real time on one thread, i.e.
-// 100 scans/s. Counters: scans_per_s, realtime_factor (scans/s / 10 Hz), rays_per_s.
+// 100 scans/s. Counters: scans_per_s, realtime_factor (scans/s / 10 Hz), rays_per_s; each
+// iteration simulates every scan of the plan's first 20 s.
 
 #include <benchmark/benchmark.h>
 
@@ -42,18 +43,21 @@ void BenchScan(benchmark::State& state, const std::string& plan, bool dual) {
   const sim::LidarSimulator lidar(w, c, 1);
   const int scans = lidar.ScanCount(truth);
   long rays = 0, points = 0;
-  int i = 0;
+  // One iteration is every scan of the stretch, so that runs of any length time the same scans
+  // (they differ: the flight starts with a climb).
   for (auto _ : state) {
-    const sim::LidarFrame f = lidar.Scan(truth, i++ % scans);
-    rays += f.stats.rays;
-    points += static_cast<long>(f.scan.points.size());
-    benchmark::DoNotOptimize(f.scan.points.data());
+    for (int i = 0; i < scans; ++i) {
+      const sim::LidarFrame f = lidar.Scan(truth, i);
+      rays += f.stats.rays;
+      points += static_cast<long>(f.scan.points.size());
+      benchmark::DoNotOptimize(f.scan.points.data());
+    }
   }
-  state.counters["scans_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
-  state.counters["realtime_factor"] =
-      benchmark::Counter(static_cast<double>(state.iterations()) / c.rotation_hz, benchmark::Counter::kIsRate);
+  const double total = static_cast<double>(state.iterations()) * scans;
+  state.counters["scans_per_s"] = benchmark::Counter(total, benchmark::Counter::kIsRate);
+  state.counters["realtime_factor"] = benchmark::Counter(total / c.rotation_hz, benchmark::Counter::kIsRate);
   state.counters["rays_per_s"] = benchmark::Counter(static_cast<double>(rays * (dual ? 5 : 1)), benchmark::Counter::kIsRate);
-  state.counters["points_per_scan"] = static_cast<double>(points) / static_cast<double>(state.iterations());
+  state.counters["points_per_scan"] = static_cast<double>(points) / total;
 }
 
 }  // namespace
