@@ -62,10 +62,10 @@ struct ImuFactorConfig {
   double prior_sigma_bg = 5e-3;             // turn-on bias priors (rad/s, m/s^2)
   double prior_sigma_ba = 0.1;
   // Floors on each factor's increment sigmas (rad, m/s, m; ImuFactor's). Over the canopy the
-  // LiDAR's rotation is the better one: a floor of 2 mrad there stops the gyro's turn (its scale
-  // factor and misalignment, whose error has one sign through a turn) from yawing the map
-  // against the track, which the over-canopy scenario sets (ATE 0.08-0.09 m against
-  // 0.09-0.24 m on seeds 1-3). Under the canopy the tighter default does better.
+  // LiDAR's rotation is the better one, and the over-canopy scenario sets a 2 mrad floor: it
+  // stops the gyro's turn (its scale factor and misalignment err with one sign through a turn)
+  // from yawing the map against the track (ATE 0.08-0.09 m against 0.09-0.24 m on seeds 1-3).
+  // Under the canopy the tighter default does better.
   double min_sigma_rad = 5e-4, min_sigma_v = 1e-2, min_sigma_m = 1e-2;
 };
 
