@@ -18,10 +18,6 @@ namespace {
 
 using Vector6d = Eigen::Matrix<double, 6, 1>;
 
-static_assert(ImuFactorConfig{}.min_sigma_rad == ImuFactor::kMinSigmaRad && ImuFactorConfig{}.min_sigma_v == ImuFactor::kMinSigmaV &&
-                  ImuFactorConfig{}.min_sigma_m == ImuFactor::kMinSigmaP,
-              "the IMU factor's floors have one default");
-
 double MsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }

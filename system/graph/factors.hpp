@@ -21,15 +21,13 @@ class ImuFactor {
  public:
   // Floors added to the increments' standard deviations (rad, m/s, m): what the white-noise
   // model leaves out (scale factor, misalignment, vibration, a gravity slightly off) at keyframe
-  // intervals of about a second. The defaults are ImuFactorConfig's (backend.hpp).
-  static constexpr double kMinSigmaRad = 5e-4, kMinSigmaV = 1e-2, kMinSigmaP = 1e-2;
-  explicit ImuFactor(const lio::ImuPreintegration& pre, double min_sigma_rad = kMinSigmaRad,
-                     double min_sigma_v = kMinSigmaV, double min_sigma_p = kMinSigmaP);
+  // intervals of about a second. Their defaults are ImuFactorConfig's (backend.hpp).
+  ImuFactor(const lio::ImuPreintegration& pre, double min_sigma_rad, double min_sigma_v, double min_sigma_p);
   bool operator()(const double* qi, const double* pi, const double* vi, const double* bgi, const double* bai,
                   const double* qj, const double* pj, const double* vj, const double* bgj, const double* baj,
                   double* residual) const;
-  static ceres::CostFunction* Create(const lio::ImuPreintegration& pre, double min_sigma_rad = kMinSigmaRad,
-                                     double min_sigma_v = kMinSigmaV, double min_sigma_p = kMinSigmaP);
+  static ceres::CostFunction* Create(const lio::ImuPreintegration& pre, double min_sigma_rad, double min_sigma_v,
+                                     double min_sigma_p);
 
  private:
   lio::ImuPreintegration pre_;

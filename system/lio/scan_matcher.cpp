@@ -65,8 +65,8 @@ int PointMap::Nearest(const Eigen::Vector3f& q, int k, double max_m, Eigen::Vect
   static const std::vector<Eigen::Vector3i> kReach1 = CellOffsets(1);  // the usual case
   const std::vector<Eigen::Vector3i> other = reach == 1 ? std::vector<Eigen::Vector3i>() : CellOffsets(reach);
   float worst = static_cast<float>(max_m * max_m);
-  // Squared distance from q to a neighbouring cell's box, in cells, per axis.
-  const auto gap = [](int d, double t) { return d == 0 ? 0.0 : d > 0 ? (d - 1 + 1 - t) : (-d - 1 + t); };
+  // Distance from q to a neighbouring cell's box along one axis, in cells.
+  const auto gap = [](int d, double t) { return d == 0 ? 0.0 : d > 0 ? d - t : -d - 1 + t; };
   for (const Eigen::Vector3i& o : reach == 1 ? kReach1 : other) {
     const double gx = gap(o.x(), f.x()), gy = gap(o.y(), f.y()), gz = gap(o.z(), f.z());
     if ((gx * gx + gy * gy + gz * gz) * cell_ * cell_ > worst) continue;

@@ -4,6 +4,7 @@
 
 #include <memory>
 
+#include "system/graph/backend.hpp"
 #include "system/lio/so3.hpp"
 
 namespace sylva::graph {
@@ -32,6 +33,12 @@ lio::ImuPreintegration Integrate(const Motion& m, double t0, double t1, double r
   return pre;
 }
 
+// The factor with the back end's default floors.
+ceres::CostFunction* DefaultImuFactor(const lio::ImuPreintegration& pre, double min_sigma_rad = ImuFactorConfig{}.min_sigma_rad) {
+  const ImuFactorConfig c;
+  return ImuFactor::Create(pre, min_sigma_rad, c.min_sigma_v, c.min_sigma_m);
+}
+
 void Pack(const Eigen::Matrix3d& R, double* q) {
   const Eigen::Quaterniond Q(R);
   q[0] = Q.x(), q[1] = Q.y(), q[2] = Q.z(), q[3] = Q.w();
@@ -40,7 +47,7 @@ void Pack(const Eigen::Matrix3d& R, double* q) {
 TEST(ImuFactor, NearZeroAtTheTrueStatesAndLargeWhenVelocityIsWrong) {
   const Motion m;
   const lio::ImuPreintegration pre = Integrate(m, 0, 0.5);
-  std::unique_ptr<ceres::CostFunction> cost(ImuFactor::Create(pre));
+  std::unique_ptr<ceres::CostFunction> cost(DefaultImuFactor(pre));
   double qi[4], qj[4], z[3] = {0, 0, 0};
   Pack(m.R(0), qi);
   Pack(m.R(0.5), qj);
@@ -66,8 +73,8 @@ TEST(ImuFactor, TheRotationFloorSetsTheRotationWeight) {
   Eigen::Vector3d pi = m.p(0), pj = m.p(0.5), vi = m.v(0), vj = m.v(0.5);
   const double* params[10] = {qi, pi.data(), vi.data(), z, z, qj, pj.data(), vj.data(), z, z};
   Eigen::Matrix<double, 15, 1> tight, loose;
-  std::unique_ptr<ceres::CostFunction> a(ImuFactor::Create(pre, 5e-4));
-  std::unique_ptr<ceres::CostFunction> b(ImuFactor::Create(pre, 2e-3));
+  std::unique_ptr<ceres::CostFunction> a(DefaultImuFactor(pre, 5e-4));
+  std::unique_ptr<ceres::CostFunction> b(DefaultImuFactor(pre, 2e-3));
   ASSERT_TRUE(a->Evaluate(params, tight.data(), nullptr));
   ASSERT_TRUE(b->Evaluate(params, loose.data(), nullptr));
   EXPECT_GT(tight.head<9>().norm(), 8.0);  // 5 mrad against a 0.5 mrad floor: about 10 sigmas
@@ -76,7 +83,7 @@ TEST(ImuFactor, TheRotationFloorSetsTheRotationWeight) {
 
 TEST(ImuFactor, JacobiansAreFinite) {
   const Motion m;
-  std::unique_ptr<ceres::CostFunction> cost(ImuFactor::Create(Integrate(m, 0, 0.3)));
+  std::unique_ptr<ceres::CostFunction> cost(DefaultImuFactor(Integrate(m, 0, 0.3)));
   double qi[4], qj[4], z[3] = {0, 0, 0};
   Pack(m.R(0), qi);
   Pack(m.R(0.3), qj);
