@@ -3,6 +3,7 @@
 #include "scenes/mjcf.hpp"
 #include "scenes/rng.hpp"
 
+#include <GL/gl.h>
 #include <mujoco/mujoco.h>
 
 #include <algorithm>
@@ -27,12 +28,16 @@ struct CameraRenderer::Gl {
   mjvScene scene;
   mjrContext context;
   mjvOption option;
-  std::vector<int> seg_geom;  // scene segid -> model geom id (-1: decor)
+  int tex_rgn = -1, tex_truth = -1;  // the render model's R-G-NIR and Truth textures
   std::vector<mjvGeom> sorted;
   Remap remap;
-  std::vector<unsigned char> rgb, seg;
+  std::vector<unsigned char> rgb, ids;
   std::vector<float> depth, sample_depth;  // of the Truth sub-exposure; of any other
-  std::vector<std::uint32_t> seg_agent;  // scene segid - seg_geom.size() -> agent instance id
+  struct DrawnAgent {
+    Eigen::Vector3d bottom, top;  // the capsule's axis
+    std::uint32_t id;
+  };
+  std::vector<DrawnAgent> agents;  // of the Truth pass
   std::vector<std::int8_t> group_level;  // per level-of-detail group: the level drawn (-1: undecided)
 };
 
@@ -161,6 +166,15 @@ void CameraRenderer::PrepareRemap(const CameraConfig& c, Remap* map) {
 
 namespace {
 
+// The Truth pass's flat colours for what has no surface texture: never a surface's id, which
+// keeps every channel under 255 (EncodeSurface).
+constexpr std::uint8_t kTerrainTruthRgb[3] = {255, 255, 255};
+constexpr std::uint8_t kAgentTruthRgb[3] = {255, 0, 0};
+
+bool IsColour(const unsigned char* px, const std::uint8_t (&rgb)[3]) {
+  return px[0] == rgb[0] && px[1] == rgb[1] && px[2] == rgb[2];
+}
+
 int RasterThreads(int renderers) {
   if (renderers <= 1) return 0;
   return std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / renderers);
@@ -180,6 +194,17 @@ CameraRenderer::CameraRenderer(const World& world, int slot, int renderers)
   mjr_defaultContext(&gl_->context);
   mjr_makeContext(m, &gl_->context, mjFONTSCALE_100);
   mjr_setBuffer(mjFB_OFFSCREEN, &gl_->context);
+  // The surface textures hold one texel per surface: sampled nearest, never blended (MuJoCo
+  // uploads them filtered, with mipmaps).
+  gl_->tex_rgn = mj_name2id(m, mjOBJ_TEXTURE, kRgnTexture);
+  gl_->tex_truth = mj_name2id(m, mjOBJ_TEXTURE, kTruthTexture);
+  if (gl_->tex_rgn < 0 || gl_->tex_truth < 0) throw std::runtime_error("camera: the render model has no surface textures");
+  for (const char* name : {kColourTexture, kRgnTexture, kTruthTexture}) {
+    glBindTexture(GL_TEXTURE_2D, gl_->context.texture[mj_name2id(m, mjOBJ_TEXTURE, name)]);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  }
+  glBindTexture(GL_TEXTURE_2D, 0);
   mjv_defaultOption(&gl_->option);
   for (int g = 0; g < mjNGROUP; ++g) gl_->option.geomgroup[g] = g < 3;  // not the UAV (group 3)
   gl_->scene.flags[mjRND_SHADOW] = 0;
@@ -214,27 +239,29 @@ void CameraRenderer::Prepare(const Eigen::Isometry3d& T_world_cam, msgs::TimeNs 
   mjv_defaultCamera(&free_camera);
   mjv_updateScene(m, gl_->data.get(), &gl_->option, nullptr, &free_camera, mjCAT_ALL, &scn);
 
-  // Cull: keep the geoms of this pass; of those the terrain, and geoms whose bounding sphere is
-  // within the far distance and inside the view cone (half angle: the image diagonal's, plus the
-  // sphere's own angle). The level of detail is chosen per group (tile), from the nearest point
-  // of the group's box, so that both passes draw the same surfaces.
+  // Cull: keep the terrain, and geoms whose bounding sphere is within the far distance and inside
+  // the view of rows [row0, row1): inside the cone round its corners, and not wholly outside one
+  // of its four side planes. The level of detail is chosen per group (tile), from the nearest
+  // point of the group's box.
   const Eigen::Vector3d eye = T_world_cam.translation(), axis = T_world_cam.linear().col(2);
-  const double half_diag = std::atan(std::hypot(0.5 * c.width, 0.5 * c.height) / k.fx);
+  const Eigen::Matrix3d R_cam_world = T_world_cam.linear().transpose();
+  const double half_diag = std::atan(std::hypot(std::max(k.cx, c.width - k.cx), std::max(k.cy - row0, row1 - k.cy)) / k.fx);
+  const Eigen::Vector3d planes[4] = {Eigen::Vector3d(k.fx, 0, k.cx).normalized(),                 // left edge
+                                     Eigen::Vector3d(-k.fx, 0, c.width - k.cx).normalized(),      // right
+                                     Eigen::Vector3d(0, k.fy, k.cy - row0).normalized(),          // top
+                                     Eigen::Vector3d(0, -k.fy, row1 - k.cy).normalized()};        // bottom
   const std::vector<TessellationConfig>& levels = world_.config().render.levels;
   const double pixel_error = c.lod_pixel_error;
   const std::vector<LodGroup>& groups = world_.render_groups();
   gl_->group_level.assign(groups.size(), -1);
-  const std::uint8_t pass = truth_pass ? kTruthPass : kColourPass;
-  const std::vector<scenes::Material>& materials = world_.materials();
-  gl_->seg_geom.assign(scn.ngeom, -1);
+  const scenes::Material& ground = world_.materials().at(world_.forest().terrain.material);
   int kept = 0, coarse = 0;
   long triangles = 0;
   for (int i = 0; i < scn.ngeom; ++i) {
     mjvGeom& g = scn.geoms[i];
-    gl_->seg_geom[g.segid >= 0 && g.segid < scn.ngeom ? g.segid : i] = g.objtype == mjOBJ_GEOM ? g.objid : -1;
     const RenderGeom* info = g.objtype == mjOBJ_GEOM ? world_.RenderGeomInfo(g.objid) : nullptr;
-    bool keep = !info || (info->passes & pass);
-    if (keep && info && info->group >= 0) {
+    bool keep = true;
+    if (info && info->group >= 0) {
       std::int8_t& level = gl_->group_level[info->group];
       if (level < 0) {
         // The coarsest level whose chord error, at the group's nearest point, stays in budget.
@@ -252,22 +279,36 @@ void CameraRenderer::Prepare(const Eigen::Isometry3d& T_world_cam, msgs::TimeNs 
     if (keep && g.objtype == mjOBJ_GEOM && g.type != mjGEOM_HFIELD) {
       const Eigen::Vector3d to = Eigen::Vector3d(g.pos[0], g.pos[1], g.pos[2]) - eye;
       const double r = m->geom_rbound[g.objid], d = to.norm();
-      if (d - r > c.max_distance_m) {
-        keep = false;
-      } else if (d > r) {
+      keep = d - r <= c.max_distance_m;
+      if (keep && d > r) {
+        // The planes pass spheres off the frustum's corners, the cone round the image's corners
+        // those off its edges: both must keep it.
         const double angle = std::acos(std::clamp(to.dot(axis) / d, -1.0, 1.0));
         keep = angle - std::asin(std::min(1.0, r / d)) <= half_diag;
+        const Eigen::Vector3d in_cam = R_cam_world * to;
+        for (const Eigen::Vector3d& n : planes) keep = keep && n.dot(in_cam) >= -r;
       }
     }
     if (!keep) continue;
     if (info && info->lod > 0) ++coarse;
     if (g.objtype == mjOBJ_GEOM && g.type == mjGEOM_MESH) triangles += m->mesh_facenum[m->geom_dataid[g.objid]];
-    // The multispectral camera: R, G and NIR reflectance in the three channels, lit alike.
-    if (bands == Bands::kRgn && info && info->material != kMixedMaterial) {
-      const scenes::Material& mat = materials[info->material];
-      g.rgba[0] = static_cast<float>(mat.rgb[0]);
-      g.rgba[1] = static_cast<float>(mat.rgb[1]);
-      g.rgba[2] = static_cast<float>(mat.nir);
+    if (truth_pass) {
+      // Truth: the surface-id texture, or the terrain's flat colour, unlit (the emission saturates
+      // the lit colour to white, which the texture then multiplies: each texel exactly).
+      if (g.texid >= 0) g.texid = gl_->tex_truth;
+      for (int ch = 0; ch < 3; ++ch) g.rgba[ch] = g.texid >= 0 ? 1.0f : kTerrainTruthRgb[ch] / 255.0f;
+      g.rgba[3] = 1.0f;
+      g.emission = 1.0f;
+      g.specular = 0.0f;
+    } else if (bands == Bands::kRgn) {
+      // The multispectral camera: R, G and NIR reflectance in the three channels, lit alike.
+      if (g.texid >= 0) {
+        g.texid = gl_->tex_rgn;
+      } else if (g.type == mjGEOM_HFIELD) {
+        g.rgba[0] = static_cast<float>(ground.rgb[0]);
+        g.rgba[1] = static_cast<float>(ground.rgb[1]);
+        g.rgba[2] = static_cast<float>(ground.nir);
+      }
     }
     scn.geoms[kept++] = g;
   }
@@ -283,12 +324,16 @@ void CameraRenderer::Prepare(const Eigen::Isometry3d& T_world_cam, msgs::TimeNs 
   std::sort(order.begin(), order.end());
   gl_->sorted.assign(scn.geoms, scn.geoms + kept);
   for (int i = 0; i < kept; ++i) scn.geoms[i] = gl_->sorted[order[i].second];
-  // Dynamic agents: upright capsules, with segment ids of their own past the model's.
-  gl_->seg_agent.clear();
-  const float agent_rgba[4] = {AgentSet::kRgb[0], AgentSet::kRgb[1], bands == Bands::kRgn ? static_cast<float>(AgentSet::kNir) : AgentSet::kRgb[2], 1.0f};
+  // Dynamic agents: upright capsules; in the Truth pass all in one flat colour, told apart
+  // afterwards by where the pixel's point lies (gl_->agents: those of every band).
+  float agent_rgba[4] = {AgentSet::kRgb[0], AgentSet::kRgb[1], bands == Bands::kRgn ? static_cast<float>(AgentSet::kNir) : AgentSet::kRgb[2], 1.0f};
+  if (truth_pass) {
+    for (int ch = 0; ch < 3; ++ch) agent_rgba[ch] = kAgentTruthRgb[ch] / 255.0f;
+  }
+  int drawn_agents = 0;
   for (const AgentSet& set : agents ? *agents : std::vector<AgentSet>{}) {
     if (!set.Present(t_ns)) continue;
-    for (int a = 0; a < set.size() && kept < scn.maxgeom && static_cast<int>(gl_->seg_agent.size()) < kMaxDrawnAgents; ++a) {
+    for (int a = 0; a < set.size() && kept < scn.maxgeom && drawn_agents < kMaxDrawnAgents; ++a, ++drawn_agents) {
       const Eigen::Vector3d foot = set.Position(a, t_ns);
       const mjtNum size[3] = {set.radius(), 0.5 * set.height() - set.radius(), 0};
       const mjtNum pos[3] = {foot.x(), foot.y(), foot.z() + 0.5 * set.height()};
@@ -296,8 +341,12 @@ void CameraRenderer::Prepare(const Eigen::Isometry3d& T_world_cam, msgs::TimeNs 
       mjvGeom& g = scn.geoms[kept++];
       mjv_initGeom(&g, mjGEOM_CAPSULE, size, pos, mat, agent_rgba);
       g.category = mjCAT_DECOR;
-      g.segid = static_cast<int>(gl_->seg_geom.size() + gl_->seg_agent.size());
-      gl_->seg_agent.push_back(kAgentIdBase + static_cast<std::uint32_t>(a));
+      if (truth_pass) {
+        g.emission = 1.0f;
+        g.specular = 0.0f;
+        gl_->agents.push_back({foot + Eigen::Vector3d(0, 0, set.radius()), foot + Eigen::Vector3d(0, 0, set.height() - set.radius()),
+                               kAgentIdBase + static_cast<std::uint32_t>(a)});
+      }
     }
   }
   if (stats) {
@@ -342,26 +391,25 @@ CameraFrame CameraRenderer::Render(const PoseAt& pose_at, msgs::TimeNs t_ns, con
   const std::size_t n = static_cast<std::size_t>(c.width) * c.height;
   // GL read-back buffers, kept between frames.
   std::vector<unsigned char>& rgb = gl_->rgb;
-  std::vector<unsigned char>& seg = gl_->seg;
+  std::vector<unsigned char>& ids = gl_->ids;
   std::vector<float>& depth = gl_->depth;
   rgb.resize(3 * n);
-  seg.resize(3 * n);
+  ids.resize(3 * n);
   depth.resize(n);
   std::vector<std::uint32_t> sum(samples > 1 ? 3 * n : 0, 0);
   std::vector<Eigen::Isometry3d> row_pose(c.height);  // of the middle sub-exposure
   std::vector<Eigen::Isometry3d> sample_pose(c.height);  // of the sub-exposure being rendered
   CameraFrame f;
+  gl_->agents.clear();
   for (int sample = 0; sample < samples; ++sample) {
     const msgs::TimeNs ts = t_ns + msgs::SecondsToNs(c.exposure_time_s * ((sample + 0.5) / samples - 0.5));
     const bool with_truth = truth && sample == middle;
     for (int segment = 0; segment <= (with_truth ? 1 : 0); ++segment) {
-      scn.flags[mjRND_SEGMENT] = static_cast<mjtByte>(segment);
-      scn.flags[mjRND_IDCOLOR] = static_cast<mjtByte>(segment);
       for (int b = 0; b < bands_n; ++b) {
         const int row0 = b * c.height / bands_n, row1 = (b + 1) * c.height / bands_n;
         const msgs::TimeNs tb = ts + msgs::SecondsToNs(c.rolling_shutter_s * 0.5 * (row0 + row1) / c.height);
         const Eigen::Isometry3d T = pose_at(tb);
-        // The colour pass draws the merged tiles, the Truth pass one geom per object.
+        // Both passes draw the same tiles: the Truth pass with the surface-id texture.
         Prepare(T, tb, c, k, row0, row1, agents, segment == 1, bands, sample == middle && segment == 0 ? &f : nullptr);
         std::fill(sample_pose.begin() + row0, sample_pose.begin() + row1, T);
         if (sample == middle) std::fill(row_pose.begin() + row0, row_pose.begin() + row1, T);
@@ -376,13 +424,11 @@ CameraFrame CameraRenderer::Render(const PoseAt& pose_at, msgs::TimeNs t_ns, con
         mjr_readPixels(rgb.data(), d.data(), whole, &gl_->context);
         PaintSky(d, sample_pose, k, bands, &rgb);
       } else {
-        mjr_readPixels(seg.data(), nullptr, whole, &gl_->context);
+        mjr_readPixels(ids.data(), nullptr, whole, &gl_->context);
       }
     }
     for (std::size_t i = 0; i < sum.size(); ++i) sum[i] += rgb[i];
   }
-  scn.flags[mjRND_SEGMENT] = 0;
-  scn.flags[mjRND_IDCOLOR] = 0;
   if (samples > 1) {
     for (std::size_t i = 0; i < sum.size(); ++i) rgb[i] = static_cast<unsigned char>((sum[i] + samples / 2) / samples);
   }
@@ -397,31 +443,44 @@ CameraFrame CameraRenderer::Render(const PoseAt& pose_at, msgs::TimeNs t_ns, con
   if (!truth) return distorted ? Resample(f, gl_->remap) : f;
   f.depth_m.resize(n);
   f.instance.resize(n);
-  f.geom.resize(n);
+  f.material.resize(n);
   const double zn = c.near_m, zf = c.max_distance_m;
-  const int n_model = static_cast<int>(gl_->seg_geom.size());
+  const std::vector<RenderSurface>& surfaces = world_.render_surfaces();
+  const std::uint16_t ground = world_.forest().terrain.material;
   for (int y = 0; y < c.height; ++y) {
     const std::size_t src_row = static_cast<std::size_t>(c.height - 1 - y) * c.width, dst_row = static_cast<std::size_t>(y) * c.width;
     for (int x = 0; x < c.width; ++x) {
       const std::size_t s = src_row + x, t = dst_row + x;
       const double d = depth[s];
-      const int id = seg[3 * s] + 256 * seg[3 * s + 1] + 65536 * seg[3 * s + 2] - 1;
-      if (id >= n_model && id < n_model + static_cast<int>(gl_->seg_agent.size())) {
-        f.instance[t] = gl_->seg_agent[id - n_model];
-        f.geom[t] = kAgentGeom;
-        f.depth_m[t] = static_cast<float>(zn * zf / (zf - d * (zf - zn)));
+      const unsigned char* px = &ids[3 * s];
+      const std::int64_t surface = DecodeSurface(px);
+      // Sky where nothing was drawn (and where a colour names nothing).
+      f.instance[t] = kSkyId;
+      f.material[t] = -1;
+      f.depth_m[t] = 0.0f;
+      if (d >= 1.0) continue;
+      const double z = zn * zf / (zf - d * (zf - zn));
+      if (surface >= 0 && surface < static_cast<std::int64_t>(surfaces.size())) {
+        f.instance[t] = surfaces[surface].object;
+        f.material[t] = surfaces[surface].material;
+      } else if (IsColour(px, kTerrainTruthRgb)) {
+        f.instance[t] = 0;  // the terrain
+        f.material[t] = ground;
+      } else if (IsColour(px, kAgentTruthRgb) && !gl_->agents.empty()) {
+        // An agent: the one whose axis is nearest the pixel's point.
+        const Eigen::Vector3d ray((x + 0.5 - k.cx) / k.fx, (y + 0.5 - k.cy) / k.fy, 1.0);
+        const Eigen::Vector3d p = row_pose[y] * (z * ray);
+        double best = std::numeric_limits<double>::infinity();
+        for (const Gl::DrawnAgent& a : gl_->agents) {
+          const Eigen::Vector3d ab = a.top - a.bottom;
+          const double u = std::clamp((p - a.bottom).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+          const double dist = (p - (a.bottom + u * ab)).squaredNorm();
+          if (dist < best) best = dist, f.instance[t] = a.id;
+        }
+        f.material[t] = kAgentMaterial;
+      } else {
         continue;
       }
-      const int geom = id >= 0 && id < n_model ? gl_->seg_geom[id] : -1;
-      std::int64_t object = geom >= 0 ? world_.ObjectOfRenderGeom(geom) : -1;
-      // Sky pixels (nothing drawn, or an id of no geom) get no depth.
-      const double z = (object < 0 || d >= 1.0) ? 0.0 : zn * zf / (zf - d * (zf - zn));
-      if (object == kTileObject) {
-        const Eigen::Vector3d ray((x + 0.5 - k.cx) / k.fx, (y + 0.5 - k.cy) / k.fy, 1.0);
-        object = world_.ObjectAtRenderGeom(geom, row_pose[y] * (z * ray));
-      }
-      f.instance[t] = object >= 0 ? static_cast<std::uint32_t>(object) : kSkyId;
-      f.geom[t] = object >= 0 ? geom : -1;
       f.depth_m[t] = static_cast<float>(z);
     }
   }
@@ -466,7 +525,7 @@ CameraFrame CameraRenderer::Resample(const CameraFrame& p, const Remap& map) con
   if (truth) {
     f.depth_m.assign(n, 0.0f);
     f.instance.assign(n, kSkyId);
-    f.geom.assign(n, -1);
+    f.material.assign(n, -1);
   }
   for (std::size_t i = 0; i < n; ++i) {
     // Bilinear for the picture; nearest for Truth (ids and depths must not blend).
@@ -484,7 +543,7 @@ CameraFrame CameraRenderer::Resample(const CameraFrame& p, const Remap& map) con
       const std::size_t near = (ay < 0.5 ? (ax < 0.5 ? a : b) : (ax < 0.5 ? c : d));
       f.depth_m[i] = p.depth_m[near];
       f.instance[i] = p.instance[near];
-      f.geom[i] = p.geom[near];
+      f.material[i] = p.material[near];
     }
   }
   return f;

@@ -1,9 +1,10 @@
 #pragma once
 // Camera rendering through MuJoCo's offscreen renderer on a headless EGL context: RGB (or a
 // multispectral camera's R, G, NIR) as the sensor sends it, and as Truth the metric depth and the
-// instance id of every pixel. The colour pass draws the render model's tile meshes, the Truth
-// pass its per-object meshes (see render_model.hpp); geoms beyond the far distance or outside the
-// view are culled before drawing (the CPU renders). The sky is painted where nothing was drawn.
+// instance id and material of every pixel. Both passes draw the render model's tile meshes, the
+// Truth pass with each surface's id for a texture (see render_model.hpp); geoms beyond the far
+// distance or outside the view are culled before drawing (the CPU renders). The sky is painted
+// where nothing was drawn.
 // Camera frame: OpenCV (x right, y down, z forward).
 
 #include <Eigen/Geometry>
@@ -63,7 +64,7 @@ Eigen::Vector2d Distort(const std::array<double, 5>& d, const Eigen::Vector2d& u
 Eigen::Vector2d Undistort(const std::array<double, 5>& d, const Eigen::Vector2d& distorted);
 
 constexpr std::uint32_t kSkyId = 0xFFFFFFFEu;  // instance id of pixels that see no geometry
-constexpr std::int32_t kAgentGeom = -2;         // CameraFrame::geom of pixels that see an agent
+constexpr std::int32_t kAgentMaterial = -2;     // CameraFrame::material of pixels that see an agent
 constexpr int kMaxDrawnAgents = 256;            // per frame (the scene's spare capacity)
 
 struct CameraFrame {
@@ -72,7 +73,7 @@ struct CameraFrame {
   // Truth (empty when rendered without it):
   std::vector<float> depth_m;           // Truth: z along the optical axis (0 for sky)
   std::vector<std::uint32_t> instance;  // Truth: instance id (0 terrain, kSkyId sky)
-  std::vector<std::int32_t> geom;       // Truth: render-model geom id (-1 sky, kAgentGeom an agent)
+  std::vector<std::int32_t> material;   // Truth: material index (-1 sky, kAgentMaterial an agent)
   // Of the colour pass: geoms drawn, culled and drawn at a level coarser than the finest, and the
   // triangles of the meshes drawn.
   int geoms_drawn = 0, geoms_culled = 0, geoms_coarse = 0;
@@ -95,7 +96,7 @@ class CameraRenderer {
   CameraRenderer(const CameraRenderer&) = delete;
   CameraRenderer& operator=(const CameraRenderer&) = delete;
 
-  // truth = false: RGB only (one pass instead of two; depth, instance and geom stay empty).
+  // truth = false: RGB only (one pass instead of two; depth, instance and material stay empty).
   // `agents` (may be null): dynamic agents drawn where they are at true time t_ns.
   CameraFrame Render(const Eigen::Isometry3d& T_world_cam, const CameraConfig& config, bool truth = true,
                      const std::vector<AgentSet>* agents = nullptr, msgs::TimeNs t_ns = 0, Bands bands = Bands::kRgb);

@@ -120,7 +120,7 @@ void OccludeImage(const std::vector<Perturbation>& ps, const std::string& camera
         if (truth) {
           f->instance[i] = kOccluderId;
           f->depth_m[i] = static_cast<float>(p.body_m);
-          f->geom[i] = -1;
+          f->material[i] = -1;
         }
       }
     }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <map>
 #include <stdexcept>
@@ -43,14 +44,21 @@ void AppendMillimetres(double v, std::string* out) {
 }
 
 // MuJoCo's VFS holds at most 2000 files and a forest has more meshes, so they go inline, at 1 mm.
-// No normals: MuJoCo computes them, keeping edges sharper than its angle threshold sharp.
-void AppendInlineMesh(const std::string& name, const TriangleMesh& mesh, std::string* out) {
+// No normals: MuJoCo computes them, keeping edges sharper than its angle threshold sharp. Each
+// vertex's texture coordinates are its surface's texel centre (`texcoords`: per surface, as text).
+void AppendInlineMesh(const std::string& name, const TriangleMesh& mesh, const std::vector<std::uint32_t>& vertex_surface,
+                      const std::vector<std::string>& texcoords, std::string* out) {
   *out += "    <mesh name=\"";
   *out += name;
   *out += "\" vertex=\"";
   for (std::size_t i = 0; i < 3 * mesh.num_vertices(); ++i) {
     if (i > 0) out->push_back(' ');
     AppendMillimetres(mesh.vertices[i], out);
+  }
+  *out += "\" texcoord=\"";
+  for (std::size_t v = 0; v < mesh.num_vertices(); ++v) {
+    if (v > 0) out->push_back(' ');
+    *out += texcoords[vertex_surface[v]];
   }
   // Triangles from the top down: seen from above (over the canopy) the crowns' tops are drawn
   // first and hide what is under them before it is shaded.
@@ -123,8 +131,6 @@ void TessellateVisible(const std::vector<scenes::Part>& parts, std::size_t self,
   }
 }
 
-bool Tiled(const scenes::Object& o) { return o.cls == scenes::SemanticClass::kFuel || o.cls == scenes::SemanticClass::kRock; }
-
 }  // namespace
 
 double PartDistance(const scenes::Part& part, const Eigen::Vector3d& p) {
@@ -148,25 +154,14 @@ double PartDistance(const scenes::Part& part, const Eigen::Vector3d& p) {
   return 0;
 }
 
-std::uint32_t NearestMember(const std::vector<TileMember>& members, const Eigen::Vector3d& p) {
-  // Parts whose bounding sphere (plus a margin for the coarse mesh) holds p, nearest surface wins;
-  // when none does, the nearest bounding sphere.
-  double best = std::numeric_limits<double>::infinity(), best_sphere = best;
-  std::uint32_t object = members.front().object, sphere_object = object;
-  for (const TileMember& m : members) {
-    const double to_sphere = (p - m.centre).norm() - m.radius;
-    if (to_sphere < best_sphere) {
-      best_sphere = to_sphere;
-      sphere_object = m.object;
-    }
-    if (to_sphere > 0.3) continue;
-    const double d = std::abs(PartDistance(m.part, p));
-    if (d < best) {
-      best = d;
-      object = m.object;
-    }
-  }
-  return std::isfinite(best) ? object : sphere_object;
+std::array<std::uint8_t, 3> EncodeSurface(std::size_t index) {
+  const std::size_t v = index + 1;
+  return {static_cast<std::uint8_t>(v % 255), static_cast<std::uint8_t>(v / 255 % 255), static_cast<std::uint8_t>(v / 65025 % 255)};
+}
+
+std::int64_t DecodeSurface(const std::uint8_t* rgb) {
+  if (rgb[0] == 255 || rgb[1] == 255 || rgb[2] == 255) return -1;
+  return static_cast<std::int64_t>(rgb[0]) + 255 * rgb[1] + 65025 * static_cast<std::int64_t>(rgb[2]) - 1;
 }
 
 std::string RenderModelConfig::Validate() const {
@@ -180,66 +175,83 @@ std::string RenderModelConfig::Validate() const {
   return {};
 }
 
+namespace {
+
+// MuJoCo's custom texture file: int32 width and height, then RGB bytes, row by row.
+std::string TextureFile(int width, int height, const std::vector<std::array<std::uint8_t, 3>>& texels) {
+  const std::int32_t header[2] = {width, height};
+  std::string bytes(sizeof(header) + 3 * static_cast<std::size_t>(width) * height, '\0');
+  std::memcpy(bytes.data(), header, sizeof(header));
+  for (std::size_t i = 0; i < texels.size(); ++i) std::memcpy(&bytes[sizeof(header) + 3 * i], texels[i].data(), 3);
+  return bytes;
+}
+
+std::uint8_t Unit8(double v) { return static_cast<std::uint8_t>(std::lround(255.0 * std::clamp(v, 0.0, 1.0))); }
+
+}  // namespace
+
 RenderMjcf BuildRenderMjcf(const scenes::Forest& f, const std::string& extra_worldbody, const RenderModelConfig& config) {
-  RenderMjcf r;
-  scenes::MjcfOptions opt;
-  opt.include_parts = false;
-  RenderGeom terrain;
-  terrain.material = f.terrain.material;
-  r.geoms.push_back(terrain);  // geom 0: the terrain heightfield
-  std::string geoms;
-  auto add_geom = [&](const std::string& name, const TriangleMesh& mesh, std::uint16_t material, bool canopy, RenderGeom g) {
-    if (mesh.num_triangles() == 0) return;  // wholly hidden (buried): nothing to draw, and MuJoCo wants faces
-    r.triangles += mesh.num_triangles();
-    AppendInlineMesh(name, mesh, &opt.extra_assets);
-    // A Truth geom's colour is never seen (the Truth pass colours by segment id).
-    const std::string rgba = material == kMixedMaterial ? "0.5 0.5 0.5 1" : scenes::MjcfRgba(f.materials.at(material));
-    fmt::format_to(std::back_inserter(geoms),
-                   "    <geom type=\"mesh\" mesh=\"{}\" material=\"{}\" rgba=\"{}\" group=\"{}\" contype=\"0\" "
-                   "conaffinity=\"0\"/>\n",
-                   name, scenes::kMatteMaterial, rgba, canopy ? 1 : 0);
-    g.material = material;
-    r.geoms.push_back(std::move(g));
-  };
   if (std::string e = config.Validate(); !e.empty()) throw std::invalid_argument("render." + e);
+  RenderMjcf r;
+  r.geoms.push_back(RenderGeom{});  // geom 0: the terrain heightfield
   const std::vector<TessellationConfig>& levels = config.levels;
   const int n_levels = static_cast<int>(levels.size());
 
   // Tiles, in x-y order; each is a level-of-detail group whose bounds grow with what it holds.
   using Tile = std::pair<long, long>;
-  std::map<Tile, std::pair<Eigen::Vector3d, Eigen::Vector3d>> tile_bounds;
+  struct TileMesh {
+    std::pair<Eigen::Vector3d, Eigen::Vector3d> bounds;
+    std::vector<TriangleMesh> mesh;                     // per level
+    std::vector<std::vector<std::uint32_t>> surface;    // per level, per vertex: its surface
+  };
+  std::map<Tile, TileMesh> tiles;
   const auto tile_of = [&](const Eigen::Vector3d& p) {
     return Tile{static_cast<long>(std::floor(p.x() / config.tile_m)), static_cast<long>(std::floor(p.y() / config.tile_m))};
   };
-  const auto grow = [&](const Tile& t, const scenes::Part& p) {
+  const auto tile = [&](const Tile& t, const scenes::Part& p) -> TileMesh& {
     const auto [lo, hi] = scenes::PartBounds(p);
-    auto [it, fresh] = tile_bounds.try_emplace(t, lo, hi);
-    if (!fresh) it->second = {it->second.first.cwiseMin(lo), it->second.second.cwiseMax(hi)};
+    auto [it, fresh] = tiles.try_emplace(t);
+    TileMesh& m = it->second;
+    if (fresh) {
+      m.bounds = {lo, hi};
+      m.mesh.resize(levels.size());
+      m.surface.resize(levels.size());
+    } else {
+      m.bounds = {m.bounds.first.cwiseMin(lo), m.bounds.second.cwiseMax(hi)};
+    }
+    return m;
   };
-  // Colour geoms: (tile, material, lod) -> the surfaces of its objects, and whether all are canopy.
-  std::map<std::tuple<Tile, std::uint16_t, int>, std::pair<TriangleMesh, bool>> colour;
-  // Small objects: (tile, material) -> parts, in forest order.
-  std::map<std::pair<Tile, std::uint16_t>, std::vector<TileMember>> small;
-  struct Single {
-    std::uint32_t object;
-    Tile tile;
-    std::uint16_t material;  // or kMixedMaterial
-    bool canopy;
-    std::vector<TriangleMesh> mesh;  // per level
+  // Appends `mesh` to level `level` of tile `m`, its vertices on surface `surface`.
+  const auto append = [](TileMesh* m, int level, const TriangleMesh& mesh, std::uint32_t surface) {
+    AppendMesh(mesh, &m->mesh[level]);
+    m->surface[level].insert(m->surface[level].end(), mesh.num_vertices(), surface);
   };
-  std::vector<Single> singles;
+  // The surface of (object, material), numbered in order of first appearance.
+  std::map<std::pair<std::uint32_t, std::uint16_t>, std::uint32_t> surface_of;
+  const auto surface = [&](std::uint32_t object, std::uint16_t material) {
+    auto [it, fresh] = surface_of.try_emplace({object, material}, static_cast<std::uint32_t>(r.surfaces.size()));
+    if (fresh) r.surfaces.push_back({object, material});
+    return it->second;
+  };
   for (const scenes::Object& o : f.objects) {
     if (o.parts.empty()) continue;
-    if (Tiled(o)) {
+    if (o.cls == scenes::SemanticClass::kFuel || o.cls == scenes::SemanticClass::kRock) {
+      // Small objects (shrubs, grass, logs, rocks): many, so their parts go to the tile of each
+      // part's own centre, tessellated as they are.
       for (const scenes::Part& p : o.parts) {
         const auto [lo, hi] = scenes::PartBounds(p);
-        const Eigen::Vector3d c = 0.5 * (lo + hi);
-        grow(tile_of(c), p);
-        small[{tile_of(c), p.material}].push_back({o.id, p, c, 0.5 * (hi - lo).norm()});
+        TileMesh& m = tile(tile_of(0.5 * (lo + hi)), p);
+        const std::uint32_t s = surface(o.id, p.material);
+        for (int level = 0; level < n_levels; ++level) {
+          TriangleMesh mesh;
+          TessellatePart(p, 0, levels[level], &mesh);
+          append(&m, level, mesh, s);
+        }
       }
       continue;
     }
-    // An object belongs to the tile of its bounds' centre (a tree's crown may reach beyond it).
+    // An object belongs to the tile of its bounds' centre (a tree's crown may reach beyond it),
+    // without the triangles hidden inside its own other parts.
     Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
     for (const scenes::Part& p : o.parts) {
       const auto [plo, phi] = scenes::PartBounds(p);
@@ -247,72 +259,73 @@ RenderMjcf BuildRenderMjcf(const scenes::Forest& f, const std::string& extra_wor
       hi = hi.cwiseMax(phi);
     }
     const Tile t = tile_of(0.5 * (lo + hi));
-    for (const scenes::Part& p : o.parts) grow(t, p);
-    Single single{o.id, t, o.parts.front().material, o.cls == scenes::SemanticClass::kCanopy,
-                  std::vector<TriangleMesh>(levels.size())};
-    std::vector<std::uint16_t> materials;  // in order of first appearance
-    for (const scenes::Part& p : o.parts) {
-      if (std::find(materials.begin(), materials.end(), p.material) == materials.end()) materials.push_back(p.material);
-    }
-    if (materials.size() > 1) single.material = kMixedMaterial;
-    for (int level = 0; level < n_levels; ++level) {
-      for (std::uint16_t material : materials) {
+    TileMesh* m = nullptr;
+    for (const scenes::Part& p : o.parts) m = &tile(t, p);
+    for (std::size_t p = 0; p < o.parts.size(); ++p) {
+      const std::uint32_t s = surface(o.id, o.parts[p].material);
+      for (int level = 0; level < n_levels; ++level) {
         TriangleMesh mesh;
-        for (std::size_t p = 0; p < o.parts.size(); ++p) {
-          if (o.parts[p].material == material) TessellateVisible(o.parts, p, f.terrain, levels[level], &mesh);
-        }
-        auto [it, fresh] = colour.try_emplace({t, material, level}, TriangleMesh{}, single.canopy);
-        it->second.second = it->second.second && single.canopy;
-        AppendMesh(mesh, &it->second.first);
-        AppendMesh(mesh, &single.mesh[level]);
+        TessellateVisible(o.parts, p, f.terrain, levels[level], &mesh);
+        append(m, level, mesh, s);
       }
     }
-    singles.push_back(std::move(single));
   }
-  std::map<Tile, int> group_of;
-  for (const auto& [t, bounds] : tile_bounds) {
-    group_of[t] = static_cast<int>(r.groups.size());
-    r.groups.push_back({bounds.first, bounds.second});
+
+  // The three textures, one texel per surface, and each surface's texture coordinates as text.
+  const std::size_t n = std::max<std::size_t>(r.surfaces.size(), 1);
+  r.texture_width = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n))));
+  const int height = static_cast<int>((n + r.texture_width - 1) / r.texture_width);
+  double brightest = 0;
+  for (const scenes::Material& mat : f.materials) {
+    brightest = std::max({brightest, mat.rgb[0], mat.rgb[1], mat.rgb[2], mat.nir});
   }
+  r.albedo_scale = std::clamp(brightest, 1.0 / 64, 1.0);
+  const std::size_t texels = static_cast<std::size_t>(r.texture_width) * height;
+  std::vector<std::array<std::uint8_t, 3>> rgb(texels, {0, 0, 0}), rgn(texels, {0, 0, 0}), id(texels, {0, 0, 0});
+  std::vector<std::string> texcoords(r.surfaces.size());
+  for (std::size_t i = 0; i < r.surfaces.size(); ++i) {
+    const scenes::Material& mat = f.materials.at(r.surfaces[i].material);
+    const double k = 1.0 / r.albedo_scale;
+    rgb[i] = {Unit8(k * mat.rgb[0]), Unit8(k * mat.rgb[1]), Unit8(k * mat.rgb[2])};
+    rgn[i] = {Unit8(k * mat.rgb[0]), Unit8(k * mat.rgb[1]), Unit8(k * mat.nir)};
+    id[i] = EncodeSurface(i);
+    const int col = static_cast<int>(i % r.texture_width), row = static_cast<int>(i / r.texture_width);
+    texcoords[i] = fmt::format("{:.9g} {:.9g}", (col + 0.5) / r.texture_width, (row + 0.5) / height);
+  }
+  scenes::MjcfOptions opt;
+  opt.include_parts = false;
+  const std::string grey = fmt::format("{:.9g} {:.9g} {:.9g} 1", r.albedo_scale, r.albedo_scale, r.albedo_scale);
+  for (const char* name : {kColourTexture, kRgnTexture, kTruthTexture}) {
+    fmt::format_to(std::back_inserter(opt.extra_assets), "    <texture name=\"{}\" type=\"2d\" file=\"{}.tex\"/>\n", name, name);
+  }
+  // Matte as the terrain's material; its rgba, not the geom's, sets the tiles' colour.
+  fmt::format_to(std::back_inserter(opt.extra_assets),
+                 "    <material name=\"surfaces\" texture=\"{}\" rgba=\"{}\" specular=\"0.05\" shininess=\"0.1\"/>\n",
+                 kColourTexture, grey);
+  r.files.emplace_back(std::string(kColourTexture) + ".tex", TextureFile(r.texture_width, height, rgb));
+  r.files.emplace_back(std::string(kRgnTexture) + ".tex", TextureFile(r.texture_width, height, rgn));
+  r.files.emplace_back(std::string(kTruthTexture) + ".tex", TextureFile(r.texture_width, height, id));
 
   // The meshes' text, reserved once: tens of megabytes that would otherwise be copied as it grows.
   std::size_t floats = 0, indices = 0;
-  for (const Single& s : singles) {
-    for (const TriangleMesh& m : s.mesh) floats += m.vertices.size(), indices += m.indices.size();
+  for (const auto& [t, m] : tiles) {
+    for (const TriangleMesh& mesh : m.mesh) floats += mesh.vertices.size(), indices += mesh.indices.size();
   }
-  for (const auto& [key, mesh] : colour) floats += mesh.first.vertices.size(), indices += mesh.first.indices.size();
-  opt.extra_assets.reserve(11 * (10 * floats + 7 * indices) / 10);  // and a tenth for the small objects
-  for (const Single& s : singles) {
+  opt.extra_assets.reserve(opt.extra_assets.size() + 10 * floats + 9 * floats + 7 * indices);
+  std::string geoms;
+  for (const auto& [t, m] : tiles) {
+    const int group = static_cast<int>(r.groups.size());
+    r.groups.push_back({m.bounds.first, m.bounds.second});
     for (int level = 0; level < n_levels; ++level) {
-      RenderGeom g;
-      g.object = s.object;
-      g.lod = level;
-      g.group = group_of.at(s.tile);
-      g.passes = kTruthPass;
-      add_geom(fmt::format("o{}l{}", s.object, level), s.mesh[level], s.material, s.canopy, g);
-    }
-  }
-  for (const auto& [key, mesh] : colour) {
-    const auto& [t, material, level] = key;
-    RenderGeom g;
-    g.object = kTileObject;
-    g.lod = level;
-    g.group = group_of.at(t);
-    g.passes = kColourPass;
-    add_geom(fmt::format("c{}_{}m{}l{}", t.first, t.second, material, level), mesh.first, material, mesh.second, g);
-  }
-  for (const auto& [key, members] : small) {
-    const auto& [t, material] = key;
-    for (int level = 0; level < n_levels; ++level) {
-      TriangleMesh mesh;
-      for (const TileMember& m : members) TessellatePart(m.part, 0, levels[level], &mesh);
-      RenderGeom g;
-      g.object = kTileObject;
-      g.lod = level;
-      g.group = group_of.at(t);
-      g.passes = kBothPasses;
-      g.members = members;
-      add_geom(fmt::format("t{}_{}m{}l{}", t.first, t.second, material, level), mesh, material, false, g);
+      const TriangleMesh& mesh = m.mesh[level];
+      if (mesh.num_triangles() == 0) continue;  // wholly hidden (buried): nothing to draw, and MuJoCo wants faces
+      r.triangles += mesh.num_triangles();
+      const std::string name = fmt::format("t{}_{}l{}", t.first, t.second, level);
+      AppendInlineMesh(name, mesh, m.surface[level], texcoords, &opt.extra_assets);
+      fmt::format_to(std::back_inserter(geoms),
+                     "    <geom type=\"mesh\" mesh=\"{}\" material=\"surfaces\" group=\"0\" contype=\"0\" conaffinity=\"0\"/>\n",
+                     name);
+      r.geoms.push_back({level, group});
     }
   }
   opt.extra_worldbody = geoms + extra_worldbody;

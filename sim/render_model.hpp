@@ -1,18 +1,22 @@
 #pragma once
 // The MuJoCo model the cameras render, tessellated for the image rather than for the LiDAR. A CPU
-// renderer (llvmpipe) pays about 20 microseconds per drawn geom and 50 nanoseconds per triangle,
-// so the draws are what to save. Every surface comes at two levels of detail, fine and coarse,
-// and twice over:
-// - for the colour pass, merged per tile (tile_m square) and material: a few draws per tile;
-// - for the Truth pass (segment ids), one geom per object with all its materials: the segment id
-//   of a pixel is then its object, exactly.
-// Both are the same triangles, so the Truth pass sees what the colour pass drew. The tile is also
-// the level-of-detail group: the camera picks fine or coarse per tile, for both passes alike.
-// Small objects (fuel: shrubs, grass, logs; rocks) are many and small, so both passes draw them
-// merged per tile and material; a pixel on such a geom gets its instance from the nearest of the
-// tile's parts to the pixel's back-projected point.
+// renderer (llvmpipe) pays about 10 microseconds per drawn geom and 60 nanoseconds per triangle
+// (measured at 640 x 480 over the default forest), so every tile (tile_m square) is one mesh geom
+// per level of detail, holding all its objects' surfaces whatever their materials: few draws, and
+// tiles small enough that culling and the level of detail follow the view closely.
+//
+// A surface is one object's parts of one material. Each has a texel of its own in three textures
+// of the same layout, and every vertex of its triangles carries that texel's coordinates:
+// - kColourTexture: the material's RGB albedo (scaled: see RenderMjcf::albedo_scale);
+// - kRgnTexture: its R, G and NIR reflectance, for the multispectral camera;
+// - kTruthTexture: the surface's index, encoded (EncodeSurface), for the Truth pass.
+// The camera draws the same geoms in every pass and picks the texture: the Truth pass therefore
+// sees exactly the triangles the colour pass drew, and a pixel's surface names its object and
+// material exactly. The tile is also the level-of-detail group: the camera picks one level per
+// tile.
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <string>
 #include <utility>
@@ -28,38 +32,34 @@ struct RenderModelConfig {
   // is tessellated at every level; the camera draws the coarsest whose chord error projects to at
   // most CameraConfig::lod_pixel_error pixels.
   std::vector<TessellationConfig> levels{{0.05, 6, 16}, {0.12, 5, 12}, {0.25, 4, 8}, {0.5, 3, 6}};
-  double tile_m = 10;                      // tiles: merged colour geoms, level-of-detail groups
+  double tile_m = 5;                       // tiles: one geom per level, and the level-of-detail groups
   std::string Validate() const;            // empty when valid
 };
-
-// A part of a tile geom, with its object.
-struct TileMember {
-  std::uint32_t object = 0;
-  scenes::Part part;
-  Eigen::Vector3d centre = Eigen::Vector3d::Zero();  // bounding sphere
-  double radius = 0;
-};
-
-// The object whose part surface is nearest `p` (world frame), of a non-empty member list.
-std::uint32_t NearestMember(const std::vector<TileMember>& members, const Eigen::Vector3d& p);
 
 // Approximate signed distance from `p` to a part's surface (negative inside).
 double PartDistance(const scenes::Part& part, const Eigen::Vector3d& p);
 
-constexpr std::uint32_t kTileObject = 0xFFFFFFFFu;   // a geom of several objects
-constexpr std::uint16_t kMixedMaterial = 0xFFFFu;    // a Truth geom of several materials
+// One object's parts of one material: a texel of the render model's textures.
+struct RenderSurface {
+  std::uint32_t object = 0;    // instance id
+  std::uint16_t material = 0;  // material index
+};
 
-// The camera passes that draw a render geom (bits).
-enum RenderPass : std::uint8_t { kColourPass = 1, kTruthPass = 2, kBothPasses = 3 };
+constexpr const char* kColourTexture = "surface_rgb";
+constexpr const char* kRgnTexture = "surface_rgn";
+constexpr const char* kTruthTexture = "surface_id";
 
+// The Truth texel of surface `index`: index + 1 in base 255 (each channel 0..254), so that black
+// is "no surface" and a colour with a channel at 255 is never a surface (the camera draws the
+// terrain and agents, which have no texture, in such flat colours).
+std::array<std::uint8_t, 3> EncodeSurface(std::size_t index);
+// The inverse for a read-back pixel: the surface index, or -1 (black, or a channel at 255).
+std::int64_t DecodeSurface(const std::uint8_t* rgb);
+
+// A render geom: geom 0 is the terrain heightfield, every other a tile at one level of detail.
 struct RenderGeom {
-  std::uint32_t object = 0;      // instance id; kTileObject: parts of several objects
-  std::uint16_t material = 0;    // material index; kMixedMaterial: several
-  int lod = -1;                  // level of detail (0: finest); -1: drawn at every distance
-  int group = -1;                // level-of-detail group (its tile); -1: none (the terrain)
-  std::uint8_t passes = kBothPasses;
-  // The parts of a small-object tile, for its Truth (empty for every other geom).
-  std::vector<TileMember> members;
+  int lod = -1;    // level of detail (0: finest); -1: drawn at every distance (the terrain)
+  int group = -1;  // level-of-detail group (its tile); -1: none (the terrain)
 };
 
 // A level-of-detail group's bounding box.
@@ -70,10 +70,16 @@ struct LodGroup {
 
 struct RenderMjcf {
   std::string xml;
-  std::vector<std::pair<std::string, std::string>> files;  // virtual files the XML names (terrain)
-  std::vector<RenderGeom> geoms;     // render geom id -> what it is (geom 0: the terrain)
+  std::vector<std::pair<std::string, std::string>> files;  // virtual files the XML names (terrain, textures)
+  std::vector<RenderGeom> geoms;          // render geom id -> what it is
   std::vector<LodGroup> groups;
-  std::size_t triangles = 0;         // over all meshes, all levels and both passes
+  std::vector<RenderSurface> surfaces;    // texel index -> surface
+  int texture_width = 1;                  // texels per row: surface i at column i % width, row i / width
+  // The tile geoms' rgba (grey) and the albedo textures' scale: a texel holds albedo / scale and
+  // the geom's colour is scale, so that the lit colour (clamped to 1 before the texture
+  // multiplies it) keeps the headroom an untextured geom of that albedo would have had.
+  double albedo_scale = 1;
+  std::size_t triangles = 0;              // over all meshes and levels
 };
 
 // The render model of a forest; `extra_worldbody` is appended inside <worldbody> (the UAV), whose

@@ -30,6 +30,7 @@ World::World(scenes::Forest forest, const WorldConfig& config)
     render_model_ = LoadMjcfString(mjcf.xml, "render model", mjcf.files);
     render_geoms_ = std::move(mjcf.geoms);
     render_groups_ = std::move(mjcf.groups);
+    render_surfaces_ = std::move(mjcf.surfaces);
     stats_.render_model_seconds = SecondsSince(t0);
     stats_.render_geoms = render_model_->ngeom;
     stats_.render_triangles = mjcf.triangles;
@@ -41,23 +42,6 @@ World::World(scenes::Forest forest, const WorldConfig& config)
 
 const RenderGeom* World::RenderGeomInfo(int geom) const {
   return geom >= 0 && geom < static_cast<int>(render_geoms_.size()) ? &render_geoms_[geom] : nullptr;
-}
-
-int World::MaterialOfRenderGeom(int geom) const {
-  const RenderGeom* g = RenderGeomInfo(geom);
-  return g && g->material != kMixedMaterial ? g->material : -1;
-}
-
-std::int64_t World::ObjectAtRenderGeom(int geom, const Eigen::Vector3d& p) const {
-  const RenderGeom* g = RenderGeomInfo(geom);
-  if (!g) return -1;
-  if (g->object != kTileObject) return g->object;
-  return g->members.empty() ? -1 : NearestMember(g->members, p);
-}
-
-std::int64_t World::ObjectOfRenderGeom(int geom) const {
-  const RenderGeom* g = RenderGeomInfo(geom);
-  return g ? static_cast<std::int64_t>(g->object) : -1;
 }
 
 }  // namespace sylva::sim

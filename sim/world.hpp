@@ -45,20 +45,12 @@ class World {
   const WorldBuildStats& build_stats() const { return stats_; }
 
   double GroundHeight(double x, double y) const { return forest_.terrain.Height(x, y); }
-  // Instance id of a render-model geom (0 = terrain, -1 = not part of the forest, kTileObject =
-  // a geom of several objects).
-  std::int64_t ObjectOfRenderGeom(int geom) const;
-  // Instance id of the surface point `p` (world frame) seen on a render-model geom: the geom's
-  // object, or for a tile the object nearest p (-1 = not part of the forest).
-  std::int64_t ObjectAtRenderGeom(int geom, const Eigen::Vector3d& p) const;
-  // Material index of a render-model geom (-1 = not part of the forest, or several materials).
-  int MaterialOfRenderGeom(int geom) const;
   // What a render-model geom is (null: not part of the forest).
   const RenderGeom* RenderGeomInfo(int geom) const;
-  // Level of detail of a render-model geom (0: finest; -1: drawn at every distance).
-  int LodOfRenderGeom(int geom) const { const RenderGeom* g = RenderGeomInfo(geom); return g ? g->lod : -1; }
   // The level-of-detail groups of the render model (RenderGeom::group indexes them).
   const std::vector<LodGroup>& render_groups() const { return render_groups_; }
+  // The render model's surfaces (one object's parts of one material), by texel index.
+  const std::vector<RenderSurface>& render_surfaces() const { return render_surfaces_; }
 
  private:
   scenes::Forest forest_;
@@ -68,6 +60,7 @@ class World {
   MjModelPtr physics_model_;
   std::vector<RenderGeom> render_geoms_;    // render geom id -> what it is
   std::vector<LodGroup> render_groups_;
+  std::vector<RenderSurface> render_surfaces_;
   WorldBuildStats stats_;
 };
 

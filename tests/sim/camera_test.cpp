@@ -27,9 +27,9 @@ class CameraTest : public ::testing::Test {
     wall_ = testing::AddObject(&forest_, scenes::SemanticClass::kOther, "wall",
                                scenes::SegmentPart(scenes::Shape::kCylinder, {10, 0, 2}, {10.5, 0, 2}, 5, 0));
     behind_ = testing::AddEllipsoid(&forest_, {-10, 0, 2}, {1, 1, 1});
-    // Two rocks side by side in front of the wall, in one 10 m tile: merged into one geom.
+    // Two rocks side by side in front of the wall, in one tile: merged into one geom.
     rock_left_ = testing::AddObject(&forest_, scenes::SemanticClass::kRock, "rock",
-                                    scenes::EllipsoidPart({6, 2.6, 1.0}, {0.4, 0.4, 0.4}, 0, 0));
+                                    scenes::EllipsoidPart({6, 2.6, 1.0}, {0.4, 0.4, 0.4}, 0, forest_.MaterialIndex("rock")));
     rock_right_ = testing::AddObject(&forest_, scenes::SemanticClass::kRock, "rock",
                                      scenes::EllipsoidPart({6, 1.4, 1.0}, {0.4, 0.4, 0.4}, 0, 0));
     world_ = std::make_unique<World>(forest_, WorldConfig{});
@@ -140,7 +140,7 @@ TEST(CameraImaging, NoiseAndExposureFollowTheModel) {
   EXPECT_EQ(again, same);  // reproducible per (seed, camera, frame)
 }
 
-TEST_F(CameraTest, SmallObjectsMergedIntoATileKeepTheirOwnInstances) {
+TEST_F(CameraTest, ObjectsMergedIntoATileKeepTheirOwnInstancesAndMaterials) {
   const CameraFrame f = renderer_->Render(LookingEast(), CameraConfig{});
   const msgs::CameraIntrinsics k = Intrinsics(CameraConfig{});
   // The rocks' near faces at 5.6 m depth, 2.6 m and 1.4 m to the left, 1 m below the camera.
@@ -148,13 +148,18 @@ TEST_F(CameraTest, SmallObjectsMergedIntoATileKeepTheirOwnInstances) {
     const int u = static_cast<int>(k.cx + k.fx * (-y_world) / 5.6), v = static_cast<int>(k.cy + k.fy * 1.0 / 5.6);
     return static_cast<std::size_t>(v) * f.width + u;
   };
+  const auto at_row = [&](int v) { return static_cast<std::size_t>(v) * f.width + 320; };
   EXPECT_EQ(f.instance[pixel(2.6)], rock_left_);
   EXPECT_EQ(f.instance[pixel(1.4)], rock_right_);
-  EXPECT_EQ(world_->ObjectOfRenderGeom(f.geom[pixel(2.6)]), kTileObject);
-  EXPECT_EQ(f.geom[pixel(2.6)], f.geom[pixel(1.4)]);  // one geom, two instances
   EXPECT_NEAR(f.depth_m[pixel(2.6)], 5.6, 0.05);
-  // The gap between them shows the wall.
+  // The gap between them shows the wall; the ground below them, the terrain's material.
   EXPECT_EQ(f.instance[pixel(2.0)], wall_);
+  EXPECT_EQ(f.material[pixel(2.6)], forest_.MaterialIndex("rock"));
+  EXPECT_EQ(f.material[pixel(1.4)], 0);
+  EXPECT_EQ(f.material[at_row(479)], forest_.terrain.material);
+  EXPECT_EQ(f.material[0], -1);  // sky
+  // Every pixel's instance is one of the scene's, the terrain or the sky: no id is made up.
+  for (std::uint32_t id : f.instance) ASSERT_TRUE(id == wall_ || id == 0 || id == kSkyId || id == rock_left_ || id == rock_right_) << id;
 }
 
 TEST_F(CameraTest, RightStereoImageNeedsNoTruthPass) {
@@ -180,7 +185,7 @@ TEST(CameraAgents, WalkersAreDrawnInsideTheirWindowWithTheirOwnInstances) {
   const CameraFrame seen = renderer.Render(T, CameraConfig{}, true, &agents, inside);
   const std::size_t centre = 240 * 640 + 320;
   EXPECT_EQ(seen.instance[centre], kAgentIdBase);
-  EXPECT_EQ(seen.geom[centre], kAgentGeom);
+  EXPECT_EQ(seen.material[centre], kAgentMaterial);
   EXPECT_NEAR(seen.depth_m[centre], 5 - agents[0].radius(), 0.02);
   const std::vector<std::uint8_t> rgn = renderer.Render(T, CameraConfig{}, false, &agents, inside, Bands::kRgn).rgb;
   EXPECT_GT(rgn[3 * centre + 2], 20);  // the agent has an NIR of its own

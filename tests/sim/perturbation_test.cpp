@@ -244,7 +244,7 @@ TEST(Perturbation, OcclusionCoversItsSectorOfACameraImageInItsWindow) {
   f.rgb.assign(3 * 64 * 48, 200);
   f.depth_m.assign(64 * 48, 7.0f);
   f.instance.assign(64 * 48, 3);
-  f.geom.assign(64 * 48, 5);
+  f.material.assign(64 * 48, 5);
   CameraFrame outside = f, other_camera = f;
   OccludeImage({body}, "stereo", 1'500'000'000, k, &f);
   const int first = static_cast<int>(std::ceil(k.cx + k.fx * std::tan(10 * M_PI / 180) - 0.5));  // first covered column

@@ -12,88 +12,108 @@
 namespace sylva::sim {
 namespace {
 
-bool Small(const scenes::Object& o) {
-  return o.cls == scenes::SemanticClass::kFuel || o.cls == scenes::SemanticClass::kRock;
+// The surface index of a texel coordinate pair.
+std::size_t SurfaceAt(const RenderMjcf& r, const float* texcoord) {
+  const std::size_t height = (r.surfaces.size() + r.texture_width - 1) / r.texture_width;
+  const auto col = static_cast<std::size_t>(texcoord[0] * r.texture_width), row = static_cast<std::size_t>(texcoord[1] * height);
+  return row * r.texture_width + col;
 }
 
-TEST(RenderModel, EverySurfaceComesAtEveryLevelOnceForEachPass) {
+// Triangles per object at level `lod`, by the surface of each face's first vertex.
+std::map<std::uint32_t, long> TrianglesPerObject(const mjModel* m, const RenderMjcf& r, int lod) {
+  std::map<std::uint32_t, long> tris;
+  for (int g = 1; g < m->ngeom; ++g) {
+    if (r.geoms[g].lod != lod) continue;
+    const int mesh = m->geom_dataid[g];
+    for (int f = 0; f < m->mesh_facenum[mesh]; ++f) {
+      const int v = m->mesh_face[3 * (m->mesh_faceadr[mesh] + f)];
+      ++tris[r.surfaces.at(SurfaceAt(r, &m->mesh_texcoord[2 * (m->mesh_texcoordadr[mesh] + v)])).object];
+    }
+  }
+  return tris;
+}
+
+TEST(RenderModel, EveryTileIsOneGeomPerLevelAndEverySurfaceATexel) {
   const scenes::Forest f = scenes::GenerateForest(scenes::StandPreset("mixed_broadleaf"), 40, 40, 3);
   const RenderModelConfig config;
   const int levels = static_cast<int>(config.levels.size());
   const RenderMjcf r = BuildRenderMjcf(f, "", config);
   ASSERT_FALSE(r.geoms.empty());
-  EXPECT_EQ(r.geoms[0].object, 0u);  // the terrain: both passes, every distance
-  EXPECT_EQ(r.geoms[0].lod, -1);
-  EXPECT_EQ(r.geoms[0].passes, kBothPasses);
-  // Truth pass: (object, lod) of single-object geoms, and (object, part position) of small-object
-  // tile members per lod. Colour pass: (tile geom, lod) per material.
-  std::map<std::pair<std::uint32_t, int>, int> truth;
-  std::map<int, std::multiset<std::tuple<std::uint32_t, double, double, double>>> members;
-  std::map<std::pair<int, std::uint16_t>, int> colour_per_group_material;  // per lod 0 only
+  EXPECT_EQ(r.geoms[0].lod, -1);  // the terrain: every distance, no group
+  EXPECT_EQ(r.geoms[0].group, -1);
+  std::set<std::pair<int, int>> group_lod;
   for (std::size_t g = 1; g < r.geoms.size(); ++g) {
-    const RenderGeom& geom = r.geoms[g];
-    ASSERT_GE(geom.lod, 0);
-    ASSERT_LT(geom.lod, levels);
-    ASSERT_GE(geom.group, 0);
-    ASSERT_LT(geom.group, static_cast<int>(r.groups.size()));
-    if (!geom.members.empty()) {
-      EXPECT_EQ(geom.object, kTileObject);
-      EXPECT_EQ(geom.passes, kBothPasses);
-      for (const TileMember& m : geom.members) {
-        EXPECT_EQ(m.part.material, geom.material);  // a tile holds one material
-        members[geom.lod].insert({m.object, m.part.pos.x(), m.part.pos.y(), m.part.pos.z()});
-        // The group's box holds the part.
-        const auto [lo, hi] = scenes::PartBounds(m.part);
-        EXPECT_TRUE((lo.array() >= r.groups[geom.group].lo.array() - 1e-9).all());
-        EXPECT_TRUE((hi.array() <= r.groups[geom.group].hi.array() + 1e-9).all());
-      }
-    } else if (geom.passes == kTruthPass) {
-      EXPECT_NE(geom.object, kTileObject);
-      ++truth[{geom.object, geom.lod}];
-    } else {
-      EXPECT_EQ(geom.passes, kColourPass);
-      EXPECT_EQ(geom.object, kTileObject);
-      EXPECT_NE(geom.material, kMixedMaterial);
-      if (geom.lod == 0) ++colour_per_group_material[{geom.group, geom.material}];
-    }
+    ASSERT_GE(r.geoms[g].lod, 0);
+    ASSERT_LT(r.geoms[g].lod, levels);
+    ASSERT_GE(r.geoms[g].group, 0);
+    ASSERT_LT(r.geoms[g].group, static_cast<int>(r.groups.size()));
+    EXPECT_TRUE(group_lod.insert({r.geoms[g].group, r.geoms[g].lod}).second) << "two geoms of one tile and level";
   }
-  std::size_t small_parts = 0, objects = 0;
+  // One surface for each object's parts of each material, and no other.
+  std::set<std::pair<std::uint32_t, std::uint16_t>> expected, surfaces;
+  std::size_t objects = 0;
   for (const scenes::Object& o : f.objects) {
-    if (Small(o)) {
-      for (const scenes::Part& p : o.parts) {
-        ++small_parts;
-        for (int lod = 0; lod < levels; ++lod) EXPECT_EQ(members[lod].count({o.id, p.pos.x(), p.pos.y(), p.pos.z()}), 1u);
-      }
-      continue;
-    }
-    ++objects;
-    for (int lod = 0; lod < levels; ++lod) EXPECT_EQ((truth[{o.id, lod}]), 1) << "object " << o.id << " lod " << lod;
+    objects += !o.parts.empty();
+    for (const scenes::Part& p : o.parts) expected.insert({o.id, p.material});
   }
-  EXPECT_GT(small_parts, 50u);  // the stand has understory: tiles were exercised
-  EXPECT_EQ(members[0].size(), small_parts);
-  for (const auto& [key, n] : colour_per_group_material) EXPECT_EQ(n, 1);  // one colour geom per tile and material
-  // The colour pass draws far fewer geoms than there are objects.
-  EXPECT_LT(colour_per_group_material.size(), objects / 2);
+  for (const RenderSurface& s : r.surfaces) EXPECT_TRUE(surfaces.insert({s.object, s.material}).second);
+  EXPECT_EQ(surfaces, expected);
+  // The colour pass draws far fewer geoms than there are objects, per level.
+  EXPECT_LT(r.geoms.size(), objects * levels / 4);
 
-  // It loads, with one model geom per entry; each level is coarser than the one before, and the
-  // colour tiles hold the same triangles as the objects' Truth geoms.
+  // It loads, with one model geom per entry, and three surface textures: each texel's albedo (over
+  // the scale), its R, G, NIR, and its own index encoded.
   const MjModelPtr m = LoadMjcfString(r.xml, "render model", r.files);
   ASSERT_EQ(m->ngeom, static_cast<int>(r.geoms.size()));
-  std::vector<long> truth_tris(levels, 0), colour_tris(levels, 0);
-  long all = 0;
-  for (int g = 1; g < m->ngeom; ++g) {
-    const long n = m->mesh_facenum[m->geom_dataid[g]];
-    all += n;
-    if (r.geoms[g].passes == kTruthPass) truth_tris[r.geoms[g].lod] += n;
-    if (r.geoms[g].passes == kColourPass) colour_tris[r.geoms[g].lod] += n;
+  const int rgb = mj_name2id(m.get(), mjOBJ_TEXTURE, kColourTexture), rgn = mj_name2id(m.get(), mjOBJ_TEXTURE, kRgnTexture),
+            id = mj_name2id(m.get(), mjOBJ_TEXTURE, kTruthTexture);
+  ASSERT_GE(rgb, 0);
+  ASSERT_GE(rgn, 0);
+  ASSERT_GE(id, 0);
+  ASSERT_EQ(m->tex_width[id], r.texture_width);
+  ASSERT_GE(static_cast<std::size_t>(m->tex_width[id]) * m->tex_height[id], r.surfaces.size());
+  for (std::size_t i = 0; i < r.surfaces.size(); ++i) {
+    const scenes::Material& mat = f.materials[r.surfaces[i].material];
+    const mjtByte* c = &m->tex_rgb[m->tex_adr[rgb] + 3 * i];
+    const mjtByte* n = &m->tex_rgb[m->tex_adr[rgn] + 3 * i];
+    for (int ch = 0; ch < 3; ++ch) EXPECT_NEAR(c[ch] / 255.0 * r.albedo_scale, mat.rgb[ch], 0.5 / 255) << i;
+    EXPECT_NEAR(n[2] / 255.0 * r.albedo_scale, mat.nir, 0.5 / 255) << i;
+    EXPECT_EQ(DecodeSurface(&m->tex_rgb[m->tex_adr[id] + 3 * i]), static_cast<std::int64_t>(i));
   }
+  // Every vertex sits on its surface's texel centre; every object with parts has triangles at
+  // every level, and each level is coarser than the one before.
+  std::vector<long> tris(levels, 0);
   for (int lod = 0; lod < levels; ++lod) {
-    EXPECT_EQ(truth_tris[lod], colour_tris[lod]) << "lod " << lod;
+    const std::map<std::uint32_t, long> per_object = TrianglesPerObject(m.get(), r, lod);
+    EXPECT_EQ(per_object.size(), objects) << "lod " << lod;
+    for (const auto& [object, n] : per_object) tris[lod] += n;
     if (lod > 0) {
-      EXPECT_LT(truth_tris[lod], truth_tris[lod - 1] * 3 / 4) << "lod " << lod;
+      EXPECT_LT(tris[lod], tris[lod - 1] * 3 / 4) << "lod " << lod;
     }
   }
+  const std::size_t height = (r.surfaces.size() + r.texture_width - 1) / r.texture_width;
+  for (int v = 0; v < m->nmeshtexvert; ++v) {
+    const float* tc = &m->mesh_texcoord[2 * v];
+    EXPECT_NEAR(tc[0] * r.texture_width - std::floor(tc[0] * r.texture_width), 0.5, 1e-3);
+    EXPECT_NEAR(tc[1] * height - std::floor(tc[1] * height), 0.5, 1e-3);
+    ASSERT_LT(SurfaceAt(r, tc), r.surfaces.size());
+  }
+  long all = 0;
+  for (long n : tris) all += n;
   EXPECT_EQ(static_cast<std::size_t>(all), r.triangles);
+}
+
+TEST(RenderModel, SurfaceIdsRoundTripAndNeverUseAFullChannel) {
+  for (std::size_t i : {std::size_t{0}, std::size_t{253}, std::size_t{254}, std::size_t{255}, std::size_t{65024},
+                        std::size_t{65025}, std::size_t{1234567}, std::size_t{16581373}}) {
+    const std::array<std::uint8_t, 3> c = EncodeSurface(i);
+    for (std::uint8_t v : c) EXPECT_LT(v, 255);
+    EXPECT_EQ(DecodeSurface(c.data()), static_cast<std::int64_t>(i));
+  }
+  const std::uint8_t black[3] = {0, 0, 0}, terrain[3] = {255, 255, 255}, agent[3] = {255, 0, 0};
+  EXPECT_EQ(DecodeSurface(black), -1);
+  EXPECT_EQ(DecodeSurface(terrain), -1);
+  EXPECT_EQ(DecodeSurface(agent), -1);
 }
 
 TEST(RenderModel, HiddenTrianglesAreLeftOut) {
@@ -111,20 +131,18 @@ TEST(RenderModel, HiddenTrianglesAreLeftOut) {
   TriangleMesh alone;
   TessellatePart(scenes::EllipsoidPart({0, 0, 5}, {1, 1, 1}, 0, leaf), 0, config.levels[0], &alone);
   const MjModelPtr m = LoadMjcfString(r.xml, "render model", r.files);
-  std::map<std::uint32_t, long> tris;
-  for (int g = 1; g < m->ngeom; ++g) {
-    if (r.geoms[g].passes == kTruthPass) tris[r.geoms[g].object] += m->mesh_facenum[m->geom_dataid[g]];
-  }
+  const std::map<std::uint32_t, long> tris = TrianglesPerObject(m.get(), r, 0);
   const long sphere = static_cast<long>(alone.num_triangles());
   ASSERT_EQ(tris.size(), 2u);  // a wholly buried object would have none
   EXPECT_LT(tris.begin()->second, 2 * sphere * 85 / 100);  // the overlap lens is gone from both
   EXPECT_GT(tris.begin()->second, sphere);                 // the outer shells stay
   EXPECT_LT(tris.rbegin()->second, sphere * 60 / 100);     // the buried half is gone
 
-  // A wholly buried object gets no geom at all (MuJoCo refuses a mesh without faces).
+  // A wholly buried object, alone in its tile, gets no geom at all (MuJoCo refuses a mesh without
+  // faces).
   testing::AddObject(&f, scenes::SemanticClass::kCanopy, "buried", scenes::EllipsoidPart({-8, -8, -3}, {1, 1, 1}, 0, leaf));
   const RenderMjcf buried = BuildRenderMjcf(f, "", config);
-  for (const RenderGeom& g : buried.geoms) EXPECT_NE(g.object, f.objects.back().id);
+  EXPECT_EQ(buried.geoms.size(), r.geoms.size());
   EXPECT_EQ(LoadMjcfString(buried.xml, "render model", buried.files)->ngeom, static_cast<int>(buried.geoms.size()));
 }
 
@@ -143,23 +161,6 @@ TEST(RenderModel, PartDistanceIsExactOnSpheresCapsulesAndCylinders) {
   const scenes::Part ellipsoid = scenes::EllipsoidPart({0, 0, 0}, {2, 1, 0.5}, 0, 0);
   EXPECT_NEAR(PartDistance(ellipsoid, {2.1, 0, 0}), 0.1, 0.01);
   EXPECT_NEAR(PartDistance(ellipsoid, {0, 0, 0.55}), 0.05, 0.01);
-}
-
-TEST(RenderModel, NearestMemberFindsTheObjectWhoseSurfaceIsSeen) {
-  const auto member = [](std::uint32_t object, const scenes::Part& p) {
-    const auto [lo, hi] = scenes::PartBounds(p);
-    return TileMember{object, p, 0.5 * (lo + hi), 0.5 * (hi - lo).norm()};
-  };
-  // A tuft of grass inside a shrub's reach and a rock beside it.
-  const std::vector<TileMember> tile = {
-      member(7, scenes::EllipsoidPart({0, 0, 0.5}, {0.8, 0.8, 0.5}, 0, 0)),
-      member(8, scenes::EllipsoidPart({0.9, 0, 0.2}, {0.15, 0.15, 0.2}, 0, 0)),
-      member(9, scenes::EllipsoidPart({3, 0, 0.3}, {0.4, 0.4, 0.3}, 0, 0)),
-  };
-  EXPECT_EQ(NearestMember(tile, {0, 0, 1.0}), 7u);      // on the shrub's top
-  EXPECT_EQ(NearestMember(tile, {1.05, 0, 0.2}), 8u);   // on the grass, which pokes out of the shrub
-  EXPECT_EQ(NearestMember(tile, {2.62, 0, 0.3}), 9u);   // a coarse facet, 2 cm inside the rock
-  EXPECT_EQ(NearestMember(tile, {6, 0, 0.3}), 9u);      // far from everything: the nearest sphere
 }
 
 }  // namespace

@@ -31,22 +31,13 @@ TEST(World, BuildsEmbreeRenderAndPhysicsModelsFromOneForest) {
   for (int g = 0; g < w.render_model()->ngeom; ++g) forest_geoms += w.render_model()->geom_group[g] != 3;
   EXPECT_EQ(forest_geoms, static_cast<int>(mjcf.geoms.size()));
   EXPECT_EQ(w.build_stats().render_triangles, mjcf.triangles);
-  EXPECT_EQ(w.ObjectOfRenderGeom(0), 0);
-  EXPECT_EQ(w.LodOfRenderGeom(0), -1);
-  // The first object's Truth geoms come first, one per level of detail, finest first.
-  const int levels = static_cast<int>(w.config().render.levels.size());
-  for (int lod = 0; lod < levels; ++lod) {
-    EXPECT_EQ(w.ObjectOfRenderGeom(1 + lod), f.objects.front().id);
-    EXPECT_EQ(w.LodOfRenderGeom(1 + lod), lod);
-    EXPECT_EQ(w.RenderGeomInfo(1 + lod)->passes, kTruthPass);
-  }
+  EXPECT_EQ(w.RenderGeomInfo(0)->lod, -1);  // the terrain
   EXPECT_EQ(w.render_groups().size(), mjcf.groups.size());
-  EXPECT_EQ(w.RenderGeomInfo(forest_geoms), nullptr);
-  EXPECT_EQ(w.ObjectOfRenderGeom(forest_geoms), -1);  // the UAV is not part of the forest
-  // The colour pass draws far fewer geoms than there are parts: that is what makes the camera fast.
-  int colour = 0;
-  for (int g = 0; g < forest_geoms; ++g) colour += (w.RenderGeomInfo(g)->passes & kColourPass) != 0;
-  EXPECT_LT(colour * levels, static_cast<int>(parts));
+  ASSERT_EQ(w.render_surfaces().size(), mjcf.surfaces.size());
+  EXPECT_EQ(w.render_surfaces().front().object, f.objects.front().id);
+  EXPECT_EQ(w.RenderGeomInfo(forest_geoms), nullptr);  // the UAV is not part of the forest
+  // Far fewer geoms than parts: that is what makes the camera fast.
+  EXPECT_LT(forest_geoms * 4, static_cast<int>(parts));
   // Physics model: the UAV alone, whatever the forest size.
   EXPECT_EQ(w.physics_model()->ngeom, 1);
   EXPECT_EQ(w.physics_model()->nbody, 2);
