@@ -303,5 +303,23 @@ TEST_F(CameraTest, CullsWhatIsOutOfViewOrFar) {
   EXPECT_GT(near.geoms_culled, f.geoms_culled);
 }
 
+TEST(CameraCulling, AGeomAboveTheViewIsCulledThoughInsideTheCornersCone) {
+  // Looking east from 2 m: the image spans 31.9 deg up, its corners 47.5 deg off the axis. A
+  // ball 40 deg up, straight ahead, is inside the corners' cone but above the top edge; one
+  // 25 deg up is in view. Each alone in its tile.
+  const auto drawn = [](double elevation_deg) {
+    scenes::Forest f = testing::FlatForest(100);
+    const double x = 17.5, z = 2 + x * std::tan(elevation_deg * M_PI / 180);
+    testing::AddEllipsoid(&f, {x, 2.5, z}, {0.3, 0.3, 0.3});
+    const World w(f, WorldConfig{});
+    CameraRenderer r(w);
+    return r.Render(LookingEast(), CameraConfig{}, false).geoms_drawn;
+  };
+  const World bare(testing::FlatForest(100), WorldConfig{});
+  const int terrain_only = CameraRenderer(bare).Render(LookingEast(), CameraConfig{}, false).geoms_drawn;
+  EXPECT_EQ(drawn(25), terrain_only + 1);
+  EXPECT_EQ(drawn(40), terrain_only);
+}
+
 }  // namespace
 }  // namespace sylva::sim
