@@ -8,7 +8,6 @@
 #include <limits>
 #include <map>
 #include <stdexcept>
-#include <tuple>
 #include <iterator>
 
 #include "scenes/mjcf.hpp"
