@@ -144,15 +144,15 @@ void CameraRenderer::Prepare(const Eigen::Isometry3d& T_world_cam, msgs::TimeNs 
 
   // Cull: keep the terrain, and geoms whose bounding sphere is within the far distance and inside
   // the view of rows [row0, row1): inside the cone round its corners, and not wholly outside one
-  // of its four side planes. The level of detail is chosen per group (tile), from the nearest
-  // point of the group's box.
+  // of its four side planes. The level of detail is chosen per group (tile), from the least depth
+  // of the group's box inside those planes.
   const Eigen::Vector3d eye = T_world_cam.translation(), axis = T_world_cam.linear().col(2);
   const Eigen::Matrix3d R_cam_world = T_world_cam.linear().transpose();
   const double half_diag = std::atan(std::hypot(std::max(k.cx, c.width - k.cx), std::max(k.cy - row0, row1 - k.cy)) / k.fx);
-  const Eigen::Vector3d planes[4] = {Eigen::Vector3d(k.fx, 0, k.cx).normalized(),                 // left edge
-                                     Eigen::Vector3d(-k.fx, 0, c.width - k.cx).normalized(),      // right
-                                     Eigen::Vector3d(0, k.fy, k.cy - row0).normalized(),          // top
-                                     Eigen::Vector3d(0, -k.fy, row1 - k.cy).normalized()};        // bottom
+  const std::array<Eigen::Vector3d, 4> planes = {Eigen::Vector3d(k.fx, 0, k.cx).normalized(),             // left edge
+                                                 Eigen::Vector3d(-k.fx, 0, c.width - k.cx).normalized(),  // right
+                                                 Eigen::Vector3d(0, k.fy, k.cy - row0).normalized(),      // top
+                                                 Eigen::Vector3d(0, -k.fy, row1 - k.cy).normalized()};    // bottom
   const std::vector<TessellationConfig>& levels = world_.config().render.levels;
   const double pixel_error = c.lod_pixel_error;
   const std::vector<LodGroup>& groups = world_.render_groups();
@@ -167,8 +167,9 @@ void CameraRenderer::Prepare(const Eigen::Isometry3d& T_world_cam, msgs::TimeNs 
     if (info && info->group >= 0) {
       std::int8_t& level = gl_->group_level[info->group];
       if (level < 0) {
-        // The coarsest level whose chord error, at the group's nearest point, stays in budget.
-        const double near = groups[info->group].Distance(eye);
+        // The coarsest level whose chord error, at the least depth of the group's box in view,
+        // stays in budget.
+        const double near = groups[info->group].NearestDepthInView(eye, R_cam_world, planes);
         level = 0;
         for (int l = static_cast<int>(levels.size()) - 1; l > 0; --l) {
           if (levels[l].max_error_m * k.fx <= pixel_error * near) {
@@ -395,6 +396,11 @@ void CameraRenderer::PaintSky(const std::vector<float>& depth, const std::vector
   // A gradient from the horizon to the zenith by the sine of the ray's elevation (the horizon
   // colour below it); the multispectral camera's NIR of the sky is the mean of its R and G.
   const int width = k.width, height = k.height;
+  double horizon[3], rise[3];  // in DN, the horizon's with 0.5 added for the rounding
+  for (int ch = 0; ch < 3; ++ch) {
+    horizon[ch] = 255.0 * scenes::kSkyHorizonRgb[ch] + 0.5;
+    rise[ch] = 255.0 * (scenes::kSkyZenithRgb[ch] - scenes::kSkyHorizonRgb[ch]);
+  }
   for (int y_gl = 0; y_gl < height; ++y_gl) {
     const int y = height - 1 - y_gl;  // OpenGL rows run bottom-up
     const std::size_t row = static_cast<std::size_t>(y_gl) * width;
@@ -405,10 +411,7 @@ void CameraRenderer::PaintSky(const std::vector<float>& depth, const std::vector
       const Eigen::Vector3d ray = base + (x + 0.5) * step;
       const double t = std::max(0.0, ray.z() / ray.norm());
       unsigned char* px = &(*rgb)[3 * (row + x)];
-      for (int ch = 0; ch < 3; ++ch) {
-        const double v = scenes::kSkyHorizonRgb[ch] + t * (scenes::kSkyZenithRgb[ch] - scenes::kSkyHorizonRgb[ch]);
-        px[ch] = static_cast<unsigned char>(std::lround(255.0 * v));
-      }
+      for (int ch = 0; ch < 3; ++ch) px[ch] = static_cast<unsigned char>(horizon[ch] + t * rise[ch]);  // positive: truncation rounds
       if (bands == Bands::kRgn) px[2] = static_cast<unsigned char>((px[0] + px[1] + 1) / 2);
     }
   }

@@ -71,7 +71,8 @@ void ApplyImaging(const CameraConfig& c, std::uint64_t seed, const std::string& 
     const float z = normal[bits & 0xFFFF];
     bits >>= 16;
     --left;
-    v = static_cast<std::uint8_t>(std::clamp(std::nearbyint(signal[v] + sigma[v] * z), 0.0f, 255.0f));
+    // Rounded half up (clamped first, so the truncation is a floor): no libm call per value.
+    v = static_cast<std::uint8_t>(std::clamp(signal[v] + sigma[v] * z, 0.0f, 255.0f) + 0.5f);
   }
 }
 

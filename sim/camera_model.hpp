@@ -23,7 +23,8 @@ struct CameraConfig {
   double near_m = 0.05;
   double max_distance_m = 80;         // far plane and culling distance
   // Level of detail: each tile of the render model is drawn at the coarsest level whose chord
-  // error projects to at most this many pixels at the tile's nearest point (the finest otherwise).
+  // error projects to at most this many pixels at the tile's least depth in view (the finest
+  // otherwise).
   double lod_pixel_error = 3.0;
   // Imaging: digital numbers = gain x exposure x rendered + shot noise + read noise, clipped.
   double exposure = 1.0;              // relative exposure (low light: < 1)

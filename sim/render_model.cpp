@@ -153,6 +153,41 @@ double PartDistance(const scenes::Part& part, const Eigen::Vector3d& p) {
   return 0;
 }
 
+double LodGroup::NearestDepthInView(const Eigen::Vector3d& eye, const Eigen::Matrix3d& R_cam_world,
+                                    const std::array<Eigen::Vector3d, 4>& planes) const {
+  if ((eye.array() >= lo.array()).all() && (eye.array() <= hi.array()).all()) return 0;
+  // The box's part in view is a convex polytope, so its least depth is at one of its vertices:
+  // all lie on the box's faces clipped by the planes (the eye, the only other, is outside).
+  Eigen::Vector3d corner[8];
+  for (int i = 0; i < 8; ++i) {
+    const Eigen::Vector3d p(i & 1 ? hi.x() : lo.x(), i & 2 ? hi.y() : lo.y(), i & 4 ? hi.z() : lo.z());
+    corner[i] = R_cam_world * (p - eye);
+  }
+  static constexpr int kFaces[6][4] = {{0, 2, 6, 4}, {1, 3, 7, 5}, {0, 1, 5, 4}, {2, 3, 7, 6}, {0, 1, 3, 2}, {4, 5, 7, 6}};
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& face : kFaces) {
+    // Sutherland-Hodgman: each plane adds at most one vertex to the quad.
+    std::array<Eigen::Vector3d, 8> poly, clipped;
+    int n = 4;
+    for (int k = 0; k < 4; ++k) poly[k] = corner[face[k]];
+    for (const Eigen::Vector3d& normal : planes) {
+      int m = 0;
+      for (int i = 0; i < n; ++i) {
+        const Eigen::Vector3d& a = poly[i];
+        const Eigen::Vector3d& b = poly[(i + 1) % n];
+        const double da = normal.dot(a), db = normal.dot(b);
+        if (da >= 0) clipped[m++] = a;
+        if ((da >= 0) != (db >= 0)) clipped[m++] = a + (da / (da - db)) * (b - a);
+      }
+      poly.swap(clipped);
+      n = m;
+      if (n == 0) break;
+    }
+    for (int i = 0; i < n; ++i) best = std::min(best, poly[i].z());
+  }
+  return best;
+}
+
 std::array<std::uint8_t, 3> EncodeSurface(std::size_t index) {
   const std::size_t v = index + 1;
   return {static_cast<std::uint8_t>(v % 255), static_cast<std::uint8_t>(v / 255 % 255), static_cast<std::uint8_t>(v / 65025 % 255)};

@@ -31,7 +31,7 @@ struct RenderModelConfig {
   // Levels of detail, finest first (close up: trunks beside an under-canopy flight). Each surface
   // is tessellated at every level; the camera draws the coarsest whose chord error projects to at
   // most CameraConfig::lod_pixel_error pixels.
-  std::vector<TessellationConfig> levels{{0.05, 6, 16}, {0.12, 5, 12}, {0.25, 4, 8}, {0.5, 3, 6}};
+  std::vector<TessellationConfig> levels{{0.05, 6, 16}, {0.08, 5, 14}, {0.13, 5, 12}, {0.2, 4, 8}, {0.32, 3, 6}};
   double tile_m = 5;                       // tiles: one geom per level, and the level-of-detail groups
   std::string Validate() const;            // empty when valid
 };
@@ -65,7 +65,13 @@ struct RenderGeom {
 // A level-of-detail group's bounding box.
 struct LodGroup {
   Eigen::Vector3d lo = Eigen::Vector3d::Zero(), hi = Eigen::Vector3d::Zero();
-  double Distance(const Eigen::Vector3d& p) const { return (p.cwiseMax(lo).cwiseMin(hi) - p).norm(); }
+  // The least depth (z along a camera's optical axis) of the box's points inside that camera's
+  // view: 0 when the eye is inside the box, infinity when no point is in view. The view is the
+  // camera at `eye`, rotated by R_cam_world, bounded by its four side planes through the eye
+  // (`planes`: normals pointing in, in the camera frame). What a level of detail costs in pixels
+  // is set by the nearest part of a tile that is seen, not by a corner out of view.
+  double NearestDepthInView(const Eigen::Vector3d& eye, const Eigen::Matrix3d& R_cam_world,
+                            const std::array<Eigen::Vector3d, 4>& planes) const;
 };
 
 struct RenderMjcf {

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <map>
+#include <random>
 #include <set>
 
 #include "scenes/generator.hpp"
@@ -88,9 +90,10 @@ TEST(RenderModel, EveryTileIsOneGeomPerLevelAndEverySurfaceATexel) {
     EXPECT_EQ(per_object.size(), objects) << "lod " << lod;
     for (const auto& [object, n] : per_object) tris[lod] += n;
     if (lod > 0) {
-      EXPECT_LT(tris[lod], tris[lod - 1] * 3 / 4) << "lod " << lod;
+      EXPECT_LT(tris[lod], tris[lod - 1] * 9 / 10) << "lod " << lod;
     }
   }
+  EXPECT_LT(tris[levels - 1], tris[0] / 4);  // the coarsest, against the finest
   const std::size_t height = (r.surfaces.size() + r.texture_width - 1) / r.texture_width;
   for (int v = 0; v < m->nmeshtexvert; ++v) {
     const float* tc = &m->mesh_texcoord[2 * v];
@@ -161,6 +164,73 @@ TEST(RenderModel, PartDistanceIsExactOnSpheresCapsulesAndCylinders) {
   const scenes::Part ellipsoid = scenes::EllipsoidPart({0, 0, 0}, {2, 1, 0.5}, 0, 0);
   EXPECT_NEAR(PartDistance(ellipsoid, {2.1, 0, 0}), 0.1, 0.01);
   EXPECT_NEAR(PartDistance(ellipsoid, {0, 0, 0.55}), 0.05, 0.01);
+}
+
+// A camera at the origin looking along world +x (OpenCV: x right = world -y, y down = world -z)
+// whose view is narrow: 14 degrees either side of the axis, each way.
+struct NarrowView {
+  Eigen::Matrix3d R_cam_world;
+  std::array<Eigen::Vector3d, 4> planes = {Eigen::Vector3d(1, 0, 0.25).normalized(), Eigen::Vector3d(-1, 0, 0.25).normalized(),
+                                           Eigen::Vector3d(0, 1, 0.25).normalized(), Eigen::Vector3d(0, -1, 0.25).normalized()};
+  NarrowView() { R_cam_world << 0, -1, 0, 0, 0, -1, 1, 0, 0; }
+  bool Sees(const Eigen::Vector3d& world) const {
+    const Eigen::Vector3d p = R_cam_world * world;
+    for (const Eigen::Vector3d& n : planes) {
+      if (n.dot(p) < 0) return false;
+    }
+    return true;
+  }
+};
+
+TEST(LodGroup, NearestDepthInViewIsTheLeastDepthOfTheBoxPartSeen) {
+  const NarrowView v;
+  const Eigen::Vector3d eye = Eigen::Vector3d::Zero();
+  const double inf = std::numeric_limits<double>::infinity();
+  const auto depth = [&](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+    return LodGroup{lo, hi}.NearestDepthInView(eye, v.R_cam_world, v.planes);
+  };
+  EXPECT_NEAR(depth({10, -1, -1}, {12, 1, 1}), 10, 1e-12);  // ahead, across the axis
+  EXPECT_EQ(depth({-12, -1, -1}, {-10, 1, 1}), inf);         // behind
+  EXPECT_EQ(depth({1, 20, -1}, {3, 22, 1}), inf);            // beside the view
+  EXPECT_EQ(depth({-1, -1, -1}, {1, 1, 1}), 0);              // round the eye
+  // A box 3 m below the eye, along the view: its nearest point is 3 m away, but the view reaches
+  // down to its top only 12 m ahead (tan 14 deg = 0.25).
+  EXPECT_NEAR(depth({0.5, -1, -20}, {30, 1, -3}), 12, 1e-9);
+
+  // Boxes at random against a dense sampling of their faces: never deeper than a point seen, and
+  // within the sampling's step of the nearest one.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-15, 15);
+  int seen = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    Eigen::Vector3d a(u(rng), u(rng), u(rng)), b(u(rng), u(rng), u(rng));
+    const Eigen::Vector3d lo = a.cwiseMin(b), hi = a.cwiseMax(b);
+    if ((lo.array() <= 0).all() && (hi.array() >= 0).all()) continue;  // round the eye: above
+    double sampled = inf;
+    constexpr int kSteps = 60;
+    for (int axis = 0; axis < 3; ++axis) {
+      for (double side : {lo[axis], hi[axis]}) {
+        for (int i = 0; i <= kSteps; ++i) {
+          for (int j = 0; j <= kSteps; ++j) {
+            Eigen::Vector3d p;
+            p[axis] = side;
+            p[(axis + 1) % 3] = lo[(axis + 1) % 3] + (hi - lo)[(axis + 1) % 3] * i / kSteps;
+            p[(axis + 2) % 3] = lo[(axis + 2) % 3] + (hi - lo)[(axis + 2) % 3] * j / kSteps;
+            if (v.Sees(p)) sampled = std::min(sampled, (v.R_cam_world * p).z());
+          }
+        }
+      }
+    }
+    const double d = depth(lo, hi);
+    if (sampled == inf) {
+      EXPECT_GT(d, 0) << trial;  // may still graze the view between samples
+      continue;
+    }
+    ++seen;
+    EXPECT_LE(d, sampled + 1e-9) << trial;
+    EXPECT_GE(d, sampled - 2 * (hi - lo).maxCoeff() / kSteps) << trial;
+  }
+  EXPECT_GT(seen, 20);
 }
 
 }  // namespace
