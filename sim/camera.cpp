@@ -145,14 +145,19 @@ void CameraRenderer::Prepare(const Eigen::Isometry3d& T_world_cam, msgs::TimeNs 
   // Cull: keep the terrain, and geoms whose bounding sphere is within the far distance and inside
   // the view of rows [row0, row1): inside the cone round its corners, and not wholly outside one
   // of its four side planes. The level of detail is chosen per group (tile), from the least depth
-  // of the group's box inside those planes.
+  // of the group's box inside the image's side planes.
   const Eigen::Vector3d eye = T_world_cam.translation(), axis = T_world_cam.linear().col(2);
   const Eigen::Matrix3d R_cam_world = T_world_cam.linear().transpose();
   const double half_diag = std::atan(std::hypot(std::max(k.cx, c.width - k.cx), std::max(k.cy - row0, row1 - k.cy)) / k.fx);
-  const std::array<Eigen::Vector3d, 4> planes = {Eigen::Vector3d(k.fx, 0, k.cx).normalized(),             // left edge
-                                                 Eigen::Vector3d(-k.fx, 0, c.width - k.cx).normalized(),  // right
-                                                 Eigen::Vector3d(0, k.fy, k.cy - row0).normalized(),      // top
-                                                 Eigen::Vector3d(0, -k.fy, row1 - k.cy).normalized()};    // bottom
+  const auto side_planes = [&](int top_row, int bottom_row) {
+    return std::array<Eigen::Vector3d, 4>{Eigen::Vector3d(k.fx, 0, k.cx).normalized(),                 // left edge
+                                          Eigen::Vector3d(-k.fx, 0, c.width - k.cx).normalized(),      // right
+                                          Eigen::Vector3d(0, k.fy, k.cy - top_row).normalized(),       // top
+                                          Eigen::Vector3d(0, -k.fy, bottom_row - k.cy).normalized()};  // bottom
+  };
+  // Culled by the rows' view; levels chosen in the whole image's, so that every band of a rolling
+  // shutter draws a tile at the same level.
+  const std::array<Eigen::Vector3d, 4> planes = side_planes(row0, row1), image_planes = side_planes(0, c.height);
   const std::vector<TessellationConfig>& levels = world_.config().render.levels;
   const double pixel_error = c.lod_pixel_error;
   const std::vector<LodGroup>& groups = world_.render_groups();
@@ -169,7 +174,7 @@ void CameraRenderer::Prepare(const Eigen::Isometry3d& T_world_cam, msgs::TimeNs 
       if (level < 0) {
         // The coarsest level whose chord error, at the least depth of the group's box in view,
         // stays in budget.
-        const double near = groups[info->group].NearestDepthInView(eye, R_cam_world, planes);
+        const double near = groups[info->group].NearestDepthInView(eye, R_cam_world, image_planes);
         level = 0;
         for (int l = static_cast<int>(levels.size()) - 1; l > 0; --l) {
           if (levels[l].max_error_m * k.fx <= pixel_error * near) {

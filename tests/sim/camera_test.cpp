@@ -280,5 +280,33 @@ TEST(CameraCulling, AGeomAboveTheViewIsCulledThoughInsideTheCornersCone) {
   EXPECT_EQ(drawn(40), terrain_only);
 }
 
+TEST(CameraLevels, ATileIsDrawnAtTheLevelOfItsPartInView) {
+  // A log 60 m long straight ahead, its top 2.4 m below a camera pitched 28 deg up: its box's
+  // nearest point is 2.4 m away, under the view, but the view reaches down to it only some 30 m
+  // ahead (the bottom edge looks 3.9 deg down). The tile is drawn at the level for 30 m (20 cm
+  // chord error: 2.6 px there), not the finest that 2.4 m would take.
+  scenes::Forest f = testing::FlatForest(100);
+  testing::AddObject(&f, scenes::SemanticClass::kOther, "log",
+                     scenes::SegmentPart(scenes::Shape::kCylinder, {0.5, 0, 0.3}, {60, 0, 0.3}, 0.3, 0));
+  const World w(f, WorldConfig{});
+  CameraRenderer r(w);
+  Eigen::Isometry3d T = LookingEast();
+  T.translation().z() = 3;
+  T.linear() = Eigen::AngleAxisd(-28 * M_PI / 180, Eigen::Vector3d::UnitY()).toRotationMatrix() * T.linear();
+  ASSERT_GT(T.linear().col(2).z(), 0.4);  // looking up
+  const CameraFrame frame = r.Render(T, CameraConfig{}, false);
+  // The log's geom at each level: the frame drew the 20 cm one's triangles.
+  const mjModel* m = w.render_model();
+  std::vector<long> level_triangles(w.config().render.levels.size(), 0);
+  for (int g = 0; g < m->ngeom; ++g) {
+    const RenderGeom* info = w.RenderGeomInfo(g);
+    if (info && info->lod >= 0) level_triangles[info->lod] = m->mesh_facenum[m->geom_dataid[g]];
+  }
+  ASSERT_EQ(w.config().render.levels[3].max_error_m, 0.2);
+  EXPECT_EQ(frame.geoms_coarse, 1);
+  EXPECT_EQ(frame.triangles_drawn, level_triangles[3]);
+  EXPECT_LT(level_triangles[3], level_triangles[0]);
+}
+
 }  // namespace
 }  // namespace sylva::sim
