@@ -28,9 +28,9 @@ struct Firing {
 // than casting the rays.
 struct ScanScratch {
   std::vector<Firing> firings;
-  std::vector<std::size_t> cast_order;
-  std::vector<Eigen::Vector3d> origins, dirs, hit_dirs;
-  std::vector<RayHit> cast_hits, hits;
+  std::vector<std::size_t> cast_order, slot_of;  // ray slot -> firing, and back
+  std::vector<Eigen::Vector3d> origins, dirs;
+  std::vector<RayHit> cast_hits;
 };
 
 // Sub-beams sampling a beam's footprint for dual returns: the axis and four rays at 0.7 of the
@@ -150,9 +150,9 @@ LidarFrame LidarSimulator::Scan(const Trajectory& truth, int index, const std::v
   const double spread = 0.7 * 0.5 * config_.divergence_mrad * 1e-3;
   std::vector<std::size_t>& cast_order = scratch.cast_order;  // ray slot -> firing index
   cast_order.clear();
-  for (long block = 0; block < n_seq; block += 8) {
+  for (long block = 0; block < n_seq; block += 16) {
     for (int laser = 0; laser < kVlp32cLasers; ++laser) {
-      for (long k = block; k < std::min(block + 8, n_seq); ++k) cast_order.push_back(k * kVlp32cLasers + laser);
+      for (long k = block; k < std::min(block + 16, n_seq); ++k) cast_order.push_back(k * kVlp32cLasers + laser);
     }
   }
   std::vector<Eigen::Vector3d>& origins = scratch.origins;
@@ -176,18 +176,15 @@ LidarFrame LidarSimulator::Scan(const Trajectory& truth, int index, const std::v
   }
   std::vector<RayHit>& cast_hits = scratch.cast_hits;
   world_.rays().CastBatch(origins, dirs, config_.max_range_m, &cast_hits, /*coherent=*/true);
-  // Back to firing order: hits[i * sub + j] is sub-beam j of firing i.
-  std::vector<RayHit>& hits = scratch.hits;
-  std::vector<Eigen::Vector3d>& hit_dirs = scratch.hit_dirs;
-  hits.resize(cast_hits.size());
-  hit_dirs.resize(cast_hits.size());
-  for (int j = 0; j < sub; ++j) {
-    for (std::size_t slot = 0; slot < cast_order.size(); ++slot) {
-      hits[cast_order[slot] * sub + j] = cast_hits[j * cast_order.size() + slot];
-      hit_dirs[cast_order[slot] * sub + j] = dirs[j * cast_order.size() + slot];
-    }
-  }
+  // Firings are processed in their own order: sub-beam j of firing i is ray j * n + slot_of[i].
+  std::vector<std::size_t>& slot_of = scratch.slot_of;
+  slot_of.resize(cast_order.size());
+  for (std::size_t slot = 0; slot < cast_order.size(); ++slot) slot_of[cast_order[slot]] = slot;
+  const std::size_t n_slots = cast_order.size();
   frame.stats.rays = static_cast<long>(firings.size());
+  // At most one return per firing (two in dual mode): one allocation, not a chain of growths.
+  frame.scan.points.reserve(firings.size() * (config_.dual_return ? 2 : 1));
+  frame.truth.reserve(frame.scan.points.capacity());
 
   scenes::Rng rng(seed_, "sim.lidar.scan." + std::to_string(index));
   static const std::vector<AgentSet> kNoAgents;
@@ -199,23 +196,24 @@ LidarFrame LidarSimulator::Scan(const Trajectory& truth, int index, const std::v
     returns.clear();
     const msgs::TimeNs t_fire = origin_ns + msgs::SecondsToNs(f.t_s);
     for (int j = 0; j < sub; ++j) {
-      const RayHit& h = hits[i * sub + j];
+      const RayHit& h = cast_hits[j * n_slots + slot_of[i]];
+      const Eigen::Vector3d& ray_dir = dirs[j * n_slots + slot_of[i]];
       // Dynamic agents in front of the static scene take the return.
       std::optional<AgentHit> agent;
       double agent_rho = 0;
       for (const AgentSet& set : walkers) {
         const double reach = agent ? agent->distance : h.hit ? std::min(h.distance, config_.max_range_m) : config_.max_range_m;
-        if (auto a = set.Intersect(f.origin_world, hit_dirs[i * sub + j], reach, t_fire)) agent = a, agent_rho = set.reflectivity();
+        if (auto a = set.Intersect(f.origin_world, ray_dir, reach, t_fire)) agent = a, agent_rho = set.reflectivity();
       }
       if (agent) {
-        const double cos_inc = std::abs(agent->normal.dot(hit_dirs[i * sub + j]));
+        const double cos_inc = std::abs(agent->normal.dot(ray_dir));
         returns.push_back({agent->distance, (sub > 1 ? kSubWeight[j] : 1.0) * agent_rho * cos_inc, agent->id,
                            scenes::SemanticClass::kOther});
         continue;
       }
       if (!h.hit || h.distance > config_.max_range_m) continue;
       const double rho = h.part < 0 ? terrain_reflectivity_ : part_reflectivity_[h.part];
-      const double cos_inc = std::abs(h.normal.dot(hit_dirs[i * sub + j]));
+      const double cos_inc = std::abs(h.normal.dot(ray_dir));
       const scenes::SemanticClass cls = h.part < 0 ? scenes::SemanticClass::kGround : part_class_[h.part];
       returns.push_back({h.distance, (sub > 1 ? kSubWeight[j] : 1.0) * rho * cos_inc, h.object_id, cls});
     }
@@ -258,7 +256,12 @@ LidarFrame LidarSimulator::Scan(const Trajectory& truth, int index, const std::v
     }
     for (const auto& [r, kind] : emit) {
       const double s = r->strength * std::pow(100.0 / std::max(r->range, 1e-3), 2);
-      if (rng.Uniform() >= 1.0 - std::exp(-s / config_.dropout_strength_scale)) {
+      // Kept with probability 1 - exp(-s / scale). Beyond 40, exp is under half an ulp of 1, so
+      // the keep probability is exactly 1.0 and no uniform draw reaches it: the same outcome
+      // without exp's slow underflow path (the draw is still made, keeping the stream).
+      const double x = s / config_.dropout_strength_scale;
+      const double u = rng.Uniform();
+      if (x < 40 && u >= 1.0 - std::exp(-x)) {
         ++frame.stats.dropped;
         continue;
       }

@@ -166,10 +166,10 @@ void RayCaster::CastBatch(const std::vector<Eigen::Vector3d>& origins,
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   ctx.flags = coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
-  for (std::size_t base = 0; base < n; base += 8) {
-    alignas(32) RTCRayHit8 packet;
-    alignas(32) int valid[8];
-    for (int k = 0; k < 8; ++k) {
+  for (std::size_t base = 0; base < n; base += 16) {
+    alignas(64) RTCRayHit16 packet;
+    alignas(64) int valid[16];
+    for (int k = 0; k < 16; ++k) {
       const std::size_t i = base + k;
       valid[k] = i < n ? -1 : 0;
       const Eigen::Vector3d o = i < n ? origins[i] : Eigen::Vector3d::Zero();
@@ -189,8 +189,8 @@ void RayCaster::CastBatch(const std::vector<Eigen::Vector3d>& origins,
       packet.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
       packet.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
     }
-    rtcIntersect8(valid, impl_->scene, &ctx, &packet);
-    for (int k = 0; k < 8 && base + k < n; ++k) {
+    rtcIntersect16(valid, impl_->scene, &ctx, &packet);
+    for (int k = 0; k < 16 && base + k < n; ++k) {
       RTCRayHit one;
       one.ray.dir_x = packet.ray.dir_x[k];
       one.ray.dir_y = packet.ray.dir_y[k];
