@@ -69,6 +69,36 @@ std::string Labels(const sim::LidarFrame& f) {
   return b;
 }
 
+// Every instance id the Truth files use: the terrain (0) and the forest's objects, with their
+// class (as lidar_labels and image_2_classes store it), kind and tree. Dynamic agents, not
+// listed, have ids from sim::kAgentIdBase and class `other`.
+std::string InstancesCsv(const scenes::Forest& forest) {
+  std::string csv = "id,class,class_id,kind,tree\n";
+  const auto row = [&](std::uint32_t id, scenes::SemanticClass cls, const std::string& kind, int tree) {
+    csv += fmt::format("{},{},{},{},{}\n", id, scenes::ClassName(cls), static_cast<int>(cls), kind, tree);
+  };
+  row(0, scenes::SemanticClass::kGround, "terrain", -1);
+  for (const scenes::Object& o : forest.objects) row(o.id, o.cls, o.kind, o.tree);
+  return csv;
+}
+
+// The class of each pixel of a Truth frame (one byte each, row-major): scenes::SemanticClass by
+// the pixel's instance, 255 for the sky. `class_of`: class by instance id (the forest's).
+std::string ClassImage(const std::vector<std::uint32_t>& instance, const std::vector<std::uint8_t>& class_of) {
+  constexpr char kSky = static_cast<char>(255);
+  std::string b(instance.size(), kSky);
+  for (std::size_t i = 0; i < instance.size(); ++i) {
+    const std::uint32_t id = instance[i];
+    if (id == sim::kSkyId) continue;
+    if (id >= sim::kAgentIdBase) {
+      b[i] = static_cast<char>(scenes::SemanticClass::kOther);
+    } else if (id < class_of.size()) {
+      b[i] = static_cast<char>(class_of[id]);
+    }
+  }
+  return b;
+}
+
 std::string Matrix34(const Eigen::Isometry3d& T) {
   std::string s;
   for (int r = 0; r < 3; ++r)
@@ -165,7 +195,14 @@ Eigen::Isometry3d Pose(const sim::BodyState& s) {
 long ExportCameras(const Scenario& s, const sim::World& world, const sim::Trajectory& truth, const fs::path& dir,
                    sim::DeviceClock* jetson, std::FILE* log_out, int threads) {
   const CamerasConfig& c = s.sensors.cameras;
-  for (const char* sub : {"image_2", "image_3", "image_2_depth", "image_2_instances", "nir"}) fs::create_directories(dir / sub);
+  for (const char* sub : {"image_2", "image_3", "image_2_depth", "image_2_instances", "image_2_classes", "nir"}) {
+    fs::create_directories(dir / sub);
+  }
+  std::vector<std::uint8_t> class_of(1, static_cast<std::uint8_t>(scenes::SemanticClass::kGround));  // by instance id
+  for (const scenes::Object& o : world.forest().objects) {
+    if (o.id >= class_of.size()) class_of.resize(o.id + 1, 255);
+    class_of[o.id] = static_cast<std::uint8_t>(o.cls);
+  }
   const double duration = msgs::NsToSeconds(truth.back().t_ns - truth.front().t_ns);
   const CameraMounts mounts = PayloadCameraMounts(c);
 
@@ -237,6 +274,7 @@ long ExportCameras(const Scenario& s, const sim::World& world, const sim::Trajec
       WritePng(dir / "image_2" / (stem + ".png"), f.width, f.height, f.rgb);
       Write(dir / "image_2_depth" / (stem + ".bin"), Raw(f.depth_m));
       Write(dir / "image_2_instances" / (stem + ".bin"), Raw(f.instance));
+      Write(dir / "image_2_classes" / (stem + ".bin"), ClassImage(f.instance, class_of));
     } else {
       WritePng(dir / (job.kind == Kind::kRight ? "image_3" : "nir") / (stem + ".png"), f.width, f.height, f.rgb);
     }
@@ -283,6 +321,7 @@ ExportSummary ExportDataset(const Scenario& s, const std::string& out_dir, std::
   if (log_out) std::fprintf(log_out, "export: forest, world and flight for '%s'...\n", s.name.c_str());
   // MuJoCo's forest model is for the cameras only.
   const sim::World world(MakeForest(s), WorldConfigFor(s, s.sensors.cameras.enabled));
+  Write(dir / "instances.csv", InstancesCsv(world.forest()));
   const sim::ReferenceTrajectory ref = sim::PlanFlight(world, s.flight);
   const sim::FlightResult flight = sim::Fly(world, ref, FlightConfigFor(s));
   const sim::Trajectory& truth = flight.truth;

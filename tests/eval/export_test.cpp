@@ -8,8 +8,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <set>
 #include <sstream>
 
+#include "eval/run.hpp"
+#include "sim/camera.hpp"
 #include "sim/nmea.hpp"
 
 #include "tests/file_helpers.hpp"
@@ -138,6 +142,40 @@ TEST(Export, RendersStereoAndMultispectralImagesWhenAskedTo) {
     EXPECT_EQ(png.substr(1, 3), "PNG") << f;
   }
   EXPECT_EQ(fs::file_size(dir / "image_2_depth" / "000000.bin"), 640u * 480 * 4);
+  // instances.csv names every instance: the terrain and each of the forest's objects.
+  const std::vector<std::string> rows = Lines(dir / "instances.csv");
+  ASSERT_FALSE(rows.empty());
+  EXPECT_EQ(rows[0], "id,class,class_id,kind,tree");
+  EXPECT_EQ(rows.size(), MakeForest(s).objects.size() + 2);
+  EXPECT_EQ(rows[1], "0,ground,0,terrain,-1");
+  std::map<std::uint32_t, int> class_of;
+  for (std::size_t r = 1; r < rows.size(); ++r) {
+    std::stringstream line(rows[r]);
+    std::string id, name, cls;
+    std::getline(line, id, ',');
+    std::getline(line, name, ',');
+    std::getline(line, cls, ',');
+    class_of[static_cast<std::uint32_t>(std::stoul(id))] = std::stoi(cls);
+  }
+  // Per-pixel classes: the class of each pixel's instance, 255 for the sky.
+  const std::string instances = Slurp(dir / "image_2_instances" / "000000.bin"), classes = Slurp(dir / "image_2_classes" / "000000.bin");
+  ASSERT_EQ(instances.size(), 640u * 480 * 4);
+  ASSERT_EQ(classes.size(), 640u * 480);
+  std::set<int> seen;
+  for (std::size_t i = 0; i < classes.size(); ++i) {
+    std::uint32_t id;
+    std::memcpy(&id, &instances[4 * i], 4);
+    const int cls = static_cast<unsigned char>(classes[i]);
+    seen.insert(cls);
+    if (id == sim::kSkyId) {
+      ASSERT_EQ(cls, 255) << i;
+    } else {
+      ASSERT_EQ(class_of.count(id), 1u) << id;
+      ASSERT_EQ(cls, class_of[id]) << i;
+    }
+  }
+  EXPECT_TRUE(seen.count(0)) << "no ground in view";
+  EXPECT_TRUE(seen.count(1) || seen.count(2) || seen.count(3) || seen.count(4)) << "no tree, fuel or rock in view";
   EXPECT_EQ(Lines(dir / "times_cam.txt").size(), 4u);
   EXPECT_EQ(Lines(dir / "times_nir.txt").size(), 5u);
   EXPECT_NE(Slurp(dir / "calib.txt").find("P3: "), std::string::npos);
@@ -167,7 +205,7 @@ TEST(Export, CameraImagesAreBitIdenticalWhateverTheRendererCount) {
   ExportDataset(s, a.string(), nullptr, 1);
   ExportDataset(s, b.string(), nullptr, 2);  // two EGL contexts rendering at once
   for (const char* f : {"image_2/000001.png", "image_3/000002.png", "image_2_depth/000002.bin", "image_2_instances/000000.bin",
-                        "nir/000003.png", "times_cam.txt", "times_nir.txt"}) {
+                        "image_2_classes/000001.bin", "nir/000003.png", "times_cam.txt", "times_nir.txt"}) {
     const std::string one = Slurp(a / f);
     EXPECT_FALSE(one.empty()) << f;
     EXPECT_EQ(one, Slurp(b / f)) << f;
