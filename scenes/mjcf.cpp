@@ -66,18 +66,19 @@ std::string ForestToMjcf(const Forest& f, const MjcfOptions& opt) {
       kSkyZenithRgb[0], kSkyZenithRgb[1], kSkyZenithRgb[2], kSkyHorizonRgb[0], kSkyHorizonRgb[1], kSkyHorizonRgb[2]);
   // Bark, leaves, litter, soil and rock are nearly matte (MuJoCo's default specular, 0.5, is a plastic's).
   out += fmt::format("    <material name=\"{}\" specular=\"0.05\" shininess=\"0.1\"/>\n", kMatteMaterial);
-  AppendHfield(t, opt.hfield_file, &out);
+  if (opt.include_terrain) AppendHfield(t, opt.hfield_file, &out);
   out += opt.extra_assets;
   out += "  </asset>\n  <worldbody>\n";
   out += fmt::format(
       "    <light name=\"sun\" directional=\"true\" pos=\"0 0 {:.6g}\" dir=\"-0.3 -0.2 -1\" "
       "diffuse=\"0.7 0.7 0.65\"/>\n",
       t.MaxHeight() + 100);
-  const Material& ground = f.materials.at(t.material);
-  out += fmt::format(
-      "    <geom name=\"terrain\" type=\"hfield\" hfield=\"terrain\" pos=\"{:.9g} {:.9g} {:.9g}\" "
-      "material=\"{}\" rgba=\"{}\" group=\"0\"/>\n",
-      t.x0 + 0.5 * t.size_x(), t.y0 + 0.5 * t.size_y(), t.MinHeight(), kMatteMaterial, MjcfRgba(ground));
+  if (opt.include_terrain) {
+    out += fmt::format(
+        "    <geom name=\"terrain\" type=\"hfield\" hfield=\"terrain\" pos=\"{:.9g} {:.9g} {:.9g}\" "
+        "material=\"{}\" rgba=\"{}\" group=\"0\"/>\n",
+        t.x0 + 0.5 * t.size_x(), t.y0 + 0.5 * t.size_y(), t.MinHeight(), kMatteMaterial, MjcfRgba(f.materials.at(t.material)));
+  }
   for (const Object& o : opt.include_parts ? f.objects : std::vector<Object>{}) {
     for (const Part& p : o.parts) {
       out += fmt::format(

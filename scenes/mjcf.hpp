@@ -20,6 +20,8 @@ struct MjcfOptions {
   // false: the objects' parts are left out (a caller that draws them as meshes of its own adds
   // its geoms through extra_worldbody).
   bool include_parts = true;
+  // false: no heightfield (a caller that draws the terrain as meshes of its own adds them).
+  bool include_terrain = true;
 };
 
 // MuJoCo's custom binary heightfield file: int32 nrow, int32 ncol, then nrow*ncol float32

@@ -69,9 +69,8 @@ void CameraRenderer::PrepareRemap(const CameraConfig& c, Remap* map) {
 
 namespace {
 
-// The Truth pass's flat colours for what has no surface texture: never a surface's id, which
-// keeps every channel under 255 (EncodeSurface).
-constexpr std::uint8_t kTerrainTruthRgb[3] = {255, 255, 255};
+// The Truth pass's flat colour for the agents, which have no surface texture: never a surface's
+// id, which keeps every channel under 255 (EncodeSurface).
 constexpr std::uint8_t kAgentTruthRgb[3] = {255, 0, 0};
 
 bool IsColour(const unsigned char* px, const std::uint8_t (&rgb)[3]) {
@@ -142,7 +141,7 @@ void CameraRenderer::Prepare(const Eigen::Isometry3d& T_world_cam, msgs::TimeNs 
   mjv_defaultCamera(&free_camera);
   mjv_updateScene(m, gl_->data.get(), &gl_->option, nullptr, &free_camera, mjCAT_ALL, &scn);
 
-  // Cull: keep the terrain, and geoms whose bounding sphere is within the far distance and inside
+  // Cull: keep the geoms whose bounding sphere is within the far distance and inside
   // the view of rows [row0, row1): inside the cone round its corners, and not wholly outside one
   // of its four side planes. The level of detail is chosen per group (tile), from the least depth
   // of the group's box inside the image's side planes.
@@ -162,7 +161,6 @@ void CameraRenderer::Prepare(const Eigen::Isometry3d& T_world_cam, msgs::TimeNs 
   const double pixel_error = c.lod_pixel_error;
   const std::vector<LodGroup>& groups = world_.render_groups();
   gl_->group_level.assign(groups.size(), -1);
-  const scenes::Material& ground = world_.materials().at(world_.forest().terrain.material);
   int kept = 0, coarse = 0;
   long triangles = 0;
   for (int i = 0; i < scn.ngeom; ++i) {
@@ -185,7 +183,7 @@ void CameraRenderer::Prepare(const Eigen::Isometry3d& T_world_cam, msgs::TimeNs 
       }
       keep = info->lod == level;
     }
-    if (keep && g.objtype == mjOBJ_GEOM && g.type != mjGEOM_HFIELD) {
+    if (keep && g.objtype == mjOBJ_GEOM) {
       const Eigen::Vector3d to = Eigen::Vector3d(g.pos[0], g.pos[1], g.pos[2]) - eye;
       const double r = m->geom_rbound[g.objid], d = to.norm();
       keep = d - r <= c.max_distance_m;
@@ -202,32 +200,27 @@ void CameraRenderer::Prepare(const Eigen::Isometry3d& T_world_cam, msgs::TimeNs 
     if (info && info->lod > 0) ++coarse;
     if (g.objtype == mjOBJ_GEOM && g.type == mjGEOM_MESH) triangles += m->mesh_facenum[m->geom_dataid[g.objid]];
     if (truth_pass) {
-      // Truth: the surface-id texture, or the terrain's flat colour, unlit (the emission saturates
-      // the lit colour to white, which the texture then multiplies: each texel exactly).
-      if (g.texid >= 0) g.texid = gl_->tex_truth;
-      for (int ch = 0; ch < 3; ++ch) g.rgba[ch] = g.texid >= 0 ? 1.0f : kTerrainTruthRgb[ch] / 255.0f;
+      // Truth: the surface-id texture, unlit (the emission saturates the lit colour to white,
+      // which the texture then multiplies: each texel exactly).
+      g.texid = gl_->tex_truth;
+      for (int ch = 0; ch < 3; ++ch) g.rgba[ch] = 1.0f;
       g.rgba[3] = 1.0f;
       g.emission = 1.0f;
       g.specular = 0.0f;
     } else if (bands == Bands::kRgn) {
       // The multispectral camera: R, G and NIR reflectance in the three channels, lit alike.
-      if (g.texid >= 0) {
-        g.texid = gl_->tex_rgn;
-      } else if (g.type == mjGEOM_HFIELD) {
-        g.rgba[0] = static_cast<float>(ground.rgb[0]);
-        g.rgba[1] = static_cast<float>(ground.rgb[1]);
-        g.rgba[2] = static_cast<float>(ground.nir);
-      }
+      g.texid = gl_->tex_rgn;
     }
     scn.geoms[kept++] = g;
   }
   // Front to back, so that the depth test rejects hidden fragments before they are shaded (the
-  // canopy overdraws itself many times); the terrain, the largest, last.
+  // canopy overdraws itself many times); the terrain tiles, larger, behind the forest's of the
+  // same distance.
   std::vector<std::pair<double, int>> order(kept);
   for (int i = 0; i < kept; ++i) {
     const mjvGeom& g = scn.geoms[i];
-    const double d = g.type == mjGEOM_HFIELD ? std::numeric_limits<double>::infinity()
-                                             : (Eigen::Vector3d(g.pos[0], g.pos[1], g.pos[2]) - eye).squaredNorm();
+    const RenderGeom* info = g.objtype == mjOBJ_GEOM ? world_.RenderGeomInfo(g.objid) : nullptr;
+    const double d = (Eigen::Vector3d(g.pos[0], g.pos[1], g.pos[2]) - eye).norm() + (info && info->lod < 0 ? m->geom_rbound[g.objid] : 0.0);
     order[i] = {d, i};
   }
   std::sort(order.begin(), order.end());
@@ -355,7 +348,6 @@ CameraFrame CameraRenderer::Render(const PoseAt& pose_at, msgs::TimeNs t_ns, con
   f.material.resize(n);
   const double zn = c.near_m, zf = c.max_distance_m;
   const std::vector<RenderSurface>& surfaces = world_.render_surfaces();
-  const std::uint16_t ground = world_.forest().terrain.material;
   for (int y = 0; y < c.height; ++y) {
     const std::size_t src_row = static_cast<std::size_t>(c.height - 1 - y) * c.width, dst_row = static_cast<std::size_t>(y) * c.width;
     for (int x = 0; x < c.width; ++x) {
@@ -372,9 +364,6 @@ CameraFrame CameraRenderer::Render(const PoseAt& pose_at, msgs::TimeNs t_ns, con
       if (surface >= 0 && surface < static_cast<std::int64_t>(surfaces.size())) {
         f.instance[t] = surfaces[surface].object;
         f.material[t] = surfaces[surface].material;
-      } else if (IsColour(px, kTerrainTruthRgb)) {
-        f.instance[t] = 0;  // the terrain
-        f.material[t] = ground;
       } else if (IsColour(px, kAgentTruthRgb) && !gl_->agents.empty()) {
         // An agent: the one whose axis is nearest the pixel's point.
         const Eigen::Vector3d ray((x + 0.5 - k.cx) / k.fx, (y + 0.5 - k.cy) / k.fy, 1.0);

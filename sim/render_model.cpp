@@ -43,16 +43,24 @@ void AppendMillimetres(double v, std::string* out) {
 }
 
 // MuJoCo's VFS holds at most 2000 files and a forest has more meshes, so they go inline, at 1 mm.
-// No normals: MuJoCo computes them, keeping edges sharper than its angle threshold sharp. Each
-// vertex's texture coordinates are its surface's texel centre (`texcoords`: per surface, as text).
+// Without `normals` (per vertex, unit), MuJoCo computes them, keeping edges sharper than its angle
+// threshold sharp. Each vertex's texture coordinates are its surface's texel centre (`texcoords`:
+// per surface, as text).
 void AppendInlineMesh(const std::string& name, const TriangleMesh& mesh, const std::vector<std::uint32_t>& vertex_surface,
-                      const std::vector<std::string>& texcoords, std::string* out) {
+                      const std::vector<std::string>& texcoords, std::string* out, const std::vector<float>& normals = {}) {
   *out += "    <mesh name=\"";
   *out += name;
   *out += "\" vertex=\"";
   for (std::size_t i = 0; i < 3 * mesh.num_vertices(); ++i) {
     if (i > 0) out->push_back(' ');
     AppendMillimetres(mesh.vertices[i], out);
+  }
+  if (!normals.empty()) {
+    *out += "\" normal=\"";
+    for (std::size_t i = 0; i < normals.size(); ++i) {
+      if (i > 0) out->push_back(' ');
+      AppendMillimetres(normals[i], out);  // 1e-3 of a unit vector: under 0.1 deg
+    }
   }
   *out += "\" texcoord=\"";
   for (std::size_t v = 0; v < mesh.num_vertices(); ++v) {
@@ -206,6 +214,7 @@ std::string RenderModelConfig::Validate() const {
     if (i > 0 && !(l.max_error_m > levels[i - 1].max_error_m)) return "levels: finest first, each coarser than the one before";
   }
   if (!(tile_m >= 1 && tile_m <= 100)) return "tile_m: must be in [1, 100] m";
+  if (!(terrain_tile_m >= 1 && terrain_tile_m <= 1000)) return "terrain_tile_m: must be in [1, 1000] m";
   return {};
 }
 
@@ -224,10 +233,91 @@ std::uint8_t Unit8(double v) { return static_cast<std::uint8_t>(std::lround(255.
 
 }  // namespace
 
+// The terrain as mesh geoms of `tile_m` squares (cells by their centre), drawn at every distance:
+// the grid's own vertices and its two triangles per cell as the LiDAR sees them (TessellateTerrain),
+// with the heightfield's normals (central differences, so that shading runs on across tiles), on
+// the surface `ground`. Each tile is closed by walls down to a base 1 m under its lowest point and
+// a bottom, as MuJoCo's heightfield is: MuJoCo places a mesh by its volume, and a sheet has none.
+// The walls stand under the neighbouring tiles' ground, so only those at the terrain's edge show.
+void AppendTerrainTiles(const scenes::Terrain& t, double tile_m, std::uint32_t ground, const std::vector<std::string>& texcoords,
+                        std::string* assets, std::string* geoms, RenderMjcf* r) {
+  const auto height = [&](int ix, int iy) { return t.heights[static_cast<std::size_t>(iy) * t.nx + ix]; };
+  const auto normal = [&](int ix, int iy) {
+    const int x0 = std::max(ix - 1, 0), x1 = std::min(ix + 1, t.nx - 1), y0 = std::max(iy - 1, 0), y1 = std::min(iy + 1, t.ny - 1);
+    const double dhdx = (height(x1, iy) - height(x0, iy)) / ((x1 - x0) * t.dx), dhdy = (height(ix, y1) - height(ix, y0)) / ((y1 - y0) * t.dy);
+    return Eigen::Vector3d(-dhdx, -dhdy, 1).normalized();
+  };
+  // Each tile's cells, a rectangle of the grid: [lo, hi) cells in x and y.
+  using Tile = std::pair<long, long>;
+  struct Cells {
+    int x_lo = 1 << 30, x_hi = -1, y_lo = 1 << 30, y_hi = -1;
+  };
+  std::map<Tile, Cells> tiles;
+  for (int iy = 0; iy + 1 < t.ny; ++iy) {
+    for (int ix = 0; ix + 1 < t.nx; ++ix) {
+      const double cx = t.x0 + (ix + 0.5) * t.dx, cy = t.y0 + (iy + 0.5) * t.dy;
+      Cells& c = tiles[{static_cast<long>(std::floor(cx / tile_m)), static_cast<long>(std::floor(cy / tile_m))}];
+      c.x_lo = std::min(c.x_lo, ix), c.x_hi = std::max(c.x_hi, ix + 1);
+      c.y_lo = std::min(c.y_lo, iy), c.y_hi = std::max(c.y_hi, iy + 1);
+    }
+  }
+  for (const auto& [tile, c] : tiles) {
+    TriangleMesh mesh;
+    std::vector<float> normals;
+    const auto add = [&](const Eigen::Vector3d& p, const Eigen::Vector3d& n) {
+      mesh.vertices.insert(mesh.vertices.end(), {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())});
+      normals.insert(normals.end(), {static_cast<float>(n.x()), static_cast<float>(n.y()), static_cast<float>(n.z())});
+      return static_cast<std::uint32_t>(mesh.num_vertices() - 1);
+    };
+    const auto point = [&](int ix, int iy, double z) { return Eigen::Vector3d(t.x0 + ix * t.dx, t.y0 + iy * t.dy, z); };
+    const int w = c.x_hi - c.x_lo + 1;  // vertices per row
+    double base = std::numeric_limits<double>::infinity();
+    for (int iy = c.y_lo; iy <= c.y_hi; ++iy) {
+      for (int ix = c.x_lo; ix <= c.x_hi; ++ix) {
+        add(point(ix, iy, height(ix, iy)), normal(ix, iy));
+        base = std::min(base, height(ix, iy));
+      }
+    }
+    base -= 1.0;
+    for (int iy = c.y_lo; iy < c.y_hi; ++iy) {
+      for (int ix = c.x_lo; ix < c.x_hi; ++ix) {
+        const auto a = static_cast<std::uint32_t>((iy - c.y_lo) * w + (ix - c.x_lo)), b = a + 1, cc = a + w, d = cc + 1;
+        mesh.indices.insert(mesh.indices.end(), {a, b, d, a, d, cc});
+      }
+    }
+    // Walls, side by side counter-clockwise seen from above (each seen from outside: counter-
+    // clockwise too), each a fan from its first bottom corner.
+    const std::array<std::pair<Eigen::Vector2i, Eigen::Vector2i>, 4> sides = {{{{c.x_lo, c.y_lo}, {1, 0}}, {{c.x_hi, c.y_lo}, {0, 1}},
+                                                                                {{c.x_hi, c.y_hi}, {-1, 0}}, {{c.x_lo, c.y_hi}, {0, -1}}}};
+    for (const auto& [from, step] : sides) {
+      const int n = step.x() != 0 ? c.x_hi - c.x_lo : c.y_hi - c.y_lo;
+      const Eigen::Vector3d out(step.y(), -step.x(), 0);  // outward: the step turned clockwise
+      std::vector<std::uint32_t> top;
+      for (int i = 0; i <= n; ++i) {
+        const Eigen::Vector2i g = from + i * step;
+        top.push_back(add(point(g.x(), g.y(), height(g.x(), g.y())), out));
+      }
+      const Eigen::Vector2i end = from + n * step;
+      const std::uint32_t b0 = add(point(from.x(), from.y(), base), out), bn = add(point(end.x(), end.y(), base), out);
+      mesh.indices.insert(mesh.indices.end(), {b0, bn, top[n]});
+      for (int i = n; i > 0; --i) mesh.indices.insert(mesh.indices.end(), {b0, top[i], top[i - 1]});
+    }
+    const Eigen::Vector3d down(0, 0, -1);
+    const std::uint32_t b00 = add(point(c.x_lo, c.y_lo, base), down), b10 = add(point(c.x_hi, c.y_lo, base), down),
+                        b11 = add(point(c.x_hi, c.y_hi, base), down), b01 = add(point(c.x_lo, c.y_hi, base), down);
+    mesh.indices.insert(mesh.indices.end(), {b00, b11, b10, b00, b01, b11});
+    const std::string name = fmt::format("ground{}_{}", tile.first, tile.second);
+    AppendInlineMesh(name, mesh, std::vector<std::uint32_t>(mesh.num_vertices(), ground), texcoords, assets, normals);
+    fmt::format_to(std::back_inserter(*geoms),
+                   "    <geom type=\"mesh\" mesh=\"{}\" material=\"surfaces\" group=\"0\" contype=\"0\" conaffinity=\"0\"/>\n", name);
+    r->geoms.push_back({});  // every distance, no group
+    r->triangles += mesh.num_triangles();
+  }
+}
+
 RenderMjcf BuildRenderMjcf(const scenes::Forest& f, const std::string& extra_worldbody, const RenderModelConfig& config) {
   if (std::string e = config.Validate(); !e.empty()) throw std::invalid_argument("render." + e);
   RenderMjcf r;
-  r.geoms.push_back(RenderGeom{});  // geom 0: the terrain heightfield
   const std::vector<TessellationConfig>& levels = config.levels;
   const int n_levels = static_cast<int>(levels.size());
 
@@ -267,6 +357,7 @@ RenderMjcf BuildRenderMjcf(const scenes::Forest& f, const std::string& extra_wor
     if (fresh) r.surfaces.push_back({object, material});
     return it->second;
   };
+  const std::uint32_t ground = surface(0, f.terrain.material);  // the terrain: instance 0
   for (const scenes::Object& o : f.objects) {
     if (o.parts.empty()) continue;
     if (o.cls == scenes::SemanticClass::kFuel || o.cls == scenes::SemanticClass::kRock) {
@@ -328,6 +419,7 @@ RenderMjcf BuildRenderMjcf(const scenes::Forest& f, const std::string& extra_wor
   }
   scenes::MjcfOptions opt;
   opt.include_parts = false;
+  opt.include_terrain = false;
   const std::string grey = fmt::format("{:.9g} {:.9g} {:.9g} 1", r.albedo_scale, r.albedo_scale, r.albedo_scale);
   for (const char* name : {kColourTexture, kRgnTexture, kTruthTexture}) {
     fmt::format_to(std::back_inserter(opt.extra_assets), "    <texture name=\"{}\" type=\"2d\" file=\"{}.tex\"/>\n", name, name);
@@ -362,9 +454,9 @@ RenderMjcf BuildRenderMjcf(const scenes::Forest& f, const std::string& extra_wor
       r.geoms.push_back({level, group});
     }
   }
+  AppendTerrainTiles(f.terrain, config.terrain_tile_m, ground, texcoords, &opt.extra_assets, &geoms, &r);
   opt.extra_worldbody = geoms + extra_worldbody;
   r.xml = scenes::ForestToMjcf(f, opt);
-  r.files.emplace_back(opt.hfield_file, scenes::TerrainHfield(f.terrain));
   return r;
 }
 

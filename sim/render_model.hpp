@@ -13,7 +13,9 @@
 // The camera draws the same geoms in every pass and picks the texture: the Truth pass therefore
 // sees exactly the triangles the colour pass drew, and a pixel's surface names its object and
 // material exactly. The tile is also the level-of-detail group: the camera picks one level per
-// tile.
+// tile. The terrain is meshes too (terrain_tile_m squares, the LiDAR's triangulation, drawn at
+// every distance), on a surface of its own (instance 0): no heightfield, and no pass draws
+// anything without a surface texel but the dynamic agents.
 
 #include <Eigen/Core>
 #include <array>
@@ -33,6 +35,7 @@ struct RenderModelConfig {
   // most CameraConfig::lod_pixel_error pixels.
   std::vector<TessellationConfig> levels{{0.05, 6, 16}, {0.08, 5, 14}, {0.13, 5, 12}, {0.2, 4, 8}, {0.32, 3, 6}};
   double tile_m = 5;                       // tiles: one geom per level, and the level-of-detail groups
+  double terrain_tile_m = 20;              // the terrain's mesh tiles (culled, drawn at every distance)
   std::string Validate() const;            // empty when valid
 };
 
@@ -51,12 +54,12 @@ constexpr const char* kTruthTexture = "surface_id";
 
 // The Truth texel of surface `index`: index + 1 in base 255 (each channel 0..254), so that black
 // is "no surface" and a colour with a channel at 255 is never a surface (the camera draws the
-// terrain and agents, which have no texture, in such flat colours).
+// agents, which have no texture, in such a flat colour).
 std::array<std::uint8_t, 3> EncodeSurface(std::size_t index);
 // The inverse for a read-back pixel: the surface index, or -1 (black, or a channel at 255).
 std::int64_t DecodeSurface(const std::uint8_t* rgb);
 
-// A render geom: geom 0 is the terrain heightfield, every other a tile at one level of detail.
+// A render geom: a tile of the forest at one level of detail, or a tile of the terrain.
 struct RenderGeom {
   int lod = -1;    // level of detail (0: finest); -1: drawn at every distance (the terrain)
   int group = -1;  // level-of-detail group (its tile); -1: none (the terrain)

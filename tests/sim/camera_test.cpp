@@ -295,6 +295,9 @@ TEST(CameraLevels, ATileIsDrawnAtTheLevelOfItsPartInView) {
   T.linear() = Eigen::AngleAxisd(-28 * M_PI / 180, Eigen::Vector3d::UnitY()).toRotationMatrix() * T.linear();
   ASSERT_GT(T.linear().col(2).z(), 0.4);  // looking up
   const CameraFrame frame = r.Render(T, CameraConfig{}, false);
+  // The terrain's tiles in view, as the same view of the bare terrain draws them.
+  const World bare(testing::FlatForest(100), WorldConfig{});
+  const long terrain_triangles = CameraRenderer(bare).Render(T, CameraConfig{}, false).triangles_drawn;
   // The log's geom at each level: the frame drew the 20 cm one's triangles.
   const mjModel* m = w.render_model();
   std::vector<long> level_triangles(w.config().render.levels.size(), 0);
@@ -304,7 +307,7 @@ TEST(CameraLevels, ATileIsDrawnAtTheLevelOfItsPartInView) {
   }
   ASSERT_EQ(w.config().render.levels[3].max_error_m, 0.2);
   EXPECT_EQ(frame.geoms_coarse, 1);
-  EXPECT_EQ(frame.triangles_drawn, level_triangles[3]);
+  EXPECT_EQ(frame.triangles_drawn - terrain_triangles, level_triangles[3]);
   EXPECT_LT(level_triangles[3], level_triangles[0]);
 }
 

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <limits>
 #include <map>
 #include <random>
@@ -24,7 +26,7 @@ std::size_t SurfaceAt(const RenderMjcf& r, const float* texcoord) {
 // Triangles per object at level `lod`, by the surface of each face's first vertex.
 std::map<std::uint32_t, long> TrianglesPerObject(const mjModel* m, const RenderMjcf& r, int lod) {
   std::map<std::uint32_t, long> tris;
-  for (int g = 1; g < m->ngeom; ++g) {
+  for (int g = 0; g < m->ngeom; ++g) {
     if (r.geoms[g].lod != lod) continue;
     const int mesh = m->geom_dataid[g];
     for (int f = 0; f < m->mesh_facenum[mesh]; ++f) {
@@ -41,18 +43,22 @@ TEST(RenderModel, EveryTileIsOneGeomPerLevelAndEverySurfaceATexel) {
   const int levels = static_cast<int>(config.levels.size());
   const RenderMjcf r = BuildRenderMjcf(f, "", config);
   ASSERT_FALSE(r.geoms.empty());
-  EXPECT_EQ(r.geoms[0].lod, -1);  // the terrain: every distance, no group
-  EXPECT_EQ(r.geoms[0].group, -1);
   std::set<std::pair<int, int>> group_lod;
-  for (std::size_t g = 1; g < r.geoms.size(); ++g) {
-    ASSERT_GE(r.geoms[g].lod, 0);
+  int terrain_geoms = 0;
+  for (std::size_t g = 0; g < r.geoms.size(); ++g) {
+    if (r.geoms[g].lod < 0) {  // the terrain's tiles: every distance, no group
+      ++terrain_geoms;
+      EXPECT_EQ(r.geoms[g].group, -1);
+      continue;
+    }
     ASSERT_LT(r.geoms[g].lod, levels);
     ASSERT_GE(r.geoms[g].group, 0);
     ASSERT_LT(r.geoms[g].group, static_cast<int>(r.groups.size()));
     EXPECT_TRUE(group_lod.insert({r.geoms[g].group, r.geoms[g].lod}).second) << "two geoms of one tile and level";
   }
-  // One surface for each object's parts of each material, and no other.
-  std::set<std::pair<std::uint32_t, std::uint16_t>> expected, surfaces;
+  EXPECT_EQ(terrain_geoms, 4);  // 40 m of terrain in 20 m tiles
+  // One surface for the terrain and for each object's parts of each material, and no other.
+  std::set<std::pair<std::uint32_t, std::uint16_t>> expected = {{0, f.terrain.material}}, surfaces;
   std::size_t objects = 0;
   for (const scenes::Object& o : f.objects) {
     objects += !o.parts.empty();
@@ -103,7 +109,63 @@ TEST(RenderModel, EveryTileIsOneGeomPerLevelAndEverySurfaceATexel) {
   }
   long all = 0;
   for (long n : tris) all += n;
+  for (int g = 0; g < m->ngeom; ++g) all += r.geoms[g].lod < 0 ? m->mesh_facenum[m->geom_dataid[g]] : 0;
   EXPECT_EQ(static_cast<std::size_t>(all), r.triangles);
+}
+
+TEST(RenderModel, TheTerrainIsTheLiDARsTriangulationInClosedTiles) {
+  // The camera's ground is the LiDAR's: every cell's two triangles, on the grid's own points.
+  // Each tile is a closed mesh (MuJoCo places a mesh by its volume, and a flat sheet has none).
+  const scenes::Forest f = scenes::GenerateForest(scenes::StandPreset("mixed_broadleaf"), 40, 40, 3);
+  ASSERT_GT(f.terrain.MaxHeight() - f.terrain.MinHeight(), 0.1);  // relief to get right
+  const RenderMjcf r = BuildRenderMjcf(f, "");
+  const MjModelPtr m = LoadMjcfString(r.xml, "render model", r.files);
+  EXPECT_EQ(m->nhfield, 0);
+  const TriangleMesh lidar = TessellateTerrain(f.terrain);
+  using Key = std::array<long, 9>;  // a triangle's corners in mm, rotated to start at the least
+  const auto key = [](const std::array<Eigen::Vector3d, 3>& v) {
+    std::array<std::array<long, 3>, 3> mm;
+    for (int i = 0; i < 3; ++i) {
+      for (int c = 0; c < 3; ++c) mm[i][c] = std::lround(1000 * v[i][c]);
+    }
+    const int first = static_cast<int>(std::min_element(mm.begin(), mm.end()) - mm.begin());
+    Key k;
+    for (int i = 0; i < 3; ++i) {
+      for (int c = 0; c < 3; ++c) k[3 * i + c] = mm[(first + i) % 3][c];
+    }
+    return k;
+  };
+  std::set<Key> expected, drawn;
+  for (std::size_t t = 0; t < lidar.num_triangles(); ++t) {
+    std::array<Eigen::Vector3d, 3> v;
+    for (int i = 0; i < 3; ++i) {
+      const float* p = &lidar.vertices[3 * lidar.indices[3 * t + i]];
+      v[i] = Eigen::Vector3d(p[0], p[1], p[2]);
+    }
+    expected.insert(key(v));
+  }
+  int tiles = 0;
+  for (int g = 0; g < m->ngeom; ++g) {
+    if (r.geoms[g].lod >= 0) continue;
+    ++tiles;
+    EXPECT_GT(m->geom_rbound[g], 1.0) << g;
+    const int mesh = m->geom_dataid[g];
+    const Eigen::Quaterniond q(m->geom_quat[4 * g], m->geom_quat[4 * g + 1], m->geom_quat[4 * g + 2], m->geom_quat[4 * g + 3]);
+    const Eigen::Vector3d pos(m->geom_pos[3 * g], m->geom_pos[3 * g + 1], m->geom_pos[3 * g + 2]);
+    for (int face = 0; face < m->mesh_facenum[mesh]; ++face) {
+      std::array<Eigen::Vector3d, 3> v;
+      for (int i = 0; i < 3; ++i) {
+        const float* p = &m->mesh_vert[3 * (m->mesh_vertadr[mesh] + m->mesh_face[3 * (m->mesh_faceadr[mesh] + face) + i])];
+        v[i] = pos + q * Eigen::Vector3d(p[0], p[1], p[2]);
+      }
+      if ((v[1] - v[0]).cross(v[2] - v[0]).normalized().z() > 0.1) drawn.insert(key(v));  // facing up: the ground, not a wall
+    }
+  }
+  EXPECT_EQ(tiles, 4);  // 40 m in 20 m tiles
+  EXPECT_EQ(drawn.size(), expected.size());
+  std::size_t missing = 0;
+  for (const Key& k : expected) missing += drawn.count(k) == 0;
+  EXPECT_EQ(missing, 0u);
 }
 
 TEST(RenderModel, SurfaceIdsRoundTripAndNeverUseAFullChannel) {

@@ -24,17 +24,18 @@ TEST(World, BuildsEmbreeRenderAndPhysicsModelsFromOneForest) {
   ASSERT_NE(w.physics_model(), nullptr);
   const int uav_body = mj_name2id(w.render_model(), mjOBJ_BODY, "uav");
   ASSERT_GE(uav_body, 0);
-  // Render model: terrain + the forest's meshes (render_model_test checks how they are made) +
+  // Render model: the forest's meshes and the terrain's (render_model_test checks how they are made) +
   // the UAV's visual geoms (group 3).
   const RenderMjcf mjcf = BuildRenderMjcf(f, "");
   int forest_geoms = 0;
   for (int g = 0; g < w.render_model()->ngeom; ++g) forest_geoms += w.render_model()->geom_group[g] != 3;
   EXPECT_EQ(forest_geoms, static_cast<int>(mjcf.geoms.size()));
   EXPECT_EQ(w.build_stats().render_triangles, mjcf.triangles);
-  EXPECT_EQ(w.RenderGeomInfo(0)->lod, -1);  // the terrain
+  EXPECT_EQ(w.RenderGeomInfo(forest_geoms - 1)->lod, -1);  // the terrain's tiles, last
   EXPECT_EQ(w.render_groups().size(), mjcf.groups.size());
   ASSERT_EQ(w.render_surfaces().size(), mjcf.surfaces.size());
-  EXPECT_EQ(w.render_surfaces().front().object, f.objects.front().id);
+  EXPECT_EQ(w.render_surfaces().front().object, 0u);  // the terrain
+  EXPECT_EQ(w.render_surfaces()[1].object, f.objects.front().id);
   EXPECT_EQ(w.RenderGeomInfo(forest_geoms), nullptr);  // the UAV is not part of the forest
   // Far fewer geoms than parts: that is what makes the camera fast.
   EXPECT_LT(forest_geoms * 4, static_cast<int>(parts));
