@@ -141,9 +141,9 @@ void CameraRenderer::Prepare(const Eigen::Isometry3d& T_world_cam, msgs::TimeNs 
   mjv_defaultCamera(&free_camera);
   mjv_updateScene(m, gl_->data.get(), &gl_->option, nullptr, &free_camera, mjCAT_ALL, &scn);
 
-  // Cull: keep the geoms whose bounding sphere is within the far distance and inside
-  // the view of rows [row0, row1): inside the cone round its corners, and not wholly outside one
-  // of its four side planes. The level of detail is chosen per group (tile), from the least depth
+  // Cull: keep the geoms whose bounding sphere is within the far distance and inside the view of
+  // rows [row0, row1): inside the cone round its corners, and not wholly outside one of its four
+  // side planes. The level of detail is chosen per group (tile), from the least depth
   // of the group's box inside the image's side planes.
   const Eigen::Vector3d eye = T_world_cam.translation(), axis = T_world_cam.linear().col(2);
   const Eigen::Matrix3d R_cam_world = T_world_cam.linear().transpose();
@@ -202,14 +202,14 @@ void CameraRenderer::Prepare(const Eigen::Isometry3d& T_world_cam, msgs::TimeNs 
     if (truth_pass) {
       // Truth: the surface-id texture, unlit (the emission saturates the lit colour to white,
       // which the texture then multiplies: each texel exactly).
-      g.texid = gl_->tex_truth;
+      if (g.texid >= 0) g.texid = gl_->tex_truth;  // every geom of the render model has one
       for (int ch = 0; ch < 3; ++ch) g.rgba[ch] = 1.0f;
       g.rgba[3] = 1.0f;
       g.emission = 1.0f;
       g.specular = 0.0f;
     } else if (bands == Bands::kRgn) {
       // The multispectral camera: R, G and NIR reflectance in the three channels, lit alike.
-      g.texid = gl_->tex_rgn;
+      if (g.texid >= 0) g.texid = gl_->tex_rgn;
     }
     scn.geoms[kept++] = g;
   }

@@ -106,7 +106,8 @@ LidarFrame LidarSimulator::Scan(const Trajectory& truth, int index, const std::v
   frame.scan.frame = "lidar";
 
   // Every firing from the sensor pose at its own time. Rays are cast laser by laser over groups
-  // of 8 consecutive sequences (8 rays 0.2 deg apart from almost the same point: coherent packets).
+  // of 16 consecutive sequences (16 rays 0.2 deg apart from almost the same point: coherent
+  // packets).
   const long n_seq = k1 - k0;
   thread_local ScanScratch scratch;
   std::vector<Firing>& firings = scratch.firings;

@@ -231,8 +231,6 @@ std::string TextureFile(int width, int height, const std::vector<std::array<std:
 
 std::uint8_t Unit8(double v) { return static_cast<std::uint8_t>(std::lround(255.0 * std::clamp(v, 0.0, 1.0))); }
 
-}  // namespace
-
 // The terrain as mesh geoms of `tile_m` squares (cells by their centre), drawn at every distance:
 // the grid's own vertices and its two triangles per cell as the LiDAR sees them (TessellateTerrain),
 // with the heightfield's normals (central differences, so that shading runs on across tiles), on
@@ -314,6 +312,8 @@ void AppendTerrainTiles(const scenes::Terrain& t, double tile_m, std::uint32_t g
     r->triangles += mesh.num_triangles();
   }
 }
+
+}  // namespace
 
 RenderMjcf BuildRenderMjcf(const scenes::Forest& f, const std::string& extra_worldbody, const RenderModelConfig& config) {
   if (std::string e = config.Validate(); !e.empty()) throw std::invalid_argument("render." + e);
