@@ -69,16 +69,17 @@ std::string Labels(const sim::LidarFrame& f) {
   return b;
 }
 
-// Every instance id the Truth files use: the terrain (0) and the forest's objects, with their
-// class (as lidar_labels and image_2_classes store it), kind and tree. Dynamic agents, not
-// listed, have ids from sim::kAgentIdBase and class `other`.
-std::string InstancesCsv(const scenes::Forest& forest) {
+// Every instance id the Truth files use: the terrain (0), the forest's objects and the dynamic
+// agents (ids from sim::kAgentIdBase, class `other`), with their class (as lidar_labels and
+// image_2_classes store it), kind and tree.
+std::string InstancesCsv(const scenes::Forest& forest, const std::vector<sim::Perturbation>& perturb) {
   std::string csv = "id,class,class_id,kind,tree\n";
   const auto row = [&](std::uint32_t id, scenes::SemanticClass cls, const std::string& kind, int tree) {
     csv += fmt::format("{},{},{},{},{}\n", id, scenes::ClassName(cls), static_cast<int>(cls), kind, tree);
   };
   row(0, scenes::SemanticClass::kGround, "terrain", -1);
   for (const scenes::Object& o : forest.objects) row(o.id, o.cls, o.kind, o.tree);
+  for (std::uint32_t id : sim::AgentIds(perturb)) row(id, scenes::SemanticClass::kOther, "agent", -1);
   return csv;
 }
 
@@ -321,7 +322,7 @@ ExportSummary ExportDataset(const Scenario& s, const std::string& out_dir, std::
   if (log_out) std::fprintf(log_out, "export: forest, world and flight for '%s'...\n", s.name.c_str());
   // MuJoCo's forest model is for the cameras only.
   const sim::World world(MakeForest(s), WorldConfigFor(s, s.sensors.cameras.enabled));
-  Write(dir / "instances.csv", InstancesCsv(world.forest()));
+  Write(dir / "instances.csv", InstancesCsv(world.forest(), s.perturb));
   const sim::ReferenceTrajectory ref = sim::PlanFlight(world, s.flight);
   const sim::FlightResult flight = sim::Fly(world, ref, FlightConfigFor(s));
   const sim::Trajectory& truth = flight.truth;

@@ -55,9 +55,9 @@ std::optional<std::pair<double, Eigen::Vector3d>> RayCapsule(const Eigen::Vector
 }  // namespace
 
 AgentSet::AgentSet(const scenes::Forest& forest, int count, double speed, double start_s, double end_s, std::uint64_t seed,
-                   double radius, double height)
+                   double radius, double height, std::uint32_t first_id)
     : terrain_(forest.terrain), half_x_(forest.size_x / 2 - 1), half_y_(forest.size_y / 2 - 1), speed_(speed),
-      start_s_(start_s), end_s_(end_s), radius_(radius), height_(height) {
+      start_s_(start_s), end_s_(end_s), radius_(radius), height_(height), first_id_(first_id) {
   scenes::Rng rng(seed, "sim.agents");
   for (int k = 0; k < count; ++k) {
     start_.push_back({rng.Uniform(-half_x_, half_x_), rng.Uniform(-half_y_, half_y_)});
@@ -90,7 +90,7 @@ std::optional<AgentHit> AgentSet::Intersect(const Eigen::Vector3d& o, const Eige
     const double along = om.dot(d);
     if (along < -height_ || along > t_max + height_ || (om - along * d).norm() > 0.5 * height_ + radius_) continue;
     if (auto h = RayCapsule(o, d, a, b, radius_, t_max); h && (!best || h->first < best->distance)) {
-      best = AgentHit{h->first, h->second.dot(d) > 0 ? Eigen::Vector3d(-h->second) : h->second, kAgentIdBase + k};
+      best = AgentHit{h->first, h->second.dot(d) > 0 ? Eigen::Vector3d(-h->second) : h->second, id(k)};
     }
   }
   return best;

@@ -247,7 +247,7 @@ void CameraRenderer::Prepare(const Eigen::Isometry3d& T_world_cam, msgs::TimeNs 
         g.emission = 1.0f;
         g.specular = 0.0f;
         gl_->agents.push_back({foot + Eigen::Vector3d(0, 0, set.radius()), foot + Eigen::Vector3d(0, 0, set.height() - set.radius()),
-                               kAgentIdBase + static_cast<std::uint32_t>(a)});
+                               set.id(a)});
       }
     }
   }

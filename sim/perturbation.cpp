@@ -90,14 +90,38 @@ bool GnssDenied(const std::vector<Perturbation>& ps, msgs::TimeNs t) {
   return false;
 }
 
+namespace {
+
+// fn(perturbation index, its first agent id) for every dynamic_agents perturbation: each its own
+// run of ids from kAgentIdBase, in the perturbations' order, whatever sensors it targets.
+template <class Fn>
+void ForEachAgentPerturbation(const std::vector<Perturbation>& ps, Fn fn) {
+  std::uint32_t first_id = kAgentIdBase;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    if (ps[i].type != "dynamic_agents") continue;
+    fn(i, first_id);
+    first_id += static_cast<std::uint32_t>(std::max(ps[i].count, 0));
+  }
+}
+
+}  // namespace
+
 std::vector<AgentSet> MakeAgents(const std::vector<Perturbation>& ps, const scenes::Forest& forest, std::uint64_t seed,
                                  const std::string& sensor) {
   std::vector<AgentSet> sets;
-  for (std::size_t i = 0; i < ps.size(); ++i) {
+  ForEachAgentPerturbation(ps, [&](std::size_t i, std::uint32_t first_id) {
     const Perturbation& p = ps[i];
-    if (p.type == "dynamic_agents" && p.Targets(sensor)) sets.emplace_back(forest, p.count, p.speed_mps, p.start_s, p.end_s, seed + i);
-  }
+    if (p.Targets(sensor)) sets.emplace_back(forest, p.count, p.speed_mps, p.start_s, p.end_s, seed + i, 0.25, 1.7, first_id);
+  });
   return sets;
+}
+
+std::vector<std::uint32_t> AgentIds(const std::vector<Perturbation>& ps) {
+  std::vector<std::uint32_t> ids;
+  ForEachAgentPerturbation(ps, [&](std::size_t i, std::uint32_t first_id) {
+    for (int k = 0; k < ps[i].count; ++k) ids.push_back(first_id + static_cast<std::uint32_t>(k));
+  });
+  return ids;
 }
 
 void OccludeImage(const std::vector<Perturbation>& ps, const std::string& camera, msgs::TimeNs t,

@@ -79,9 +79,12 @@ void OccludeImage(const std::vector<Perturbation>& ps, const std::string& camera
                   const msgs::CameraIntrinsics& intrinsics, CameraFrame* frame);
 
 // The walkers of every dynamic_agents perturbation that targets `sensor`, for it to intersect or
-// draw (the same walkers for every sensor: each set is seeded by its perturbation's place).
+// draw (the same walkers, with the same instance ids, for every sensor: each set is seeded by its
+// perturbation's place, and the perturbations' ids follow on from kAgentIdBase in their order).
 std::vector<AgentSet> MakeAgents(const std::vector<Perturbation>& ps, const scenes::Forest& forest, std::uint64_t seed,
                                  const std::string& sensor = "lidar");
+// The instance ids of every dynamic_agents perturbation's walkers, whatever sensors they target.
+std::vector<std::uint32_t> AgentIds(const std::vector<Perturbation>& ps);
 
 // Extra clock error of `sensor` at true time t from clock perturbations (ns).
 msgs::TimeNs ClockPerturbation(const std::vector<Perturbation>& ps, const std::string& sensor, msgs::TimeNs t_ns);

@@ -109,8 +109,13 @@ duration_s: 3
 perturb:
   - {type: dropout, sensors: [lidar], start_s: 1.0, end_s: 1.5}
   - {type: gnss_denial, start_s: 2.0, end_s: 2.6}
+  - {type: dynamic_agents, count: 3, start_s: 0.5, end_s: 2.5}
 )", "perturbed.yaml");
   const ExportSummary r = ExportDataset(s, dir.string(), nullptr);
+  // instances.csv lists the walkers after the forest's objects.
+  const std::vector<std::string> instances = Lines(dir / "instances.csv");
+  ASSERT_GE(instances.size(), 4u);
+  EXPECT_EQ(instances.back(), std::to_string(sim::kAgentIdBase + 2) + ",other,5,agent,-1");
   EXPECT_EQ(r.scans, 30 - 5);  // 0.5 s of a 10 Hz LiDAR missing
   EXPECT_EQ(r.perturbations.lidar_scans_dropped, 5);
   const auto fixes = Lines(dir / "gnss.csv");

@@ -308,6 +308,17 @@ TEST(DynamicAgents, WalkersAreSeenByTheLidarInTheirWindowOnly) {
   Perturbation lidar_only = p;
   lidar_only.sensors = {"lidar"};
   EXPECT_TRUE(MakeAgents({lidar_only}, f, 3, "multispectral").empty());
+  // Two perturbations' walkers never share an instance id, and keep theirs for every sensor.
+  const std::vector<AgentSet> both = MakeAgents({lidar_only, p}, f, 3), cameras = MakeAgents({lidar_only, p}, f, 3, "stereo");
+  ASSERT_EQ(both.size(), 2u);
+  ASSERT_EQ(cameras.size(), 1u);
+  EXPECT_EQ(both[0].id(0), kAgentIdBase);
+  EXPECT_EQ(both[1].id(0), both[0].id(both[0].size() - 1) + 1);
+  EXPECT_EQ(cameras[0].id(0), both[1].id(0));
+  const std::vector<std::uint32_t> ids = AgentIds({lidar_only, p});
+  ASSERT_EQ(ids.size(), 60u);
+  EXPECT_EQ(ids.front(), kAgentIdBase);
+  EXPECT_EQ(ids.back(), both[1].id(29));
   // They walk at their speed and stay on the ground inside the forest.
   const Eigen::Vector3d a = agents[0].Position(0, 200'000'000), b = agents[0].Position(0, 300'000'000);
   EXPECT_NEAR((b - a).head<2>().norm(), 0.12, 1e-6);
