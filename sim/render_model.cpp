@@ -233,18 +233,14 @@ std::uint8_t Unit8(double v) { return static_cast<std::uint8_t>(std::lround(255.
 
 // The terrain as mesh geoms of `tile_m` squares (cells by their centre), drawn at every distance:
 // the grid's own vertices and its two triangles per cell as the LiDAR sees them (TessellateTerrain),
-// with the heightfield's normals (central differences, so that shading runs on across tiles), on
+// with the terrain's own normals (Terrain::Normal, so that shading runs on across tiles), on
 // the surface `ground`. Each tile is closed by walls down to a base 1 m under its lowest point and
 // a bottom, as MuJoCo's heightfield is: MuJoCo places a mesh by its volume, and a sheet has none.
 // The walls stand under the neighbouring tiles' ground, so only those at the terrain's edge show.
 void AppendTerrainTiles(const scenes::Terrain& t, double tile_m, std::uint32_t ground, const std::vector<std::string>& texcoords,
                         std::string* assets, std::string* geoms, RenderMjcf* r) {
   const auto height = [&](int ix, int iy) { return t.heights[static_cast<std::size_t>(iy) * t.nx + ix]; };
-  const auto normal = [&](int ix, int iy) {
-    const int x0 = std::max(ix - 1, 0), x1 = std::min(ix + 1, t.nx - 1), y0 = std::max(iy - 1, 0), y1 = std::min(iy + 1, t.ny - 1);
-    const double dhdx = (height(x1, iy) - height(x0, iy)) / ((x1 - x0) * t.dx), dhdy = (height(ix, y1) - height(ix, y0)) / ((y1 - y0) * t.dy);
-    return Eigen::Vector3d(-dhdx, -dhdy, 1).normalized();
-  };
+  const auto normal = [&](int ix, int iy) { return t.Normal(t.x0 + ix * t.dx, t.y0 + iy * t.dy); };
   // Each tile's cells, a rectangle of the grid: [lo, hi) cells in x and y.
   using Tile = std::pair<long, long>;
   struct Cells {
