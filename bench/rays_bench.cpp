@@ -1,5 +1,5 @@
 // Ray-cast throughput against the default 1 ha forest (eval::DefaultScenario, sim::World without
-// the render model): sim::RayCaster::Cast (one ray at a time) and ::CastBatch (8-wide packets),
+// the render model): sim::RayCaster::Cast (one ray at a time) and ::CastBatch (16-wide packets),
 // on one thread and on two, each thread casting its own slice of a precomputed ray set.
 //
 // Ray sets (fixed seed, built once, outside the timed loops), 8 scan positions each:

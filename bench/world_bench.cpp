@@ -1,11 +1,11 @@
 // World build, stage by stage, for the default forest at 1 ha and 4 ha:
-//   Tessellate   triangle meshes of the parts and the terrain (TessellationConfig defaults)
-//   EmbreeBuild  sim::RayCaster construction: tessellation + Embree BVH (Embree uses all cores)
+//   EmbreeBuild  sim::RayCaster construction: the parts' exact shapes and the terrain's triangles
+//                in one Embree BVH (Embree uses all cores)
 //   RenderModel  MuJoCo render model: sim::BuildRenderMjcf (merged meshes, two levels of detail,
 //                tiles of small objects, with the UAV's visual body, as sim::World does)
 //                compiled by sim::LoadMjcfString
 //   World        the whole sim::World constructor, with and without the render model
-// Counters: triangles, geoms, and the per-stage seconds that sim::World reports.
+// Counters: primitives, terrain triangles, geoms, and the per-stage seconds that sim::World reports.
 
 #include <benchmark/benchmark.h>
 
@@ -18,7 +18,6 @@
 #include "sim/mujoco_support.hpp"
 #include "sim/ray_caster.hpp"
 #include "sim/render_model.hpp"
-#include "sim/tessellation.hpp"
 #include "sim/uav.hpp"
 #include "sim/world.hpp"
 
@@ -37,35 +36,16 @@ benchmark::Counter AvgSeconds(double total_s) {
   return benchmark::Counter(total_s, benchmark::Counter::kAvgIterations);
 }
 
-void BenchTessellate(benchmark::State& state, double side_m) {
-  const scenes::Forest& forest = SharedForest(side_m);
-  const sim::TessellationConfig config;
-  std::size_t triangles = 0;
-  for (auto _ : state) {
-    sim::TriangleMesh objects = sim::TessellateObjects(forest, config);
-    sim::TriangleMesh terrain = sim::TessellateTerrain(forest.terrain);
-    sim::FinishMesh(&objects);
-    sim::FinishMesh(&terrain);
-    triangles = objects.num_triangles() + terrain.num_triangles();
-    benchmark::DoNotOptimize(objects);
-    benchmark::DoNotOptimize(terrain);
-  }
-  state.counters["triangles"] = static_cast<double>(triangles);
-}
-
 void BenchEmbreeBuild(benchmark::State& state, double side_m) {
   const scenes::Forest& forest = SharedForest(side_m);
-  const sim::TessellationConfig config;
-  std::size_t triangles = 0;
+  sim::RayCasterStats stats;
   for (auto _ : state) {
-    const sim::RayCaster rays(forest, config);
-    triangles = rays.stats().triangles;
+    const sim::RayCaster rays(forest);
+    stats = rays.stats();
     benchmark::DoNotOptimize(&rays);
   }
-  state.counters["triangles"] = static_cast<double>(triangles);
-  state.counters["s_per_Mtri"] = benchmark::Counter(
-      static_cast<double>(triangles) * 1e-6,
-      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["primitives"] = static_cast<double>(stats.primitives);
+  state.counters["terrain_triangles"] = static_cast<double>(stats.terrain_triangles);
 }
 
 void BenchRenderModel(benchmark::State& state, double side_m) {
@@ -103,9 +83,9 @@ void BenchWorld(benchmark::State& state, double side_m, bool render_model) {
     sum.embree_seconds += s.embree_seconds;
     sum.render_model_seconds += s.render_model_seconds;
     sum.physics_model_seconds += s.physics_model_seconds;
-    sum.triangles = s.triangles;
+    sum.primitives = s.primitives;
   }
-  state.counters["triangles"] = static_cast<double>(sum.triangles);
+  state.counters["primitives"] = static_cast<double>(sum.primitives);
   state.counters["embree_s"] = AvgSeconds(sum.embree_seconds);
   state.counters["render_s"] = AvgSeconds(sum.render_model_seconds);
   state.counters["physics_s"] = AvgSeconds(sum.physics_model_seconds);
@@ -126,12 +106,6 @@ int main(int argc, char** argv) {
   // Grouped by stage, so that the table prints one header per stage. All wall-clock
   // (UseRealTime): the Embree build runs on all cores, the other stages on one, and the ratios
   // compare them.
-  for (double side_m : sb::kSides_m) {
-    benchmark::RegisterBenchmark(sb::Name("Tessellate", side_m).c_str(), sb::BenchTessellate,
-                                 side_m)
-        ->Unit(benchmark::kMillisecond)
-        ->UseRealTime();
-  }
   for (double side_m : sb::kSides_m) {
     benchmark::RegisterBenchmark(sb::Name("EmbreeBuild", side_m).c_str(), sb::BenchEmbreeBuild,
                                  side_m)
@@ -155,15 +129,10 @@ int main(int argc, char** argv) {
   const auto run = [](const std::string& name) { return name + "/real_time"; };
   const std::string embree1 = run(sb::Name("EmbreeBuild", 100)),
                     embree4 = run(sb::Name("EmbreeBuild", 200));
-  const std::string tess1 = run(sb::Name("Tessellate", 100)),
-                    tess4 = run(sb::Name("Tessellate", 200));
   const std::string render1 = run(sb::Name("RenderModel", 100)),
                     render4 = run(sb::Name("RenderModel", 200));
   std::vector<sb::Ratio> ratios = {
       {"Embree build 4 ha / 1 ha", embree4, embree1},
-      {"Embree build time per triangle 4 ha / 1 ha", embree4, embree1, "s_per_Mtri"},
-      {"Tessellation share of the Embree build, 1 ha", tess1, embree1},
-      {"Tessellation share of the Embree build, 4 ha", tess4, embree4},
       {"Render model 4 ha / 1 ha", render4, render1},
       {"Render model / Embree build, 1 ha", render1, embree1},
       {"Render model / Embree build, 4 ha", render4, embree4},

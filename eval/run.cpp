@@ -51,7 +51,7 @@ nlohmann::json SummaryJson(const Scenario& s, const RunSummary& r) {
   return {{"scenario", s.name},
           {"seed", s.seed},
           {"stage_seconds", r.stage_seconds},
-          {"forest", {{"trees", r.trees}, {"objects", r.objects}, {"parts", r.parts}, {"triangles", r.triangles}}},
+          {"forest", {{"trees", r.trees}, {"objects", r.objects}, {"parts", r.parts}}},
           {"plan", {{"type", s.flight.plan}, {"length_m", r.plan_length_m}, {"duration_s", r.plan_duration_s}}},
           {"flight",
            {{"steps", f.steps}, {"sim_seconds", f.sim_seconds}, {"wall_seconds", f.wall_seconds},
@@ -109,9 +109,8 @@ RunSummary RunScenario(const Scenario& s, const std::string& out_dir, std::FILE*
   const sim::World world(std::move(forest), WorldConfigFor(s, true));
   r.stage_seconds["world"] = Since(t0);
   const auto& ws = world.build_stats();
-  r.triangles = ws.triangles;
-  log.Line(fmt::format("world    {:7.2f} s  Embree {:.2f} s ({} triangles), MuJoCo render model {:.2f} s ({} geoms), physics {:.3f} s",
-                       r.stage_seconds["world"], ws.embree_seconds, ws.triangles, ws.render_model_seconds, ws.render_geoms,
+  log.Line(fmt::format("world    {:7.2f} s  Embree {:.2f} s ({} primitives, {} terrain triangles), MuJoCo render model {:.2f} s ({} geoms), physics {:.3f} s",
+                       r.stage_seconds["world"], ws.embree_seconds, ws.primitives, ws.terrain_triangles, ws.render_model_seconds, ws.render_geoms,
                        ws.physics_model_seconds));
 
   t0 = Clock::now();

@@ -22,7 +22,7 @@ struct RunSummary {
   std::map<std::string, double> stage_seconds;  // "scene", "world", "plan", "flight", "write"
   sim::FlightStats flight;
   double plan_length_m = 0, plan_duration_s = 0;
-  std::size_t trees = 0, objects = 0, parts = 0, triangles = 0;
+  std::size_t trees = 0, objects = 0, parts = 0;
   bool stack_ran = false;
   SlamSummary slam;
 };

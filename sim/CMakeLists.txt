@@ -1,5 +1,5 @@
 sylva_library(sim
-  SOURCES mujoco_support.cpp tessellation.cpp ray_caster.cpp uav.cpp world.cpp
+  SOURCES mujoco_support.cpp tessellation.cpp primitives.cpp ray_caster.cpp uav.cpp world.cpp
           reference_trajectory.cpp flight_plan.cpp loop_router.cpp controller.cpp flight.cpp
           ground_truth.cpp vlp32c.cpp lidar.cpp imu.cpp nmea.cpp gnss.cpp clock.cpp perturbation.cpp
           egl_context.cpp camera_model.cpp camera.cpp agents.cpp render_model.cpp sync_board.cpp

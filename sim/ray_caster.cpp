@@ -4,14 +4,19 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
+
+#include "sim/primitives.hpp"
+#include "sim/tessellation.hpp"
 
 namespace sylva::sim {
 namespace {
 
 constexpr unsigned kTerrainGeom = 0;
-constexpr unsigned kObjectsGeom = 1;
+constexpr unsigned kPartsGeom = 1;
 
 // Closest point on triangle abc to p (Ericson, Real-Time Collision Detection, 5.1.5).
 Eigen::Vector3f ClosestOnTriangle(const Eigen::Vector3f& p, const Eigen::Vector3f& a,
@@ -36,8 +41,9 @@ Eigen::Vector3f ClosestOnTriangle(const Eigen::Vector3f& p, const Eigen::Vector3
 }
 
 struct QueryState {
-  const TriangleMesh* meshes[2];
-  Eigen::Vector3f point;
+  const TriangleMesh* terrain;
+  const std::vector<Primitive>* parts;
+  Eigen::Vector3d point;
   NearestSurface* result;
   unsigned geom = 0;
   unsigned prim = 0;
@@ -45,21 +51,81 @@ struct QueryState {
 
 bool PointQueryCallback(RTCPointQueryFunctionArguments* args) {
   auto* s = static_cast<QueryState*>(args->userPtr);
-  const TriangleMesh& m = *s->meshes[args->geomID];
-  const std::uint32_t* idx = &m.indices[3 * args->primID];
-  auto vtx = [&](std::uint32_t i) { return Eigen::Vector3f(m.vertices[3 * i], m.vertices[3 * i + 1], m.vertices[3 * i + 2]); };
-  const Eigen::Vector3f q = ClosestOnTriangle(s->point, vtx(idx[0]), vtx(idx[1]), vtx(idx[2]));
-  const float d = (q - s->point).norm();
+  Eigen::Vector3d q;
+  if (args->geomID == kTerrainGeom) {
+    const TriangleMesh& m = *s->terrain;
+    const std::uint32_t* idx = &m.indices[3 * args->primID];
+    auto vtx = [&](std::uint32_t i) { return Eigen::Vector3f(m.vertices[3 * i], m.vertices[3 * i + 1], m.vertices[3 * i + 2]); };
+    q = ClosestOnTriangle(s->point.cast<float>(), vtx(idx[0]), vtx(idx[1]), vtx(idx[2])).cast<double>();
+  } else {
+    q = ClosestSurfacePoint((*s->parts)[args->primID], s->point);
+  }
+  const double d = (q - s->point).norm();
   if (d < args->query->radius) {
-    args->query->radius = d;
+    args->query->radius = static_cast<float>(d);
     s->result->found = true;
     s->result->distance = d;
-    s->result->point = q.cast<double>();
+    s->result->point = q;
     s->geom = args->geomID;
     s->prim = args->primID;
     return true;
   }
   return false;
+}
+
+// Embree's callbacks for the parts (a user geometry: primitive i is global part i).
+void PartBounds(const RTCBoundsFunctionArguments* args) {
+  const auto& parts = *static_cast<const std::vector<Primitive>*>(args->geometryUserPtr);
+  const Aabb b = Bounds(parts[args->primID]);
+  RTCBounds* out = args->bounds_o;
+  // Rounded outwards to float, so that the box still holds the solid.
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  out->lower_x = std::nextafter(static_cast<float>(b.lower.x()), -kInf);
+  out->lower_y = std::nextafter(static_cast<float>(b.lower.y()), -kInf);
+  out->lower_z = std::nextafter(static_cast<float>(b.lower.z()), -kInf);
+  out->upper_x = std::nextafter(static_cast<float>(b.upper.x()), kInf);
+  out->upper_y = std::nextafter(static_cast<float>(b.upper.y()), kInf);
+  out->upper_z = std::nextafter(static_cast<float>(b.upper.z()), kInf);
+}
+
+// The part's hit of lane i of a ray packet, if it is nearer than the lane's current one.
+bool LaneHit(const Primitive& p, RTCRayN* ray, unsigned n, unsigned i, PrimitiveHit* hit) {
+  const Eigen::Vector3d o(RTCRayN_org_x(ray, n, i), RTCRayN_org_y(ray, n, i), RTCRayN_org_z(ray, n, i));
+  const Eigen::Vector3d d(RTCRayN_dir_x(ray, n, i), RTCRayN_dir_y(ray, n, i), RTCRayN_dir_z(ray, n, i));
+  return Intersect(p, o, d, RTCRayN_tnear(ray, n, i), RTCRayN_tfar(ray, n, i), hit);
+}
+
+void PartIntersect(const RTCIntersectFunctionNArguments* args) {
+  const Primitive& p = (*static_cast<const std::vector<Primitive>*>(args->geometryUserPtr))[args->primID];
+  RTCRayN* ray = RTCRayHitN_RayN(args->rayhit, args->N);
+  RTCHitN* hit = RTCRayHitN_HitN(args->rayhit, args->N);
+  const unsigned n = args->N;
+  for (unsigned i = 0; i < n; ++i) {
+    PrimitiveHit h;
+    if (!args->valid[i] || !LaneHit(p, ray, n, i, &h)) continue;
+    const float t = static_cast<float>(h.t);
+    if (!(t < RTCRayN_tfar(ray, n, i))) continue;  // rounded up to the current hit's distance
+    RTCRayN_tfar(ray, n, i) = t;
+    RTCHitN_Ng_x(hit, n, i) = static_cast<float>(h.normal.x());
+    RTCHitN_Ng_y(hit, n, i) = static_cast<float>(h.normal.y());
+    RTCHitN_Ng_z(hit, n, i) = static_cast<float>(h.normal.z());
+    RTCHitN_u(hit, n, i) = 0;
+    RTCHitN_v(hit, n, i) = 0;
+    RTCHitN_primID(hit, n, i) = args->primID;
+    RTCHitN_geomID(hit, n, i) = args->geomID;
+    RTCHitN_instID(hit, n, i, 0) = args->context->instID[0];
+  }
+}
+
+void PartOccluded(const RTCOccludedFunctionNArguments* args) {
+  const Primitive& p = (*static_cast<const std::vector<Primitive>*>(args->geometryUserPtr))[args->primID];
+  RTCRayN* ray = args->ray;
+  for (unsigned i = 0; i < args->N; ++i) {
+    PrimitiveHit h;
+    if (args->valid[i] && LaneHit(p, ray, args->N, i, &h)) {
+      RTCRayN_tfar(ray, args->N, i) = -std::numeric_limits<float>::infinity();
+    }
+  }
 }
 
 void InitRay(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_min, double t_max, RTCRay* r) {
@@ -82,19 +148,31 @@ void InitRay(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_min, d
 struct RayCaster::Impl {
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
-  TriangleMesh terrain, objects;
+  TriangleMesh terrain;
+  std::vector<Primitive> parts;  // global part index -> its exact shape
   ~Impl() {
     if (scene) rtcReleaseScene(scene);
     if (device) rtcReleaseDevice(device);
   }
-  void Attach(TriangleMesh* mesh, unsigned expected_id) {
+  void AttachTerrain() {
     RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
-    rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, mesh->vertices.data(), 0,
-                               3 * sizeof(float), mesh->num_vertices());
-    rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, mesh->indices.data(), 0,
-                               3 * sizeof(std::uint32_t), mesh->num_triangles());
+    rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, terrain.vertices.data(), 0,
+                               3 * sizeof(float), terrain.num_vertices());
+    rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, terrain.indices.data(), 0,
+                               3 * sizeof(std::uint32_t), terrain.num_triangles());
     rtcCommitGeometry(g);
-    rtcAttachGeometryByID(scene, g, expected_id);
+    rtcAttachGeometryByID(scene, g, kTerrainGeom);
+    rtcReleaseGeometry(g);
+  }
+  void AttachParts() {
+    RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_USER);
+    rtcSetGeometryUserPrimitiveCount(g, static_cast<unsigned>(parts.size()));
+    rtcSetGeometryUserData(g, &parts);
+    rtcSetGeometryBoundsFunction(g, PartBounds, &parts);
+    rtcSetGeometryIntersectFunction(g, PartIntersect);
+    rtcSetGeometryOccludedFunction(g, PartOccluded);
+    rtcCommitGeometry(g);
+    rtcAttachGeometryByID(scene, g, kPartsGeom);
     rtcReleaseGeometry(g);
   }
   RayHit ToHit(const RTCRayHit& rh, const std::vector<std::uint32_t>& part_object) const {
@@ -107,31 +185,32 @@ struct RayCaster::Impl {
     n.normalize();
     if (n.dot(dir) > 0) n = -n;
     h.normal = n;
-    if (rh.hit.geomID == kObjectsGeom) {
-      h.part = static_cast<std::int32_t>(objects.tri_part[rh.hit.primID]);
+    if (rh.hit.geomID == kPartsGeom) {
+      h.part = static_cast<std::int32_t>(rh.hit.primID);
       h.object_id = part_object[h.part];
     }
     return h;
   }
 };
 
-RayCaster::RayCaster(const scenes::Forest& forest, const TessellationConfig& config)
-    : impl_(std::make_unique<Impl>()) {
+RayCaster::RayCaster(const scenes::Forest& forest) : impl_(std::make_unique<Impl>()) {
   const auto t0 = std::chrono::steady_clock::now();
-  for (const auto& o : forest.objects) part_object_.insert(part_object_.end(), o.parts.size(), o.id);
+  for (const auto& o : forest.objects) {
+    part_object_.insert(part_object_.end(), o.parts.size(), o.id);
+    for (const auto& p : o.parts) impl_->parts.push_back(MakePrimitive(p));
+  }
   impl_->terrain = TessellateTerrain(forest.terrain);
-  impl_->objects = TessellateObjects(forest, config);
   impl_->device = rtcNewDevice(nullptr);
   if (!impl_->device) throw std::runtime_error("Embree: cannot create a device");
   impl_->scene = rtcNewScene(impl_->device);
   rtcSetSceneBuildQuality(impl_->scene, RTC_BUILD_QUALITY_HIGH);
-  // Robust traversal: no ray slips through a shared edge of a closed mesh (costs ~5-10 % here).
+  // Robust traversal: no ray slips through a shared edge of the terrain's triangles.
   rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST);
-  impl_->Attach(&impl_->terrain, kTerrainGeom);
-  impl_->Attach(&impl_->objects, kObjectsGeom);
+  impl_->AttachTerrain();
+  impl_->AttachParts();
   rtcCommitScene(impl_->scene);
-  stats_.triangles = impl_->terrain.num_triangles() + impl_->objects.num_triangles();
-  stats_.vertices = impl_->terrain.num_vertices() + impl_->objects.num_vertices();
+  stats_.terrain_triangles = impl_->terrain.num_triangles();
+  stats_.primitives = impl_->parts.size();
   stats_.build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
@@ -208,18 +287,18 @@ void RayCaster::CastBatch(const std::vector<Eigen::Vector3d>& origins,
 
 NearestSurface RayCaster::Nearest(const Eigen::Vector3d& point, double radius) const {
   NearestSurface result;
-  QueryState state{{&impl_->terrain, &impl_->objects}, point.cast<float>(), &result};
+  QueryState state{&impl_->terrain, &impl_->parts, point, &result};
   RTCPointQuery query;
-  query.x = state.point.x();
-  query.y = state.point.y();
-  query.z = state.point.z();
+  query.x = static_cast<float>(point.x());
+  query.y = static_cast<float>(point.y());
+  query.z = static_cast<float>(point.z());
   query.time = 0;
   query.radius = static_cast<float>(radius);
   RTCPointQueryContext ctx;
   rtcInitPointQueryContext(&ctx);
   rtcPointQuery(impl_->scene, &query, &ctx, PointQueryCallback, &state);
-  if (result.found && state.geom == kObjectsGeom) {
-    result.object_id = part_object_[impl_->objects.tri_part[state.prim]];
+  if (result.found && state.geom == kPartsGeom) {
+    result.object_id = part_object_[state.prim];
   }
   return result;
 }

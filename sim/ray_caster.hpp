@@ -1,6 +1,8 @@
 #pragma once
 // The forest as an Embree BVH: ray casts for LiDAR and GNSS lines of sight, and nearest-surface
-// queries for flight-plan clearance. Immutable after construction; queries are thread-safe.
+// queries for flight-plan clearance. The parts are their exact shapes (sim/primitives.hpp), the
+// terrain its heightfield's triangles (TessellateTerrain). Immutable after construction; queries
+// are thread-safe.
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -9,7 +11,6 @@
 #include <vector>
 
 #include "scenes/forest.hpp"
-#include "sim/tessellation.hpp"
 
 namespace sylva::sim {
 
@@ -29,13 +30,14 @@ struct NearestSurface {
 };
 
 struct RayCasterStats {
-  std::size_t triangles = 0, vertices = 0;
+  std::size_t primitives = 0;         // the forest's parts
+  std::size_t terrain_triangles = 0;
   double build_seconds = 0;
 };
 
 class RayCaster {
  public:
-  RayCaster(const scenes::Forest& forest, const TessellationConfig& config);
+  explicit RayCaster(const scenes::Forest& forest);
   ~RayCaster();
   RayCaster(const RayCaster&) = delete;
   RayCaster& operator=(const RayCaster&) = delete;

@@ -100,7 +100,7 @@ void AppendMesh(const TriangleMesh& from, TriangleMesh* to) {
 void TessellateVisible(const std::vector<scenes::Part>& parts, std::size_t self, const scenes::Terrain& terrain,
                        const TessellationConfig& level, TriangleMesh* out) {
   TriangleMesh mesh;
-  TessellatePart(parts[self], 0, level, &mesh);
+  TessellatePart(parts[self], level, &mesh);
   struct Sphere {
     Eigen::Vector3d centre;
     double radius;
@@ -365,7 +365,7 @@ RenderMjcf BuildRenderMjcf(const scenes::Forest& f, const std::string& extra_wor
         const std::uint32_t s = surface(o.id, p.material);
         for (int level = 0; level < n_levels; ++level) {
           TriangleMesh mesh;
-          TessellatePart(p, 0, levels[level], &mesh);
+          TessellatePart(p, levels[level], &mesh);
           append(&m, level, mesh, s);
         }
       }

@@ -16,15 +16,14 @@ std::uint32_t AddVertex(const Vector3d& v, TriangleMesh* m) {
   return index;
 }
 
-void AddTriangle(std::uint32_t a, std::uint32_t b, std::uint32_t c, std::uint32_t part, TriangleMesh* m) {
+void AddTriangle(std::uint32_t a, std::uint32_t b, std::uint32_t c, TriangleMesh* m) {
   m->indices.insert(m->indices.end(), {a, b, c});
-  m->tri_part.push_back(part);
 }
 
 // A closed surface of revolution given by rings of (z, radius) in the local frame, from bottom
 // to top; rings of radius 0 are poles (one vertex). `scale` stretches local x, y (ellipsoids).
 void Revolve(const std::vector<std::pair<double, double>>& rings, int sides, const Vector3d& scale,
-             const Eigen::Matrix3d& R, const Vector3d& t, std::uint32_t part, TriangleMesh* m) {
+             const Eigen::Matrix3d& R, const Vector3d& t, TriangleMesh* m) {
   std::vector<std::vector<std::uint32_t>> ids;
   for (const auto& [z, r] : rings) {
     std::vector<std::uint32_t> ring;
@@ -42,12 +41,12 @@ void Revolve(const std::vector<std::pair<double, double>>& rings, int sides, con
     for (int k = 0; k < sides; ++k) {
       const int k1 = (k + 1) % sides;
       if (lo.size() == 1) {
-        AddTriangle(lo[0], hi[k1], hi[k], part, m);
+        AddTriangle(lo[0], hi[k1], hi[k], m);
       } else if (hi.size() == 1) {
-        AddTriangle(lo[k], lo[k1], hi[0], part, m);
+        AddTriangle(lo[k], lo[k1], hi[0], m);
       } else {
-        AddTriangle(lo[k], lo[k1], hi[k1], part, m);
-        AddTriangle(lo[k], hi[k1], hi[k], part, m);
+        AddTriangle(lo[k], lo[k1], hi[k1], m);
+        AddTriangle(lo[k], hi[k1], hi[k], m);
       }
     }
   }
@@ -61,15 +60,14 @@ int SidesFor(double r, const TessellationConfig& c) {
   return std::clamp(n, c.min_sides, c.max_sides);
 }
 
-void TessellatePart(const scenes::Part& p, std::uint32_t part_index, const TessellationConfig& c,
-                    TriangleMesh* m) {
+void TessellatePart(const scenes::Part& p, const TessellationConfig& c, TriangleMesh* m) {
   const Eigen::Matrix3d R = p.quat.toRotationMatrix();
   std::vector<std::pair<double, double>> rings;
   switch (p.shape) {
     case scenes::Shape::kCylinder: {
       const double r = p.size[0], h = p.size[1];
       rings = {{-h, 0}, {-h, r}, {h, r}, {h, 0}};
-      Revolve(rings, SidesFor(r, c), Vector3d::Ones(), R, p.pos, part_index, m);
+      Revolve(rings, SidesFor(r, c), Vector3d::Ones(), R, p.pos, m);
       break;
     }
     case scenes::Shape::kCapsule: {
@@ -92,7 +90,7 @@ void TessellatePart(const scenes::Part& p, std::uint32_t part_index, const Tesse
         }
       }
       rings.push_back({h + r, 0});
-      Revolve(rings, sides, Vector3d::Ones(), R, p.pos, part_index, m);
+      Revolve(rings, sides, Vector3d::Ones(), R, p.pos, m);
       break;
     }
     case scenes::Shape::kEllipsoid: {
@@ -107,20 +105,10 @@ void TessellatePart(const scenes::Part& p, std::uint32_t part_index, const Tesse
         const double r = (i == 0 || i == stacks) ? 0.0 : std::cos(lat);
         rings.push_back({std::sin(lat), r});
       }
-      Revolve(rings, slices, p.size, R, p.pos, part_index, m);
+      Revolve(rings, slices, p.size, R, p.pos, m);
       break;
     }
   }
-}
-
-TriangleMesh TessellateObjects(const scenes::Forest& f, const TessellationConfig& c) {
-  TriangleMesh m;
-  std::uint32_t part_index = 0;
-  for (const auto& o : f.objects) {
-    for (const auto& p : o.parts) TessellatePart(p, part_index++, c, &m);
-  }
-  FinishMesh(&m);
-  return m;
 }
 
 TriangleMesh TessellateTerrain(const scenes::Terrain& t) {
@@ -133,8 +121,8 @@ TriangleMesh TessellateTerrain(const scenes::Terrain& t) {
   for (int iy = 0; iy + 1 < t.ny; ++iy) {
     for (int ix = 0; ix + 1 < t.nx; ++ix) {
       const std::uint32_t a = iy * t.nx + ix, b = a + 1, c = a + t.nx, d = c + 1;
-      AddTriangle(a, b, d, 0, &m);
-      AddTriangle(a, d, c, 0, &m);
+      AddTriangle(a, b, d, &m);
+      AddTriangle(a, d, c, &m);
     }
   }
   FinishMesh(&m);

@@ -20,9 +20,10 @@ World::World(scenes::Forest forest, const WorldConfig& config)
   InstallMujocoHandlers();
 
   auto t0 = std::chrono::steady_clock::now();
-  rays_ = std::make_unique<RayCaster>(forest_, config_.tessellation);
+  rays_ = std::make_unique<RayCaster>(forest_);
   stats_.embree_seconds = SecondsSince(t0);
-  stats_.triangles = rays_->stats().triangles;
+  stats_.primitives = rays_->stats().primitives;
+  stats_.terrain_triangles = rays_->stats().terrain_triangles;
 
   if (config_.build_render_model) {
     t0 = std::chrono::steady_clock::now();

@@ -14,7 +14,6 @@
 namespace sylva::sim {
 
 struct WorldConfig {
-  TessellationConfig tessellation;
   UavConfig uav;
   double physics_dt_s = 0.001;      // 1 kHz physics and ground truth
   double payload_pitch_deg = 30;    // SPEC.md: payload pitched 30 degrees for all flights
@@ -26,7 +25,8 @@ struct WorldBuildStats {
   double embree_seconds = 0;
   double render_model_seconds = 0;
   double physics_model_seconds = 0;
-  std::size_t triangles = 0;
+  std::size_t primitives = 0;         // the Embree scene: the forest's parts, exact
+  std::size_t terrain_triangles = 0;  // and the terrain's triangles
   int render_geoms = 0;
   std::size_t render_triangles = 0;
 };

@@ -12,7 +12,7 @@ class RayCasterTest : public ::testing::Test {
   RayCasterTest() : forest_(testing::FlatForest()) {
     trunk_ = testing::AddTrunk(&forest_, 5, 0, 0.5, 10);
     crown_ = testing::AddEllipsoid(&forest_, {-5, 0, 8}, {2, 2, 1});
-    caster_ = std::make_unique<RayCaster>(forest_, TessellationConfig{});
+    caster_ = std::make_unique<RayCaster>(forest_);
   }
   scenes::Forest forest_;
   std::uint32_t trunk_ = 0, crown_ = 0;
@@ -22,12 +22,11 @@ class RayCasterTest : public ::testing::Test {
 TEST_F(RayCasterTest, HitsATrunkAtItsDistanceWithAnOutwardNormal) {
   const RayHit h = caster_->Cast({0, 0, 2}, {1, 0, 0});
   ASSERT_TRUE(h.hit);
-  // The facet is inside the true circle by at most the 3 cm chord error.
-  EXPECT_NEAR(h.distance, 4.5, 0.031);
-  EXPECT_GE(h.distance, 4.5 - 1e-4);
+  // The true cylinder: exact up to the float ray.
+  EXPECT_NEAR(h.distance, 4.5, 1e-5);
   EXPECT_EQ(h.object_id, trunk_);
   EXPECT_EQ(h.part, 0);
-  EXPECT_LT(h.normal.x(), -0.95);
+  EXPECT_NEAR(h.normal.x(), -1.0, 1e-6);
 }
 
 TEST_F(RayCasterTest, HitsTheTerrainWithObjectZero) {
@@ -69,7 +68,7 @@ TEST_F(RayCasterTest, BatchAgreesWithSingleRays) {
 TEST_F(RayCasterTest, NearestFindsTheClosestSurfaceWithinTheRadius) {
   const NearestSurface n = caster_->Nearest({5, 2, 5}, 3.0);
   ASSERT_TRUE(n.found);
-  EXPECT_NEAR(n.distance, 1.5, 0.031);  // 2 m from the axis, radius 0.5
+  EXPECT_NEAR(n.distance, 1.5, 1e-9);  // 2 m from the axis, radius 0.5
   EXPECT_EQ(n.object_id, trunk_);
   const NearestSurface ground = caster_->Nearest({0, 10, 1}, 3.0);
   ASSERT_TRUE(ground.found);
@@ -79,7 +78,8 @@ TEST_F(RayCasterTest, NearestFindsTheClosestSurfaceWithinTheRadius) {
 }
 
 TEST_F(RayCasterTest, ReportsItsSize) {
-  EXPECT_GT(caster_->stats().triangles, 2u * 40 * 40);
+  EXPECT_EQ(caster_->stats().primitives, 2u);
+  EXPECT_EQ(caster_->stats().terrain_triangles, 2u * 40 * 40);
   EXPECT_EQ(caster_->ObjectOfPart(1), crown_);
 }
 

@@ -194,7 +194,7 @@ TEST(RenderModel, HiddenTrianglesAreLeftOut) {
   config.levels = {{0.02, 6, 64}};
   const RenderMjcf r = BuildRenderMjcf(f, "", config);
   TriangleMesh alone;
-  TessellatePart(scenes::EllipsoidPart({0, 0, 5}, {1, 1, 1}, 0, leaf), 0, config.levels[0], &alone);
+  TessellatePart(scenes::EllipsoidPart({0, 0, 5}, {1, 1, 1}, 0, leaf), config.levels[0], &alone);
   const MjModelPtr m = LoadMjcfString(r.xml, "render model", r.files);
   const std::map<std::uint32_t, long> tris = TrianglesPerObject(m.get(), r, 0);
   const long sphere = static_cast<long>(alone.num_triangles());

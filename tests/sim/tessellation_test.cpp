@@ -48,10 +48,9 @@ TEST(Tessellation, PrimitivesAreClosedAndTheirVerticesOnTheSurface) {
   for (Shape shape : {Shape::kCylinder, Shape::kCapsule, Shape::kEllipsoid}) {
     const Part p = MakePart(shape, shape == Shape::kEllipsoid ? Eigen::Vector3d(1.2, 0.8, 0.5) : Eigen::Vector3d(0.3, 2.0, 0));
     TriangleMesh m;
-    TessellatePart(p, 7, c, &m);
+    TessellatePart(p, c, &m);
     FinishMesh(&m);
     EXPECT_TRUE(Watertight(m)) << scenes::ShapeName(shape);
-    for (auto part : m.tri_part) EXPECT_EQ(part, 7u);
     const Eigen::Matrix3d R = p.quat.toRotationMatrix();
     for (std::size_t i = 0; i < m.num_vertices(); ++i) {
       const Eigen::Vector3d v(m.vertices[3 * i], m.vertices[3 * i + 1], m.vertices[3 * i + 2]);

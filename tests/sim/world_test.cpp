@@ -43,7 +43,7 @@ TEST(World, BuildsEmbreeRenderAndPhysicsModelsFromOneForest) {
   EXPECT_EQ(w.physics_model()->ngeom, 1);
   EXPECT_EQ(w.physics_model()->nbody, 2);
   EXPECT_DOUBLE_EQ(w.physics_model()->body_mass[1], w.config().uav.mass_kg);
-  EXPECT_GT(w.build_stats().triangles, parts * 20);
+  EXPECT_EQ(w.build_stats().primitives, parts);
 }
 
 TEST(World, TheWrittenMjcfLoadsInMujoco) {
@@ -62,10 +62,11 @@ TEST(World, TheWrittenMjcfLoadsInMujoco) {
   std::filesystem::remove_all(dir);
 }
 
-// Embree (tessellated, float) and MuJoCo's mj_ray (analytic primitives, hfield prisms) must see
-// the same forest. Tolerance: the tessellation's 3 cm error bound stretched by the incidence
-// angle (capped at 1/0.2), plus 5 mm for float vertices and the hfield's own triangulation.
-// Rays that graze a silhouette may hit in one and miss in the other: at most 3 % may disagree.
+// Embree (the exact primitives, float rays; the terrain's triangles) and MuJoCo's mj_ray (the
+// same primitives in double, hfield prisms) must see the same forest. Tolerance: 0.1 mm for the
+// float ray stretched by the incidence angle (capped at 1/0.2); the hfield triangulates its cells
+// as TessellateTerrain does. Only rays that graze a silhouette within float precision may hit in
+// one and miss in the other: at most 0.2 % may disagree (none did when this was written).
 TEST(World, EmbreeAndMjRayAgreeOnRandomRays) {
   const scenes::Forest f = SmallForest();
   const World w(f, WorldConfig{});
@@ -97,10 +98,10 @@ TEST(World, EmbreeAndMjRayAgreeOnRandomRays) {
     if (e.hit && md >= 0) {
       ++hits;
       const double cos_inc = std::max(std::abs(e.normal.dot(dir)), 0.2);
-      if (std::abs(e.distance - md) <= 0.03 / cos_inc + 0.005 && geom >= 0 && geom_object.at(geom) == e.object_id) ++agree;
+      if (std::abs(e.distance - md) <= 1e-4 / cos_inc && geom >= 0 && geom_object.at(geom) == e.object_id) ++agree;
     }
   }
-  EXPECT_GE(agree, 0.97 * n) << "hits in both: " << hits;
+  EXPECT_GE(agree, 0.998 * n) << "hits in both: " << hits;
   EXPECT_GT(hits, 300);  // the test must exercise hits, not just misses into the sky
 }
 

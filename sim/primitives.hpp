@@ -1,0 +1,47 @@
+#pragma once
+// The exact geometry of the forest's primitives (MuJoCo's cylinder, capsule and ellipsoid, as
+// scenes::Part gives them): bounding box, first ray intersection and closest surface point. The
+// ray caster gives these to Embree as a user geometry, so the LiDAR, the GNSS lines of sight and
+// the clearance queries see the true surfaces that MuJoCo's mj_ray sees, with no tessellation.
+
+#include <Eigen/Core>
+
+#include "scenes/forest.hpp"
+
+namespace sylva::sim {
+
+// A part in the form the queries use: one cache line, so that the ray caster's table of all parts
+// stays in cache. Floats: Embree's rays are floats already (at 500 m, steps of 30 um).
+struct alignas(64) Primitive {
+  // World -> the part's frame (see scenes::Part). An ellipsoid's rows are divided by its semi-axes,
+  // so that it maps the ellipsoid onto the unit sphere.
+  Eigen::Matrix<float, 3, 3, Eigen::RowMajor> to_local = Eigen::Matrix<float, 3, 3, Eigen::RowMajor>::Identity();
+  Eigen::Vector3f centre = Eigen::Vector3f::Zero();  // world (m)
+  float radius = 0, half_length = 0;                 // cylinder and capsule (m)
+  scenes::Shape shape = scenes::Shape::kCylinder;
+};
+static_assert(sizeof(Primitive) == 64, "one cache line");
+
+Primitive MakePrimitive(const scenes::Part& part);
+
+struct Aabb {
+  Eigen::Vector3d lower, upper;  // world (m)
+};
+
+// The tightest axis-aligned box around the solid.
+Aabb Bounds(const Primitive& p);
+
+struct PrimitiveHit {
+  double t = 0;                                      // along `direction`, in its units
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();  // outward, world, not normalised
+};
+
+// The first crossing of the surface by origin + t * direction with t_min < t < t_max (from
+// inside, the way out). `direction` need not be unit length. False when there is none.
+bool Intersect(const Primitive& p, const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+               double t_min, double t_max, PrimitiveHit* hit);
+
+// The point of the surface closest to `point`, inside the solid or out.
+Eigen::Vector3d ClosestSurfacePoint(const Primitive& p, const Eigen::Vector3d& point);
+
+}  // namespace sylva::sim

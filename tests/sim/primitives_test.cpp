@@ -1,0 +1,198 @@
+#include "sim/primitives.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <vector>
+
+#include "scenes/rng.hpp"
+
+namespace sylva::sim {
+namespace {
+
+using Eigen::Vector3d;
+using scenes::Shape;
+
+// One of each shape, tilted, off the origin, with unequal axes for the ellipsoid.
+std::vector<scenes::Part> Parts() {
+  std::vector<scenes::Part> parts(3);
+  parts[0].shape = Shape::kCylinder, parts[0].size = {0.3, 1.5, 0};
+  parts[1].shape = Shape::kCapsule, parts[1].size = {0.4, 0.8, 0};
+  parts[2].shape = Shape::kEllipsoid, parts[2].size = {1.2, 0.7, 0.4};
+  for (auto& p : parts) {
+    p.pos = {1, -2, 3};
+    p.quat = Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Vector3d(1, 2, 0.5).normalized()));
+  }
+  return parts;
+}
+
+// Negative inside, zero on the surface, positive outside (part frame).
+double Implicit(const scenes::Part& p, const Vector3d& l) {
+  const double rho = std::hypot(l.x(), l.y());
+  switch (p.shape) {
+    case Shape::kCylinder:
+      return std::max(rho - p.size[0], std::abs(l.z()) - p.size[1]);
+    case Shape::kCapsule:
+      return std::hypot(rho, std::max(std::abs(l.z()) - p.size[1], 0.0)) - p.size[0];
+    case Shape::kEllipsoid:
+      return l.cwiseQuotient(p.size).norm() - 1;
+  }
+  return 0;
+}
+
+Vector3d Local(const scenes::Part& p, const Vector3d& world) {
+  return p.quat.toRotationMatrix().transpose() * (world - p.pos);
+}
+
+// Points on the surface on a grid of about n x n, in world coordinates.
+std::vector<Vector3d> SurfaceSamples(const scenes::Part& p, int n) {
+  std::vector<Vector3d> local;
+  const double r = p.size[0], h = p.size[1];
+  for (int i = 0; i <= n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      const double u = static_cast<double>(i) / n, phi = 2 * M_PI * j / n;
+      const Vector3d ring(std::cos(phi), std::sin(phi), 0);
+      if (p.shape == Shape::kEllipsoid) {
+        const double lat = M_PI * (u - 0.5);
+        local.push_back(Vector3d(std::cos(lat) * ring.x(), std::cos(lat) * ring.y(), std::sin(lat)).cwiseProduct(p.size));
+        continue;
+      }
+      local.push_back(r * ring + Vector3d(0, 0, h * (2 * u - 1)));  // the side
+      if (p.shape == Shape::kCylinder) {
+        for (double z : {-h, h}) local.push_back(r * u * ring + Vector3d(0, 0, z));  // the caps
+      } else {
+        const double lat = M_PI / 2 * u;
+        for (double z : {-1.0, 1.0}) {
+          local.push_back(r * std::cos(lat) * ring + Vector3d(0, 0, z * (h + r * std::sin(lat))));
+        }
+      }
+    }
+  }
+  std::vector<Vector3d> world;
+  for (const Vector3d& l : local) world.push_back(p.quat.toRotationMatrix() * l + p.pos);
+  return world;
+}
+
+TEST(Primitives, TheBoundsAreTheTightestBoxAroundTheSolid) {
+  for (const scenes::Part& part : Parts()) {
+    const Aabb b = Bounds(MakePrimitive(part));
+    Vector3d lo = Vector3d::Constant(1e9), hi = Vector3d::Constant(-1e9);
+    for (const Vector3d& s : SurfaceSamples(part, 400)) {
+      EXPECT_TRUE((s.array() >= b.lower.array() - 1e-6).all() && (s.array() <= b.upper.array() + 1e-6).all())
+          << scenes::ShapeName(part.shape);
+      lo = lo.cwiseMin(s), hi = hi.cwiseMax(s);
+    }
+    // The sampled surface reaches each face of the box, to the grid's spacing.
+    EXPECT_LT((lo - b.lower).cwiseAbs().maxCoeff(), 2e-3) << scenes::ShapeName(part.shape);
+    EXPECT_LT((hi - b.upper).cwiseAbs().maxCoeff(), 2e-3) << scenes::ShapeName(part.shape);
+  }
+}
+
+// Against a march along the ray in 1 mm steps: the hit is where the ray first crosses the surface,
+// and a miss never enters the solid; the normal is the implicit function's gradient.
+TEST(Primitives, ARayStopsWhereItFirstCrossesTheSurface) {
+  scenes::Rng rng(3, "primitives_test.rays");
+  for (const scenes::Part& part : Parts()) {
+    const Primitive prim = MakePrimitive(part);
+    int hits = 0, from_inside = 0;
+    for (int i = 0; i < 400; ++i) {
+      // Origins around the part, one in four near its centre (inside each of these parts);
+      // directions aimed near the centre, not unit length.
+      const double spread = i % 4 == 0 ? 0.15 : 2.5;
+      const Vector3d o = part.pos + Vector3d(rng.Uniform(-spread, spread), rng.Uniform(-spread, spread), rng.Uniform(-spread, spread));
+      const Vector3d aim = part.pos + Vector3d(rng.Uniform(-1, 1), rng.Uniform(-1, 1), rng.Uniform(-1, 1));
+      const Vector3d d = (aim - o) * rng.Uniform(0.5, 2.0);
+      const double step = 0.001 / d.norm();
+      const double t_max = 6.0 / d.norm();
+      const bool inside = Implicit(part, Local(part, o)) < 0;
+      double t_march = -1;
+      for (double t = step; t < t_max; t += step) {
+        if ((Implicit(part, Local(part, o + t * d)) < 0) != inside) {
+          t_march = t;
+          break;
+        }
+      }
+      PrimitiveHit h;
+      const bool hit = Intersect(prim, o, d, 0.0, t_max, &h);
+      ASSERT_EQ(hit, t_march > 0) << scenes::ShapeName(part.shape) << " ray " << i;
+      if (!hit) continue;
+      ++hits, from_inside += inside;
+      EXPECT_NEAR(h.t, t_march, step) << scenes::ShapeName(part.shape) << " ray " << i;
+      const Vector3d q = o + h.t * d;
+      EXPECT_NEAR(Implicit(part, Local(part, q)), 0.0, 1e-6);  // the primitive's float frame
+      const double e = 1e-6;
+      Vector3d grad;
+      for (int k = 0; k < 3; ++k) {
+        const Vector3d dk = e * Vector3d::Unit(k);
+        grad[k] = Implicit(part, Local(part, q + dk)) - Implicit(part, Local(part, q - dk));
+      }
+      // At a cylinder's rim the gradient is one-sided: compare away from edges only.
+      if (grad.norm() > 0) {
+        EXPECT_GT(h.normal.normalized().dot(grad.normalized()), 0.999) << scenes::ShapeName(part.shape);
+      }
+      // Hits beyond t_max or before t_min do not count.
+      EXPECT_FALSE(Intersect(prim, o, d, 0.0, h.t * 0.999, &h));
+    }
+    EXPECT_GT(hits, 150) << scenes::ShapeName(part.shape);
+    EXPECT_GT(from_inside, 50) << scenes::ShapeName(part.shape);
+  }
+}
+
+TEST(Primitives, FromInsideARayLeavesAndPastTMinItSeesOnlyTheFarSide) {
+  scenes::Part p;
+  p.shape = Shape::kEllipsoid, p.size = {2, 1, 1}, p.pos = {10, 0, 0};
+  const Primitive prim = MakePrimitive(p);
+  PrimitiveHit h;
+  ASSERT_TRUE(Intersect(prim, {0, 0, 0}, {1, 0, 0}, 0.0, 100.0, &h));
+  EXPECT_NEAR(h.t, 8.0, 1e-12);
+  EXPECT_NEAR(h.normal.normalized().x(), -1.0, 1e-12);
+  ASSERT_TRUE(Intersect(prim, {0, 0, 0}, {1, 0, 0}, 9.0, 100.0, &h));
+  EXPECT_NEAR(h.t, 12.0, 1e-12);
+  EXPECT_NEAR(h.normal.normalized().x(), 1.0, 1e-12);
+  ASSERT_TRUE(Intersect(prim, {10, 0, 0}, {0, 0, -0.5}, 0.0, 100.0, &h));  // from the centre, half speed
+  EXPECT_NEAR(h.t, 2.0, 1e-12);
+  EXPECT_FALSE(Intersect(prim, {0, 0, 0}, {-1, 0, 0}, 0.0, 100.0, &h));
+  EXPECT_FALSE(Intersect(prim, {0, 0, 0}, {1, 0, 0}, 0.0, 7.5, &h));
+}
+
+// Against a dense sampling of the surface: no sample is closer than the answer, which lies on the
+// surface, for points inside the solid and out.
+TEST(Primitives, TheClosestSurfacePointIsNoFartherThanAnySurfaceSample) {
+  scenes::Rng rng(5, "primitives_test.closest");
+  for (const scenes::Part& part : Parts()) {
+    const Primitive prim = MakePrimitive(part);
+    const std::vector<Vector3d> samples = SurfaceSamples(part, 300);
+    int inside = 0;
+    for (int i = 0; i < 60; ++i) {
+      const double spread = i % 3 == 0 ? 0.3 : 1.5;  // one in three near the centre
+      const Vector3d x = part.pos + Vector3d(rng.Uniform(-spread, spread), rng.Uniform(-spread, spread), rng.Uniform(-spread, spread));
+      inside += Implicit(part, Local(part, x)) < 0;
+      const Vector3d c = ClosestSurfacePoint(prim, x);
+      EXPECT_NEAR(Implicit(part, Local(part, c)), 0.0, 1e-6) << scenes::ShapeName(part.shape);
+      double best = 1e9;
+      for (const Vector3d& s : samples) best = std::min(best, (s - x).norm());
+      const double d = (c - x).norm();
+      EXPECT_LE(d, best + 1e-6) << scenes::ShapeName(part.shape) << " point " << i;
+      EXPECT_GE(d, best - 0.02) << scenes::ShapeName(part.shape) << " point " << i;  // the grid's spacing
+    }
+    EXPECT_GT(inside, 10) << scenes::ShapeName(part.shape);
+  }
+}
+
+TEST(Primitives, TheClosestPointOfASphereOrAnAxisPointIsExact) {
+  scenes::Part ball;
+  ball.shape = Shape::kEllipsoid, ball.size = {1, 1, 1};
+  const Primitive sphere = MakePrimitive(ball);
+  EXPECT_NEAR((ClosestSurfacePoint(sphere, {3, 4, 0}) - Vector3d(0.6, 0.8, 0)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(ClosestSurfacePoint(sphere, {0, 0, 0}).norm(), 1.0, 1e-12);  // the centre: any point
+  scenes::Part stick;
+  stick.shape = Shape::kCylinder, stick.size = {0.5, 2, 0};
+  const Primitive cyl = MakePrimitive(stick);
+  EXPECT_NEAR((ClosestSurfacePoint(cyl, {0, 0, 1.8}) - Vector3d(0, 0, 2)).norm(), 0.0, 1e-12);  // the cap
+  EXPECT_NEAR((ClosestSurfacePoint(cyl, {0.2, 0, 0}) - Vector3d(0.5, 0, 0)).norm(), 0.0, 1e-12);  // the side
+  EXPECT_NEAR((ClosestSurfacePoint(cyl, {2, 0, 3}) - Vector3d(0.5, 0, 2)).norm(), 0.0, 1e-12);    // the rim
+}
+
+}  // namespace
+}  // namespace sylva::sim
