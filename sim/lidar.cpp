@@ -23,12 +23,11 @@ struct Firing {
   int laser;
 };
 
-// Per-thread working buffers of Scan, kept between scans: a scan's rays and hits run to tens of
-// megabytes in dual-return mode, and allocating them afresh each scan costs more in page faults
-// than casting the rays.
+// Per-thread working buffers of Scan, kept between scans (a scan's firings run to megabytes, and
+// allocating them afresh each scan costs page faults): the scan's firings, one block's rays and
+// hits.
 struct ScanScratch {
   std::vector<Firing> firings;
-  std::vector<std::size_t> cast_order, slot_of;  // ray slot -> firing, and back
   std::vector<Eigen::Vector3d> origins, dirs;
   std::vector<RayHit> cast_hits;
 };
@@ -37,6 +36,78 @@ struct ScanScratch {
 // half divergence, with the share of the pulse energy each carries.
 constexpr int kSubBeams = 5;
 constexpr double kSubWeight[kSubBeams] = {0.4, 0.15, 0.15, 0.15, 0.15};
+
+// The firings of sequences [k0, k1), in firing order, each from the sensor pose at its own time.
+void MakeFirings(const Trajectory& truth, const LidarConfig& config, long k0, long k1, std::vector<Firing>* firings) {
+  const msgs::TimeNs origin_ns = truth.empty() ? 0 : truth.front().t_ns;
+  const auto& beams = Vlp32cBeams();
+  firings->resize(static_cast<std::size_t>(k1 - k0) * kVlp32cLasers);
+  // Laser c sits at head azimuth + offset_c + (turn during its pair's delay): a constant angle
+  // per laser, so one sincos per sequence serves all 32 (angle sum).
+  std::array<double, kVlp32cLasers> cos_el, sin_el, cos_off, sin_off;
+  for (int c = 0; c < kVlp32cLasers; ++c) {
+    const double off = (beams[c].azimuth_offset_deg + 360.0 * config.rotation_hz * (c / 2) * kPairS) * kDeg;
+    cos_el[c] = std::cos(beams[c].elevation_deg * kDeg), sin_el[c] = std::sin(beams[c].elevation_deg * kDeg);
+    cos_off[c] = std::cos(off), sin_off[c] = std::sin(off);
+  }
+  // The sensor's pose (rotation, origin) at a sequence's start.
+  const auto sensor_pose = [&](long k) {
+    const BodyState b = Interpolate(truth, origin_ns + msgs::SecondsToNs(k * kSequenceS));
+    const Eigen::Matrix3d R = b.q_world_body.toRotationMatrix();
+    return std::make_pair(Eigen::Matrix3d(R * config.T_body_lidar.linear()), Eigen::Vector3d(b.p_world_body + R * config.T_body_lidar.translation()));
+  };
+  auto next = sensor_pose(k0);
+  for (long k = k0; k < k1; ++k) {
+    // Poses at this sequence's start and the next; each firing pair in between is interpolated
+    // linearly (the sensor turns by ~1e-5 rad in a 55 us sequence: the rotation's lerp is off
+    // orthonormal by ~1e-10).
+    const auto a = next;
+    next = sensor_pose(k + 1);
+    const double head = 2 * M_PI * std::fmod(config.rotation_hz * k * kSequenceS, 1.0);
+    const double ch = std::cos(head), sh = std::sin(head);
+    for (int pair = 0; pair < kVlp32cLasers / 2; ++pair) {
+      const double w = pair * kPairS / kSequenceS;
+      const Eigen::Matrix3d R_world_lidar = a.first + w * (next.first - a.first);
+      const Eigen::Vector3d o = a.second + w * (next.second - a.second);
+      const double t = k * kSequenceS + pair * kPairS;
+      for (int laser = 2 * pair; laser < 2 * pair + 2; ++laser) {
+        const double ca = ch * cos_off[laser] - sh * sin_off[laser], sa = sh * cos_off[laser] + ch * sin_off[laser];
+        const Eigen::Vector3d d(cos_el[laser] * ca, -cos_el[laser] * sa, sin_el[laser]);
+        (*firings)[(k - k0) * kVlp32cLasers + laser] = {o, R_world_lidar * d, d, t, laser};
+      }
+    }
+  }
+}
+
+// Casts the rays of `seqs` consecutive sequences (their 32 x seqs firings from `firings`) laser by
+// laser: 16 rays 0.2 deg apart from almost the same point make coherent packets. Sub-beam j of the
+// firing of sequence s and laser c is ray j * n + c * seqs + s (n = 32 seqs).
+void CastBlock(const RayCaster& rays, const LidarConfig& config, const Firing* firings, std::size_t seqs, int sub,
+               ScanScratch* scratch) {
+  const std::size_t n = seqs * kVlp32cLasers;
+  const double spread = 0.7 * 0.5 * config.divergence_mrad * 1e-3;
+  scratch->origins.resize(n * sub);
+  scratch->dirs.resize(n * sub);
+  for (int j = 0; j < sub; ++j) {
+    for (int c = 0; c < kVlp32cLasers; ++c) {
+      for (std::size_t k = 0; k < seqs; ++k) {
+        const Firing& f = firings[k * kVlp32cLasers + c];
+        Eigen::Vector3d d = f.dir_world;
+        if (j > 0) {
+          // Sub-beams across the beam: horizontal (about the spin axis) and its perpendicular.
+          const Eigen::Vector3d u = f.dir_world.cross(Eigen::Vector3d::UnitZ()).normalized();
+          const Eigen::Vector3d v = u.cross(f.dir_world).normalized();
+          const Eigen::Vector3d off = j == 1 ? u : j == 2 ? Eigen::Vector3d(-u) : j == 3 ? v : Eigen::Vector3d(-v);
+          d = (f.dir_world + spread * off).normalized();
+        }
+        const std::size_t ray = j * n + c * seqs + k;
+        scratch->origins[ray] = f.origin_world;
+        scratch->dirs[ray] = d;
+      }
+    }
+  }
+  rays.CastBatch(scratch->origins, scratch->dirs, config.max_range_m, &scratch->cast_hits, /*coherent=*/true);
+}
 
 }  // namespace
 
@@ -92,96 +163,41 @@ void LidarSimulator::Emit(const Return& r, double measured, const Eigen::Vector3
   ++frame->stats.returns;
 }
 
+// Dual return: echoes within 0.5 m merge into one return (the pulse is ~3 ns long), which keeps
+// the energy-weighted range and the object that reflected most. `returns` is sorted by range.
+void LidarSimulator::MergeEchoes(std::vector<Return>* returns, std::vector<Return>* merged) {
+  std::sort(returns->begin(), returns->end(), [](const Return& a, const Return& b) { return a.range < b.range; });
+  merged->clear();
+  for (const Return& r : *returns) {
+    if (!merged->empty() && r.range - merged->back().range < 0.5) {
+      Return& m = merged->back();
+      const double e = m.strength + r.strength;
+      if (r.strength > m.strength) m.object = r.object, m.cls = r.cls;
+      m.range = (m.range * m.strength + r.range * r.strength) / std::max(e, 1e-12);
+      m.strength = e;
+    } else {
+      merged->push_back(r);
+    }
+  }
+  returns->swap(*merged);
+}
+
 LidarFrame LidarSimulator::Scan(const Trajectory& truth, int index, const std::vector<AgentSet>* agents) const {
   const double period = 1.0 / config_.rotation_hz;
   const long k0 = static_cast<long>(std::ceil(index * period / kSequenceS - 1e-9));
   const long k1 = static_cast<long>(std::ceil((index + 1) * period / kSequenceS - 1e-9));
   const double t0 = k0 * kSequenceS;
   const msgs::TimeNs origin_ns = truth.empty() ? 0 : truth.front().t_ns;
-  const auto& beams = Vlp32cBeams();
 
   LidarFrame frame;
   frame.true_stamp_ns = origin_ns + msgs::SecondsToNs(t0);
   frame.scan.stamp_ns = frame.true_stamp_ns;  // the LiDAR's own clock is applied by sim/clocks
   frame.scan.frame = "lidar";
 
-  // Every firing from the sensor pose at its own time. Rays are cast laser by laser over groups
-  // of 16 consecutive sequences (16 rays 0.2 deg apart from almost the same point: coherent
-  // packets).
-  const long n_seq = k1 - k0;
   thread_local ScanScratch scratch;
   std::vector<Firing>& firings = scratch.firings;
-  firings.resize(static_cast<std::size_t>(n_seq) * kVlp32cLasers);
-  // Laser c sits at head azimuth + offset_c + (turn during its pair's delay): a constant angle
-  // per laser, so one sincos per sequence serves all 32 (angle sum).
-  std::array<double, kVlp32cLasers> cos_el, sin_el, cos_off, sin_off;
-  for (int c = 0; c < kVlp32cLasers; ++c) {
-    const double off = (beams[c].azimuth_offset_deg + 360.0 * config_.rotation_hz * (c / 2) * kPairS) * kDeg;
-    cos_el[c] = std::cos(beams[c].elevation_deg * kDeg), sin_el[c] = std::sin(beams[c].elevation_deg * kDeg);
-    cos_off[c] = std::cos(off), sin_off[c] = std::sin(off);
-  }
-  // The sensor's pose (rotation, origin) at a sequence's start.
-  const auto sensor_pose = [&](long k) {
-    const BodyState b = Interpolate(truth, origin_ns + msgs::SecondsToNs(k * kSequenceS));
-    const Eigen::Matrix3d R = b.q_world_body.toRotationMatrix();
-    return std::make_pair(Eigen::Matrix3d(R * config_.T_body_lidar.linear()), Eigen::Vector3d(b.p_world_body + R * config_.T_body_lidar.translation()));
-  };
-  auto next = sensor_pose(k0);
-  for (long k = k0; k < k1; ++k) {
-    // Poses at this sequence's start and the next; each firing pair in between is interpolated
-    // linearly (the sensor turns by ~1e-5 rad in a 55 us sequence: the rotation's lerp is off
-    // orthonormal by ~1e-10).
-    const auto a = next;
-    next = sensor_pose(k + 1);
-    const double head = 2 * M_PI * std::fmod(config_.rotation_hz * k * kSequenceS, 1.0);
-    const double ch = std::cos(head), sh = std::sin(head);
-    for (int pair = 0; pair < kVlp32cLasers / 2; ++pair) {
-      const double w = pair * kPairS / kSequenceS;
-      const Eigen::Matrix3d R_world_lidar = a.first + w * (next.first - a.first);
-      const Eigen::Vector3d o = a.second + w * (next.second - a.second);
-      const double t = k * kSequenceS + pair * kPairS;
-      for (int laser = 2 * pair; laser < 2 * pair + 2; ++laser) {
-        const double ca = ch * cos_off[laser] - sh * sin_off[laser], sa = sh * cos_off[laser] + ch * sin_off[laser];
-        const Eigen::Vector3d d(cos_el[laser] * ca, -cos_el[laser] * sa, sin_el[laser]);
-        firings[(k - k0) * kVlp32cLasers + laser] = {o, R_world_lidar * d, d, t, laser};
-      }
-    }
-  }
+  MakeFirings(truth, config_, k0, k1, &firings);
   const int sub = config_.dual_return ? kSubBeams : 1;
-  const double spread = 0.7 * 0.5 * config_.divergence_mrad * 1e-3;
-  std::vector<std::size_t>& cast_order = scratch.cast_order;  // ray slot -> firing index
-  cast_order.clear();
-  for (long block = 0; block < n_seq; block += 16) {
-    for (int laser = 0; laser < kVlp32cLasers; ++laser) {
-      for (long k = block; k < std::min(block + 16, n_seq); ++k) cast_order.push_back(k * kVlp32cLasers + laser);
-    }
-  }
-  std::vector<Eigen::Vector3d>& origins = scratch.origins;
-  std::vector<Eigen::Vector3d>& dirs = scratch.dirs;
-  origins.resize(firings.size() * sub);
-  dirs.resize(firings.size() * sub);
-  for (int j = 0; j < sub; ++j) {
-    for (std::size_t slot = 0; slot < cast_order.size(); ++slot) {
-      const Firing& f = firings[cast_order[slot]];
-      Eigen::Vector3d d = f.dir_world;
-      if (j > 0) {
-        // Sub-beams across the beam: horizontal (about the spin axis) and its perpendicular.
-        const Eigen::Vector3d u = f.dir_world.cross(Eigen::Vector3d::UnitZ()).normalized();
-        const Eigen::Vector3d v = u.cross(f.dir_world).normalized();
-        const Eigen::Vector3d off = j == 1 ? u : j == 2 ? Eigen::Vector3d(-u) : j == 3 ? v : Eigen::Vector3d(-v);
-        d = (f.dir_world + spread * off).normalized();
-      }
-      origins[j * cast_order.size() + slot] = f.origin_world;
-      dirs[j * cast_order.size() + slot] = d;
-    }
-  }
-  std::vector<RayHit>& cast_hits = scratch.cast_hits;
-  world_.rays().CastBatch(origins, dirs, config_.max_range_m, &cast_hits, /*coherent=*/true);
-  // Firings are processed in their own order: sub-beam j of firing i is ray j * n + slot_of[i].
-  std::vector<std::size_t>& slot_of = scratch.slot_of;
-  slot_of.resize(cast_order.size());
-  for (std::size_t slot = 0; slot < cast_order.size(); ++slot) slot_of[cast_order[slot]] = slot;
-  const std::size_t n_slots = cast_order.size();
   frame.stats.rays = static_cast<long>(firings.size());
   // At most one return per firing (two in dual mode): one allocation, not a chain of growths.
   frame.scan.points.reserve(firings.size() * (config_.dual_return ? 2 : 1));
@@ -192,87 +208,80 @@ LidarFrame LidarSimulator::Scan(const Trajectory& truth, int index, const std::v
   const std::vector<AgentSet>& walkers = agents ? *agents : kNoAgents;
   std::vector<Return> returns, merged;  // reused across firings (no allocation per firing)
   std::vector<std::pair<const Return*, std::uint8_t>> emit;
-  for (std::size_t i = 0; i < firings.size(); ++i) {
-    const Firing& f = firings[i];
-    returns.clear();
-    const msgs::TimeNs t_fire = origin_ns + msgs::SecondsToNs(f.t_s);
-    for (int j = 0; j < sub; ++j) {
-      const RayHit& h = cast_hits[j * n_slots + slot_of[i]];
-      const Eigen::Vector3d& ray_dir = dirs[j * n_slots + slot_of[i]];
-      // Dynamic agents in front of the static scene take the return.
-      std::optional<AgentHit> agent;
-      double agent_rho = 0;
-      for (const AgentSet& set : walkers) {
-        const double reach = agent ? agent->distance : h.hit ? std::min(h.distance, config_.max_range_m) : config_.max_range_m;
-        if (auto a = set.Intersect(f.origin_world, ray_dir, reach, t_fire)) agent = a, agent_rho = set.reflectivity();
-      }
-      if (agent) {
-        const double cos_inc = std::abs(agent->normal.dot(ray_dir));
-        returns.push_back({agent->distance, (sub > 1 ? kSubWeight[j] : 1.0) * agent_rho * cos_inc, agent->id,
-                           scenes::SemanticClass::kOther});
-        continue;
-      }
-      if (!h.hit || h.distance > config_.max_range_m) continue;
-      const double rho = h.part < 0 ? terrain_reflectivity_ : part_reflectivity_[h.part];
-      const double cos_inc = std::abs(h.normal.dot(ray_dir));
-      const scenes::SemanticClass cls = h.part < 0 ? scenes::SemanticClass::kGround : part_class_[h.part];
-      returns.push_back({h.distance, (sub > 1 ? kSubWeight[j] : 1.0) * rho * cos_inc, h.object_id, cls});
-    }
-    if (returns.empty()) {
-      ++frame.stats.out_of_range;
-      continue;
-    }
-    if (sub > 1) {
-      // Echoes within 0.5 m merge into one return (the pulse is ~3 ns long); the return keeps the
-      // energy-weighted range and the object that reflected most.
-      std::sort(returns.begin(), returns.end(), [](const Return& a, const Return& b) { return a.range < b.range; });
-      merged.clear();
-      for (const Return& r : returns) {
-        if (!merged.empty() && r.range - merged.back().range < 0.5) {
-          Return& m = merged.back();
-          const double e = m.strength + r.strength;
-          if (r.strength > m.strength) m.object = r.object, m.cls = r.cls;
-          m.range = (m.range * m.strength + r.range * r.strength) / std::max(e, 1e-12);
-          m.strength = e;
-        } else {
-          merged.push_back(r);
+  // Blocks of 16 sequences are cast, then their firings processed in firing order (the random
+  // stream's), while the block's rays and hits are still in cache.
+  constexpr std::size_t kBlockSequences = 16;
+  for (std::size_t first = 0; first < firings.size(); first += kBlockSequences * kVlp32cLasers) {
+    const std::size_t n = std::min(kBlockSequences * kVlp32cLasers, firings.size() - first);
+    const std::size_t seqs = n / kVlp32cLasers;
+    CastBlock(world_.rays(), config_, &firings[first], seqs, sub, &scratch);
+    for (std::size_t i = first; i < first + n; ++i) {
+      const Firing& f = firings[i];
+      // Ray slot of the firing in its block: laser by laser, then sequence by sequence.
+      const std::size_t slot = (i - first) % kVlp32cLasers * seqs + (i - first) / kVlp32cLasers;
+      returns.clear();
+      const msgs::TimeNs t_fire = origin_ns + msgs::SecondsToNs(f.t_s);
+      for (int j = 0; j < sub; ++j) {
+        const RayHit& h = scratch.cast_hits[j * n + slot];
+        const Eigen::Vector3d& ray_dir = scratch.dirs[j * n + slot];
+        // Dynamic agents in front of the static scene take the return.
+        std::optional<AgentHit> agent;
+        double agent_rho = 0;
+        for (const AgentSet& set : walkers) {
+          const double reach = agent ? agent->distance : h.hit ? std::min(h.distance, config_.max_range_m) : config_.max_range_m;
+          if (auto a = set.Intersect(f.origin_world, ray_dir, reach, t_fire)) agent = a, agent_rho = set.reflectivity();
         }
+        if (agent) {
+          const double cos_inc = std::abs(agent->normal.dot(ray_dir));
+          returns.push_back({agent->distance, (sub > 1 ? kSubWeight[j] : 1.0) * agent_rho * cos_inc, agent->id,
+                             scenes::SemanticClass::kOther});
+          continue;
+        }
+        if (!h.hit || h.distance > config_.max_range_m) continue;
+        const double rho = h.part < 0 ? terrain_reflectivity_ : part_reflectivity_[h.part];
+        const double cos_inc = std::abs(h.normal.dot(ray_dir));
+        const scenes::SemanticClass cls = h.part < 0 ? scenes::SemanticClass::kGround : part_class_[h.part];
+        returns.push_back({h.distance, (sub > 1 ? kSubWeight[j] : 1.0) * rho * cos_inc, h.object_id, cls});
       }
-      returns.swap(merged);
-    }
-    // Strongest return; in dual mode also the last (or, when they coincide, the second strongest).
-    emit.clear();
-    const Return* strongest = &*std::max_element(returns.begin(), returns.end(),
-                                                 [](const Return& a, const Return& b) { return a.strength < b.strength; });
-    emit.push_back({strongest, config_.dual_return ? 1 : 0});
-    if (config_.dual_return && returns.size() > 1) {
-      const Return* last = &returns.back();
-      if (last == strongest) {
-        const Return* second = nullptr;
-        for (const Return& r : returns)
-          if (&r != strongest && (!second || r.strength > second->strength)) second = &r;
-        last = second;
-      }
-      emit.push_back({last, 2});
-    }
-    for (const auto& [r, kind] : emit) {
-      const double s = r->strength * std::pow(100.0 / std::max(r->range, 1e-3), 2);
-      // Kept with probability 1 - exp(-s / scale). Beyond 40, exp is under half an ulp of 1, so
-      // the keep probability is exactly 1.0 and no uniform draw reaches it: the same outcome
-      // without exp's slow underflow path (the draw is still made, keeping the stream).
-      const double x = s / config_.dropout_strength_scale;
-      const double u = rng.Uniform();
-      if (x < 40 && u >= 1.0 - std::exp(-x)) {
-        ++frame.stats.dropped;
-        continue;
-      }
-      const double sigma = std::hypot(config_.range_sigma_m, 0.01 * config_.range_noise_pct * r->range);
-      const double measured = std::max(0.0, r->range + rng.Normal(0.0, sigma));
-      if (measured < config_.min_range_m) {
+      if (returns.empty()) {
         ++frame.stats.out_of_range;
         continue;
       }
-      Emit(*r, measured, f.dir_sensor, f.laser, f.t_s - t0, kind, &frame);
+      if (sub > 1) MergeEchoes(&returns, &merged);
+      // Strongest return; in dual mode also the last (or, when they coincide, the second strongest).
+      emit.clear();
+      const Return* strongest = &*std::max_element(returns.begin(), returns.end(),
+                                                   [](const Return& a, const Return& b) { return a.strength < b.strength; });
+      emit.push_back({strongest, config_.dual_return ? 1 : 0});
+      if (config_.dual_return && returns.size() > 1) {
+        const Return* last = &returns.back();
+        if (last == strongest) {
+          const Return* second = nullptr;
+          for (const Return& r : returns)
+            if (&r != strongest && (!second || r.strength > second->strength)) second = &r;
+          last = second;
+        }
+        emit.push_back({last, 2});
+      }
+      for (const auto& [r, kind] : emit) {
+        const double s = r->strength * std::pow(100.0 / std::max(r->range, 1e-3), 2);
+        // Kept with probability 1 - exp(-s / scale). Beyond 40, exp is under half an ulp of 1, so
+        // the keep probability is exactly 1.0 and no uniform draw reaches it: the same outcome
+        // without exp's slow underflow path (the draw is still made, keeping the stream).
+        const double x = s / config_.dropout_strength_scale;
+        const double u = rng.Uniform();
+        if (x < 40 && u >= 1.0 - std::exp(-x)) {
+          ++frame.stats.dropped;
+          continue;
+        }
+        const double sigma = std::hypot(config_.range_sigma_m, 0.01 * config_.range_noise_pct * r->range);
+        const double measured = std::max(0.0, r->range + rng.Normal(0.0, sigma));
+        if (measured < config_.min_range_m) {
+          ++frame.stats.out_of_range;
+          continue;
+        }
+        Emit(*r, measured, f.dir_sensor, f.laser, f.t_s - t0, kind, &frame);
+      }
     }
   }
   return frame;

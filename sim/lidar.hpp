@@ -83,6 +83,7 @@ class LidarSimulator {
     std::uint32_t object;
     scenes::SemanticClass cls;
   };
+  static void MergeEchoes(std::vector<Return>* returns, std::vector<Return>* merged);
   void Emit(const Return& r, double measured, const Eigen::Vector3d& dir, int laser, double t_off,
             std::uint8_t kind, LidarFrame* frame) const;
 
