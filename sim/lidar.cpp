@@ -220,7 +220,7 @@ LidarFrame LidarSimulator::Scan(const Trajectory& truth, int index, const std::v
       // Ray slot of the firing in its block: laser by laser, then sequence by sequence.
       const std::size_t slot = (i - first) % kVlp32cLasers * seqs + (i - first) / kVlp32cLasers;
       returns.clear();
-      const msgs::TimeNs t_fire = origin_ns + msgs::SecondsToNs(f.t_s);
+      const msgs::TimeNs t_fire = walkers.empty() ? 0 : origin_ns + msgs::SecondsToNs(f.t_s);  // for agents only
       for (int j = 0; j < sub; ++j) {
         const RayHit& h = scratch.cast_hits[j * n + slot];
         const Eigen::Vector3d& ray_dir = scratch.dirs[j * n + slot];
