@@ -45,6 +45,27 @@ TEST_F(RayCasterTest, RespectsTheRangeLimitAndMisses) {
   EXPECT_FALSE(caster_->Occluded({0, 0, 2}, {1, 0, 0}, 4.0));
 }
 
+// The crown is the exact ellipsoid (-5, 0, 8) with semi-axes (2, 2, 1), from outside and in.
+TEST_F(RayCasterTest, SeesTheCrownAsItsExactEllipsoid) {
+  const RayHit h = caster_->Cast({-5, 0, 2}, {0, 0, 1});
+  ASSERT_TRUE(h.hit);
+  EXPECT_NEAR(h.distance, 5.0, 1e-5);
+  EXPECT_EQ(h.object_id, crown_);
+  EXPECT_EQ(h.part, 1);
+  EXPECT_NEAR(h.normal.z(), -1.0, 1e-6);
+  const RayHit out = caster_->Cast({-5, 0, 8}, {1, 0, 0});  // from its centre
+  ASSERT_TRUE(out.hit);
+  EXPECT_NEAR(out.distance, 2.0, 1e-5);
+  EXPECT_NEAR(out.normal.x(), -1.0, 1e-6);  // faces the origin
+  // From 3 m before the centre along (1, 0, 1) / sqrt(2): it enters at (-5 - s, 0, 8 - s) with
+  // (s / 2)^2 + s^2 = 1, s = 2 / sqrt(5), which is sqrt(2) s before the centre.
+  const Eigen::Vector3d d = Eigen::Vector3d(1, 0, 1).normalized();
+  EXPECT_NEAR(caster_->Cast(Eigen::Vector3d(-5, 0, 8) - 3 * d, d).distance, 3 - 2 / std::sqrt(5.0) * std::sqrt(2.0), 1e-5);
+  EXPECT_TRUE(caster_->Occluded({-5, 0, 2}, {0, 0, 1}, 5.1));
+  EXPECT_FALSE(caster_->Occluded({-5, 0, 2}, {0, 0, 1}, 4.9));
+  EXPECT_FALSE(caster_->Occluded({-2.9, 0, 2}, {0, 0, 1}, 100));  // beside it
+}
+
 TEST_F(RayCasterTest, BatchAgreesWithSingleRays) {
   std::vector<Eigen::Vector3d> o, d;
   for (int i = 0; i < 37; ++i) {  // not a multiple of the packet width
@@ -75,6 +96,11 @@ TEST_F(RayCasterTest, NearestFindsTheClosestSurfaceWithinTheRadius) {
   EXPECT_NEAR(ground.distance, 1.0, 1e-5);
   EXPECT_EQ(ground.object_id, 0u);
   EXPECT_FALSE(caster_->Nearest({0, 10, 5}, 3.0).found);
+  // Inside the crown, the surface 1 m above its centre is the nearest.
+  const NearestSurface inside = caster_->Nearest({-5, 0, 8}, 3.0);
+  ASSERT_TRUE(inside.found);
+  EXPECT_NEAR(inside.distance, 1.0, 1e-6);
+  EXPECT_EQ(inside.object_id, crown_);
 }
 
 TEST_F(RayCasterTest, ReportsItsSize) {
