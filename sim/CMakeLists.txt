@@ -5,3 +5,5 @@ sylva_library(sim
           egl_context.cpp camera_model.cpp camera.cpp agents.cpp render_model.cpp sync_board.cpp
   LIBS sylva::scenes sylva::system mujoco::mujoco
   PRIVATE_LIBS embree fmt::fmt spdlog::spdlog GeographicLib::GeographicLib OpenGL::EGL OpenGL::GL)
+# sqrt without errno, so that the ray-packet loop of primitives.cpp vectorises (results unchanged).
+set_source_files_properties(primitives.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")

@@ -273,6 +273,48 @@ bool Intersect(const Primitive& p, const Vector3d& origin, const Vector3d& direc
   return true;
 }
 
+// Branch-free over the lanes, so that the compiler vectorises it (sqrt without errno: see
+// CMakeLists.txt); one build per instruction set, picked when the library loads.
+__attribute__((target_clones("avx512f", "avx2", "default")))
+void IntersectEllipsoid16(const Primitive& p, const RayLanes16& rays, int* hit, float* t) {
+  // The part's frame in locals: the stores below could alias it, and would reload it each lane.
+  const float m00 = p.to_local(0, 0), m01 = p.to_local(0, 1), m02 = p.to_local(0, 2);
+  const float m10 = p.to_local(1, 0), m11 = p.to_local(1, 1), m12 = p.to_local(1, 2);
+  const float m20 = p.to_local(2, 0), m21 = p.to_local(2, 1), m22 = p.to_local(2, 2);
+  const float px = p.centre.x(), py = p.centre.y(), pz = p.centre.z();
+  for (int i = 0; i < 16; ++i) {
+    const float ox = rays.org_x[i] - px, oy = rays.org_y[i] - py, oz = rays.org_z[i] - pz;
+    const float dx = rays.dir_x[i], dy = rays.dir_y[i], dz = rays.dir_z[i];
+    // The ray in the unit sphere's frame: o + s d.
+    const float lox = m00 * ox + m01 * oy + m02 * oz;
+    const float loy = m10 * ox + m11 * oy + m12 * oz;
+    const float loz = m20 * ox + m21 * oy + m22 * oz;
+    const float ldx = m00 * dx + m01 * dy + m02 * dz;
+    const float ldy = m10 * dx + m11 * dy + m12 * dz;
+    const float ldz = m20 * dx + m21 * dy + m22 * dz;
+    // a s^2 + 2 b s + c = 0, b^2 - a c = a - |o x d|^2 (Lagrange's identity).
+    const float a = ldx * ldx + ldy * ldy + ldz * ldz;
+    const float b = lox * ldx + loy * ldy + loz * ldz;
+    const float c = lox * lox + loy * loy + loz * loz - 1;
+    const float cx = loy * ldz - loz * ldy, cy = loz * ldx - lox * ldz, cz = lox * ldy - loy * ldx;
+    const float disc = a - (cx * cx + cy * cy + cz * cz);
+    const float root = std::sqrt(std::max(disc, 0.0f));
+    const float k = -(b + std::copysign(root, b));
+    const float r0 = k / a, r1 = c / k;
+    const float t_in = std::min(r0, r1), t_out = std::max(r0, r1);
+    const float t_min = rays.t_min[i], t_max = rays.t_max[i];
+    const float ti = t_in > t_min ? t_in : t_out;
+    t[i] = ti;
+    // & not &&: no branches.
+    hit[i] = (rays.valid[i] != 0) & (disc >= 0) & (k != 0) & (ti > t_min) & (ti < t_max);
+  }
+}
+
+Vector3d EllipsoidNormal(const Primitive& p, const Vector3d& origin, const Vector3d& direction, double t) {
+  const Eigen::Matrix3d M = p.to_local.cast<double>();
+  return M.transpose() * (M * (origin + t * direction - p.centre.cast<double>()));
+}
+
 Vector3d ClosestSurfacePoint(const Primitive& p, const Vector3d& point) {
   const Vector3d x = point - p.centre.cast<double>();
   if (p.shape == Shape::kEllipsoid) {

@@ -41,6 +41,25 @@ struct PrimitiveHit {
 bool Intersect(const Primitive& p, const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
                double t_min, double t_max, PrimitiveHit* hit);
 
+// A packet of 16 rays in Embree's layout (one array per field, a lane per ray).
+struct RayLanes16 {
+  const int* valid;                    // 0: skip the lane
+  const float *org_x, *org_y, *org_z;  // world (m)
+  const float *dir_x, *dir_y, *dir_z;
+  const float *t_min, *t_max;
+};
+
+// Intersect for the 16 lanes of an ellipsoid's ray packet at once, in float SIMD (as Embree
+// intersects its own triangles): hit[i] says whether lane i crosses the surface in
+// (t_min, t_max), at t[i]. The discriminant comes from a cross product, not a difference of
+// squares, so that float keeps it: within 0.1 mm of Intersect at 200 m. hit[i] is 0 or 1 (int:
+// the same width as the floats, for the vectoriser).
+void IntersectEllipsoid16(const Primitive& p, const RayLanes16& rays, int* hit, float* t);
+
+// An ellipsoid's outward normal (world, not normalised) where origin + t * direction meets it.
+Eigen::Vector3d EllipsoidNormal(const Primitive& p, const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+                                double t);
+
 // The point of the surface closest to `point`, inside the solid or out.
 Eigen::Vector3d ClosestSurfacePoint(const Primitive& p, const Eigen::Vector3d& point);
 

@@ -95,25 +95,47 @@ bool LaneHit(const Primitive& p, RTCRayN* ray, unsigned n, unsigned i, Primitive
   return Intersect(p, o, d, RTCRayN_tnear(ray, n, i), RTCRayN_tfar(ray, n, i), hit);
 }
 
+// Writes a hit into lane i, if it is nearer than the lane's current one (float t).
+void WriteHit(const RTCIntersectFunctionNArguments* args, unsigned i, float t, const Eigen::Vector3d& normal) {
+  const unsigned n = args->N;
+  RTCRayN* ray = RTCRayHitN_RayN(args->rayhit, n);
+  RTCHitN* hit = RTCRayHitN_HitN(args->rayhit, n);
+  if (!(t < RTCRayN_tfar(ray, n, i))) return;
+  RTCRayN_tfar(ray, n, i) = t;
+  RTCHitN_Ng_x(hit, n, i) = static_cast<float>(normal.x());
+  RTCHitN_Ng_y(hit, n, i) = static_cast<float>(normal.y());
+  RTCHitN_Ng_z(hit, n, i) = static_cast<float>(normal.z());
+  RTCHitN_u(hit, n, i) = 0;
+  RTCHitN_v(hit, n, i) = 0;
+  RTCHitN_primID(hit, n, i) = args->primID;
+  RTCHitN_geomID(hit, n, i) = args->geomID;
+  RTCHitN_instID(hit, n, i, 0) = args->context->instID[0];
+}
+
 void PartIntersect(const RTCIntersectFunctionNArguments* args) {
   const Primitive& p = (*static_cast<const std::vector<Primitive>*>(args->geometryUserPtr))[args->primID];
   RTCRayN* ray = RTCRayHitN_RayN(args->rayhit, args->N);
-  RTCHitN* hit = RTCRayHitN_HitN(args->rayhit, args->N);
   const unsigned n = args->N;
+  if (p.shape == scenes::Shape::kEllipsoid && n == 16) {
+    // Two in three lane tests are of ellipsoids (the crowns' leaf clusters): a packet at once.
+    const RayLanes16 lanes{args->valid,
+                           &RTCRayN_org_x(ray, n, 0), &RTCRayN_org_y(ray, n, 0), &RTCRayN_org_z(ray, n, 0),
+                           &RTCRayN_dir_x(ray, n, 0), &RTCRayN_dir_y(ray, n, 0), &RTCRayN_dir_z(ray, n, 0),
+                           &RTCRayN_tnear(ray, n, 0), &RTCRayN_tfar(ray, n, 0)};
+    int hit[16];
+    float t[16];
+    IntersectEllipsoid16(p, lanes, hit, t);
+    for (unsigned i = 0; i < n; ++i) {
+      if (!hit[i]) continue;
+      const Eigen::Vector3d o(lanes.org_x[i], lanes.org_y[i], lanes.org_z[i]);
+      const Eigen::Vector3d d(lanes.dir_x[i], lanes.dir_y[i], lanes.dir_z[i]);
+      WriteHit(args, i, t[i], EllipsoidNormal(p, o, d, t[i]));
+    }
+    return;
+  }
   for (unsigned i = 0; i < n; ++i) {
     PrimitiveHit h;
-    if (!args->valid[i] || !LaneHit(p, ray, n, i, &h)) continue;
-    const float t = static_cast<float>(h.t);
-    if (!(t < RTCRayN_tfar(ray, n, i))) continue;  // rounded up to the current hit's distance
-    RTCRayN_tfar(ray, n, i) = t;
-    RTCHitN_Ng_x(hit, n, i) = static_cast<float>(h.normal.x());
-    RTCHitN_Ng_y(hit, n, i) = static_cast<float>(h.normal.y());
-    RTCHitN_Ng_z(hit, n, i) = static_cast<float>(h.normal.z());
-    RTCHitN_u(hit, n, i) = 0;
-    RTCHitN_v(hit, n, i) = 0;
-    RTCHitN_primID(hit, n, i) = args->primID;
-    RTCHitN_geomID(hit, n, i) = args->geomID;
-    RTCHitN_instID(hit, n, i, 0) = args->context->instID[0];
+    if (args->valid[i] && LaneHit(p, ray, n, i, &h)) WriteHit(args, i, static_cast<float>(h.t), h.normal);
   }
 }
 

@@ -156,6 +156,57 @@ TEST(Primitives, FromInsideARayLeavesAndPastTMinItSeesOnlyTheFarSide) {
   EXPECT_FALSE(Intersect(prim, {0, 0, 0}, {1, 0, 0}, 0.0, 7.5, &h));
 }
 
+// The float packet kernel against the double Intersect, for rays from 1 m to 200 m away, some
+// from inside, with lanes switched off and windows that cut hits off.
+TEST(Primitives, TheEllipsoidPacketAgreesWithIntersectTo0p1Millimetre) {
+  const scenes::Part part = Parts()[2];
+  const Primitive prim = MakePrimitive(part);
+  scenes::Rng rng(7, "primitives_test.packets");
+  int hits = 0, cut = 0;
+  for (int packet = 0; packet < 400; ++packet) {
+    std::vector<float> f[8];
+    int valid[16];
+    std::vector<Vector3d> o(16), d(16);
+    const double reach = std::pow(10.0, rng.Uniform(0, 2.3));  // 1 to 200 m
+    for (int i = 0; i < 16; ++i) {
+      o[i] = part.pos + reach * Vector3d(rng.Normal(), rng.Normal(), rng.Normal()).normalized();
+      if (i == 0) o[i] = part.pos + Vector3d(0.1, 0, 0);  // inside
+      const Vector3d aim = part.pos + Vector3d(rng.Uniform(-1.3, 1.3), rng.Uniform(-0.8, 0.8), rng.Uniform(-0.5, 0.5));
+      d[i] = (aim - o[i]).normalized();
+      const Vector3d of = o[i].cast<float>().cast<double>(), df = d[i].cast<float>().cast<double>();
+      o[i] = of, d[i] = df;  // what the packet holds
+      valid[i] = i % 7 != 3 ? -1 : 0;
+      const double t_max = i % 5 == 4 ? 0.5 * (o[i] - part.pos).norm() : 1e30;  // ends short: no hit
+      for (int k = 0; k < 3; ++k) f[k].push_back(static_cast<float>(o[i][k])), f[3 + k].push_back(static_cast<float>(d[i][k]));
+      f[6].push_back(0.0f), f[7].push_back(static_cast<float>(t_max));
+    }
+    const RayLanes16 lanes{valid, f[0].data(), f[1].data(), f[2].data(), f[3].data(), f[4].data(), f[5].data(), f[6].data(), f[7].data()};
+    int hit[16];
+    float t[16];
+    IntersectEllipsoid16(prim, lanes, hit, t);
+    for (int i = 0; i < 16; ++i) {
+      PrimitiveHit h;
+      const bool want = valid[i] != 0 && Intersect(prim, o[i], d[i], 0.0, f[7][i], &h);
+      // A ray that only grazes the surface may go either way in float.
+      if (want != (hit[i] != 0)) {
+        const Vector3d n = want ? h.normal : EllipsoidNormal(prim, o[i], d[i], t[i]);
+        EXPECT_LT(std::abs(n.normalized().dot(d[i])), 1e-2) << "packet " << packet << " lane " << i;
+        continue;
+      }
+      ASSERT_EQ(hit[i] != 0, want) << "packet " << packet << " lane " << i;
+      if (!want) {
+        cut += valid[i] != 0 && i % 5 == 4;
+        continue;
+      }
+      ++hits;
+      EXPECT_NEAR(t[i], h.t, 1e-4) << "packet " << packet << " lane " << i << " at " << h.t << " m";
+      EXPECT_NEAR((EllipsoidNormal(prim, o[i], d[i], h.t).normalized() - h.normal.normalized()).norm(), 0.0, 1e-9);
+    }
+  }
+  EXPECT_GT(hits, 2000);
+  EXPECT_GT(cut, 300);
+}
+
 // Against a dense sampling of the surface: no sample is closer than the answer, which lies on the
 // surface, for points inside the solid and out.
 TEST(Primitives, TheClosestSurfacePointIsNoFartherThanAnySurfaceSample) {
