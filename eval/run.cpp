@@ -104,14 +104,13 @@ RunSummary RunScenario(const Scenario& s, const std::string& out_dir, std::FILE*
   log.Line(fmt::format("scene    {:7.2f} s  {} {:g} x {:g} m: {} trees, {} objects, {} parts", r.stage_seconds["scene"],
                        forest.stand, forest.size_x, forest.size_y, r.trees, r.objects, r.parts));
 
-  if (log_out) std::fprintf(log_out, "world    building the Embree BVH and the MuJoCo models...\n");
+  // No render model: a run has no cameras (the stack is LiDAR-inertial; `sylva export` renders them).
   t0 = Clock::now();
-  const sim::World world(std::move(forest), WorldConfigFor(s, true));
+  const sim::World world(std::move(forest), WorldConfigFor(s, false));
   r.stage_seconds["world"] = Since(t0);
   const auto& ws = world.build_stats();
-  log.Line(fmt::format("world    {:7.2f} s  Embree {:.2f} s ({} primitives, {} terrain triangles), MuJoCo render model {:.2f} s ({} geoms), physics {:.3f} s",
-                       r.stage_seconds["world"], ws.embree_seconds, ws.primitives, ws.terrain_triangles, ws.render_model_seconds, ws.render_geoms,
-                       ws.physics_model_seconds));
+  log.Line(fmt::format("world    {:7.2f} s  Embree {:.2f} s ({} primitives, {} terrain triangles), MuJoCo physics {:.3f} s",
+                       r.stage_seconds["world"], ws.embree_seconds, ws.primitives, ws.terrain_triangles, ws.physics_model_seconds));
 
   t0 = Clock::now();
   const sim::ReferenceTrajectory ref = sim::PlanFlight(world, s.flight);
