@@ -274,10 +274,10 @@ bool Intersect(const Primitive& p, const Vector3d& origin, const Vector3d& direc
 }
 
 // Branch-free over the lanes, so that the compiler vectorises it (sqrt without errno: see
-// CMakeLists.txt); one build per instruction set, picked when the library loads.
+// CMakeLists.txt); one build per instruction set, picked when the library loads. The part's frame
+// is copied to locals: the stores could alias it, and it would be reloaded each lane.
 __attribute__((target_clones("avx512f", "avx2", "default")))
 void IntersectEllipsoid16(const Primitive& p, const RayLanes16& rays, int* hit, float* t) {
-  // The part's frame in locals: the stores below could alias it, and would reload it each lane.
   const float m00 = p.to_local(0, 0), m01 = p.to_local(0, 1), m02 = p.to_local(0, 2);
   const float m10 = p.to_local(1, 0), m11 = p.to_local(1, 1), m12 = p.to_local(1, 2);
   const float m20 = p.to_local(2, 0), m21 = p.to_local(2, 1), m22 = p.to_local(2, 2);
@@ -310,9 +310,62 @@ void IntersectEllipsoid16(const Primitive& p, const RayLanes16& rays, int* hit, 
   }
 }
 
-Vector3d EllipsoidNormal(const Primitive& p, const Vector3d& origin, const Vector3d& direction, double t) {
+// The same for a cylinder: its side (a 2-D quadratic, the discriminant again by Lagrange's
+// identity) against the slab of its caps; IEEE infinities give rays along or across the axis.
+__attribute__((target_clones("avx512f", "avx2", "default")))
+void IntersectCylinder16(const Primitive& p, const RayLanes16& rays, int* hit, float* t) {
+  const float m00 = p.to_local(0, 0), m01 = p.to_local(0, 1), m02 = p.to_local(0, 2);
+  const float m10 = p.to_local(1, 0), m11 = p.to_local(1, 1), m12 = p.to_local(1, 2);
+  const float m20 = p.to_local(2, 0), m21 = p.to_local(2, 1), m22 = p.to_local(2, 2);
+  const float px = p.centre.x(), py = p.centre.y(), pz = p.centre.z();
+  const float r = p.radius, h = p.half_length, inf = std::numeric_limits<float>::infinity();
+  for (int i = 0; i < 16; ++i) {
+    const float ox = rays.org_x[i] - px, oy = rays.org_y[i] - py, oz = rays.org_z[i] - pz;
+    const float dx = rays.dir_x[i], dy = rays.dir_y[i], dz = rays.dir_z[i];
+    const float lox = m00 * ox + m01 * oy + m02 * oz;
+    const float loy = m10 * ox + m11 * oy + m12 * oz;
+    const float loz = m20 * ox + m21 * oy + m22 * oz;
+    const float ldx = m00 * dx + m01 * dy + m02 * dz;
+    const float ldy = m10 * dx + m11 * dy + m12 * dz;
+    const float ldz = m20 * dx + m21 * dy + m22 * dz;
+    // The side, x^2 + y^2 <= r^2: a s^2 + 2 b s + c = 0 with b^2 - a c = a r^2 - (o x d)_z^2.
+    const float a = ldx * ldx + ldy * ldy;
+    const float b = lox * ldx + loy * ldy;
+    const float c = lox * lox + loy * loy - r * r;
+    const float cross = lox * ldy - loy * ldx;
+    const float disc = a * r * r - cross * cross;
+    const float root = std::sqrt(std::max(disc, 0.0f));
+    const float k = -(b + std::copysign(root, b));
+    const float s0 = k / a, s1 = c / k;
+    // Each select on one comparison: the vectoriser takes no nested or combined conditions.
+    const float s_lo = s0 < s1 ? s0 : s1, s_hi = s0 < s1 ? s1 : s0;
+    float side_in = disc >= 0 ? s_lo : inf, side_out = disc >= 0 ? s_hi : -inf;
+    // Along the axis (a = 0) the side holds the whole line or none of it.
+    const float along_in = c <= 0 ? -inf : inf, along_out = c <= 0 ? inf : -inf;
+    side_in = a > 0 ? side_in : along_in;
+    side_out = a > 0 ? side_out : along_out;
+    // The slab |z| <= h (across the axis, ldz = 0: both ends at -inf or +inf, or around the line).
+    const float z0 = (-h - loz) / ldz, z1 = (h - loz) / ldz;
+    const float t_in = std::max(side_in, std::min(z0, z1)), t_out = std::min(side_out, std::max(z0, z1));
+    const float t_min = rays.t_min[i], t_max = rays.t_max[i];
+    const float ti = t_in > t_min ? t_in : t_out;
+    t[i] = ti;
+    hit[i] = (rays.valid[i] != 0) & (t_in <= t_out) & (ti > t_min) & (ti < t_max);
+  }
+}
+
+Vector3d SurfaceNormal(const Primitive& p, const Vector3d& point) {
   const Eigen::Matrix3d M = p.to_local.cast<double>();
-  return M.transpose() * (M * (origin + t * direction - p.centre.cast<double>()));
+  const Vector3d q = M * (point - p.centre.cast<double>());
+  Vector3d n = q;  // the ellipsoid's: M^T q is the gradient of |M (x - c)|^2 / 2
+  if (p.shape == Shape::kCylinder) {
+    // The side or a cap, whichever the point lies nearer to.
+    const double rho = std::hypot(q.x(), q.y());
+    n = std::abs(rho - p.radius) < std::abs(std::abs(q.z()) - p.half_length) ? Vector3d(q.x(), q.y(), 0) : Vector3d(0, 0, q.z());
+  } else if (p.shape == Shape::kCapsule) {
+    n = q - Vector3d(0, 0, std::clamp(q.z(), -static_cast<double>(p.half_length), static_cast<double>(p.half_length)));
+  }
+  return M.transpose() * n;
 }
 
 Vector3d ClosestSurfacePoint(const Primitive& p, const Vector3d& point) {

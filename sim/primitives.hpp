@@ -49,16 +49,16 @@ struct RayLanes16 {
   const float *t_min, *t_max;
 };
 
-// Intersect for the 16 lanes of an ellipsoid's ray packet at once, in float SIMD (as Embree
-// intersects its own triangles): hit[i] says whether lane i crosses the surface in
-// (t_min, t_max), at t[i]. The discriminant comes from a cross product, not a difference of
-// squares, so that float keeps it: within 0.1 mm of Intersect at 200 m. hit[i] is 0 or 1 (int:
-// the same width as the floats, for the vectoriser).
+// Intersect for the 16 lanes of a ray packet at once, in float SIMD (as Embree intersects its own
+// triangles), for an ellipsoid or a cylinder: hit[i] (0 or 1: int, the floats' width, for the
+// vectoriser) says whether lane i crosses the surface in (t_min, t_max), at t[i]. Discriminants
+// come from cross products, not differences of squares, so that float keeps them: within 0.1 mm
+// of Intersect at 200 m.
 void IntersectEllipsoid16(const Primitive& p, const RayLanes16& rays, int* hit, float* t);
+void IntersectCylinder16(const Primitive& p, const RayLanes16& rays, int* hit, float* t);
 
-// An ellipsoid's outward normal (world, not normalised) where origin + t * direction meets it.
-Eigen::Vector3d EllipsoidNormal(const Primitive& p, const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
-                                double t);
+// The outward normal (world, not normalised) at a point of the surface.
+Eigen::Vector3d SurfaceNormal(const Primitive& p, const Eigen::Vector3d& point);
 
 // The point of the surface closest to `point`, inside the solid or out.
 Eigen::Vector3d ClosestSurfacePoint(const Primitive& p, const Eigen::Vector3d& point);

@@ -116,20 +116,25 @@ void PartIntersect(const RTCIntersectFunctionNArguments* args) {
   const Primitive& p = (*static_cast<const std::vector<Primitive>*>(args->geometryUserPtr))[args->primID];
   RTCRayN* ray = RTCRayHitN_RayN(args->rayhit, args->N);
   const unsigned n = args->N;
-  if (p.shape == scenes::Shape::kEllipsoid && n == 16) {
-    // Two in three lane tests are of ellipsoids (the crowns' leaf clusters): a packet at once.
+  if (p.shape != scenes::Shape::kCapsule && n == 16) {
+    // Nine in ten lane tests are of ellipsoids (the crowns' leaf clusters, two in three) and
+    // cylinders (trunks): a packet at once.
     const RayLanes16 lanes{args->valid,
                            &RTCRayN_org_x(ray, n, 0), &RTCRayN_org_y(ray, n, 0), &RTCRayN_org_z(ray, n, 0),
                            &RTCRayN_dir_x(ray, n, 0), &RTCRayN_dir_y(ray, n, 0), &RTCRayN_dir_z(ray, n, 0),
                            &RTCRayN_tnear(ray, n, 0), &RTCRayN_tfar(ray, n, 0)};
     int hit[16];
     float t[16];
-    IntersectEllipsoid16(p, lanes, hit, t);
+    if (p.shape == scenes::Shape::kEllipsoid) {
+      IntersectEllipsoid16(p, lanes, hit, t);
+    } else {
+      IntersectCylinder16(p, lanes, hit, t);
+    }
     for (unsigned i = 0; i < n; ++i) {
       if (!hit[i]) continue;
       const Eigen::Vector3d o(lanes.org_x[i], lanes.org_y[i], lanes.org_z[i]);
       const Eigen::Vector3d d(lanes.dir_x[i], lanes.dir_y[i], lanes.dir_z[i]);
-      WriteHit(args, i, t[i], EllipsoidNormal(p, o, d, t[i]));
+      WriteHit(args, i, t[i], SurfaceNormal(p, o + static_cast<double>(t[i]) * d));
     }
     return;
   }

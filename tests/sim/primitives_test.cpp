@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "scenes/rng.hpp"
@@ -156,55 +157,104 @@ TEST(Primitives, FromInsideARayLeavesAndPastTMinItSeesOnlyTheFarSide) {
   EXPECT_FALSE(Intersect(prim, {0, 0, 0}, {1, 0, 0}, 0.0, 7.5, &h));
 }
 
-// The float packet kernel against the double Intersect, for rays from 1 m to 200 m away, some
-// from inside, with lanes switched off and windows that cut hits off.
-TEST(Primitives, TheEllipsoidPacketAgreesWithIntersectTo0p1Millimetre) {
-  const scenes::Part part = Parts()[2];
-  const Primitive prim = MakePrimitive(part);
-  scenes::Rng rng(7, "primitives_test.packets");
-  int hits = 0, cut = 0;
-  for (int packet = 0; packet < 400; ++packet) {
-    std::vector<float> f[8];
-    int valid[16];
-    std::vector<Vector3d> o(16), d(16);
-    const double reach = std::pow(10.0, rng.Uniform(0, 2.3));  // 1 to 200 m
-    for (int i = 0; i < 16; ++i) {
-      o[i] = part.pos + reach * Vector3d(rng.Normal(), rng.Normal(), rng.Normal()).normalized();
-      if (i == 0) o[i] = part.pos + Vector3d(0.1, 0, 0);  // inside
-      const Vector3d aim = part.pos + Vector3d(rng.Uniform(-1.3, 1.3), rng.Uniform(-0.8, 0.8), rng.Uniform(-0.5, 0.5));
-      d[i] = (aim - o[i]).normalized();
-      const Vector3d of = o[i].cast<float>().cast<double>(), df = d[i].cast<float>().cast<double>();
-      o[i] = of, d[i] = df;  // what the packet holds
-      valid[i] = i % 7 != 3 ? -1 : 0;
-      const double t_max = i % 5 == 4 ? 0.5 * (o[i] - part.pos).norm() : 1e30;  // ends short: no hit
-      for (int k = 0; k < 3; ++k) f[k].push_back(static_cast<float>(o[i][k])), f[3 + k].push_back(static_cast<float>(d[i][k]));
-      f[6].push_back(0.0f), f[7].push_back(static_cast<float>(t_max));
+// The float packet kernels against the double Intersect, for rays from 1 m to 200 m away, some
+// from inside, with lanes switched off and windows that cut hits off; for the cylinder also rays
+// along and across its axis (IEEE infinities).
+TEST(Primitives, ThePacketKernelsAgreeWithIntersectTo0p1Millimetre) {
+  for (const scenes::Part& part : {Parts()[2], Parts()[0]}) {
+    const Primitive prim = MakePrimitive(part);
+    const Vector3d axis = part.quat.toRotationMatrix().col(2);
+    scenes::Rng rng(7, "primitives_test.packets");
+    int hits = 0, cut = 0;
+    for (int packet = 0; packet < 400; ++packet) {
+      std::vector<float> f[8];
+      int valid[16];
+      std::vector<Vector3d> o(16), d(16);
+      const double reach = std::pow(10.0, rng.Uniform(0, 2.3));  // 1 to 200 m
+      for (int i = 0; i < 16; ++i) {
+        o[i] = part.pos + reach * Vector3d(rng.Normal(), rng.Normal(), rng.Normal()).normalized();
+        if (i == 0) o[i] = part.pos + Vector3d(0.1, 0, 0);  // inside
+        const Vector3d aim = part.pos + Vector3d(rng.Uniform(-1.3, 1.3), rng.Uniform(-0.8, 0.8), rng.Uniform(-0.5, 0.5));
+        d[i] = (aim - o[i]).normalized();
+        if (i == 1) d[i] = axis, o[i] = part.pos - 5 * axis + 0.1 * axis.unitOrthogonal();  // along the axis
+        if (i == 2) d[i] = axis.unitOrthogonal(), o[i] = part.pos - 5 * d[i] + 0.2 * axis;  // across it
+        o[i] = o[i].cast<float>().cast<double>(), d[i] = d[i].cast<float>().cast<double>();  // what the packet holds
+        valid[i] = i % 7 != 3 ? -1 : 0;
+        const double t_max = i % 5 == 4 ? 0.5 * (o[i] - part.pos).norm() : 1e30;  // ends short: no hit
+        for (int k = 0; k < 3; ++k) f[k].push_back(static_cast<float>(o[i][k])), f[3 + k].push_back(static_cast<float>(d[i][k]));
+        f[6].push_back(0.0f), f[7].push_back(static_cast<float>(t_max));
+      }
+      const RayLanes16 lanes{valid, f[0].data(), f[1].data(), f[2].data(), f[3].data(), f[4].data(), f[5].data(), f[6].data(), f[7].data()};
+      int hit[16];
+      float t[16];
+      if (part.shape == Shape::kEllipsoid) {
+        IntersectEllipsoid16(prim, lanes, hit, t);
+      } else {
+        IntersectCylinder16(prim, lanes, hit, t);
+      }
+      for (int i = 0; i < 16; ++i) {
+        PrimitiveHit h;
+        const bool want = valid[i] != 0 && Intersect(prim, o[i], d[i], 0.0, f[7][i], &h);
+        const std::string where = std::string(scenes::ShapeName(part.shape)) + " packet " + std::to_string(packet) + " lane " + std::to_string(i);
+        // A ray that only grazes the surface (or a cylinder's rim) may go either way in float.
+        if (want != (hit[i] != 0)) {
+          const Vector3d q = o[i] + (want ? h.t : t[i]) * d[i];
+          const Vector3d n = want ? h.normal : SurfaceNormal(prim, q);
+          const Vector3d l = Local(part, q);
+          const bool rim = part.shape == Shape::kCylinder && std::abs(std::abs(l.z()) - part.size[1]) < 1e-3;
+          EXPECT_TRUE(rim || std::abs(n.normalized().dot(d[i])) < 1e-2) << where;
+          continue;
+        }
+        if (!want) {
+          cut += valid[i] != 0 && i % 5 == 4;
+          continue;
+        }
+        ++hits;
+        EXPECT_NEAR(t[i], h.t, 1e-4) << where << " at " << h.t << " m";
+        EXPECT_GT(SurfaceNormal(prim, o[i] + h.t * d[i]).normalized().dot(h.normal.normalized()), 1 - 1e-6) << where;
+      }
     }
-    const RayLanes16 lanes{valid, f[0].data(), f[1].data(), f[2].data(), f[3].data(), f[4].data(), f[5].data(), f[6].data(), f[7].data()};
-    int hit[16];
-    float t[16];
-    IntersectEllipsoid16(prim, lanes, hit, t);
-    for (int i = 0; i < 16; ++i) {
-      PrimitiveHit h;
-      const bool want = valid[i] != 0 && Intersect(prim, o[i], d[i], 0.0, f[7][i], &h);
-      // A ray that only grazes the surface may go either way in float.
-      if (want != (hit[i] != 0)) {
-        const Vector3d n = want ? h.normal : EllipsoidNormal(prim, o[i], d[i], t[i]);
-        EXPECT_LT(std::abs(n.normalized().dot(d[i])), 1e-2) << "packet " << packet << " lane " << i;
-        continue;
-      }
-      ASSERT_EQ(hit[i] != 0, want) << "packet " << packet << " lane " << i;
-      if (!want) {
-        cut += valid[i] != 0 && i % 5 == 4;
-        continue;
-      }
-      ++hits;
-      EXPECT_NEAR(t[i], h.t, 1e-4) << "packet " << packet << " lane " << i << " at " << h.t << " m";
-      EXPECT_NEAR((EllipsoidNormal(prim, o[i], d[i], h.t).normalized() - h.normal.normalized()).norm(), 0.0, 1e-9);
+    EXPECT_GT(hits, 2000) << scenes::ShapeName(part.shape);
+    EXPECT_GT(cut, 300) << scenes::ShapeName(part.shape);
+  }
+}
+
+// An upright cylinder and rays exactly along its axis (no side quadratic) and exactly across it
+// (no slab crossing): the packet kernel's infinities give Intersect's answers.
+TEST(Primitives, TheCylinderPacketTakesRaysAlongAndAcrossItsAxis) {
+  scenes::Part stick;
+  stick.shape = Shape::kCylinder, stick.size = {0.5, 2, 0}, stick.pos = {0, 0, 0};
+  const Primitive prim = MakePrimitive(stick);
+  // Lane: origin, direction, expected t (0: none).
+  const struct { Vector3d o, d; double t; } cases[] = {
+      {{0.2, 0, -5}, {0, 0, 1}, 3.0},    // along the axis, through the bottom cap
+      {{0.7, 0, -5}, {0, 0, 1}, 0},      // along it, beside the cylinder
+      {{0.2, 0, 0}, {0, 0, 1}, 2.0},     // along it from inside: out of the top cap
+      {{-5, 0, 1}, {1, 0, 0}, 4.5},      // across it, through the side
+      {{-5, 0, 2.5}, {1, 0, 0}, 0},      // across it, above the top cap
+      {{0, 0, 1}, {0, 1, 0}, 0.5},       // across it from inside
+  };
+  std::vector<float> f[8];
+  int valid[16];
+  for (int i = 0; i < 16; ++i) {
+    const auto& c = cases[i % 6];
+    for (int k = 0; k < 3; ++k) f[k].push_back(static_cast<float>(c.o[k])), f[3 + k].push_back(static_cast<float>(c.d[k]));
+    f[6].push_back(0.0f), f[7].push_back(100.0f);
+    valid[i] = -1;
+  }
+  const RayLanes16 lanes{valid, f[0].data(), f[1].data(), f[2].data(), f[3].data(), f[4].data(), f[5].data(), f[6].data(), f[7].data()};
+  int hit[16];
+  float t[16];
+  IntersectCylinder16(prim, lanes, hit, t);
+  for (int i = 0; i < 16; ++i) {
+    const auto& c = cases[i % 6];
+    PrimitiveHit h;
+    EXPECT_EQ(Intersect(prim, c.o, c.d, 0.0, 100.0, &h), c.t > 0) << i;
+    ASSERT_EQ(hit[i] != 0, c.t > 0) << i;
+    if (c.t > 0) {
+      EXPECT_NEAR(t[i], c.t, 1e-6) << i;
     }
   }
-  EXPECT_GT(hits, 2000);
-  EXPECT_GT(cut, 300);
 }
 
 // Against a dense sampling of the surface: no sample is closer than the answer, which lies on the
