@@ -211,6 +211,21 @@ Vector3d ClosestOnCapsule(double r, double h, const Vector3d& q) {
   return axis_point + r * (n > 0 ? Vector3d(v / n) : Vector3d::UnitX());
 }
 
+// The outward normal at q, a point of the surface in the part's frame (an ellipsoid's: of the
+// unit sphere, whose gradient M^T q is the ellipsoid's in the world); `side`: a cylinder's side,
+// else a cap.
+Vector3d LocalNormal(const Primitive& p, const Vector3d& q, bool side) {
+  switch (p.shape) {
+    case Shape::kEllipsoid:
+      return q;
+    case Shape::kCylinder:
+      return side ? Vector3d(q.x(), q.y(), 0) : Vector3d(0, 0, q.z());
+    case Shape::kCapsule:
+      return q - Vector3d(0, 0, std::clamp(q.z(), -static_cast<double>(p.half_length), static_cast<double>(p.half_length)));
+  }
+  return q;
+}
+
 }  // namespace
 
 Primitive MakePrimitive(const scenes::Part& part) {
@@ -261,15 +276,8 @@ bool Intersect(const Primitive& p, const Vector3d& origin, const Vector3d& direc
     side = side_out;
   }
   if (!(t > t_min && t < t_max)) return false;
-  const Vector3d q = o + t * d;
-  Vector3d n = q;  // the ellipsoid's: M^T q is the gradient of |M (x - c)|^2 / 2
-  if (p.shape == Shape::kCylinder) {
-    n = side ? Vector3d(q.x(), q.y(), 0) : Vector3d(0, 0, q.z());
-  } else if (p.shape == Shape::kCapsule) {
-    n = q - Vector3d(0, 0, std::clamp(q.z(), -static_cast<double>(p.half_length), static_cast<double>(p.half_length)));
-  }
   hit->t = t;
-  hit->normal = M.transpose() * n;
+  hit->normal = M.transpose() * LocalNormal(p, o + t * d, side);
   return true;
 }
 
@@ -357,15 +365,9 @@ void IntersectCylinder16(const Primitive& p, const RayLanes16& rays, int* hit, f
 Vector3d SurfaceNormal(const Primitive& p, const Vector3d& point) {
   const Eigen::Matrix3d M = p.to_local.cast<double>();
   const Vector3d q = M * (point - p.centre.cast<double>());
-  Vector3d n = q;  // the ellipsoid's: M^T q is the gradient of |M (x - c)|^2 / 2
-  if (p.shape == Shape::kCylinder) {
-    // The side or a cap, whichever the point lies nearer to.
-    const double rho = std::hypot(q.x(), q.y());
-    n = std::abs(rho - p.radius) < std::abs(std::abs(q.z()) - p.half_length) ? Vector3d(q.x(), q.y(), 0) : Vector3d(0, 0, q.z());
-  } else if (p.shape == Shape::kCapsule) {
-    n = q - Vector3d(0, 0, std::clamp(q.z(), -static_cast<double>(p.half_length), static_cast<double>(p.half_length)));
-  }
-  return M.transpose() * n;
+  // A cylinder's side or cap: whichever the point lies nearer to.
+  const bool side = std::abs(std::hypot(q.x(), q.y()) - p.radius) < std::abs(std::abs(q.z()) - p.half_length);
+  return M.transpose() * LocalNormal(p, q, side);
 }
 
 Vector3d ClosestSurfacePoint(const Primitive& p, const Vector3d& point) {
