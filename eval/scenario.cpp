@@ -389,7 +389,7 @@ void Validate(const Scenario& s, const ConfigSource& src) {
   for (int i = 0; i < 2; ++i) {
     if (!(s.scene.size_m[i] >= 10 && s.scene.size_m[i] <= 1000)) src.Fail("scene.size_m", "each side must be in [10, 1000] m");
   }
-  // The cameras' render model takes ~0.6 GB per hectare: keep a run within this machine's memory.
+  // The cameras' render model takes ~0.3 GB per hectare: keep a run within this machine's memory.
   if (s.scene.size_m[0] * s.scene.size_m[1] > 25e4) src.Fail("scene.size_m", "the area is limited to 25 ha (e.g. 500 x 500 m)");
   const auto& l = s.flight.loop;
   if (std::abs(l.centre.x()) > s.scene.size_m[0] / 2 || std::abs(l.centre.y()) > s.scene.size_m[1] / 2)

@@ -2,8 +2,13 @@
 
 #include <spdlog/spdlog.h>
 
+#include <stdlib.h>  // mkdtemp
+
 #include <atomic>
+#include <cerrno>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <mutex>
 
 namespace sylva::sim {
@@ -44,21 +49,28 @@ std::string LastMujocoWarning() {
 MjModelPtr LoadMjcfString(const std::string& xml, const std::string& what,
                           const std::vector<std::pair<std::string, std::string>>& files) {
   InstallMujocoHandlers();
-  auto vfs = std::make_unique<mjVFS>();
-  mj_defaultVFS(vfs.get());
-  const char* name = "model.xml";
-  std::vector<std::pair<std::string, std::string>> all = files;
-  all.emplace_back(name, xml);
-  for (const auto& [file, bytes] : all) {
-    if (mj_makeEmptyFileVFS(vfs.get(), file.c_str(), static_cast<int>(bytes.size())) != 0) {
-      mj_deleteVFS(vfs.get());
-      throw MujocoError(what + ": MuJoCo VFS cannot take " + file);
+  // MuJoCo's virtual file system holds at most 2000 files, and a forest's render model has more
+  // meshes: the model and its files go to a private temporary folder instead, removed once MuJoCo
+  // has compiled them (the model holds its own copy of everything).
+  std::string pattern = (std::filesystem::temp_directory_path() / "sylva_mjcf_XXXXXX").string();
+  if (!mkdtemp(pattern.data())) throw MujocoError(what + ": cannot make a temporary folder: " + std::strerror(errno));
+  const std::filesystem::path dir(pattern);
+  struct Remove {
+    std::filesystem::path dir;
+    ~Remove() {
+      std::error_code ec;
+      std::filesystem::remove_all(dir, ec);
     }
-    std::memcpy(vfs->filedata[mj_findFileVFS(vfs.get(), file.c_str())], bytes.data(), bytes.size());
-  }
+  } remove{dir};
+  const auto write = [&](const std::string& name, const std::string& bytes) {
+    std::ofstream out(dir / name, std::ios::binary);
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    if (!out) throw MujocoError(what + ": cannot write " + (dir / name).string());
+  };
+  for (const auto& [file, bytes] : files) write(file, bytes);
+  write("model.xml", xml);
   char error[1024] = {0};
-  mjModel* model = mj_loadXML(name, vfs.get(), error, sizeof(error));
-  mj_deleteVFS(vfs.get());
+  mjModel* model = mj_loadXML((dir / "model.xml").c_str(), nullptr, error, sizeof(error));
   if (!model) throw MujocoError(what + ": MuJoCo could not compile the model: " + error);
   return MjModelPtr(model);
 }

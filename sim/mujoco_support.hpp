@@ -34,9 +34,9 @@ struct MjDataDeleter {
 using MjModelPtr = std::unique_ptr<mjModel, MjModelDeleter>;
 using MjDataPtr = std::unique_ptr<mjData, MjDataDeleter>;
 
-// Compiles MJCF text through MuJoCo's virtual file system; throws MujocoError with the
-// compiler's message (`what` names the model in the message).
-// `files` are extra (name, bytes) files the MJCF refers to, e.g. a heightfield.
+// Compiles MJCF text (written, with `files`, to a temporary folder that is removed afterwards);
+// throws MujocoError with the compiler's message (`what` names the model in the message).
+// `files` are extra (name, bytes) files the MJCF refers to by name, e.g. a heightfield or meshes.
 MjModelPtr LoadMjcfString(const std::string& xml, const std::string& what,
                           const std::vector<std::pair<std::string, std::string>>& files = {});
 

@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <limits>
 #include <map>
@@ -15,61 +17,32 @@
 namespace sylva::sim {
 namespace {
 
-// Decimal digits of n (no sign), appended.
-void AppendUnsigned(unsigned long long n, std::string* out) {
-  char buf[24];
-  int len = 0;
-  do {
-    buf[len++] = static_cast<char>('0' + n % 10);
-    n /= 10;
-  } while (n > 0);
-  while (len > 0) out->push_back(buf[--len]);
+using Texcoord = std::array<float, 2>;
+
+template <typename T>
+void AppendBytes(const T* data, std::size_t n, std::string* out) {
+  out->append(reinterpret_cast<const char*>(data), n * sizeof(T));
 }
 
-// v in metres to 1 mm, as "-12.345" (the render model's text is tens of megabytes: fmt's float
-// formatting would take seconds).
-void AppendMillimetres(double v, std::string* out) {
-  long long mm = std::llround(v * 1000.0);
-  if (mm < 0) {
-    out->push_back('-');
-    mm = -mm;
-  }
-  AppendUnsigned(static_cast<unsigned long long>(mm / 1000), out);
-  const int frac = static_cast<int>(mm % 1000);
-  out->push_back('.');
-  out->push_back(static_cast<char>('0' + frac / 100));
-  out->push_back(static_cast<char>('0' + frac / 10 % 10));
-  out->push_back(static_cast<char>('0' + frac % 10));
-}
-
-// MuJoCo's VFS holds at most 2000 files and a forest has more meshes, so they go inline, at 1 mm.
-// Without `normals` (per vertex, unit), MuJoCo computes them, keeping edges sharper than its angle
-// threshold sharp. Each vertex's texture coordinates are its surface's texel centre (`texcoords`:
-// per surface, as text).
-void AppendInlineMesh(const std::string& name, const TriangleMesh& mesh, const std::vector<std::uint32_t>& vertex_surface,
-                      const std::vector<std::string>& texcoords, std::string* out, const std::vector<float>& normals = {}) {
-  *out += "    <mesh name=\"";
-  *out += name;
-  *out += "\" vertex=\"";
-  for (std::size_t i = 0; i < 3 * mesh.num_vertices(); ++i) {
-    if (i > 0) out->push_back(' ');
-    AppendMillimetres(mesh.vertices[i], out);
-  }
-  if (!normals.empty()) {
-    *out += "\" normal=\"";
-    for (std::size_t i = 0; i < normals.size(); ++i) {
-      if (i > 0) out->push_back(' ');
-      AppendMillimetres(normals[i], out);  // 1e-3 of a unit vector: under 0.1 deg
-    }
-  }
-  *out += "\" texcoord=\"";
-  for (std::size_t v = 0; v < mesh.num_vertices(); ++v) {
-    if (v > 0) out->push_back(' ');
-    *out += texcoords[vertex_surface[v]];
-  }
+// A mesh asset in MuJoCo's binary MSH format, whose file (name.msh) joins the model's files:
+// int32 nvertex, nnormal, ntexcoord, nface; float32 vertices (3 each), normals (3), texcoords
+// (2); int32 faces (3). Binary, not the XML's text: the render model's meshes are a hundred
+// megabytes as text, and MuJoCo takes seconds to parse them. Without `normals` (per vertex,
+// unit), MuJoCo computes them, keeping edges sharper than its angle threshold sharp. Each
+// vertex's texture coordinates are its surface's texel centre (`texcoords`: per surface).
+void AddMeshAsset(const std::string& name, const TriangleMesh& mesh, const std::vector<std::uint32_t>& vertex_surface,
+                  const std::vector<Texcoord>& texcoords, std::string* assets, RenderMjcf* r,
+                  const std::vector<float>& normals = {}) {
+  const auto nv = static_cast<std::int32_t>(mesh.num_vertices()), nf = static_cast<std::int32_t>(mesh.num_triangles());
+  const std::int32_t header[4] = {nv, normals.empty() ? 0 : nv, nv, nf};
+  std::string bytes;
+  bytes.reserve(sizeof(header) + 4 * (8 * static_cast<std::size_t>(nv) + 3 * static_cast<std::size_t>(nf)));
+  AppendBytes(header, 4, &bytes);
+  AppendBytes(mesh.vertices.data(), 3 * static_cast<std::size_t>(nv), &bytes);
+  AppendBytes(normals.data(), normals.size(), &bytes);
+  for (std::int32_t v = 0; v < nv; ++v) AppendBytes(texcoords[vertex_surface[v]].data(), 2, &bytes);
   // Triangles from the top down: seen from above (over the canopy) the crowns' tops are drawn
   // first and hide what is under them before it is shaded.
-  *out += "\" face=\"";
   std::vector<std::pair<float, std::uint32_t>> order(mesh.num_triangles());
   for (std::uint32_t t = 0; t < order.size(); ++t) {
     float z = 0;
@@ -77,15 +50,10 @@ void AppendInlineMesh(const std::string& name, const TriangleMesh& mesh, const s
     order[t] = {-z, t};
   }
   std::stable_sort(order.begin(), order.end());
-  bool first = true;
-  for (const auto& [z, t] : order) {
-    for (int k = 0; k < 3; ++k) {
-      if (!first) out->push_back(' ');
-      first = false;
-      AppendUnsigned(mesh.indices[3 * t + k], out);
-    }
-  }
-  *out += "\"/>\n";
+  for (const auto& [z, t] : order) AppendBytes(&mesh.indices[3 * t], 3, &bytes);
+  const std::string file = name + ".msh";
+  fmt::format_to(std::back_inserter(*assets), "    <mesh name=\"{}\" file=\"{}\"/>\n", name, file);
+  r->files.emplace_back(file, std::move(bytes));
 }
 
 void AppendMesh(const TriangleMesh& from, TriangleMesh* to) {
@@ -237,7 +205,7 @@ std::uint8_t Unit8(double v) { return static_cast<std::uint8_t>(std::lround(255.
 // the surface `ground`. Each tile is closed by walls down to a base 1 m under its lowest point and
 // a bottom, as MuJoCo's heightfield is: MuJoCo places a mesh by its volume, and a sheet has none.
 // The walls stand under the neighbouring tiles' ground, so only those at the terrain's edge show.
-void AppendTerrainTiles(const scenes::Terrain& t, double tile_m, std::uint32_t ground, const std::vector<std::string>& texcoords,
+void AppendTerrainTiles(const scenes::Terrain& t, double tile_m, std::uint32_t ground, const std::vector<Texcoord>& texcoords,
                         std::string* assets, std::string* geoms, RenderMjcf* r) {
   const auto height = [&](int ix, int iy) { return t.heights[static_cast<std::size_t>(iy) * t.nx + ix]; };
   const auto normal = [&](int ix, int iy) { return t.Normal(t.x0 + ix * t.dx, t.y0 + iy * t.dy); };
@@ -301,7 +269,7 @@ void AppendTerrainTiles(const scenes::Terrain& t, double tile_m, std::uint32_t g
                         b11 = add(point(c.x_hi, c.y_hi, base), down), b01 = add(point(c.x_lo, c.y_hi, base), down);
     mesh.indices.insert(mesh.indices.end(), {b00, b11, b10, b00, b01, b11});
     const std::string name = fmt::format("ground{}_{}", tile.first, tile.second);
-    AppendInlineMesh(name, mesh, std::vector<std::uint32_t>(mesh.num_vertices(), ground), texcoords, assets, normals);
+    AddMeshAsset(name, mesh, std::vector<std::uint32_t>(mesh.num_vertices(), ground), texcoords, assets, r, normals);
     fmt::format_to(std::back_inserter(*geoms),
                    "    <geom type=\"mesh\" mesh=\"{}\" material=\"surfaces\" group=\"0\" contype=\"0\" conaffinity=\"0\"/>\n", name);
     r->geoms.push_back({});  // every distance, no group
@@ -403,7 +371,7 @@ RenderMjcf BuildRenderMjcf(const scenes::Forest& f, const std::string& extra_wor
   r.albedo_scale = std::clamp(brightest, 1.0 / 64, 1.0);
   const std::size_t texels = static_cast<std::size_t>(r.texture_width) * height;
   std::vector<std::array<std::uint8_t, 3>> rgb(texels, {0, 0, 0}), rgn(texels, {0, 0, 0}), id(texels, {0, 0, 0});
-  std::vector<std::string> texcoords(r.surfaces.size());
+  std::vector<Texcoord> texcoords(r.surfaces.size());
   for (std::size_t i = 0; i < r.surfaces.size(); ++i) {
     const scenes::Material& mat = f.materials.at(r.surfaces[i].material);
     const double k = 1.0 / r.albedo_scale;
@@ -411,7 +379,7 @@ RenderMjcf BuildRenderMjcf(const scenes::Forest& f, const std::string& extra_wor
     rgn[i] = {Unit8(k * mat.rgb[0]), Unit8(k * mat.rgb[1]), Unit8(k * mat.nir)};
     id[i] = EncodeSurface(i);
     const int col = static_cast<int>(i % r.texture_width), row = static_cast<int>(i / r.texture_width);
-    texcoords[i] = fmt::format("{:.9g} {:.9g}", (col + 0.5) / r.texture_width, (row + 0.5) / height);
+    texcoords[i] = {static_cast<float>((col + 0.5) / r.texture_width), static_cast<float>((row + 0.5) / height)};
   }
   scenes::MjcfOptions opt;
   opt.include_parts = false;
@@ -428,12 +396,6 @@ RenderMjcf BuildRenderMjcf(const scenes::Forest& f, const std::string& extra_wor
   r.files.emplace_back(std::string(kRgnTexture) + ".tex", TextureFile(r.texture_width, height, rgn));
   r.files.emplace_back(std::string(kTruthTexture) + ".tex", TextureFile(r.texture_width, height, id));
 
-  // The meshes' text, reserved once: tens of megabytes that would otherwise be copied as it grows.
-  std::size_t floats = 0, indices = 0;
-  for (const auto& [t, m] : tiles) {
-    for (const TriangleMesh& mesh : m.mesh) floats += mesh.vertices.size(), indices += mesh.indices.size();
-  }
-  opt.extra_assets.reserve(opt.extra_assets.size() + 10 * floats + 9 * floats + 7 * indices);
   std::string geoms;
   for (const auto& [t, m] : tiles) {
     const int group = static_cast<int>(r.groups.size());
@@ -443,7 +405,7 @@ RenderMjcf BuildRenderMjcf(const scenes::Forest& f, const std::string& extra_wor
       if (mesh.num_triangles() == 0) continue;  // wholly hidden (buried): nothing to draw, and MuJoCo wants faces
       r.triangles += mesh.num_triangles();
       const std::string name = fmt::format("t{}_{}l{}", t.first, t.second, level);
-      AppendInlineMesh(name, mesh, m.surface[level], texcoords, &opt.extra_assets);
+      AddMeshAsset(name, mesh, m.surface[level], texcoords, &opt.extra_assets, &r);
       fmt::format_to(std::back_inserter(geoms),
                      "    <geom type=\"mesh\" mesh=\"{}\" material=\"surfaces\" group=\"0\" contype=\"0\" conaffinity=\"0\"/>\n",
                      name);

@@ -79,7 +79,7 @@ struct LodGroup {
 
 struct RenderMjcf {
   std::string xml;
-  std::vector<std::pair<std::string, std::string>> files;  // virtual files the XML names (terrain, textures)
+  std::vector<std::pair<std::string, std::string>> files;  // files the XML names: textures, meshes (MSH)
   std::vector<RenderGeom> geoms;          // render geom id -> what it is
   std::vector<LodGroup> groups;
   std::vector<RenderSurface> surfaces;    // texel index -> surface
