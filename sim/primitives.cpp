@@ -281,25 +281,37 @@ bool Intersect(const Primitive& p, const Vector3d& origin, const Vector3d& direc
   return true;
 }
 
+// The part's frame for the packet kernels, copied out of the Primitive: their stores could alias
+// it, and it would be reloaded each lane.
+struct LaneFrame {
+  float m[3][3], c[3];
+  explicit LaneFrame(const Primitive& p) {
+    for (int r = 0; r < 3; ++r) {
+      for (int k = 0; k < 3; ++k) m[r][k] = p.to_local(r, k);
+      c[r] = p.centre[r];
+    }
+  }
+  // Lane i of `rays` in the part's frame: origin lo, direction ld.
+  void ToLocal(const RayLanes16& rays, int i, float lo[3], float ld[3]) const {
+    const float o[3] = {rays.org_x[i] - c[0], rays.org_y[i] - c[1], rays.org_z[i] - c[2]};
+    const float d[3] = {rays.dir_x[i], rays.dir_y[i], rays.dir_z[i]};
+    for (int r = 0; r < 3; ++r) {
+      lo[r] = m[r][0] * o[0] + m[r][1] * o[1] + m[r][2] * o[2];
+      ld[r] = m[r][0] * d[0] + m[r][1] * d[1] + m[r][2] * d[2];
+    }
+  }
+};
+
 // Branch-free over the lanes, so that the compiler vectorises it (sqrt without errno: see
-// CMakeLists.txt); one build per instruction set, picked when the library loads. The part's frame
-// is copied to locals: the stores could alias it, and it would be reloaded each lane.
+// CMakeLists.txt); one build per instruction set, picked when the library loads.
 __attribute__((target_clones("avx512f", "avx2", "default")))
 void IntersectEllipsoid16(const Primitive& p, const RayLanes16& rays, int* hit, float* t) {
-  const float m00 = p.to_local(0, 0), m01 = p.to_local(0, 1), m02 = p.to_local(0, 2);
-  const float m10 = p.to_local(1, 0), m11 = p.to_local(1, 1), m12 = p.to_local(1, 2);
-  const float m20 = p.to_local(2, 0), m21 = p.to_local(2, 1), m22 = p.to_local(2, 2);
-  const float px = p.centre.x(), py = p.centre.y(), pz = p.centre.z();
+  const LaneFrame f(p);
   for (int i = 0; i < 16; ++i) {
-    const float ox = rays.org_x[i] - px, oy = rays.org_y[i] - py, oz = rays.org_z[i] - pz;
-    const float dx = rays.dir_x[i], dy = rays.dir_y[i], dz = rays.dir_z[i];
     // The ray in the unit sphere's frame: o + s d.
-    const float lox = m00 * ox + m01 * oy + m02 * oz;
-    const float loy = m10 * ox + m11 * oy + m12 * oz;
-    const float loz = m20 * ox + m21 * oy + m22 * oz;
-    const float ldx = m00 * dx + m01 * dy + m02 * dz;
-    const float ldy = m10 * dx + m11 * dy + m12 * dz;
-    const float ldz = m20 * dx + m21 * dy + m22 * dz;
+    float lo[3], ld[3];
+    f.ToLocal(rays, i, lo, ld);
+    const float lox = lo[0], loy = lo[1], loz = lo[2], ldx = ld[0], ldy = ld[1], ldz = ld[2];
     // a s^2 + 2 b s + c = 0, b^2 - a c = a - |o x d|^2 (Lagrange's identity).
     const float a = ldx * ldx + ldy * ldy + ldz * ldz;
     const float b = lox * ldx + loy * ldy + loz * ldz;
@@ -322,20 +334,12 @@ void IntersectEllipsoid16(const Primitive& p, const RayLanes16& rays, int* hit, 
 // identity) against the slab of its caps; IEEE infinities give rays along or across the axis.
 __attribute__((target_clones("avx512f", "avx2", "default")))
 void IntersectCylinder16(const Primitive& p, const RayLanes16& rays, int* hit, float* t) {
-  const float m00 = p.to_local(0, 0), m01 = p.to_local(0, 1), m02 = p.to_local(0, 2);
-  const float m10 = p.to_local(1, 0), m11 = p.to_local(1, 1), m12 = p.to_local(1, 2);
-  const float m20 = p.to_local(2, 0), m21 = p.to_local(2, 1), m22 = p.to_local(2, 2);
-  const float px = p.centre.x(), py = p.centre.y(), pz = p.centre.z();
+  const LaneFrame f(p);
   const float r = p.radius, h = p.half_length, inf = std::numeric_limits<float>::infinity();
   for (int i = 0; i < 16; ++i) {
-    const float ox = rays.org_x[i] - px, oy = rays.org_y[i] - py, oz = rays.org_z[i] - pz;
-    const float dx = rays.dir_x[i], dy = rays.dir_y[i], dz = rays.dir_z[i];
-    const float lox = m00 * ox + m01 * oy + m02 * oz;
-    const float loy = m10 * ox + m11 * oy + m12 * oz;
-    const float loz = m20 * ox + m21 * oy + m22 * oz;
-    const float ldx = m00 * dx + m01 * dy + m02 * dz;
-    const float ldy = m10 * dx + m11 * dy + m12 * dz;
-    const float ldz = m20 * dx + m21 * dy + m22 * dz;
+    float lo[3], ld[3];
+    f.ToLocal(rays, i, lo, ld);
+    const float lox = lo[0], loy = lo[1], loz = lo[2], ldx = ld[0], ldy = ld[1], ldz = ld[2];
     // The side, x^2 + y^2 <= r^2: a s^2 + 2 b s + c = 0 with b^2 - a c = a r^2 - (o x d)_z^2.
     const float a = ldx * ldx + ldy * ldy;
     const float b = lox * ldx + loy * ldy;

@@ -157,6 +157,21 @@ TEST(Primitives, FromInsideARayLeavesAndPastTMinItSeesOnlyTheFarSide) {
   EXPECT_FALSE(Intersect(prim, {0, 0, 0}, {1, 0, 0}, 0.0, 7.5, &h));
 }
 
+// A 16-ray packet in Embree's layout, filled lane by lane.
+struct Packet {
+  std::vector<float> field[8];  // org x y z, dir x y z, t_min, t_max
+  int valid[16] = {};
+  void Add(const Vector3d& o, const Vector3d& d, double t_max, bool on) {
+    valid[field[0].size()] = on ? -1 : 0;
+    for (int k = 0; k < 3; ++k) field[k].push_back(static_cast<float>(o[k])), field[3 + k].push_back(static_cast<float>(d[k]));
+    field[6].push_back(0.0f), field[7].push_back(static_cast<float>(t_max));
+  }
+  RayLanes16 Lanes() const {
+    return {valid,           field[0].data(), field[1].data(), field[2].data(), field[3].data(),
+            field[4].data(), field[5].data(), field[6].data(), field[7].data()};
+  }
+};
+
 // The float packet kernels against the double Intersect, for rays from 1 m to 200 m away, some
 // from inside, with lanes switched off and windows that cut hits off; for the cylinder also rays
 // along and across its axis (IEEE infinities).
@@ -167,8 +182,7 @@ TEST(Primitives, ThePacketKernelsAgreeWithIntersectTo0p1Millimetre) {
     scenes::Rng rng(7, "primitives_test.packets");
     int hits = 0, cut = 0;
     for (int packet = 0; packet < 400; ++packet) {
-      std::vector<float> f[8];
-      int valid[16];
+      Packet packet_rays;
       std::vector<Vector3d> o(16), d(16);
       const double reach = std::pow(10.0, rng.Uniform(0, 2.3));  // 1 to 200 m
       for (int i = 0; i < 16; ++i) {
@@ -179,12 +193,12 @@ TEST(Primitives, ThePacketKernelsAgreeWithIntersectTo0p1Millimetre) {
         if (i == 1) d[i] = axis, o[i] = part.pos - 5 * axis + 0.1 * axis.unitOrthogonal();  // along the axis
         if (i == 2) d[i] = axis.unitOrthogonal(), o[i] = part.pos - 5 * d[i] + 0.2 * axis;  // across it
         o[i] = o[i].cast<float>().cast<double>(), d[i] = d[i].cast<float>().cast<double>();  // what the packet holds
-        valid[i] = i % 7 != 3 ? -1 : 0;
         const double t_max = i % 5 == 4 ? 0.5 * (o[i] - part.pos).norm() : 1e30;  // ends short: no hit
-        for (int k = 0; k < 3; ++k) f[k].push_back(static_cast<float>(o[i][k])), f[3 + k].push_back(static_cast<float>(d[i][k]));
-        f[6].push_back(0.0f), f[7].push_back(static_cast<float>(t_max));
+        packet_rays.Add(o[i], d[i], t_max, i % 7 != 3);
       }
-      const RayLanes16 lanes{valid, f[0].data(), f[1].data(), f[2].data(), f[3].data(), f[4].data(), f[5].data(), f[6].data(), f[7].data()};
+      const RayLanes16 lanes = packet_rays.Lanes();
+      const int* valid = packet_rays.valid;
+      const std::vector<float>& t_maxes = packet_rays.field[7];
       int hit[16];
       float t[16];
       if (part.shape == Shape::kEllipsoid) {
@@ -194,7 +208,7 @@ TEST(Primitives, ThePacketKernelsAgreeWithIntersectTo0p1Millimetre) {
       }
       for (int i = 0; i < 16; ++i) {
         PrimitiveHit h;
-        const bool want = valid[i] != 0 && Intersect(prim, o[i], d[i], 0.0, f[7][i], &h);
+        const bool want = valid[i] != 0 && Intersect(prim, o[i], d[i], 0.0, t_maxes[i], &h);
         const std::string where = std::string(scenes::ShapeName(part.shape)) + " packet " + std::to_string(packet) + " lane " + std::to_string(i);
         // A ray that only grazes the surface (or a cylinder's rim) may go either way in float.
         if (want != (hit[i] != 0)) {
@@ -234,15 +248,9 @@ TEST(Primitives, TheCylinderPacketTakesRaysAlongAndAcrossItsAxis) {
       {{-5, 0, 2.5}, {1, 0, 0}, 0},      // across it, above the top cap
       {{0, 0, 1}, {0, 1, 0}, 0.5},       // across it from inside
   };
-  std::vector<float> f[8];
-  int valid[16];
-  for (int i = 0; i < 16; ++i) {
-    const auto& c = cases[i % 6];
-    for (int k = 0; k < 3; ++k) f[k].push_back(static_cast<float>(c.o[k])), f[3 + k].push_back(static_cast<float>(c.d[k]));
-    f[6].push_back(0.0f), f[7].push_back(100.0f);
-    valid[i] = -1;
-  }
-  const RayLanes16 lanes{valid, f[0].data(), f[1].data(), f[2].data(), f[3].data(), f[4].data(), f[5].data(), f[6].data(), f[7].data()};
+  Packet packet;
+  for (int i = 0; i < 16; ++i) packet.Add(cases[i % 6].o, cases[i % 6].d, 100.0, true);
+  const RayLanes16 lanes = packet.Lanes();
   int hit[16];
   float t[16];
   IntersectCylinder16(prim, lanes, hit, t);
