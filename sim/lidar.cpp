@@ -23,9 +23,8 @@ struct Firing {
   int laser;
 };
 
-// Per-thread working buffers of Scan, kept between scans (a scan's firings run to megabytes, and
-// allocating them afresh each scan costs page faults): the scan's firings, one block's rays and
-// hits.
+// Per-thread working buffers of Scan, kept between scans (allocating them afresh each scan costs
+// page faults): one block's firings, rays and hits.
 struct ScanScratch {
   std::vector<Firing> firings;
   std::vector<Eigen::Vector3d> origins, dirs;
@@ -195,12 +194,12 @@ LidarFrame LidarSimulator::Scan(const Trajectory& truth, int index, const std::v
   frame.scan.frame = "lidar";
 
   thread_local ScanScratch scratch;
-  std::vector<Firing>& firings = scratch.firings;
-  MakeFirings(truth, config_, k0, k1, &firings);
+  std::vector<Firing>& firings = scratch.firings;  // of one block
   const int sub = config_.dual_return ? kSubBeams : 1;
-  frame.stats.rays = static_cast<long>(firings.size());
+  const std::size_t total = static_cast<std::size_t>(k1 - k0) * kVlp32cLasers;
+  frame.stats.rays = static_cast<long>(total);
   // At most one return per firing (two in dual mode): one allocation, not a chain of growths.
-  frame.scan.points.reserve(firings.size() * (config_.dual_return ? 2 : 1));
+  frame.scan.points.reserve(total * (config_.dual_return ? 2 : 1));
   frame.truth.reserve(frame.scan.points.capacity());
 
   scenes::Rng rng(seed_, "sim.lidar.scan." + std::to_string(index));
@@ -208,17 +207,18 @@ LidarFrame LidarSimulator::Scan(const Trajectory& truth, int index, const std::v
   const std::vector<AgentSet>& walkers = agents ? *agents : kNoAgents;
   std::vector<Return> returns, merged;  // reused across firings (no allocation per firing)
   std::vector<std::pair<const Return*, std::uint8_t>> emit;
-  // Blocks of 16 sequences are cast, then their firings processed in firing order (the random
-  // stream's), while the block's rays and hits are still in cache.
-  constexpr std::size_t kBlockSequences = 16;
-  for (std::size_t first = 0; first < firings.size(); first += kBlockSequences * kVlp32cLasers) {
-    const std::size_t n = std::min(kBlockSequences * kVlp32cLasers, firings.size() - first);
-    const std::size_t seqs = n / kVlp32cLasers;
-    CastBlock(world_.rays(), config_, &firings[first], seqs, sub, &scratch);
-    for (std::size_t i = first; i < first + n; ++i) {
+  // Blocks of 16 sequences are made, cast, then their firings processed in firing order (the
+  // random stream's), while the block's firings, rays and hits are still in cache.
+  constexpr long kBlockSequences = 16;
+  for (long b0 = k0; b0 < k1; b0 += kBlockSequences) {
+    const long b1 = std::min(k1, b0 + kBlockSequences);
+    MakeFirings(truth, config_, b0, b1, &firings);
+    const std::size_t n = firings.size(), seqs = n / kVlp32cLasers;
+    CastBlock(world_.rays(), config_, firings.data(), seqs, sub, &scratch);
+    for (std::size_t i = 0; i < n; ++i) {
       const Firing& f = firings[i];
       // Ray slot of the firing in its block: laser by laser, then sequence by sequence.
-      const std::size_t slot = (i - first) % kVlp32cLasers * seqs + (i - first) / kVlp32cLasers;
+      const std::size_t slot = i % kVlp32cLasers * seqs + i / kVlp32cLasers;
       returns.clear();
       const msgs::TimeNs t_fire = walkers.empty() ? 0 : origin_ns + msgs::SecondsToNs(f.t_s);  // for agents only
       for (int j = 0; j < sub; ++j) {

@@ -292,7 +292,7 @@ struct LaneFrame {
     }
   }
   // Lane i of `rays` in the part's frame: origin lo, direction ld.
-  void ToLocal(const RayLanes16& rays, int i, float lo[3], float ld[3]) const {
+  void ToLocal(const RayPacket& rays, int i, float lo[3], float ld[3]) const {
     const float o[3] = {rays.org_x[i] - c[0], rays.org_y[i] - c[1], rays.org_z[i] - c[2]};
     const float d[3] = {rays.dir_x[i], rays.dir_y[i], rays.dir_z[i]};
     for (int r = 0; r < 3; ++r) {
@@ -302,12 +302,14 @@ struct LaneFrame {
   }
 };
 
-// Branch-free over the lanes, so that the compiler vectorises it (sqrt without errno: see
-// CMakeLists.txt); one build per instruction set, picked when the library loads.
-__attribute__((target_clones("avx512f", "avx2", "default")))
-void IntersectEllipsoid16(const Primitive& p, const RayLanes16& rays, int* hit, float* t) {
+// The kernels' bodies, over kLanes lanes (0: rays.n, lane by lane). Branch-free over the lanes,
+// so that the compiler vectorises a fixed count (sqrt without errno: see CMakeLists.txt); inlined
+// into each instruction set's build of the entry points below.
+template <int kLanes>
+[[gnu::always_inline]] inline void EllipsoidLanes(const Primitive& p, const RayPacket& rays, int* hit, float* t) {
   const LaneFrame f(p);
-  for (int i = 0; i < 16; ++i) {
+  const int lanes = kLanes > 0 ? kLanes : rays.n;
+  for (int i = 0; i < lanes; ++i) {
     // The ray in the unit sphere's frame: o + s d.
     float lo[3], ld[3];
     f.ToLocal(rays, i, lo, ld);
@@ -332,11 +334,12 @@ void IntersectEllipsoid16(const Primitive& p, const RayLanes16& rays, int* hit, 
 
 // The same for a cylinder: its side (a 2-D quadratic, the discriminant again by Lagrange's
 // identity) against the slab of its caps; IEEE infinities give rays along or across the axis.
-__attribute__((target_clones("avx512f", "avx2", "default")))
-void IntersectCylinder16(const Primitive& p, const RayLanes16& rays, int* hit, float* t) {
+template <int kLanes>
+[[gnu::always_inline]] inline void CylinderLanes(const Primitive& p, const RayPacket& rays, int* hit, float* t) {
   const LaneFrame f(p);
   const float r = p.radius, h = p.half_length, inf = std::numeric_limits<float>::infinity();
-  for (int i = 0; i < 16; ++i) {
+  const int lanes = kLanes > 0 ? kLanes : rays.n;
+  for (int i = 0; i < lanes; ++i) {
     float lo[3], ld[3];
     f.ToLocal(rays, i, lo, ld);
     const float lox = lo[0], loy = lo[1], loz = lo[2], ldx = ld[0], ldy = ld[1], ldz = ld[2];
@@ -363,6 +366,28 @@ void IntersectCylinder16(const Primitive& p, const RayLanes16& rays, int* hit, f
     const float ti = t_in > t_min ? t_in : t_out;
     t[i] = ti;
     hit[i] = (rays.valid[i] != 0) & (t_in <= t_out) & (ti > t_min) & (ti < t_max);
+  }
+}
+
+// One build per instruction set, picked when the library loads; each vectorises Embree's three
+// packet widths.
+__attribute__((target_clones("avx512f", "avx2", "default")))
+void IntersectEllipsoidPacket(const Primitive& p, const RayPacket& rays, int* hit, float* t) {
+  switch (rays.n) {
+    case 16: return EllipsoidLanes<16>(p, rays, hit, t);
+    case 8: return EllipsoidLanes<8>(p, rays, hit, t);
+    case 4: return EllipsoidLanes<4>(p, rays, hit, t);
+    default: return EllipsoidLanes<0>(p, rays, hit, t);
+  }
+}
+
+__attribute__((target_clones("avx512f", "avx2", "default")))
+void IntersectCylinderPacket(const Primitive& p, const RayPacket& rays, int* hit, float* t) {
+  switch (rays.n) {
+    case 16: return CylinderLanes<16>(p, rays, hit, t);
+    case 8: return CylinderLanes<8>(p, rays, hit, t);
+    case 4: return CylinderLanes<4>(p, rays, hit, t);
+    default: return CylinderLanes<0>(p, rays, hit, t);
   }
 }
 

@@ -41,21 +41,24 @@ struct PrimitiveHit {
 bool Intersect(const Primitive& p, const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
                double t_min, double t_max, PrimitiveHit* hit);
 
-// A packet of 16 rays in Embree's layout (one array per field, a lane per ray).
-struct RayLanes16 {
+// A packet of n rays in Embree's layout (one array per field, a lane per ray). Embree's packets
+// are as wide as its instruction set: 4 (SSE), 8 (AVX2), 16 (AVX-512).
+struct RayPacket {
+  int n;                               // lanes, 1 to 16
   const int* valid;                    // 0: skip the lane
   const float *org_x, *org_y, *org_z;  // world (m)
   const float *dir_x, *dir_y, *dir_z;
   const float *t_min, *t_max;
 };
 
-// Intersect for the 16 lanes of a ray packet at once, in float SIMD (as Embree intersects its own
+// Intersect for the lanes of a ray packet at once, in float SIMD (as Embree intersects its own
 // triangles), for an ellipsoid or a cylinder: hit[i] (0 or 1: int, the floats' width, for the
-// vectoriser) says whether lane i crosses the surface in (t_min, t_max), at t[i]. Discriminants
-// come from cross products, not differences of squares, so that float keeps them: within 0.1 mm
-// of Intersect at 200 m.
-void IntersectEllipsoid16(const Primitive& p, const RayLanes16& rays, int* hit, float* t);
-void IntersectCylinder16(const Primitive& p, const RayLanes16& rays, int* hit, float* t);
+// vectoriser) says whether lane i crosses the surface in (t_min, t_max), at t[i], for i < n.
+// Packets of 4, 8 and 16 lanes run vectorised, any other width lane by lane. Discriminants come
+// from cross products, not differences of squares, so that float keeps them: within 0.2 mm of
+// Intersect at 200 m.
+void IntersectEllipsoidPacket(const Primitive& p, const RayPacket& rays, int* hit, float* t);
+void IntersectCylinderPacket(const Primitive& p, const RayPacket& rays, int* hit, float* t);
 
 // The outward normal (world, not normalised) at a point of the surface.
 Eigen::Vector3d SurfaceNormal(const Primitive& p, const Eigen::Vector3d& point);

@@ -116,19 +116,20 @@ void PartIntersect(const RTCIntersectFunctionNArguments* args) {
   const Primitive& p = (*static_cast<const std::vector<Primitive>*>(args->geometryUserPtr))[args->primID];
   RTCRayN* ray = RTCRayHitN_RayN(args->rayhit, args->N);
   const unsigned n = args->N;
-  if (p.shape != scenes::Shape::kCapsule && n == 16) {
+  if (p.shape != scenes::Shape::kCapsule && n >= 4 && n <= 16) {
     // Nine in ten lane tests are of ellipsoids (the crowns' leaf clusters, two in three) and
-    // cylinders (trunks): a packet at once.
-    const RayLanes16 lanes{args->valid,
-                           &RTCRayN_org_x(ray, n, 0), &RTCRayN_org_y(ray, n, 0), &RTCRayN_org_z(ray, n, 0),
-                           &RTCRayN_dir_x(ray, n, 0), &RTCRayN_dir_y(ray, n, 0), &RTCRayN_dir_z(ray, n, 0),
-                           &RTCRayN_tnear(ray, n, 0), &RTCRayN_tfar(ray, n, 0)};
+    // cylinders (trunks): a packet at once (Embree splits CastBatch's 16-ray packets to its own
+    // width: 8 with AVX2).
+    const RayPacket lanes{static_cast<int>(n), args->valid,
+                          &RTCRayN_org_x(ray, n, 0), &RTCRayN_org_y(ray, n, 0), &RTCRayN_org_z(ray, n, 0),
+                          &RTCRayN_dir_x(ray, n, 0), &RTCRayN_dir_y(ray, n, 0), &RTCRayN_dir_z(ray, n, 0),
+                          &RTCRayN_tnear(ray, n, 0), &RTCRayN_tfar(ray, n, 0)};
     int hit[16];
     float t[16];
     if (p.shape == scenes::Shape::kEllipsoid) {
-      IntersectEllipsoid16(p, lanes, hit, t);
+      IntersectEllipsoidPacket(p, lanes, hit, t);
     } else {
-      IntersectCylinder16(p, lanes, hit, t);
+      IntersectCylinderPacket(p, lanes, hit, t);
     }
     for (unsigned i = 0; i < n; ++i) {
       if (!hit[i]) continue;

@@ -50,8 +50,8 @@ class RayCaster {
   bool Occluded(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double t_max) const;
 
   // Batch of rays (n x 3 origins and unit directions); results in `hits` (resized to n). Uses
-  // Embree's 16-wide packets, in which ellipsoids and cylinders are crossed in float SIMD (within
-  // 0.1 mm of Cast's doubles at 200 m); `coherent` says that neighbouring rays (in groups of 16)
+  // 16-ray packets (Embree splits them to its own width), in which ellipsoids and cylinders are
+  // crossed in float SIMD (within 0.2 mm of Cast's doubles at 200 m); `coherent` says that neighbouring rays (in groups of 16)
   // start close together and point almost the same way, as a LiDAR's consecutive firings of one
   // laser do.
   void CastBatch(const std::vector<Eigen::Vector3d>& origins, const std::vector<Eigen::Vector3d>& directions,
