@@ -178,6 +178,7 @@ struct RayCaster::Impl {
   RTCScene scene = nullptr;
   TriangleMesh terrain;
   std::vector<Primitive> parts;  // global part index -> its exact shape
+  int packet_width = 4;          // of CastBatch's packets: the widest Embree runs natively here
   ~Impl() {
     if (scene) rtcReleaseScene(scene);
     if (device) rtcReleaseDevice(device);
@@ -230,6 +231,11 @@ RayCaster::RayCaster(const scenes::Forest& forest) : impl_(std::make_unique<Impl
   impl_->terrain = TessellateTerrain(forest.terrain);
   impl_->device = rtcNewDevice(nullptr);
   if (!impl_->device) throw std::runtime_error("Embree: cannot create a device");
+  if (rtcGetDeviceProperty(impl_->device, RTC_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED)) {
+    impl_->packet_width = 16;
+  } else if (rtcGetDeviceProperty(impl_->device, RTC_DEVICE_PROPERTY_NATIVE_RAY8_SUPPORTED)) {
+    impl_->packet_width = 8;
+  }
   impl_->scene = rtcNewScene(impl_->device);
   rtcSetSceneBuildQuality(impl_->scene, RTC_BUILD_QUALITY_HIGH);
   // Robust traversal: no ray slips through a shared edge of the terrain's triangles.
@@ -265,18 +271,27 @@ bool RayCaster::Occluded(const Eigen::Vector3d& origin, const Eigen::Vector3d& d
   return ray.tfar < 0;  // Embree sets tfar to -inf when occluded
 }
 
-void RayCaster::CastBatch(const std::vector<Eigen::Vector3d>& origins,
-                          const std::vector<Eigen::Vector3d>& directions, double t_max,
-                          std::vector<RayHit>* hits, bool coherent) const {
+namespace {
+
+void IntersectPacket(const int* valid, RTCScene scene, RTCIntersectContext* ctx, RTCRayHit4* packet) {
+  rtcIntersect4(valid, scene, ctx, packet);
+}
+void IntersectPacket(const int* valid, RTCScene scene, RTCIntersectContext* ctx, RTCRayHit8* packet) {
+  rtcIntersect8(valid, scene, ctx, packet);
+}
+void IntersectPacket(const int* valid, RTCScene scene, RTCIntersectContext* ctx, RTCRayHit16* packet) {
+  rtcIntersect16(valid, scene, ctx, packet);
+}
+
+// CastBatch in packets of kWidth rays; to_hit turns a lane's RTCRayHit into a RayHit.
+template <typename Packet, int kWidth, typename ToHit>
+void CastPackets(RTCScene scene, const std::vector<Eigen::Vector3d>& origins, const std::vector<Eigen::Vector3d>& directions,
+                 double t_max, RTCIntersectContext* ctx, const ToHit& to_hit, std::vector<RayHit>* hits) {
   const std::size_t n = origins.size();
-  hits->resize(n);
-  RTCIntersectContext ctx;
-  rtcInitIntersectContext(&ctx);
-  ctx.flags = coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
-  for (std::size_t base = 0; base < n; base += 16) {
-    alignas(64) RTCRayHit16 packet;
-    alignas(64) int valid[16];
-    for (int k = 0; k < 16; ++k) {
+  for (std::size_t base = 0; base < n; base += kWidth) {
+    alignas(64) Packet packet;
+    alignas(64) int valid[kWidth];
+    for (int k = 0; k < kWidth; ++k) {
       const std::size_t i = base + k;
       valid[k] = i < n ? -1 : 0;
       const Eigen::Vector3d o = i < n ? origins[i] : Eigen::Vector3d::Zero();
@@ -296,8 +311,8 @@ void RayCaster::CastBatch(const std::vector<Eigen::Vector3d>& origins,
       packet.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
       packet.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
     }
-    rtcIntersect16(valid, impl_->scene, &ctx, &packet);
-    for (int k = 0; k < 16 && base + k < n; ++k) {
+    IntersectPacket(valid, scene, ctx, &packet);
+    for (int k = 0; k < kWidth && base + k < n; ++k) {
       RTCRayHit one;
       one.ray.dir_x = packet.ray.dir_x[k];
       one.ray.dir_y = packet.ray.dir_y[k];
@@ -308,8 +323,25 @@ void RayCaster::CastBatch(const std::vector<Eigen::Vector3d>& origins,
       one.hit.Ng_x = packet.hit.Ng_x[k];
       one.hit.Ng_y = packet.hit.Ng_y[k];
       one.hit.Ng_z = packet.hit.Ng_z[k];
-      (*hits)[base + k] = impl_->ToHit(one, part_object_);
+      (*hits)[base + k] = to_hit(one);
     }
+  }
+}
+
+}  // namespace
+
+void RayCaster::CastBatch(const std::vector<Eigen::Vector3d>& origins,
+                          const std::vector<Eigen::Vector3d>& directions, double t_max,
+                          std::vector<RayHit>* hits, bool coherent) const {
+  hits->resize(origins.size());
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  ctx.flags = coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+  const auto to_hit = [this](const RTCRayHit& one) { return impl_->ToHit(one, part_object_); };
+  switch (impl_->packet_width) {
+    case 16: return CastPackets<RTCRayHit16, 16>(impl_->scene, origins, directions, t_max, &ctx, to_hit, hits);
+    case 8: return CastPackets<RTCRayHit8, 8>(impl_->scene, origins, directions, t_max, &ctx, to_hit, hits);
+    default: return CastPackets<RTCRayHit4, 4>(impl_->scene, origins, directions, t_max, &ctx, to_hit, hits);
   }
 }
 

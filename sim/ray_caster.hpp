@@ -50,10 +50,10 @@ class RayCaster {
   bool Occluded(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double t_max) const;
 
   // Batch of rays (n x 3 origins and unit directions); results in `hits` (resized to n). Uses
-  // 16-ray packets (Embree splits them to its own width), in which ellipsoids and cylinders are
-  // crossed in float SIMD (within 0.2 mm of Cast's doubles at 200 m); `coherent` says that neighbouring rays (in groups of 16)
-  // start close together and point almost the same way, as a LiDAR's consecutive firings of one
-  // laser do.
+  // packets of the width Embree runs natively on this CPU (16 with AVX-512, 8 with AVX2, else 4),
+  // in which ellipsoids and cylinders are crossed in float SIMD (within 0.2 mm of Cast's doubles
+  // at 200 m); `coherent` says that neighbouring rays (in groups of 16) start close together and
+  // point almost the same way, as a LiDAR's consecutive firings of one laser do.
   void CastBatch(const std::vector<Eigen::Vector3d>& origins, const std::vector<Eigen::Vector3d>& directions,
                  double t_max, std::vector<RayHit>* hits, bool coherent = false) const;
 
