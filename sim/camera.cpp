@@ -37,7 +37,7 @@ struct CameraRenderer::Gl {
     std::uint32_t id;
   };
   std::vector<DrawnAgent> agents;  // of the Truth pass
-  std::vector<std::int8_t> group_level;  // per level-of-detail group: the level drawn (-1: undecided)
+  std::vector<std::int8_t> group_level;  // per level-of-detail group: the level drawn (< 0: undecided, or none)
 };
 
 void CameraRenderer::PrepareRemap(const CameraConfig& c, Remap* map) {
@@ -160,7 +160,8 @@ void CameraRenderer::Prepare(const Eigen::Isometry3d& T_world_cam, msgs::TimeNs 
   const std::vector<TessellationConfig>& levels = world_.config().render.levels;
   const double pixel_error = c.lod_pixel_error;
   const std::vector<LodGroup>& groups = world_.render_groups();
-  gl_->group_level.assign(groups.size(), -1);
+  constexpr std::int8_t kUndecided = -1, kOutOfView = -2;
+  gl_->group_level.assign(groups.size(), kUndecided);
   int kept = 0, coarse = 0;
   long triangles = 0;
   for (int i = 0; i < scn.ngeom; ++i) {
@@ -169,16 +170,14 @@ void CameraRenderer::Prepare(const Eigen::Isometry3d& T_world_cam, msgs::TimeNs 
     bool keep = true;
     if (info && info->group >= 0) {
       std::int8_t& level = gl_->group_level[info->group];
-      if (level < 0) {
+      if (level == kUndecided) {
         // The coarsest level whose chord error, at the least depth of the group's box in view,
-        // stays in budget.
+        // stays in budget; none when no point of the box is in view (its bounding sphere, tested
+        // below, can reach into the view when the box does not).
         const double near = groups[info->group].NearestDepthInView(eye, R_cam_world, image_planes);
-        level = 0;
-        for (int l = static_cast<int>(levels.size()) - 1; l > 0; --l) {
-          if (levels[l].max_error_m * k.fx <= pixel_error * near) {
-            level = static_cast<std::int8_t>(l);
-            break;
-          }
+        level = std::isinf(near) ? kOutOfView : 0;
+        for (int l = static_cast<int>(levels.size()) - 1; l > 0 && level == 0; --l) {
+          if (levels[l].max_error_m * k.fx <= pixel_error * near) level = static_cast<std::int8_t>(l);
         }
       }
       keep = info->lod == level;

@@ -280,6 +280,24 @@ TEST(CameraCulling, AGeomAboveTheViewIsCulledThoughInsideTheCornersCone) {
   EXPECT_EQ(drawn(40), terrain_only);
 }
 
+TEST(CameraCulling, ATileWhoseBoxIsOutOfViewIsCulledThoughItsBoundingSphereReachesIn) {
+  // Looking east from 2 m, the image's left edge 39.7 deg off the axis: a log from 2 m to 30 m
+  // ahead, 30 m to the left, is at least 45 deg off it, wholly out of view; its mesh's bounding
+  // sphere (14 m round its middle, 34 m away) reaches 2 deg into the view.
+  const auto drawn = [](double far_end_m) {
+    scenes::Forest f = testing::FlatForest(100);
+    testing::AddObject(&f, scenes::SemanticClass::kOther, "log",
+                       scenes::SegmentPart(scenes::Shape::kCylinder, {2, 30, 0.3}, {far_end_m, 30, 0.3}, 0.3, 0));
+    const World w(f, WorldConfig{});
+    CameraRenderer r(w);
+    return r.Render(LookingEast(), CameraConfig{}, false).geoms_drawn;
+  };
+  const World bare(testing::FlatForest(100), WorldConfig{});
+  const int terrain_only = CameraRenderer(bare).Render(LookingEast(), CameraConfig{}, false).geoms_drawn;
+  EXPECT_EQ(drawn(30), terrain_only);
+  EXPECT_EQ(drawn(45), terrain_only + 1);  // its far end in view (beyond 36 m ahead)
+}
+
 TEST(CameraLevels, ATileIsDrawnAtTheLevelOfItsPartInView) {
   // A log 60 m long straight ahead, its top 2.4 m below a camera pitched 28 deg up: its box's
   // nearest point is 2.4 m away, under the view, but the view reaches down to it only some 30 m
