@@ -62,11 +62,20 @@ void AppendMesh(const TriangleMesh& from, TriangleMesh* to) {
   for (std::uint32_t i : from.indices) to->indices.push_back(base + i);
 }
 
+// Whether level `l` leaves the part out (RenderModelConfig::detail_fraction). Never the finest,
+// which the camera also draws nearer than its error budget allows.
+bool TooThin(const scenes::Part& p, const std::vector<TessellationConfig>& levels, int l, double detail_fraction) {
+  const double diameter = 2 * (p.shape == scenes::Shape::kEllipsoid ? p.size.maxCoeff() : p.size[0]);
+  return l > 0 && diameter <= detail_fraction * levels[l].max_error_m;
+}
+
 // Tessellates part `self` of `parts` (one object's) and drops the triangles no camera can see:
-// those with all three corners inside another part by more than the level's chord error (whose
-// own inscribed facets then still cover them), and those wholly under the terrain.
+// those with all three corners inside another part the level draws, by more than the level's
+// chord error (whose own inscribed facets then still cover them), and those wholly under the
+// terrain.
 void TessellateVisible(const std::vector<scenes::Part>& parts, std::size_t self, const scenes::Terrain& terrain,
-                       const TessellationConfig& level, TriangleMesh* out) {
+                       const std::vector<TessellationConfig>& levels, int l, double detail_fraction, TriangleMesh* out) {
+  const TessellationConfig& level = levels[l];
   TriangleMesh mesh;
   TessellatePart(parts[self], level, &mesh);
   struct Sphere {
@@ -77,7 +86,7 @@ void TessellateVisible(const std::vector<scenes::Part>& parts, std::size_t self,
   std::vector<Sphere> others;
   const auto [slo, shi] = scenes::PartBounds(parts[self]);
   for (std::size_t i = 0; i < parts.size(); ++i) {
-    if (i == self) continue;
+    if (i == self || TooThin(parts[i], levels, l, detail_fraction)) continue;
     const auto [lo, hi] = scenes::PartBounds(parts[i]);
     if ((lo.array() > shi.array()).any() || (hi.array() < slo.array()).any()) continue;  // cannot overlap
     others.push_back({0.5 * (lo + hi), 0.5 * (hi - lo).norm(), i});
@@ -181,6 +190,7 @@ std::string RenderModelConfig::Validate() const {
     if (!(l.max_error_m > 0 && l.min_sides >= 3 && l.max_sides >= l.min_sides)) return "levels: chord error > 0 and 3 <= min_sides <= max_sides";
     if (i > 0 && !(l.max_error_m > levels[i - 1].max_error_m)) return "levels: finest first, each coarser than the one before";
   }
+  if (!(detail_fraction >= 0 && detail_fraction <= 1)) return "detail_fraction: must be in [0, 1]";
   if (!(tile_m >= 1 && tile_m <= 100)) return "tile_m: must be in [1, 100] m";
   if (!(terrain_tile_m >= 1 && terrain_tile_m <= 1000)) return "terrain_tile_m: must be in [1, 1000] m";
   return {};
@@ -332,6 +342,7 @@ RenderMjcf BuildRenderMjcf(const scenes::Forest& f, const std::string& extra_wor
         TileMesh& m = tile(tile_of(0.5 * (lo + hi)), p);
         const std::uint32_t s = surface(o.id, p.material);
         for (int level = 0; level < n_levels; ++level) {
+          if (TooThin(p, levels, level, config.detail_fraction)) continue;
           TriangleMesh mesh;
           TessellatePart(p, levels[level], &mesh);
           append(&m, level, mesh, s);
@@ -353,8 +364,9 @@ RenderMjcf BuildRenderMjcf(const scenes::Forest& f, const std::string& extra_wor
     for (std::size_t p = 0; p < o.parts.size(); ++p) {
       const std::uint32_t s = surface(o.id, o.parts[p].material);
       for (int level = 0; level < n_levels; ++level) {
+        if (TooThin(o.parts[p], levels, level, config.detail_fraction)) continue;
         TriangleMesh mesh;
-        TessellateVisible(o.parts, p, f.terrain, levels[level], &mesh);
+        TessellateVisible(o.parts, p, f.terrain, levels, level, config.detail_fraction, &mesh);
         append(m, level, mesh, s);
       }
     }

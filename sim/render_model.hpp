@@ -34,6 +34,13 @@ struct RenderModelConfig {
   // is tessellated at every level; the camera draws the coarsest whose chord error projects to at
   // most CameraConfig::lod_pixel_error pixels.
   std::vector<TessellationConfig> levels{{0.05, 6, 16}, {0.08, 5, 14}, {0.13, 5, 12}, {0.2, 4, 8}, {0.32, 3, 6}};
+  // Parts thinner than this fraction of a level's chord error are left out of that level: a
+  // cylinder or capsule of diameter, or an ellipsoid of largest diameter, at most
+  // detail_fraction x max_error_m. Where the camera draws the level, such a part would be a
+  // sliver at most detail_fraction x lod_pixel_error pixels wide (its silhouette within the
+  // level's error of its axis); the branches of a crown seen from tens of metres. The finest level
+  // keeps every part (the camera draws it nearer, too, than its budget allows). 0: none.
+  double detail_fraction = 0.5;
   double tile_m = 5;                       // tiles: one geom per level, and the level-of-detail groups
   double terrain_tile_m = 20;              // the terrain's mesh tiles (culled, drawn at every distance)
   std::string Validate() const;            // empty when valid

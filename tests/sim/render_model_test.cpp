@@ -89,11 +89,20 @@ TEST(RenderModel, EveryTileIsOneGeomPerLevelAndEverySurfaceATexel) {
     EXPECT_EQ(DecodeSurface(&m->tex_rgb[m->tex_adr[id] + 3 * i]), static_cast<std::int64_t>(i));
   }
   // Every vertex sits on its surface's texel centre; every object with parts has triangles at
-  // every level, and each level is coarser than the one before.
+  // every level (but those whose every part the level leaves out as too thin), and each level is
+  // coarser than the one before.
   std::vector<long> tris(levels, 0);
   for (int lod = 0; lod < levels; ++lod) {
     const std::map<std::uint32_t, long> per_object = TrianglesPerObject(m.get(), r, lod);
-    EXPECT_EQ(per_object.size(), objects) << "lod " << lod;
+    std::size_t drawn = 0;
+    for (const scenes::Object& o : f.objects) {
+      drawn += std::any_of(o.parts.begin(), o.parts.end(), [&](const scenes::Part& p) {
+        const double diameter = 2 * (p.shape == scenes::Shape::kEllipsoid ? p.size.maxCoeff() : p.size[0]);
+        return lod == 0 || diameter > config.detail_fraction * config.levels[lod].max_error_m;
+      });
+    }
+    EXPECT_GT(drawn, objects * 9 / 10) << "lod " << lod;
+    EXPECT_EQ(per_object.size(), drawn) << "lod " << lod;
     for (const auto& [object, n] : per_object) tris[lod] += n;
     if (lod > 0) {
       EXPECT_LT(tris[lod], tris[lod - 1] * 9 / 10) << "lod " << lod;
@@ -111,6 +120,33 @@ TEST(RenderModel, EveryTileIsOneGeomPerLevelAndEverySurfaceATexel) {
   for (long n : tris) all += n;
   for (int g = 0; g < m->ngeom; ++g) all += r.geoms[g].lod < 0 ? m->mesh_facenum[m->geom_dataid[g]] : 0;
   EXPECT_EQ(static_cast<std::size_t>(all), r.triangles);
+}
+
+TEST(RenderModel, PartsThinnerThanHalfALevelsErrorAreLeftOutOfIt) {
+  // A 6 cm branch is thinner than half the chord error of levels 2 to 4 (13, 20 and 32 cm), not of
+  // levels 0 and 1 (5 and 8 cm); a 20 cm stem is thicker than half of any; a 3.6 cm ball is thinner
+  // than half of levels 1 to 4. The finest level keeps them all, and so does every level without
+  // detail culling.
+  scenes::Forest f = testing::FlatForest(40);
+  const std::uint32_t branch = testing::AddObject(&f, scenes::SemanticClass::kCanopy, "branch",
+                                                  scenes::SegmentPart(scenes::Shape::kCapsule, {2, 2, 3}, {4, 2, 3}, 0.03, 0));
+  const std::uint32_t stem = testing::AddObject(&f, scenes::SemanticClass::kTrunk, "stem",
+                                                scenes::SegmentPart(scenes::Shape::kCylinder, {8, 8, 0}, {8, 8, 5}, 0.1, 0));
+  const std::uint32_t ball = testing::AddEllipsoid(&f, {12, 2, 3}, {0.018, 0.018, 0.015});
+  for (double fraction : {0.5, 0.0}) {
+    RenderModelConfig config;
+    config.detail_fraction = fraction;
+    ASSERT_EQ(config.levels.size(), 5u);
+    const RenderMjcf r = BuildRenderMjcf(f, "", config);
+    const MjModelPtr m = LoadMjcfString(r.xml, "render model", r.files);
+    for (int lod = 0; lod < 5; ++lod) {
+      const std::map<std::uint32_t, long> per_object = TrianglesPerObject(m.get(), r, lod);
+      const std::string where = "fraction " + std::to_string(fraction) + " lod " + std::to_string(lod);
+      EXPECT_EQ(per_object.count(branch), fraction == 0 || lod < 2 ? 1u : 0u) << where;
+      EXPECT_EQ(per_object.count(stem), 1u) << where;
+      EXPECT_EQ(per_object.count(ball), fraction == 0 || lod < 1 ? 1u : 0u) << where;
+    }
+  }
 }
 
 TEST(RenderModel, TheTerrainIsTheLiDARsTriangulationInClosedTiles) {
