@@ -180,7 +180,7 @@ void CameraRenderer::Prepare(const Eigen::Isometry3d& T_world_cam, msgs::TimeNs 
           if (levels[l].max_error_m * k.fx <= pixel_error * near) level = static_cast<std::int8_t>(l);
         }
       }
-      keep = info->lod == level;
+      keep = info->lod < 0 ? level != kOutOfView : info->lod == level;  // a terrain tile: every level
     }
     if (keep && g.objtype == mjOBJ_GEOM) {
       const Eigen::Vector3d to = Eigen::Vector3d(g.pos[0], g.pos[1], g.pos[2]) - eye;

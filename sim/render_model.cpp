@@ -209,7 +209,8 @@ std::string TextureFile(int width, int height, const std::vector<std::array<std:
 
 std::uint8_t Unit8(double v) { return static_cast<std::uint8_t>(std::lround(255.0 * std::clamp(v, 0.0, 1.0))); }
 
-// The terrain as mesh geoms of `tile_m` squares (cells by their centre), drawn at every distance:
+// The terrain as mesh geoms of `tile_m` squares (cells by their centre), drawn at every distance
+// (each a level-of-detail group of one level, for its box):
 // the grid's own vertices and its two triangles per cell as the LiDAR sees them (TessellateTerrain),
 // with the terrain's own normals (Terrain::Normal, so that shading runs on across tiles), on
 // the surface `ground`. Each tile is closed by walls down to a base 1 m under its lowest point and
@@ -282,7 +283,14 @@ void AppendTerrainTiles(const scenes::Terrain& t, double tile_m, std::uint32_t g
     AddMeshAsset(name, mesh, std::vector<std::uint32_t>(mesh.num_vertices(), ground), texcoords, assets, r, normals);
     fmt::format_to(std::back_inserter(*geoms),
                    "    <geom type=\"mesh\" mesh=\"{}\" material=\"surfaces\" group=\"0\" contype=\"0\" conaffinity=\"0\"/>\n", name);
-    r->geoms.push_back({});  // every distance, no group
+    // Every distance; a group of its own, whose box culls the tile.
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    for (std::size_t v = 0; v < mesh.num_vertices(); ++v) {
+      const Eigen::Vector3d p(mesh.vertices[3 * v], mesh.vertices[3 * v + 1], mesh.vertices[3 * v + 2]);
+      lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+    }
+    r->geoms.push_back({-1, static_cast<int>(r->groups.size())});
+    r->groups.push_back({lo, hi});
     r->triangles += mesh.num_triangles();
   }
 }

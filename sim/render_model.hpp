@@ -13,9 +13,10 @@
 // The camera draws the same geoms in every pass and picks the texture: the Truth pass therefore
 // sees exactly the triangles the colour pass drew, and a pixel's surface names its object and
 // material exactly. The tile is also the level-of-detail group: the camera picks one level per
-// tile. The terrain is meshes too (terrain_tile_m squares, the LiDAR's triangulation, drawn at
-// every distance), on a surface of its own (instance 0): no heightfield, and no pass draws
-// anything without a surface texel but the dynamic agents.
+// tile, and culls the tiles whose box is out of view. The terrain is meshes too (terrain_tile_m
+// squares, the LiDAR's triangulation, drawn at every distance, each a group for its box), on a
+// surface of its own (instance 0): no heightfield, and no pass draws anything without a surface
+// texel but the dynamic agents.
 
 #include <Eigen/Core>
 #include <array>
@@ -69,7 +70,7 @@ std::int64_t DecodeSurface(const std::uint8_t* rgb);
 // A render geom: a tile of the forest at one level of detail, or a tile of the terrain.
 struct RenderGeom {
   int lod = -1;    // level of detail (0: finest); -1: drawn at every distance (the terrain)
-  int group = -1;  // level-of-detail group (its tile); -1: none (the terrain)
+  int group = -1;  // level-of-detail group (its tile; a terrain tile's holds only it); -1: none
 };
 
 // A level-of-detail group's bounding box.

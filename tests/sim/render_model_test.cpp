@@ -44,19 +44,24 @@ TEST(RenderModel, EveryTileIsOneGeomPerLevelAndEverySurfaceATexel) {
   const RenderMjcf r = BuildRenderMjcf(f, "", config);
   ASSERT_FALSE(r.geoms.empty());
   std::set<std::pair<int, int>> group_lod;
+  std::set<int> terrain_groups;
   int terrain_geoms = 0;
   for (std::size_t g = 0; g < r.geoms.size(); ++g) {
-    if (r.geoms[g].lod < 0) {  // the terrain's tiles: every distance, no group
-      ++terrain_geoms;
-      EXPECT_EQ(r.geoms[g].group, -1);
-      continue;
-    }
-    ASSERT_LT(r.geoms[g].lod, levels);
     ASSERT_GE(r.geoms[g].group, 0);
     ASSERT_LT(r.geoms[g].group, static_cast<int>(r.groups.size()));
     EXPECT_TRUE(group_lod.insert({r.geoms[g].group, r.geoms[g].lod}).second) << "two geoms of one tile and level";
+    if (r.geoms[g].lod < 0) {  // the terrain's tiles: every distance, each a group of its own
+      ++terrain_geoms;
+      terrain_groups.insert(r.geoms[g].group);
+      continue;
+    }
+    ASSERT_LT(r.geoms[g].lod, levels);
   }
   EXPECT_EQ(terrain_geoms, 4);  // 40 m of terrain in 20 m tiles
+  EXPECT_EQ(terrain_groups.size(), 4u);
+  for (std::size_t g = 0; g < r.geoms.size(); ++g) {
+    EXPECT_TRUE(r.geoms[g].lod < 0 || !terrain_groups.count(r.geoms[g].group)) << "a forest tile in a terrain tile's group";
+  }
   // One surface for the terrain and for each object's parts of each material, and no other.
   std::set<std::pair<std::uint32_t, std::uint16_t>> expected = {{0, f.terrain.material}}, surfaces;
   std::size_t objects = 0;
@@ -181,6 +186,7 @@ TEST(RenderModel, TheTerrainIsTheLiDARsTriangulationInClosedTiles) {
     expected.insert(key(v));
   }
   int tiles = 0;
+  std::map<int, Eigen::Vector3d> lo, hi;  // of each tile's vertices
   for (int g = 0; g < m->ngeom; ++g) {
     if (r.geoms[g].lod >= 0) continue;
     ++tiles;
@@ -193,11 +199,20 @@ TEST(RenderModel, TheTerrainIsTheLiDARsTriangulationInClosedTiles) {
       for (int i = 0; i < 3; ++i) {
         const float* p = &m->mesh_vert[3 * (m->mesh_vertadr[mesh] + m->mesh_face[3 * (m->mesh_faceadr[mesh] + face) + i])];
         v[i] = pos + q * Eigen::Vector3d(p[0], p[1], p[2]);
+        // Inside its group's box, by which the camera culls it.
+        const LodGroup& box = r.groups.at(r.geoms[g].group);
+        EXPECT_TRUE(((v[i].array() >= box.lo.array() - 1e-4) && (v[i].array() <= box.hi.array() + 1e-4)).all()) << g;
+        lo[g] = lo.count(g) ? lo[g].cwiseMin(v[i]) : v[i], hi[g] = hi.count(g) ? hi[g].cwiseMax(v[i]) : v[i];
       }
       if ((v[1] - v[0]).cross(v[2] - v[0]).normalized().z() > 0.1) drawn.insert(key(v));  // facing up: the ground, not a wall
     }
   }
   EXPECT_EQ(tiles, 4);  // 40 m in 20 m tiles
+  for (const auto& [g, l] : lo) {  // the boxes are tight
+    const LodGroup& box = r.groups.at(r.geoms[g].group);
+    EXPECT_LT((l - box.lo).cwiseAbs().maxCoeff(), 1e-4) << g;
+    EXPECT_LT((hi[g] - box.hi).cwiseAbs().maxCoeff(), 1e-4) << g;
+  }
   EXPECT_EQ(drawn.size(), expected.size());
   std::size_t missing = 0;
   for (const Key& k : expected) missing += drawn.count(k) == 0;
