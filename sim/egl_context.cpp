@@ -48,8 +48,8 @@ class Displays {
     return displays;
   }
   // The display of `slot` (modulo the displays there are), initialised with `raster_threads`
-  // llvmpipe threads when it is the first to open it (0: llvmpipe's default; the LP_NUM_THREADS
-  // of the environment wins).
+  // llvmpipe threads when it is the first to open it (negative: llvmpipe's default; the
+  // LP_NUM_THREADS of the environment wins).
   EGLDisplay Open(int slot, int raster_threads) {
     const std::lock_guard<std::mutex> lock(mutex_);
     for (int tries = 0; tries < static_cast<int>(candidates_.size()); ++tries) {
@@ -58,7 +58,7 @@ class Displays {
         c.state = kFailed;
         EGLDisplay d = get_platform_display_(c.platform, c.native, nullptr);
         if (d == EGL_NO_DISPLAY) continue;
-        if (raster_threads > 0 && !user_threads_) setenv("LP_NUM_THREADS", std::to_string(raster_threads).c_str(), 1);
+        if (raster_threads >= 0 && !user_threads_) setenv("LP_NUM_THREADS", std::to_string(raster_threads).c_str(), 1);
         EGLint major = 0, minor = 0;
         if (!eglInitialize(d, &major, &minor)) continue;
         c.display = d;

@@ -14,9 +14,10 @@ namespace sylva::sim {
 class EglContext {
  public:
   // slot: which display, modulo the displays there are. raster_threads: llvmpipe's rasteriser
-  // threads for a display this context is the first to open (0: llvmpipe's default, one per
-  // core; the environment's LP_NUM_THREADS wins). Throws std::runtime_error saying which step failed.
-  explicit EglContext(int slot = 0, int raster_threads = 0);
+  // threads for a display this context is the first to open (negative: llvmpipe's default, one
+  // per core; 0: none, the rendering thread rasterises itself; the environment's LP_NUM_THREADS
+  // wins). Throws std::runtime_error saying which step failed.
+  explicit EglContext(int slot = 0, int raster_threads = -1);
   ~EglContext();
   EglContext(const EglContext&) = delete;
   EglContext& operator=(const EglContext&) = delete;
