@@ -2,7 +2,9 @@
 
 #include "scenes/mjcf.hpp"
 
+#define GL_GLEXT_PROTOTYPES
 #include <GL/gl.h>
+#include <GL/glext.h>
 #include <mujoco/mujoco.h>
 
 #include <algorithm>
@@ -27,7 +29,11 @@ struct CameraRenderer::Gl {
   mjvScene scene;
   mjrContext context;
   mjvOption option;
-  int tex_rgn = -1, tex_truth = -1;  // the render model's R-G-NIR and Truth textures
+  int tex_rgn = -1, tex_truth = -1, tex_plain = -1;  // the render model's R-G-NIR, Truth and white textures
+  // The programs the passes draw with (see VertexShader): the Truth pass's, and the colour passes'
+  // by their lights' kinds (directional or not).
+  GLuint truth_program = 0;
+  std::vector<std::pair<std::vector<bool>, GLuint>> programs;
   std::vector<mjvGeom> sorted;
   Remap remap;
   std::vector<unsigned char> rgb, ids;
@@ -73,6 +79,89 @@ namespace {
 // id, which keeps every channel under 255 (EncodeSurface).
 constexpr std::uint8_t kAgentTruthRgb[3] = {255, 0, 0};
 
+// The programs the passes draw with, in place of the fixed-function pipeline that MuJoCo 2.2 sets
+// up (it binds no program of its own; its lights, materials, colours and textures reach a program
+// through GLSL's compatibility state). Every triangle of the render model lies on one surface, so
+// its three vertices carry the same texel: the vertex shader fetches it, and nothing is left for
+// a CPU renderer to set up per triangle or sample per pixel but a colour (camera_bench's payload
+// second: 11 % less CPU than the fixed pipeline). The geoms without a texture of their own, the
+// agents, take the white kPlainTexture.
+// - A colour pass: the fixed pipeline's lighting, as MuJoCo configures it (a local viewer, one
+//   colour, the colour tracking ambient and diffuse, one-sided), per vertex and clamped as there,
+//   times the texel: interpolated over the triangle, that is the fixed pipeline's interpolated
+//   colour times the texel it samples at each pixel. The lights are unrolled (MuJoCo's GL lights
+//   0.., `directional` saying which are; the others positional, spotlights where their cutoff is
+//   under 180 deg), each read at a constant index (a dynamic one costs llvmpipe a gather per lane).
+// - The Truth pass: its geoms are emissive at 1 and have no specular (Prepare), so the lit colour
+//   clamped is their emission; times the texel, flat.
+// gl_Position is ftransform(), the fixed pipeline's own transform, so that depths are the same.
+std::string VertexShader(bool truth, const std::vector<bool>& directional) {
+  std::string s = "#version 130\nuniform sampler2D surface;\n";
+  if (truth) {
+    return s + R"(flat out vec4 colour;
+void main() {
+  gl_Position = ftransform();
+  colour = min(gl_FrontMaterial.emission, 1.0) * textureLod(surface, gl_MultiTexCoord0.xy, 0.0);
+}
+)";
+  }
+  s += R"(out vec4 colour;
+void main() {
+  gl_Position = ftransform();
+  vec4 eye = gl_ModelViewMatrix * gl_Vertex;
+  vec3 n = normalize(gl_NormalMatrix * gl_Normal), v = -normalize(eye.xyz), l;
+  float nl, attenuation, d, spot;
+  vec4 c = gl_FrontMaterial.emission + gl_LightModel.ambient * gl_Color;
+)";
+  for (std::size_t i = 0; i < directional.size(); ++i) {
+    const std::string L = "gl_LightSource[" + std::to_string(i) + "]";
+    if (directional[i]) {
+      s += "  l = normalize(" + L + ".position.xyz);\n  attenuation = 1.0;\n";
+    } else {
+      s += "  l = " + L + ".position.xyz - eye.xyz;\n  d = length(l);\n  l /= d;\n";
+      s += "  attenuation = 1.0 / (" + L + ".constantAttenuation + d * (" + L + ".linearAttenuation + d * " + L + ".quadraticAttenuation));\n";
+      s += "  spot = dot(-l, normalize(" + L + ".spotDirection));\n";
+      s += "  if (" + L + ".spotCutoff < 180.0) attenuation *= spot >= " + L + ".spotCosCutoff ? pow(spot, " + L + ".spotExponent) : 0.0;\n";
+    }
+    s += "  nl = max(dot(n, l), 0.0);\n";
+    s += "  c += attenuation * (" + L + ".ambient * gl_Color + nl * " + L + ".diffuse * gl_Color";
+    s += " + (nl > 0.0 ? pow(max(dot(n, normalize(l + v)), 0.0), gl_FrontMaterial.shininess) : 0.0) * " + L + ".specular * gl_FrontMaterial.specular);\n";
+  }
+  return s + R"(  c.a = gl_Color.a;
+  colour = clamp(c, 0.0, 1.0) * textureLod(surface, gl_MultiTexCoord0.xy, 0.0);
+}
+)";
+}
+
+GLuint CompileProgram(bool truth, const std::vector<bool>& directional) {
+  const auto stage = [](GLenum type, const std::string& source) {
+    const GLuint shader = glCreateShader(type);
+    const char* text = source.c_str();
+    glShaderSource(shader, 1, &text, nullptr);
+    glCompileShader(shader);
+    GLint ok = 0;
+    glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+    if (!ok) {
+      char log[1024] = {};
+      glGetShaderInfoLog(shader, sizeof(log), nullptr, log);
+      throw std::runtime_error(std::string("camera: the GL cannot compile its shader: ") + log);
+    }
+    return shader;
+  };
+  const std::string fragment = std::string("#version 130\n") + (truth ? "flat " : "") + "in vec4 colour;\nvoid main() { gl_FragColor = colour; }\n";
+  const GLuint program = glCreateProgram(), vs = stage(GL_VERTEX_SHADER, VertexShader(truth, directional)),
+               fs = stage(GL_FRAGMENT_SHADER, fragment);
+  glAttachShader(program, vs);
+  glAttachShader(program, fs);
+  glLinkProgram(program);
+  glDeleteShader(vs);
+  glDeleteShader(fs);
+  GLint ok = 0;
+  glGetProgramiv(program, GL_LINK_STATUS, &ok);
+  if (!ok) throw std::runtime_error("camera: the GL cannot link its shader program");
+  return program;
+}
+
 bool IsColour(const unsigned char* px, const std::uint8_t (&rgb)[3]) {
   return px[0] == rgb[0] && px[1] == rgb[1] && px[2] == rgb[2];
 }
@@ -89,8 +178,8 @@ int RasterThreads(int renderers) {
 
 }  // namespace
 
-CameraRenderer::CameraRenderer(const World& world, int slot, int renderers)
-    : world_(world), egl_(slot, RasterThreads(renderers)), gl_(std::make_unique<Gl>()) {
+CameraRenderer::CameraRenderer(const World& world, int slot, int renderers, Shading shading)
+    : world_(world), shading_(shading), egl_(slot, RasterThreads(renderers)), gl_(std::make_unique<Gl>()) {
   const mjModel* m = world_.render_model();
   if (!m) throw std::runtime_error("camera: the world was built without its render model");
   InstallMujocoHandlers();
@@ -105,8 +194,9 @@ CameraRenderer::CameraRenderer(const World& world, int slot, int renderers)
   // uploads them filtered, with mipmaps).
   gl_->tex_rgn = mj_name2id(m, mjOBJ_TEXTURE, kRgnTexture);
   gl_->tex_truth = mj_name2id(m, mjOBJ_TEXTURE, kTruthTexture);
-  if (gl_->tex_rgn < 0 || gl_->tex_truth < 0) throw std::runtime_error("camera: the render model has no surface textures");
-  for (const char* name : {kColourTexture, kRgnTexture, kTruthTexture}) {
+  gl_->tex_plain = mj_name2id(m, mjOBJ_TEXTURE, kPlainTexture);
+  if (gl_->tex_rgn < 0 || gl_->tex_truth < 0 || gl_->tex_plain < 0) throw std::runtime_error("camera: the render model has no surface textures");
+  for (const char* name : {kColourTexture, kRgnTexture, kTruthTexture, kPlainTexture}) {
     glBindTexture(GL_TEXTURE_2D, gl_->context.texture[mj_name2id(m, mjOBJ_TEXTURE, name)]);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
@@ -125,6 +215,8 @@ CameraRenderer::CameraRenderer(const World& world, int slot, int renderers)
 CameraRenderer::~CameraRenderer() {
   try {
     egl_.MakeCurrent();
+    glDeleteProgram(gl_->truth_program);
+    for (const auto& [lights, program] : gl_->programs) glDeleteProgram(program);
     mjr_freeContext(&gl_->context);
   } catch (const std::exception&) {
     // Current on another thread: the GL objects go with the context itself.
@@ -135,6 +227,21 @@ CameraRenderer::~CameraRenderer() {
 CameraFrame CameraRenderer::Render(const Eigen::Isometry3d& T_world_cam, const CameraConfig& c, bool truth,
                                    const std::vector<AgentSet>* agents, msgs::TimeNs t_ns, Bands bands) {
   return Render([&](msgs::TimeNs) { return T_world_cam; }, t_ns, c, truth, agents, bands);
+}
+
+unsigned CameraRenderer::Program(const mjvScene& scn, bool truth_pass) {
+  if (truth_pass) {
+    if (!gl_->truth_program) gl_->truth_program = CompileProgram(true, {});
+    return gl_->truth_program;
+  }
+  // MuJoCo enables GL lights 0.. for the scene's lights in order, at most 8.
+  std::vector<bool> directional(std::min(scn.nlight, 8));
+  for (std::size_t i = 0; i < directional.size(); ++i) directional[i] = scn.lights[i].directional != 0;
+  for (const auto& [lights, program] : gl_->programs) {
+    if (lights == directional) return program;
+  }
+  gl_->programs.emplace_back(directional, CompileProgram(false, directional));
+  return gl_->programs.back().second;
 }
 
 void CameraRenderer::Prepare(const Eigen::Isometry3d& T_world_cam, msgs::TimeNs t_ns, const CameraConfig& c,
@@ -247,6 +354,7 @@ void CameraRenderer::Prepare(const Eigen::Isometry3d& T_world_cam, msgs::TimeNs 
       mjvGeom& g = scn.geoms[kept++];
       mjv_initGeom(&g, mjGEOM_CAPSULE, size, pos, mat, agent_rgba);
       g.category = mjCAT_DECOR;
+      g.texid = gl_->tex_plain;
       if (truth_pass) {
         g.emission = 1.0f;
         g.specular = 0.0f;
@@ -320,7 +428,9 @@ CameraFrame CameraRenderer::Render(const PoseAt& pose_at, msgs::TimeNs t_ns, con
         std::fill(sample_pose.begin() + row0, sample_pose.begin() + row1, T);
         if (sample == middle) std::fill(row_pose.begin() + row0, row_pose.begin() + row1, T);
         const mjrRect viewport = {0, c.height - row1, c.width, row1 - row0};
+        glUseProgram(shading_ == Shading::kProgram ? Program(scn, segment == 1) : 0);
         mjr_render(viewport, &scn, &gl_->context);
+        glUseProgram(0);
       }
       const mjrRect whole = {0, 0, c.width, c.height};
       if (segment == 0) {

@@ -45,13 +45,20 @@ struct CameraFrame {
 // AgentSet::kNir); the sky's NIR is the mean of its R and G.
 enum class Bands { kRgb, kRgn };
 
+// How the passes shade. kProgram: a GL program that lights each vertex as MuJoCo's fixed-function
+// set-up does and takes its surface texel at the vertex, so that a CPU renderer sets up no texture
+// coordinates and samples no texture (see camera.cpp); the images are the fixed pipeline's within
+// 1 DN, with the same depths and ids. kFixedFunction: that pipeline itself (the program's
+// reference).
+enum class Shading { kProgram, kFixedFunction };
+
 class CameraRenderer {
  public:
   // Opens an EGL context and MuJoCo's GL resources for the world's render model; throws
   // std::runtime_error when the world has none or EGL fails. `slot` of `renderers` working at
   // once: each slot its own display where there are several, and the cores shared out among
   // their rasterisers (see EglContext).
-  explicit CameraRenderer(const World& world, int slot = 0, int renderers = 1);
+  explicit CameraRenderer(const World& world, int slot = 0, int renderers = 1, Shading shading = Shading::kProgram);
   ~CameraRenderer();
   CameraRenderer(const CameraRenderer&) = delete;
   CameraRenderer& operator=(const CameraRenderer&) = delete;
@@ -83,12 +90,15 @@ class CameraRenderer {
   void Prepare(const Eigen::Isometry3d& T_world_cam, msgs::TimeNs t_ns, const CameraConfig& config,
                const msgs::CameraIntrinsics& k, int row0, int row1, const std::vector<AgentSet>* agents,
                bool truth_pass, Bands bands, CameraFrame* stats);
+  // The GL program of a pass of the scene (compiled on first use; see camera.cpp).
+  unsigned Program(const struct mjvScene_& scn, bool truth_pass);
   CameraFrame Resample(const CameraFrame& pinhole, const Remap& map) const;
   // The sky, where a colour pass drew nothing (depth 1), in an OpenGL-ordered image; `row_pose`
   // is the camera pose of each image row (top first), `k` the intrinsics rendered.
   static void PaintSky(const std::vector<float>& depth, const std::vector<Eigen::Isometry3d>& row_pose,
                        const msgs::CameraIntrinsics& k, Bands bands, std::vector<unsigned char>* rgb);
   const World& world_;
+  Shading shading_;
   EglContext egl_;
   std::unique_ptr<Gl> gl_;
 };

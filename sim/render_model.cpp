@@ -415,6 +415,8 @@ RenderMjcf BuildRenderMjcf(const scenes::Forest& f, const std::string& extra_wor
   r.files.emplace_back(std::string(kColourTexture) + ".tex", TextureFile(r.texture_width, height, rgb));
   r.files.emplace_back(std::string(kRgnTexture) + ".tex", TextureFile(r.texture_width, height, rgn));
   r.files.emplace_back(std::string(kTruthTexture) + ".tex", TextureFile(r.texture_width, height, id));
+  fmt::format_to(std::back_inserter(opt.extra_assets), "    <texture name=\"{}\" type=\"2d\" file=\"{}.tex\"/>\n", kPlainTexture, kPlainTexture);
+  r.files.emplace_back(std::string(kPlainTexture) + ".tex", TextureFile(1, 1, {{255, 255, 255}}));
 
   std::string geoms;
   for (const auto& [t, m] : tiles) {

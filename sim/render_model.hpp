@@ -1,9 +1,11 @@
 #pragma once
 // The MuJoCo model the cameras render, tessellated for the image rather than for the LiDAR. A CPU
-// renderer (llvmpipe) pays about 10 microseconds per drawn geom and 60 nanoseconds per triangle
-// (measured at 640 x 480 over the default forest), so every tile (tile_m square) is one mesh geom
-// per level of detail, holding all its objects' surfaces whatever their materials: few draws, and
-// tiles small enough that culling and the level of detail follow the view closely.
+// renderer (llvmpipe) pays about 10 microseconds per drawn geom and 100 to 150 nanoseconds per
+// triangle before it draws a pixel (the default forest's tiles drawn at 64 x 48, on a 2.25 GHz
+// Zen 2 core; the camera's program shading, then the fixed pipeline), so every tile (tile_m
+// square) is one mesh geom per level of detail, holding all its objects' surfaces whatever their
+// materials: few draws, and tiles small enough that culling and the level of detail follow the
+// view closely.
 //
 // A surface is one object's parts of one material. Each has a texel of its own in three textures
 // of the same layout, and every vertex of its triangles carries that texel's coordinates:
@@ -59,6 +61,9 @@ struct RenderSurface {
 constexpr const char* kColourTexture = "surface_rgb";
 constexpr const char* kRgnTexture = "surface_rgn";
 constexpr const char* kTruthTexture = "surface_id";
+// A white texel, for the geoms drawn in their own colour (the camera's dynamic agents): the camera
+// draws every geom textured (see camera.cpp).
+constexpr const char* kPlainTexture = "plain";
 
 // The Truth texel of surface `index`: index + 1 in base 255 (each channel 0..254), so that black
 // is "no surface" and a colour with a channel at 255 is never a surface (the camera draws the

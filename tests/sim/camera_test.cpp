@@ -161,6 +161,48 @@ TEST(CameraAgents, WalkersAreDrawnInsideTheirWindowWithTheirOwnInstances) {
   EXPECT_EQ(gone.instance[centre], kSkyId);  // nothing behind it but the sky at eye height
 }
 
+// Every pass of a program-shaded renderer against the same passes of the fixed pipeline: pictures
+// within 1 DN (the program lights each vertex as the fixed pipeline does, in its own float
+// arithmetic), and the same depths, instances and materials (the same transform and texels).
+void ExpectShadedAsTheFixedPipeline(const World& world, const Eigen::Isometry3d& T, const std::vector<AgentSet>* agents,
+                                    msgs::TimeNs t, std::size_t lit_pixel) {
+  CameraRenderer program(world), fixed(world, 0, 1, Shading::kFixedFunction);
+  for (const Bands bands : {Bands::kRgb, Bands::kRgn}) {
+    const CameraFrame a = program.Render(T, CameraConfig{}, true, agents, t, bands);
+    const CameraFrame b = fixed.Render(T, CameraConfig{}, true, agents, t, bands);
+    ASSERT_EQ(a.rgb.size(), b.rgb.size());
+    int worst = 0;
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < a.rgb.size(); ++i) {
+      const int d = std::abs(a.rgb[i] - b.rgb[i]);
+      worst = std::max(worst, d);
+      differ += d != 0;
+    }
+    EXPECT_LE(worst, 1);
+    EXPECT_LT(differ, a.rgb.size() / 100);
+    EXPECT_EQ(a.depth_m, b.depth_m);
+    EXPECT_EQ(a.instance, b.instance);
+    EXPECT_EQ(a.material, b.material);
+    // Lit, not black: the comparison is of something drawn.
+    EXPECT_GT(a.rgb[3 * lit_pixel] + a.rgb[3 * lit_pixel + 1] + a.rgb[3 * lit_pixel + 2], 30);
+  }
+}
+
+TEST_F(CameraTest, TheProgramShadesAsTheFixedPipeline) {
+  ExpectShadedAsTheFixedPipeline(*world_, LookingEast(), nullptr, 0, 240 * 640 + 320);  // the wall
+}
+
+TEST(CameraAgents, TheProgramShadesTheAgentsAsTheFixedPipeline) {
+  const scenes::Forest forest = testing::FlatForest(60);
+  const World world(forest, WorldConfig{});
+  const std::vector<AgentSet> agents = {AgentSet(forest, 1, 0.0, 1.0, 2.0, 5)};
+  const msgs::TimeNs t = msgs::SecondsToNs(1.5);
+  Eigen::Isometry3d T = LookingEast();
+  T.translation() = agents[0].Position(0, t) + Eigen::Vector3d(-5, 0, 0.85);
+  // The agent at the centre, textured white by the program as the fixed pipeline leaves it.
+  ExpectShadedAsTheFixedPipeline(world, T, &agents, t, 240 * 640 + 320);
+}
+
 TEST_F(CameraTest, DistortedImagesFollowTheLensModel) {
   CameraConfig c;
   c.distortion = {-0.25, 0.05, 0, 0, 0};  // barrel, as a wide lens
