@@ -30,10 +30,16 @@ struct CameraRenderer::Gl {
   mjrContext context;
   mjvOption option;
   int tex_rgn = -1, tex_truth = -1, tex_plain = -1;  // the render model's R-G-NIR, Truth and white textures
-  // The programs the passes draw with (see VertexShader): the Truth pass's, and the colour passes'
-  // by their lights' kinds (directional or not).
-  GLuint truth_program = 0;
-  std::vector<std::pair<std::vector<bool>, GLuint>> programs;
+  // The programs the passes draw with (see VertexShader), by their lights' kinds (directional or
+  // not) and whether they write the surface ids too.
+  struct Program {
+    std::vector<bool> directional;
+    bool ids;
+    GLuint id;
+  };
+  std::vector<Program> programs;
+  GLuint ids_buffer = 0;  // the offscreen framebuffer's second colour buffer: the surface ids
+
   std::vector<mjvGeom> sorted;
   Remap remap;
   std::vector<unsigned char> rgb, ids;
@@ -85,27 +91,23 @@ constexpr std::uint8_t kAgentTruthRgb[3] = {255, 0, 0};
 // its three vertices carry the same texel: the vertex shader fetches it, and nothing is left for
 // a CPU renderer to set up per triangle or sample per pixel but a colour (camera_bench's payload
 // second: 11 % less CPU than the fixed pipeline). The geoms without a texture of their own, the
-// agents, take the white kPlainTexture.
-// - A colour pass: the fixed pipeline's lighting, as MuJoCo configures it (a local viewer, one
+// agents, take the white kPlainTexture (the only texture 1 texel wide).
+// - The colour: the fixed pipeline's lighting, as MuJoCo configures it (a local viewer, one
 //   colour, the colour tracking ambient and diffuse, one-sided), per vertex and clamped as there,
 //   times the texel: interpolated over the triangle, that is the fixed pipeline's interpolated
 //   colour times the texel it samples at each pixel. The lights are unrolled (MuJoCo's GL lights
 //   0.., `directional` saying which are; the others positional, spotlights where their cutoff is
 //   under 180 deg), each read at a constant index (a dynamic one costs llvmpipe a gather per lane).
-// - The Truth pass: its geoms are emissive at 1 and have no specular (Prepare), so the lit colour
-//   clamped is their emission; times the texel, flat.
+// - With `ids`, the same pass writes the Truth into the framebuffer's second colour buffer, flat:
+//   the surface's texel of the Truth texture (on texture unit 1; its layout is the colour
+//   texture's), or the agents' flat colour. One pass makes a frame and its Truth.
 // gl_Position is ftransform(), the fixed pipeline's own transform, so that depths are the same.
-std::string VertexShader(bool truth, const std::vector<bool>& directional) {
-  std::string s = "#version 130\nuniform sampler2D surface;\n";
-  if (truth) {
-    return s + R"(flat out vec4 colour;
-void main() {
-  gl_Position = ftransform();
-  colour = min(gl_FrontMaterial.emission, 1.0) * textureLod(surface, gl_MultiTexCoord0.xy, 0.0);
-}
-)";
-  }
-  s += R"(out vec4 colour;
+std::string VertexShader(bool ids, const std::vector<bool>& directional) {
+  std::string s = R"(#version 130
+uniform sampler2D surface, surface_id;
+uniform vec4 agent_id;
+out vec4 colour;
+flat out vec4 id;
 void main() {
   gl_Position = ftransform();
   vec4 eye = gl_ModelViewMatrix * gl_Vertex;
@@ -127,13 +129,14 @@ void main() {
     s += "  c += attenuation * (" + L + ".ambient * gl_Color + nl * " + L + ".diffuse * gl_Color";
     s += " + (nl > 0.0 ? pow(max(dot(n, normalize(l + v)), 0.0), gl_FrontMaterial.shininess) : 0.0) * " + L + ".specular * gl_FrontMaterial.specular);\n";
   }
-  return s + R"(  c.a = gl_Color.a;
+  s += R"(  c.a = gl_Color.a;
   colour = clamp(c, 0.0, 1.0) * textureLod(surface, gl_MultiTexCoord0.xy, 0.0);
-}
 )";
+  if (ids) s += "  id = textureSize(surface, 0).x == 1 ? agent_id : textureLod(surface_id, gl_MultiTexCoord0.xy, 0.0);\n";
+  return s + "}\n";
 }
 
-GLuint CompileProgram(bool truth, const std::vector<bool>& directional) {
+GLuint CompileProgram(bool ids, const std::vector<bool>& directional) {
   const auto stage = [](GLenum type, const std::string& source) {
     const GLuint shader = glCreateShader(type);
     const char* text = source.c_str();
@@ -148,8 +151,9 @@ GLuint CompileProgram(bool truth, const std::vector<bool>& directional) {
     }
     return shader;
   };
-  const std::string fragment = std::string("#version 130\n") + (truth ? "flat " : "") + "in vec4 colour;\nvoid main() { gl_FragColor = colour; }\n";
-  const GLuint program = glCreateProgram(), vs = stage(GL_VERTEX_SHADER, VertexShader(truth, directional)),
+  const std::string fragment = std::string("#version 130\nin vec4 colour;\nflat in vec4 id;\nvoid main() {\n  gl_FragData[0] = colour;\n") +
+                               (ids ? "  gl_FragData[1] = id;\n" : "") + "}\n";
+  const GLuint program = glCreateProgram(), vs = stage(GL_VERTEX_SHADER, VertexShader(ids, directional)),
                fs = stage(GL_FRAGMENT_SHADER, fragment);
   glAttachShader(program, vs);
   glAttachShader(program, fs);
@@ -159,6 +163,11 @@ GLuint CompileProgram(bool truth, const std::vector<bool>& directional) {
   GLint ok = 0;
   glGetProgramiv(program, GL_LINK_STATUS, &ok);
   if (!ok) throw std::runtime_error("camera: the GL cannot link its shader program");
+  glUseProgram(program);
+  glUniform1i(glGetUniformLocation(program, "surface"), 0);
+  glUniform1i(glGetUniformLocation(program, "surface_id"), 1);
+  glUniform4f(glGetUniformLocation(program, "agent_id"), kAgentTruthRgb[0] / 255.0f, kAgentTruthRgb[1] / 255.0f, kAgentTruthRgb[2] / 255.0f, 1.0f);
+  glUseProgram(0);
   return program;
 }
 
@@ -202,6 +211,15 @@ CameraRenderer::CameraRenderer(const World& world, int slot, int renderers, Shad
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
   }
   glBindTexture(GL_TEXTURE_2D, 0);
+  if (shading_ == Shading::kProgram) {
+    // The surface ids' colour buffer, beside MuJoCo's own in its offscreen framebuffer.
+    glGenRenderbuffers(1, &gl_->ids_buffer);
+    glBindRenderbuffer(GL_RENDERBUFFER, gl_->ids_buffer);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, gl_->context.offWidth, gl_->context.offHeight);
+    glBindFramebuffer(GL_FRAMEBUFFER, gl_->context.offFBO);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, GL_RENDERBUFFER, gl_->ids_buffer);
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) throw std::runtime_error("camera: the GL cannot add a colour buffer to MuJoCo's offscreen framebuffer");
+  }
   mjv_defaultOption(&gl_->option);
   for (int g = 0; g < mjNGROUP; ++g) gl_->option.geomgroup[g] = g < 3;  // not the UAV (group 3)
   gl_->scene.flags[mjRND_SHADOW] = 0;
@@ -215,8 +233,8 @@ CameraRenderer::CameraRenderer(const World& world, int slot, int renderers, Shad
 CameraRenderer::~CameraRenderer() {
   try {
     egl_.MakeCurrent();
-    glDeleteProgram(gl_->truth_program);
-    for (const auto& [lights, program] : gl_->programs) glDeleteProgram(program);
+    for (const Gl::Program& p : gl_->programs) glDeleteProgram(p.id);
+    if (gl_->ids_buffer) glDeleteRenderbuffers(1, &gl_->ids_buffer);
     mjr_freeContext(&gl_->context);
   } catch (const std::exception&) {
     // Current on another thread: the GL objects go with the context itself.
@@ -229,24 +247,20 @@ CameraFrame CameraRenderer::Render(const Eigen::Isometry3d& T_world_cam, const C
   return Render([&](msgs::TimeNs) { return T_world_cam; }, t_ns, c, truth, agents, bands);
 }
 
-unsigned CameraRenderer::Program(const mjvScene& scn, bool truth_pass) {
-  if (truth_pass) {
-    if (!gl_->truth_program) gl_->truth_program = CompileProgram(true, {});
-    return gl_->truth_program;
-  }
+unsigned CameraRenderer::Program(const mjvScene& scn, bool ids) {
   // MuJoCo enables GL lights 0.. for the scene's lights in order, at most 8.
   std::vector<bool> directional(std::min(scn.nlight, 8));
   for (std::size_t i = 0; i < directional.size(); ++i) directional[i] = scn.lights[i].directional != 0;
-  for (const auto& [lights, program] : gl_->programs) {
-    if (lights == directional) return program;
+  for (const Gl::Program& p : gl_->programs) {
+    if (p.directional == directional && p.ids == ids) return p.id;
   }
-  gl_->programs.emplace_back(directional, CompileProgram(false, directional));
-  return gl_->programs.back().second;
+  gl_->programs.push_back({directional, ids, CompileProgram(ids, directional)});
+  return gl_->programs.back().id;
 }
 
 void CameraRenderer::Prepare(const Eigen::Isometry3d& T_world_cam, msgs::TimeNs t_ns, const CameraConfig& c,
                              const msgs::CameraIntrinsics& k, int row0, int row1, const std::vector<AgentSet>* agents,
-                             bool truth_pass, Bands bands, CameraFrame* stats) {
+                             bool truth_pass, bool record_agents, Bands bands, CameraFrame* stats) {
   const mjModel* m = world_.render_model();
   mjvScene& scn = gl_->scene;
   mjvCamera free_camera;
@@ -358,6 +372,8 @@ void CameraRenderer::Prepare(const Eigen::Isometry3d& T_world_cam, msgs::TimeNs 
       if (truth_pass) {
         g.emission = 1.0f;
         g.specular = 0.0f;
+      }
+      if (record_agents) {
         gl_->agents.push_back({foot + Eigen::Vector3d(0, 0, set.radius()), foot + Eigen::Vector3d(0, 0, set.height() - set.radius()),
                                set.id(a)});
       }
@@ -415,22 +431,36 @@ CameraFrame CameraRenderer::Render(const PoseAt& pose_at, msgs::TimeNs t_ns, con
   std::vector<Eigen::Isometry3d> sample_pose(c.height);  // of the sub-exposure being rendered
   CameraFrame f;
   gl_->agents.clear();
+  // The program writes the Truth's surface ids in the colour pass (a second colour buffer); the
+  // fixed pipeline draws a Truth pass of its own (segment 1) with the surface-id texture.
+  const bool program = shading_ == Shading::kProgram;
+  const GLenum both[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
   for (int sample = 0; sample < samples; ++sample) {
     const msgs::TimeNs ts = t_ns + msgs::SecondsToNs(c.exposure_time_s * ((sample + 0.5) / samples - 0.5));
     const bool with_truth = truth && sample == middle;
-    for (int segment = 0; segment <= (with_truth ? 1 : 0); ++segment) {
+    for (int segment = 0; segment <= (with_truth && !program ? 1 : 0); ++segment) {
       for (int b = 0; b < bands_n; ++b) {
         const int row0 = b * c.height / bands_n, row1 = (b + 1) * c.height / bands_n;
         const msgs::TimeNs tb = ts + msgs::SecondsToNs(c.rolling_shutter_s * 0.5 * (row0 + row1) / c.height);
         const Eigen::Isometry3d T = pose_at(tb);
-        // Both passes draw the same tiles: the Truth pass with the surface-id texture.
-        Prepare(T, tb, c, k, row0, row1, agents, segment == 1, bands, sample == middle && segment == 0 ? &f : nullptr);
+        Prepare(T, tb, c, k, row0, row1, agents, segment == 1, with_truth && segment == 0, bands, sample == middle && segment == 0 ? &f : nullptr);
         std::fill(sample_pose.begin() + row0, sample_pose.begin() + row1, T);
         if (sample == middle) std::fill(row_pose.begin() + row0, row_pose.begin() + row1, T);
         const mjrRect viewport = {0, c.height - row1, c.width, row1 - row0};
-        glUseProgram(shading_ == Shading::kProgram ? Program(scn, segment == 1) : 0);
+        if (program) {
+          glUseProgram(Program(scn, with_truth));
+          if (with_truth) {
+            glActiveTexture(GL_TEXTURE1);
+            glBindTexture(GL_TEXTURE_2D, gl_->context.texture[gl_->tex_truth]);
+            glActiveTexture(GL_TEXTURE0);
+            glDrawBuffers(2, both);
+          }
+        }
         mjr_render(viewport, &scn, &gl_->context);
-        glUseProgram(0);
+        if (program) {
+          glUseProgram(0);
+          if (with_truth) glDrawBuffers(1, both);
+        }
       }
       const mjrRect whole = {0, 0, c.width, c.height};
       if (segment == 0) {
@@ -439,6 +469,13 @@ CameraFrame CameraRenderer::Render(const PoseAt& pose_at, msgs::TimeNs t_ns, con
         d.resize(n);
         mjr_readPixels(rgb.data(), d.data(), whole, &gl_->context);
         PaintSky(d, sample_pose, k, bands, &rgb);
+        if (program && with_truth) {
+          glBindFramebuffer(GL_READ_FRAMEBUFFER, gl_->context.offFBO);
+          glReadBuffer(GL_COLOR_ATTACHMENT1);
+          glPixelStorei(GL_PACK_ALIGNMENT, 1);
+          glReadPixels(0, 0, c.width, c.height, GL_RGB, GL_UNSIGNED_BYTE, ids.data());
+          glReadBuffer(GL_COLOR_ATTACHMENT0);
+        }
       } else {
         mjr_readPixels(ids.data(), nullptr, whole, &gl_->context);
       }

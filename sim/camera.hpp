@@ -1,10 +1,11 @@
 #pragma once
 // Camera rendering through MuJoCo's offscreen renderer on a headless EGL context: RGB (or a
 // multispectral camera's R, G, NIR) as the sensor sends it, and as Truth the metric depth and the
-// instance id and material of every pixel. Both passes draw the render model's tile meshes, the
-// Truth pass with each surface's id for a texture (see render_model.hpp); geoms beyond the far
-// distance or outside the view are culled before drawing (the CPU renders). The sky is painted
-// where nothing was drawn.
+// instance id and material of every pixel. One pass draws the render model's tile meshes and
+// writes, beside the colour, each surface's id from its texel of the Truth texture (see
+// render_model.hpp; the fixed pipeline, Shading::kFixedFunction, draws a second pass for it); geoms
+// beyond the far distance or outside the view are culled before drawing (the CPU renders). The
+// sky is painted where nothing was drawn.
 // Camera frame: OpenCV (x right, y down, z forward).
 
 #include <Eigen/Geometry>
@@ -84,14 +85,16 @@ class CameraRenderer {
   // focal length short enough that every distorted pixel's ray falls inside the pinhole image,
   // and each pixel's source in it.
   static void PrepareRemap(const CameraConfig& config, Remap* map);
-  // The scene of one pass (colour or Truth) seen from T_world_cam at t_ns (culled, levels of
-  // detail chosen, front to back, agents added, colours for `bands`) with the GL camera's frustum
-  // on rows [row0, row1); adds its counts to stats.
+  // The scene of one pass seen from T_world_cam at t_ns (culled, levels of detail chosen, front to
+  // back, agents added, colours for `bands`) with the GL camera's frustum on rows [row0, row1);
+  // adds its counts to stats. truth_pass: the fixed pipeline's Truth pass (surface-id textures,
+  // unlit); record_agents: keeps the agents drawn, for the Truth's instances.
   void Prepare(const Eigen::Isometry3d& T_world_cam, msgs::TimeNs t_ns, const CameraConfig& config,
                const msgs::CameraIntrinsics& k, int row0, int row1, const std::vector<AgentSet>* agents,
-               bool truth_pass, Bands bands, CameraFrame* stats);
-  // The GL program of a pass of the scene (compiled on first use; see camera.cpp).
-  unsigned Program(const struct mjvScene_& scn, bool truth_pass);
+               bool truth_pass, bool record_agents, Bands bands, CameraFrame* stats);
+  // The GL program of a pass of the scene, writing the surface ids too or not (compiled on first
+  // use; see camera.cpp).
+  unsigned Program(const struct mjvScene_& scn, bool ids);
   CameraFrame Resample(const CameraFrame& pinhole, const Remap& map) const;
   // The sky, where a colour pass drew nothing (depth 1), in an OpenGL-ordered image; `row_pose`
   // is the camera pose of each image row (top first), `k` the intrinsics rendered.

@@ -62,7 +62,8 @@ constexpr const char* kColourTexture = "surface_rgb";
 constexpr const char* kRgnTexture = "surface_rgn";
 constexpr const char* kTruthTexture = "surface_id";
 // A white texel, for the geoms drawn in their own colour (the camera's dynamic agents): the camera
-// draws every geom textured (see camera.cpp).
+// draws every geom textured (see camera.cpp), and tells these by the texture's width, 1 (the
+// surface textures have at least 2 texels a row).
 constexpr const char* kPlainTexture = "plain";
 
 // The Truth texel of surface `index`: index + 1 in base 255 (each channel 0..254), so that black
@@ -96,7 +97,7 @@ struct RenderMjcf {
   std::vector<RenderGeom> geoms;          // render geom id -> what it is
   std::vector<LodGroup> groups;
   std::vector<RenderSurface> surfaces;    // texel index -> surface
-  int texture_width = 1;                  // texels per row: surface i at column i % width, row i / width
+  int texture_width = 2;                  // texels per row (at least 2): surface i at column i % width, row i / width
   // The tile geoms' rgba (grey) and the albedo textures' scale: a texel holds albedo / scale and
   // the geom's colour is scale, so that the lit colour (clamped to 1 before the texture
   // multiplies it) keeps the headroom an untextured geom of that albedo would have had.

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <string>
 #include <utility>
 
 #include "scenes/mjcf.hpp"
@@ -161,6 +162,19 @@ TEST(CameraAgents, WalkersAreDrawnInsideTheirWindowWithTheirOwnInstances) {
   EXPECT_EQ(gone.instance[centre], kSkyId);  // nothing behind it but the sky at eye height
 }
 
+// How many pixels of two images differ, and the first ("" when none).
+template <typename T>
+std::string Mismatches(const std::vector<T>& a, const std::vector<T>& b) {
+  if (a.size() != b.size()) return "sizes differ";
+  std::size_t count = 0, first = 0;
+  for (std::size_t i = a.size(); i-- > 0;) {
+    if (a[i] != b[i]) ++count, first = i;
+  }
+  if (count == 0) return "";
+  return std::to_string(count) + " pixels, the first at (" + std::to_string(first % 640) + ", " + std::to_string(first / 640) + "): " +
+         std::to_string(a[first]) + " against " + std::to_string(b[first]);
+}
+
 // Every pass of a program-shaded renderer against the same passes of the fixed pipeline: pictures
 // within 1 DN (the program lights each vertex as the fixed pipeline does, in its own float
 // arithmetic), and the same depths, instances and materials (the same transform and texels).
@@ -180,9 +194,9 @@ void ExpectShadedAsTheFixedPipeline(const World& world, const Eigen::Isometry3d&
     }
     EXPECT_LE(worst, 1);
     EXPECT_LT(differ, a.rgb.size() / 100);
-    EXPECT_EQ(a.depth_m, b.depth_m);
-    EXPECT_EQ(a.instance, b.instance);
-    EXPECT_EQ(a.material, b.material);
+    EXPECT_EQ(Mismatches(a.depth_m, b.depth_m), "");
+    EXPECT_EQ(Mismatches(a.instance, b.instance), "");
+    EXPECT_EQ(Mismatches(a.material, b.material), "");
     // Lit, not black: the comparison is of something drawn.
     EXPECT_GT(a.rgb[3 * lit_pixel] + a.rgb[3 * lit_pixel + 1] + a.rgb[3 * lit_pixel + 2], 30);
   }
