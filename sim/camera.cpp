@@ -42,8 +42,8 @@ struct CameraRenderer::Gl {
 
   std::vector<mjvGeom> sorted;
   Remap remap;
-  std::vector<unsigned char> rgb, ids;
-  std::vector<float> depth, sample_depth;  // of the Truth sub-exposure; of any other
+  std::vector<unsigned char> rgba, rgb, ids;
+  std::vector<float> depth;  // of the Truth sub-exposure
   struct DrawnAgent {
     Eigen::Vector3d bottom, top;  // the capsule's axis
     std::uint32_t id;
@@ -464,11 +464,15 @@ CameraFrame CameraRenderer::Render(const PoseAt& pose_at, msgs::TimeNs t_ns, con
       }
       const mjrRect whole = {0, 0, c.width, c.height};
       if (segment == 0) {
-        // Depth always (the sky goes where it is 1); Truth keeps the middle sub-exposure's.
-        std::vector<float>& d = with_truth ? depth : gl_->sample_depth;
-        d.resize(n);
-        mjr_readPixels(rgb.data(), d.data(), whole, &gl_->context);
-        PaintSky(d, sample_pose, k, bands, &rgb);
+        // The colour with its alpha, 0 where nothing was drawn (MuJoCo clears to 0 0 0 0, every
+        // geom is opaque): the sky goes there. The depth for Truth (the middle sub-exposure's).
+        gl_->rgba.resize(4 * n);
+        glBindFramebuffer(GL_READ_FRAMEBUFFER, gl_->context.offFBO);
+        glReadBuffer(GL_COLOR_ATTACHMENT0);
+        glPixelStorei(GL_PACK_ALIGNMENT, 1);
+        glReadPixels(0, 0, c.width, c.height, GL_RGBA, GL_UNSIGNED_BYTE, gl_->rgba.data());
+        if (with_truth) glReadPixels(0, 0, c.width, c.height, GL_DEPTH_COMPONENT, GL_FLOAT, depth.data());
+        PaintSky(gl_->rgba, sample_pose, k, bands, &rgb);
         if (program && with_truth) {
           glBindFramebuffer(GL_READ_FRAMEBUFFER, gl_->context.offFBO);
           glReadBuffer(GL_COLOR_ATTACHMENT1);
@@ -536,7 +540,7 @@ CameraFrame CameraRenderer::Render(const PoseAt& pose_at, msgs::TimeNs t_ns, con
   return distorted ? Resample(f, gl_->remap) : f;
 }
 
-void CameraRenderer::PaintSky(const std::vector<float>& depth, const std::vector<Eigen::Isometry3d>& row_pose,
+void CameraRenderer::PaintSky(const std::vector<unsigned char>& rgba, const std::vector<Eigen::Isometry3d>& row_pose,
                               const msgs::CameraIntrinsics& k, Bands bands, std::vector<unsigned char>* rgb) {
   // A gradient from the horizon to the zenith by the sine of the ray's elevation (the horizon
   // colour below it); the multispectral camera's NIR of the sky is the mean of its R and G.
@@ -552,10 +556,14 @@ void CameraRenderer::PaintSky(const std::vector<float>& depth, const std::vector
     const Eigen::Matrix3d& R = row_pose[y].linear();
     const Eigen::Vector3d base = R * Eigen::Vector3d(-k.cx / k.fx, (y + 0.5 - k.cy) / k.fy, 1.0), step = R.col(0) / k.fx;
     for (int x = 0; x < width; ++x) {
-      if (depth[row + x] < 1.0f) continue;
+      const unsigned char* drawn = &rgba[4 * (row + x)];
+      unsigned char* px = &(*rgb)[3 * (row + x)];
+      if (drawn[3] != 0) {
+        std::copy_n(drawn, 3, px);
+        continue;
+      }
       const Eigen::Vector3d ray = base + (x + 0.5) * step;
       const double t = std::max(0.0, ray.z() / ray.norm());
-      unsigned char* px = &(*rgb)[3 * (row + x)];
       for (int ch = 0; ch < 3; ++ch) px[ch] = static_cast<unsigned char>(horizon[ch] + t * rise[ch]);  // positive: truncation rounds
       if (bands == Bands::kRgn) px[2] = static_cast<unsigned char>((px[0] + px[1] + 1) / 2);
     }

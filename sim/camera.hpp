@@ -96,9 +96,10 @@ class CameraRenderer {
   // use; see camera.cpp).
   unsigned Program(const struct mjvScene_& scn, bool ids);
   CameraFrame Resample(const CameraFrame& pinhole, const Remap& map) const;
-  // The sky, where a colour pass drew nothing (depth 1), in an OpenGL-ordered image; `row_pose`
-  // is the camera pose of each image row (top first), `k` the intrinsics rendered.
-  static void PaintSky(const std::vector<float>& depth, const std::vector<Eigen::Isometry3d>& row_pose,
+  // A colour pass's picture from its read-back `rgba`, in OpenGL's row order: the colour where
+  // something was drawn (alpha not 0), else the sky; `row_pose` is the camera pose of each image
+  // row (top first), `k` the intrinsics rendered.
+  static void PaintSky(const std::vector<unsigned char>& rgba, const std::vector<Eigen::Isometry3d>& row_pose,
                        const msgs::CameraIntrinsics& k, Bands bands, std::vector<unsigned char>* rgb);
   const World& world_;
   Shading shading_;

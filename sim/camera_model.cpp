@@ -63,16 +63,24 @@ void ApplyImaging(const CameraConfig& c, std::uint64_t seed, const std::string& 
     signal[v] = static_cast<float>(scale * v);
     sigma[v] = static_cast<float>(std::hypot(c.shot_noise * std::sqrt(scale * v * c.gain), c.read_noise_dn * c.gain));
   }
-  const std::vector<float>& normal = NormalTable();
-  std::uint64_t bits = 0;
-  int left = 0;
-  for (std::uint8_t& v : *rgb) {
-    if (left == 0) bits = rng.NextU64(), left = 4;
-    const float z = normal[bits & 0xFFFF];
-    bits >>= 16;
-    --left;
-    // Rounded half up (clamped first, so the truncation is a floor): no libm call per value.
-    v = static_cast<std::uint8_t>(std::clamp(signal[v] + sigma[v] * z, 0.0f, 255.0f) + 0.5f);
+  const float* normal = NormalTable().data();
+  // Four values per 64 random bits, 16 bits each (the normal table's index), low bits first.
+  // Rounded half up (clamped first, so the truncation is a floor): no libm call per value.
+  const auto noisy = [&](std::uint8_t v, std::uint64_t bits) {
+    return static_cast<std::uint8_t>(std::clamp(signal[v] + sigma[v] * normal[bits & 0xFFFF], 0.0f, 255.0f) + 0.5f);
+  };
+  std::uint8_t* p = rgb->data();
+  const std::size_t n = rgb->size(), whole = n - n % 4;
+  for (std::size_t i = 0; i < whole; i += 4) {
+    const std::uint64_t bits = rng.NextU64();
+    p[i] = noisy(p[i], bits);
+    p[i + 1] = noisy(p[i + 1], bits >> 16);
+    p[i + 2] = noisy(p[i + 2], bits >> 32);
+    p[i + 3] = noisy(p[i + 3], bits >> 48);
+  }
+  if (whole < n) {
+    const std::uint64_t bits = rng.NextU64();
+    for (std::size_t i = whole; i < n; ++i) p[i] = noisy(p[i], bits >> (16 * (i - whole)));
   }
 }
 
