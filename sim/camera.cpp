@@ -48,7 +48,7 @@ struct CameraRenderer::Gl {
     Eigen::Vector3d bottom, top;  // the capsule's axis
     std::uint32_t id;
   };
-  std::vector<DrawnAgent> agents;  // of the Truth pass
+  std::vector<DrawnAgent> agents;  // of the Truth's sub-exposure
   std::vector<std::int8_t> group_level;  // per level-of-detail group: the level drawn (< 0: undecided, or none)
 };
 
@@ -81,7 +81,7 @@ void CameraRenderer::PrepareRemap(const CameraConfig& c, Remap* map) {
 
 namespace {
 
-// The Truth pass's flat colour for the agents, which have no surface texture: never a surface's
+// The Truth's flat colour for the agents, which have no surface texel: never a surface's
 // id, which keeps every channel under 255 (EncodeSurface).
 constexpr std::uint8_t kAgentTruthRgb[3] = {255, 0, 0};
 
@@ -351,7 +351,7 @@ void CameraRenderer::Prepare(const Eigen::Isometry3d& T_world_cam, msgs::TimeNs 
   std::sort(order.begin(), order.end());
   gl_->sorted.assign(scn.geoms, scn.geoms + kept);
   for (int i = 0; i < kept; ++i) scn.geoms[i] = gl_->sorted[order[i].second];
-  // Dynamic agents: upright capsules; in the Truth pass all in one flat colour, told apart
+  // Dynamic agents: upright capsules; in the Truth all in one flat colour, told apart
   // afterwards by where the pixel's point lies (gl_->agents: those of every band).
   float agent_rgba[4] = {AgentSet::kRgb[0], AgentSet::kRgb[1], bands == Bands::kRgn ? static_cast<float>(AgentSet::kNir) : AgentSet::kRgb[2], 1.0f};
   if (truth_pass) {

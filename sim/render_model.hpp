@@ -11,14 +11,14 @@
 // of the same layout, and every vertex of its triangles carries that texel's coordinates:
 // - kColourTexture: the material's RGB albedo (scaled: see RenderMjcf::albedo_scale);
 // - kRgnTexture: its R, G and NIR reflectance, for the multispectral camera;
-// - kTruthTexture: the surface's index, encoded (EncodeSurface), for the Truth pass.
-// The camera draws the same geoms in every pass and picks the texture: the Truth pass therefore
-// sees exactly the triangles the colour pass drew, and a pixel's surface names its object and
-// material exactly. The tile is also the level-of-detail group: the camera picks one level per
-// tile, and culls the tiles whose box is out of view. The terrain is meshes too (terrain_tile_m
-// squares, the LiDAR's triangulation, drawn at every distance, each a group for its box), on a
-// surface of its own (instance 0): no heightfield, and no pass draws anything without a surface
-// texel but the dynamic agents.
+// - kTruthTexture: the surface's index, encoded (EncodeSurface), for the Truth.
+// The camera takes a pixel's colour and its Truth from the same triangles (in one pass, or in two
+// drawing the same geoms with the other texture): the Truth sees exactly the triangles drawn, and
+// a pixel's surface names its object and material exactly. The tile is also the level-of-detail
+// group: the camera picks one level per tile, and culls the tiles whose box is out of view. The
+// terrain is meshes too (terrain_tile_m squares, the LiDAR's triangulation, drawn at every
+// distance, each a group for its box), on a surface of its own (instance 0): no heightfield, and
+// no pass draws anything without a surface texel but the dynamic agents.
 
 #include <Eigen/Core>
 #include <array>
