@@ -1,5 +1,5 @@
-// Camera rendering speed: sim::CameraRenderer::Render (MuJoCo offscreen on headless EGL, RGB +
-// depth + instance passes, frustum and distance culling) on the default 1 ha forest, 640 x 480,
+// Camera rendering speed: sim::CameraRenderer::Render (MuJoCo offscreen on headless EGL, one pass
+// for RGB and the Truth's depth and instances, frustum and distance culling) on the default 1 ha forest, 640 x 480,
 // from over the canopy (30 m above ground, pitched 30 deg down) and from under it (3 m, level).
 // Target (issue 3): stereo at 10 Hz + multispectral at 15 Hz = 35 frames/s on 2 cores.
 // Counters: frames_per_s, geoms_drawn, triangles (of the colour pass).

@@ -90,8 +90,9 @@ constexpr std::uint8_t kAgentTruthRgb[3] = {255, 0, 0};
 // through GLSL's compatibility state). Every triangle of the render model lies on one surface, so
 // its three vertices carry the same texel: the vertex shader fetches it, and nothing is left for
 // a CPU renderer to set up per triangle or sample per pixel but a colour (camera_bench's payload
-// second: 11 % less CPU than the fixed pipeline). The geoms without a texture of their own, the
-// agents, take the white kPlainTexture (the only texture 1 texel wide).
+// second: 11 % less CPU than the fixed pipeline; 25 % less with the Truth in the same pass, below).
+// The geoms without a texture of their own, the agents, take the white kPlainTexture (the only
+// texture 1 texel wide); Prepare draws no other geom without a texture.
 // - The colour: the fixed pipeline's lighting, as MuJoCo configures it (a local viewer, one
 //   colour, the colour tracking ambient and diffuse, one-sided), per vertex and clamped as there,
 //   times the texel: interpolated over the triangle, that is the fixed pipeline's interpolated
@@ -108,6 +109,11 @@ uniform sampler2D surface, surface_id;
 uniform vec4 agent_id;
 out vec4 colour;
 flat out vec4 id;
+// The fixed pipeline's specular factor (n.h)^shininess, which is 1 at a shininess of 0 (GLSL's pow
+// leaves 0^0 undefined).
+float Specular(vec3 n, vec3 l, vec3 v) {
+  return gl_FrontMaterial.shininess > 0.0 ? pow(max(dot(n, normalize(l + v)), 0.0), gl_FrontMaterial.shininess) : 1.0;
+}
 void main() {
   gl_Position = ftransform();
   vec4 eye = gl_ModelViewMatrix * gl_Vertex;
@@ -127,7 +133,7 @@ void main() {
     }
     s += "  nl = max(dot(n, l), 0.0);\n";
     s += "  c += attenuation * (" + L + ".ambient * gl_Color + nl * " + L + ".diffuse * gl_Color";
-    s += " + (nl > 0.0 ? pow(max(dot(n, normalize(l + v)), 0.0), gl_FrontMaterial.shininess) : 0.0) * " + L + ".specular * gl_FrontMaterial.specular);\n";
+    s += " + (nl > 0.0 ? Specular(n, l, v) : 0.0) * " + L + ".specular * gl_FrontMaterial.specular);\n";
   }
   s += R"(  c.a = gl_Color.a;
   colour = clamp(c, 0.0, 1.0) * textureLod(surface, gl_MultiTexCoord0.xy, 0.0);
@@ -147,14 +153,22 @@ GLuint CompileProgram(bool ids, const std::vector<bool>& directional) {
     if (!ok) {
       char log[1024] = {};
       glGetShaderInfoLog(shader, sizeof(log), nullptr, log);
+      glDeleteShader(shader);
       throw std::runtime_error(std::string("camera: the GL cannot compile its shader: ") + log);
     }
     return shader;
   };
   const std::string fragment = std::string("#version 130\nin vec4 colour;\nflat in vec4 id;\nvoid main() {\n  gl_FragData[0] = colour;\n") +
                                (ids ? "  gl_FragData[1] = id;\n" : "") + "}\n";
-  const GLuint program = glCreateProgram(), vs = stage(GL_VERTEX_SHADER, VertexShader(ids, directional)),
-               fs = stage(GL_FRAGMENT_SHADER, fragment);
+  const GLuint vs = stage(GL_VERTEX_SHADER, VertexShader(ids, directional));
+  GLuint fs = 0;
+  try {
+    fs = stage(GL_FRAGMENT_SHADER, fragment);
+  } catch (const std::runtime_error&) {
+    glDeleteShader(vs);
+    throw;
+  }
+  const GLuint program = glCreateProgram();
   glAttachShader(program, vs);
   glAttachShader(program, fs);
   glLinkProgram(program);
@@ -162,7 +176,10 @@ GLuint CompileProgram(bool ids, const std::vector<bool>& directional) {
   glDeleteShader(fs);
   GLint ok = 0;
   glGetProgramiv(program, GL_LINK_STATUS, &ok);
-  if (!ok) throw std::runtime_error("camera: the GL cannot link its shader program");
+  if (!ok) {
+    glDeleteProgram(program);
+    throw std::runtime_error("camera: the GL cannot link its shader program");
+  }
   glUseProgram(program);
   glUniform1i(glGetUniformLocation(program, "surface"), 0);
   glUniform1i(glGetUniformLocation(program, "surface_id"), 1);
@@ -321,7 +338,9 @@ void CameraRenderer::Prepare(const Eigen::Isometry3d& T_world_cam, msgs::TimeNs 
         for (const Eigen::Vector3d& n : planes) keep = keep && n.dot(in_cam) >= -r;
       }
     }
-    if (!keep) continue;
+    // Every geom of the render model has a surface texel; one without a texture (MuJoCo's decor,
+    // none with these options) would take the previous geom's texel in the program.
+    if (!keep || g.texid < 0) continue;
     if (info && info->lod > 0) ++coarse;
     if (g.objtype == mjOBJ_GEOM && g.type == mjGEOM_MESH) triangles += m->mesh_facenum[m->geom_dataid[g.objid]];
     if (truth_pass) {

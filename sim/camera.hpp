@@ -64,7 +64,8 @@ class CameraRenderer {
   CameraRenderer(const CameraRenderer&) = delete;
   CameraRenderer& operator=(const CameraRenderer&) = delete;
 
-  // truth = false: RGB only (one pass instead of two; depth, instance and material stay empty).
+  // truth = false: RGB only (depth, instance and material stay empty; the fixed pipeline draws
+  // one pass instead of two).
   // `agents` (may be null): dynamic agents drawn where they are at true time t_ns.
   CameraFrame Render(const Eigen::Isometry3d& T_world_cam, const CameraConfig& config, bool truth = true,
                      const std::vector<AgentSet>* agents = nullptr, msgs::TimeNs t_ns = 0, Bands bands = Bands::kRgb);

@@ -380,8 +380,8 @@ RenderMjcf BuildRenderMjcf(const scenes::Forest& f, const std::string& extra_wor
     }
   }
 
-  // The three textures, one texel per surface, and each surface's texture coordinates as text; at
-  // least 2 texels wide, so that kPlainTexture is the one texture 1 texel wide.
+  // The three surface textures, one texel per surface, and each surface's texture coordinates as
+  // text; at least 2 texels wide, so that kPlainTexture (the fourth) is the one 1 texel wide.
   const std::size_t n = std::max<std::size_t>(r.surfaces.size(), 1);
   r.texture_width = std::max(2, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n)))));
   const int height = static_cast<int>((n + r.texture_width - 1) / r.texture_width);

@@ -162,48 +162,70 @@ TEST(CameraAgents, WalkersAreDrawnInsideTheirWindowWithTheirOwnInstances) {
   EXPECT_EQ(gone.instance[centre], kSkyId);  // nothing behind it but the sky at eye height
 }
 
-// How many pixels of two images differ, and the first ("" when none).
+// How many pixels of two images `width` wide differ, and the first ("" when none).
 template <typename T>
-std::string Mismatches(const std::vector<T>& a, const std::vector<T>& b) {
+std::string Mismatches(const std::vector<T>& a, const std::vector<T>& b, int width) {
   if (a.size() != b.size()) return "sizes differ";
   std::size_t count = 0, first = 0;
   for (std::size_t i = a.size(); i-- > 0;) {
     if (a[i] != b[i]) ++count, first = i;
   }
   if (count == 0) return "";
-  return std::to_string(count) + " pixels, the first at (" + std::to_string(first % 640) + ", " + std::to_string(first / 640) + "): " +
-         std::to_string(a[first]) + " against " + std::to_string(b[first]);
+  return std::to_string(count) + " pixels, the first at (" + std::to_string(first % width) + ", " + std::to_string(first / width) +
+         "): " + std::to_string(a[first]) + " against " + std::to_string(b[first]);
 }
 
-// Every pass of a program-shaded renderer against the same passes of the fixed pipeline: pictures
-// within 1 DN (the program lights each vertex as the fixed pipeline does, in its own float
-// arithmetic), and the same depths, instances and materials (the same transform and texels).
-void ExpectShadedAsTheFixedPipeline(const World& world, const Eigen::Isometry3d& T, const std::vector<AgentSet>* agents,
-                                    msgs::TimeNs t, std::size_t lit_pixel) {
+// Every pass of a program-shaded renderer against the same passes of the fixed pipeline, seen from
+// pose_at(t) with camera `c`: pictures within 1 DN (the program lights each vertex as the fixed
+// pipeline does, in its own float arithmetic), and the same depths, instances and materials (the
+// same transform and texels, the program's in one pass). Returns the program's Truth frame.
+CameraFrame ExpectShadedAsTheFixedPipeline(const World& world, const CameraRenderer::PoseAt& pose_at, msgs::TimeNs t,
+                                           const CameraConfig& c, const std::vector<AgentSet>* agents, std::size_t lit_pixel) {
   CameraRenderer program(world), fixed(world, 0, 1, Shading::kFixedFunction);
+  CameraFrame truth;
   for (const Bands bands : {Bands::kRgb, Bands::kRgn}) {
-    const CameraFrame a = program.Render(T, CameraConfig{}, true, agents, t, bands);
-    const CameraFrame b = fixed.Render(T, CameraConfig{}, true, agents, t, bands);
-    ASSERT_EQ(a.rgb.size(), b.rgb.size());
+    const CameraFrame a = program.Render(pose_at, t, c, true, agents, bands);
+    const CameraFrame b = fixed.Render(pose_at, t, c, true, agents, bands);
+    EXPECT_EQ(a.rgb.size(), b.rgb.size());
     int worst = 0;
     std::size_t differ = 0;
-    for (std::size_t i = 0; i < a.rgb.size(); ++i) {
+    for (std::size_t i = 0; i < std::min(a.rgb.size(), b.rgb.size()); ++i) {
       const int d = std::abs(a.rgb[i] - b.rgb[i]);
       worst = std::max(worst, d);
       differ += d != 0;
     }
     EXPECT_LE(worst, 1);
     EXPECT_LT(differ, a.rgb.size() / 100);
-    EXPECT_EQ(Mismatches(a.depth_m, b.depth_m), "");
-    EXPECT_EQ(Mismatches(a.instance, b.instance), "");
-    EXPECT_EQ(Mismatches(a.material, b.material), "");
+    EXPECT_EQ(Mismatches(a.depth_m, b.depth_m, c.width), "");
+    EXPECT_EQ(Mismatches(a.instance, b.instance, c.width), "");
+    EXPECT_EQ(Mismatches(a.material, b.material, c.width), "");
     // Lit, not black: the comparison is of something drawn.
     EXPECT_GT(a.rgb[3 * lit_pixel] + a.rgb[3 * lit_pixel + 1] + a.rgb[3 * lit_pixel + 2], 30);
+    if (bands == Bands::kRgb) truth = a;
   }
+  return truth;
 }
 
 TEST_F(CameraTest, TheProgramShadesAsTheFixedPipeline) {
-  ExpectShadedAsTheFixedPipeline(*world_, LookingEast(), nullptr, 0, 240 * 640 + 320);  // the wall
+  const CameraConfig c;
+  const CameraFrame f = ExpectShadedAsTheFixedPipeline(*world_, [](msgs::TimeNs) { return LookingEast(); }, 0, c, nullptr, 240 * 640 + 320);
+  EXPECT_EQ(f.instance[240 * 640 + 320], wall_);
+}
+
+TEST_F(CameraTest, TheProgramShadesAsTheFixedPipelineWithMotionBlurAndARollingShutter) {
+  // Sideways at 20 m/s: every sub-exposure and band from its own pose, the Truth from the middle
+  // sub-exposure's bands.
+  CameraConfig c;
+  c.rolling_shutter_s = 0.03;
+  c.motion_blur_samples = 3;
+  c.exposure_time_s = 0.01;
+  const auto moving = [](msgs::TimeNs t) {
+    Eigen::Isometry3d T = LookingEast();
+    T.translation().y() += 20 * msgs::NsToSeconds(t);
+    return T;
+  };
+  const CameraFrame f = ExpectShadedAsTheFixedPipeline(*world_, moving, msgs::SecondsToNs(0.05), c, nullptr, 240 * 640 + 320);
+  EXPECT_EQ(f.instance[240 * 640 + 320], wall_);
 }
 
 TEST(CameraAgents, TheProgramShadesTheAgentsAsTheFixedPipeline) {
@@ -214,7 +236,10 @@ TEST(CameraAgents, TheProgramShadesTheAgentsAsTheFixedPipeline) {
   Eigen::Isometry3d T = LookingEast();
   T.translation() = agents[0].Position(0, t) + Eigen::Vector3d(-5, 0, 0.85);
   // The agent at the centre, textured white by the program as the fixed pipeline leaves it.
-  ExpectShadedAsTheFixedPipeline(world, T, &agents, t, 240 * 640 + 320);
+  const std::size_t centre = 240 * 640 + 320;
+  const CameraFrame f = ExpectShadedAsTheFixedPipeline(world, [&](msgs::TimeNs) { return T; }, t, CameraConfig{}, &agents, centre);
+  EXPECT_EQ(f.instance[centre], kAgentIdBase);
+  EXPECT_EQ(f.material[centre], kAgentMaterial);
 }
 
 TEST_F(CameraTest, DistortedImagesFollowTheLensModel) {
