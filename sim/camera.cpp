@@ -1,6 +1,7 @@
 #include "sim/camera.hpp"
 
 #include "scenes/mjcf.hpp"
+#include "sim/camera_shading.hpp"
 
 #define GL_GLEXT_PROTOTYPES
 #include <GL/gl.h>
@@ -30,7 +31,7 @@ struct CameraRenderer::Gl {
   mjrContext context;
   mjvOption option;
   int tex_rgn = -1, tex_truth = -1, tex_plain = -1;  // the render model's R-G-NIR, Truth and white textures
-  // The programs the passes draw with (see VertexShader), by their lights' kinds (directional or
+  // The programs the passes draw with (camera_shading.hpp), by their lights' kinds (directional or
   // not) and whether they write the surface ids too.
   struct Program {
     std::vector<bool> directional;
@@ -84,109 +85,7 @@ namespace {
 // The Truth's flat colour for the agents, which have no surface texel: never a surface's
 // id, which keeps every channel under 255 (EncodeSurface).
 constexpr std::uint8_t kAgentTruthRgb[3] = {255, 0, 0};
-
-// The programs the passes draw with, in place of the fixed-function pipeline that MuJoCo 2.2 sets
-// up (it binds no program of its own; its lights, materials, colours and textures reach a program
-// through GLSL's compatibility state). Every triangle of the render model lies on one surface, so
-// its three vertices carry the same texel: the vertex shader fetches it, and nothing is left for
-// a CPU renderer to set up per triangle or sample per pixel but a colour (camera_bench's payload
-// second: 11 % less CPU than the fixed pipeline; 25 % less with the Truth in the same pass, below).
-// The geoms without a texture of their own, the agents, take the white kPlainTexture (the only
-// texture 1 texel wide); Prepare draws no other geom without a texture.
-// - The colour: the fixed pipeline's lighting, as MuJoCo configures it (a local viewer, one
-//   colour, the colour tracking ambient and diffuse, one-sided), per vertex and clamped as there,
-//   times the texel: interpolated over the triangle, that is the fixed pipeline's interpolated
-//   colour times the texel it samples at each pixel. The lights are unrolled (MuJoCo's GL lights
-//   0.., `directional` saying which are; the others positional, spotlights where their cutoff is
-//   under 180 deg), each read at a constant index (a dynamic one costs llvmpipe a gather per lane).
-// - With `ids`, the same pass writes the Truth into the framebuffer's second colour buffer, flat:
-//   the surface's texel of the Truth texture (on texture unit 1; its layout is the colour
-//   texture's), or the agents' flat colour. One pass makes a frame and its Truth.
-// gl_Position is ftransform(), the fixed pipeline's own transform, so that depths are the same.
-std::string VertexShader(bool ids, const std::vector<bool>& directional) {
-  std::string s = R"(#version 130
-uniform sampler2D surface, surface_id;
-uniform vec4 agent_id;
-out vec4 colour;
-flat out vec4 id;
-// The fixed pipeline's specular factor (n.h)^shininess, which is 1 at a shininess of 0 (GLSL's pow
-// leaves 0^0 undefined).
-float Specular(vec3 n, vec3 l, vec3 v) {
-  return gl_FrontMaterial.shininess > 0.0 ? pow(max(dot(n, normalize(l + v)), 0.0), gl_FrontMaterial.shininess) : 1.0;
-}
-void main() {
-  gl_Position = ftransform();
-  vec4 eye = gl_ModelViewMatrix * gl_Vertex;
-  vec3 n = normalize(gl_NormalMatrix * gl_Normal), v = -normalize(eye.xyz), l;
-  float nl, attenuation, d, spot;
-  vec4 c = gl_FrontMaterial.emission + gl_LightModel.ambient * gl_Color;
-)";
-  for (std::size_t i = 0; i < directional.size(); ++i) {
-    const std::string L = "gl_LightSource[" + std::to_string(i) + "]";
-    if (directional[i]) {
-      s += "  l = normalize(" + L + ".position.xyz);\n  attenuation = 1.0;\n";
-    } else {
-      s += "  l = " + L + ".position.xyz - eye.xyz;\n  d = length(l);\n  l /= d;\n";
-      s += "  attenuation = 1.0 / (" + L + ".constantAttenuation + d * (" + L + ".linearAttenuation + d * " + L + ".quadraticAttenuation));\n";
-      s += "  spot = dot(-l, normalize(" + L + ".spotDirection));\n";
-      s += "  if (" + L + ".spotCutoff < 180.0) attenuation *= spot >= " + L + ".spotCosCutoff ? pow(spot, " + L + ".spotExponent) : 0.0;\n";
-    }
-    s += "  nl = max(dot(n, l), 0.0);\n";
-    s += "  c += attenuation * (" + L + ".ambient * gl_Color + nl * " + L + ".diffuse * gl_Color";
-    s += " + (nl > 0.0 ? Specular(n, l, v) : 0.0) * " + L + ".specular * gl_FrontMaterial.specular);\n";
-  }
-  s += R"(  c.a = gl_Color.a;
-  colour = clamp(c, 0.0, 1.0) * textureLod(surface, gl_MultiTexCoord0.xy, 0.0);
-)";
-  if (ids) s += "  id = textureSize(surface, 0).x == 1 ? agent_id : textureLod(surface_id, gl_MultiTexCoord0.xy, 0.0);\n";
-  return s + "}\n";
-}
-
-GLuint CompileProgram(bool ids, const std::vector<bool>& directional) {
-  const auto stage = [](GLenum type, const std::string& source) {
-    const GLuint shader = glCreateShader(type);
-    const char* text = source.c_str();
-    glShaderSource(shader, 1, &text, nullptr);
-    glCompileShader(shader);
-    GLint ok = 0;
-    glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
-    if (!ok) {
-      char log[1024] = {};
-      glGetShaderInfoLog(shader, sizeof(log), nullptr, log);
-      glDeleteShader(shader);
-      throw std::runtime_error(std::string("camera: the GL cannot compile its shader: ") + log);
-    }
-    return shader;
-  };
-  const std::string fragment = std::string("#version 130\nin vec4 colour;\nflat in vec4 id;\nvoid main() {\n  gl_FragData[0] = colour;\n") +
-                               (ids ? "  gl_FragData[1] = id;\n" : "") + "}\n";
-  const GLuint vs = stage(GL_VERTEX_SHADER, VertexShader(ids, directional));
-  GLuint fs = 0;
-  try {
-    fs = stage(GL_FRAGMENT_SHADER, fragment);
-  } catch (const std::runtime_error&) {
-    glDeleteShader(vs);
-    throw;
-  }
-  const GLuint program = glCreateProgram();
-  glAttachShader(program, vs);
-  glAttachShader(program, fs);
-  glLinkProgram(program);
-  glDeleteShader(vs);
-  glDeleteShader(fs);
-  GLint ok = 0;
-  glGetProgramiv(program, GL_LINK_STATUS, &ok);
-  if (!ok) {
-    glDeleteProgram(program);
-    throw std::runtime_error("camera: the GL cannot link its shader program");
-  }
-  glUseProgram(program);
-  glUniform1i(glGetUniformLocation(program, "surface"), 0);
-  glUniform1i(glGetUniformLocation(program, "surface_id"), 1);
-  glUniform4f(glGetUniformLocation(program, "agent_id"), kAgentTruthRgb[0] / 255.0f, kAgentTruthRgb[1] / 255.0f, kAgentTruthRgb[2] / 255.0f, 1.0f);
-  glUseProgram(0);
-  return program;
-}
+const std::array<float, 4> kAgentTruthId = {kAgentTruthRgb[0] / 255.0f, kAgentTruthRgb[1] / 255.0f, kAgentTruthRgb[2] / 255.0f, 1.0f};
 
 bool IsColour(const unsigned char* px, const std::uint8_t (&rgb)[3]) {
   return px[0] == rgb[0] && px[1] == rgb[1] && px[2] == rgb[2];
@@ -271,7 +170,7 @@ unsigned CameraRenderer::Program(const mjvScene& scn, bool ids) {
   for (const Gl::Program& p : gl_->programs) {
     if (p.directional == directional && p.ids == ids) return p.id;
   }
-  gl_->programs.push_back({directional, ids, CompileProgram(ids, directional)});
+  gl_->programs.push_back({directional, ids, CompileCameraProgram(ids, directional, kAgentTruthId)});
   return gl_->programs.back().id;
 }
 
@@ -481,7 +380,6 @@ CameraFrame CameraRenderer::Render(const PoseAt& pose_at, msgs::TimeNs t_ns, con
           if (with_truth) glDrawBuffers(1, both);
         }
       }
-      const mjrRect whole = {0, 0, c.width, c.height};
       if (segment == 0) {
         // The colour with its alpha, 0 where nothing was drawn (MuJoCo clears to 0 0 0 0, every
         // geom is opaque): the sky goes there. The depth for Truth (the middle sub-exposure's).
@@ -492,14 +390,13 @@ CameraFrame CameraRenderer::Render(const PoseAt& pose_at, msgs::TimeNs t_ns, con
         glReadPixels(0, 0, c.width, c.height, GL_RGBA, GL_UNSIGNED_BYTE, gl_->rgba.data());
         if (with_truth) glReadPixels(0, 0, c.width, c.height, GL_DEPTH_COMPONENT, GL_FLOAT, depth.data());
         PaintSky(gl_->rgba, sample_pose, k, bands, &rgb);
-        if (program && with_truth) {
-          glBindFramebuffer(GL_READ_FRAMEBUFFER, gl_->context.offFBO);
+        if (program && with_truth) {  // the surface ids, from the second colour buffer
           glReadBuffer(GL_COLOR_ATTACHMENT1);
-          glPixelStorei(GL_PACK_ALIGNMENT, 1);
           glReadPixels(0, 0, c.width, c.height, GL_RGB, GL_UNSIGNED_BYTE, ids.data());
           glReadBuffer(GL_COLOR_ATTACHMENT0);
         }
       } else {
+        const mjrRect whole = {0, 0, c.width, c.height};
         mjr_readPixels(ids.data(), nullptr, whole, &gl_->context);
       }
     }
