@@ -4,7 +4,7 @@ find_package(benchmark REQUIRED)
 # sylva_bench(rays_bench) builds rays_bench.cpp into ${CMAKE_BINARY_DIR}/bench/rays_bench.
 function(sylva_bench name)
   add_executable(${name} ${name}.cpp)
-  target_link_libraries(${name} PRIVATE sylva::eval sylva::sim sylva::scenes benchmark::benchmark)
+  target_link_libraries(${name} PRIVATE sylva::drive sylva::study sylva::sim sylva::scenes benchmark::benchmark)
   sylva_target_options(${name})
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bench")
 endfunction()

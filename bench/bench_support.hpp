@@ -14,10 +14,10 @@
 #include <utility>
 #include <vector>
 
-#include "eval/run.hpp"
-#include "eval/scenario.hpp"
+#include "eval/drive/run.hpp"
+#include "eval/scenario/scenario.hpp"
 #include "scenes/forest.hpp"
-#include "sim/world.hpp"
+#include "sim/world/world.hpp"
 
 namespace sylva::bench {
 

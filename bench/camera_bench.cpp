@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "bench/bench_support.hpp"
-#include "sim/camera.hpp"
+#include "sim/sensors/camera.hpp"
 
 namespace sylva::bench {
 namespace {

@@ -12,9 +12,9 @@
 #include <vector>
 
 #include "bench/bench_support.hpp"
-#include "sim/flight.hpp"
-#include "sim/flight_plan.hpp"
-#include "sim/world.hpp"
+#include "sim/flight/flight.hpp"
+#include "sim/flight/flight_plan.hpp"
+#include "sim/world/world.hpp"
 
 namespace sylva::bench {
 namespace {

@@ -12,9 +12,9 @@
 #include <string>
 
 #include "bench/bench_support.hpp"
-#include "sim/flight.hpp"
-#include "sim/flight_plan.hpp"
-#include "sim/lidar.hpp"
+#include "sim/flight/flight.hpp"
+#include "sim/flight/flight_plan.hpp"
+#include "sim/sensors/lidar.hpp"
 
 namespace sylva::bench {
 namespace {

@@ -14,9 +14,9 @@
 #include <memory>
 
 #include "bench/bench_support.hpp"
-#include "eval/payload.hpp"
-#include "eval/run.hpp"
-#include "sim/flight.hpp"
+#include "sim/payload/payload.hpp"
+#include "eval/drive/run.hpp"
+#include "sim/flight/flight.hpp"
 #include "system/graph/lio_sam.hpp"
 #include "system/lio/odometry.hpp"
 
@@ -32,19 +32,16 @@ struct Recording {
 };
 
 Recording Record(const std::string& scenario, double seconds) {
-    const eval::Scenario s = eval::LoadScenario(std::string(SYLVA_SOURCE_DIR) + "/scenes/scenarios/" + scenario + ".yaml",
+    const eval::Scenario s = eval::LoadScenario(std::string(SYLVA_SOURCE_DIR) + "/scenarios/" + scenario + ".yaml",
                                                 {"duration_s=" + std::to_string(seconds)});
-    const sim::World world(eval::MakeForest(s), eval::WorldConfigFor(s, false));
-    const sim::FlightResult flight = sim::Fly(world, sim::PlanFlight(world, s.flight), eval::FlightConfigFor(s));
+    const eval::FlownScenario flown = eval::FlyScenario(s, false);
     Recording r;
-    eval::PayloadLidar lidar(s, world, flight.truth);
-    for (const eval::PayloadScan& p : lidar.Make(0, lidar.scan_count(), 2)) {
+    sim::Payload payload(s.sensors, s.perturb, s.seed, *flown.world, flown.flight.truth);
+    for (const sim::PayloadScan& p : payload.Scans(0, payload.scan_count(), 2)) {
       if (!p.dropped) r.scans.push_back(p.frame.scan);
     }
-    sim::PerturbationStats stats;
-    r.imu = eval::PayloadImu(s, flight.truth, &stats);
-    if (s.system.stack.back_end.gps.enabled)
-      r.gnss = eval::PayloadGnssFixes(s, sim::SimulateGnss(world, flight.truth, s.sensors.gnss, s.seed, &s.perturb));
+    r.imu = payload.Imu();
+    if (s.system.stack.back_end.gps.enabled) r.gnss = payload.GnssFixes();
     r.T_body_lidar = s.sensors.lidar.T_body_lidar;
     r.stack = s.system.stack;
     return r;

@@ -23,9 +23,9 @@
 #include <vector>
 
 #include "bench/bench_support.hpp"
-#include "scenes/rng.hpp"
-#include "sim/ray_caster.hpp"
-#include "sim/world.hpp"
+#include "random/rng.hpp"
+#include "sim/world/ray_caster.hpp"
+#include "sim/world/world.hpp"
 
 namespace sylva::bench {
 namespace {
@@ -61,7 +61,7 @@ const char* HeightName(Height h) {
 const char* PatternName(Pattern p) { return p == Pattern::kVlp32c ? "vlp32c" : "sphere"; }
 
 // A scan position at the given height above the ground with free space around it.
-Eigen::Vector3d ScanOrigin(const sim::World& world, Height height, scenes::Rng* rng) {
+Eigen::Vector3d ScanOrigin(const sim::World& world, Height height, random::Rng* rng) {
   Eigen::Vector3d o;
   do {
     const double x = rng->Uniform(-kOriginSpread_m, kOriginSpread_m);
@@ -71,7 +71,7 @@ Eigen::Vector3d ScanOrigin(const sim::World& world, Height height, scenes::Rng* 
   return o;
 }
 
-std::vector<Eigen::Vector3d> ScanDirections(Pattern pattern, scenes::Rng* rng) {
+std::vector<Eigen::Vector3d> ScanDirections(Pattern pattern, random::Rng* rng) {
   std::vector<Eigen::Vector3d> dirs;
   dirs.reserve(std::size_t{kChannels} * kAzimuths);
   if (pattern == Pattern::kVlp32c) {
@@ -99,7 +99,7 @@ std::vector<Eigen::Vector3d> ScanDirections(Pattern pattern, scenes::Rng* rng) {
 }
 
 RaySet MakeRaySet(const sim::World& world, Height height, Pattern pattern) {
-  scenes::Rng rng(kSeed,
+  random::Rng rng(kSeed,
                   std::string("rays_bench/") + HeightName(height) + "/" + PatternName(pattern));
   RaySet set;
   Chunk chunk;

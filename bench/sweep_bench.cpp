@@ -10,8 +10,8 @@
 #include <fstream>
 
 #include "bench/bench_support.hpp"
-#include "eval/sweep.hpp"
-#include "eval/sweep_runner.hpp"
+#include "eval/study/sweep.hpp"
+#include "eval/study/sweep_runner.hpp"
 
 namespace sylva::bench {
 namespace {

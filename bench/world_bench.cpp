@@ -15,11 +15,11 @@
 
 #include "bench/bench_support.hpp"
 #include "scenes/mjcf.hpp"
-#include "sim/mujoco_support.hpp"
-#include "sim/ray_caster.hpp"
-#include "sim/render_model.hpp"
-#include "sim/uav.hpp"
-#include "sim/world.hpp"
+#include "sim/world/mujoco_support.hpp"
+#include "sim/world/ray_caster.hpp"
+#include "sim/world/render_model.hpp"
+#include "sim/world/uav.hpp"
+#include "sim/world/world.hpp"
 
 namespace sylva::bench {
 namespace {

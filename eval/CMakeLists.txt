@@ -1,10 +1,9 @@
-sylva_library(eval
-  SOURCES yaml_config.cpp scenario.cpp progress.cpp tum.cpp trajectory_metrics.cpp dataset.cpp payload.cpp slam_run.cpp run.cpp export.cpp sweep.cpp results_db.cpp curves.cpp sweep_runner.cpp gate.cpp report.cpp cli/commands.cpp
-  LIBS sylva::sim sylva::scenes sylva::system yaml-cpp Threads::Threads
-  PRIVATE_LIBS fmt::fmt nlohmann_json::nlohmann_json PNG::PNG SQLite::SQLite3)
-
-add_executable(sylva cli/main.cpp)
-target_link_libraries(sylva PRIVATE sylva::eval CLI11::CLI11)
-sylva_target_options(sylva)
-# The report script (eval/report/sylva_report.py) is found in the source tree.
-target_compile_definitions(sylva_eval PRIVATE SYLVA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Evaluation, by job; each folder a library, arrows only downwards:
+#   cli -> report, study, drive -> scenario -> config;  drive -> metrics -> config
+add_subdirectory(config)
+add_subdirectory(metrics)
+add_subdirectory(scenario)
+add_subdirectory(drive)
+add_subdirectory(study)
+add_subdirectory(report)
+add_subdirectory(cli)

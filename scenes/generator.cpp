@@ -6,7 +6,7 @@
 #include <unordered_map>
 
 #include "scenes/materials.hpp"
-#include "scenes/rng.hpp"
+#include "random/rng.hpp"
 #include "scenes/terrain_generator.hpp"
 #include "scenes/tree_builder.hpp"
 
@@ -43,7 +43,7 @@ class StemGrid {
 struct Area {
   double x_min, x_max, y_min, y_max;
   double Ha() const { return (x_max - x_min) * (y_max - y_min) / 1e4; }
-  Eigen::Vector2d Sample(Rng* rng) const {
+  Eigen::Vector2d Sample(random::Rng* rng) const {
     return {rng->Uniform(x_min, x_max), rng->Uniform(y_min, y_max)};
   }
   bool Contains(const Eigen::Vector2d& p) const {
@@ -53,7 +53,7 @@ struct Area {
 
 int CountFor(double per_ha, double ha) { return static_cast<int>(std::lround(per_ha * ha)); }
 
-std::vector<Eigen::Vector2d> RandomStems(const StandConfig& c, const Area& a, Rng* rng) {
+std::vector<Eigen::Vector2d> RandomStems(const StandConfig& c, const Area& a, random::Rng* rng) {
   const int n = CountFor(c.stems_per_ha, a.Ha());
   StemGrid grid(std::max(c.min_spacing_m, 0.5));
   std::vector<Eigen::Vector2d> stems;
@@ -66,7 +66,7 @@ std::vector<Eigen::Vector2d> RandomStems(const StandConfig& c, const Area& a, Rn
   return stems;
 }
 
-std::vector<Eigen::Vector2d> RowStems(const StandConfig& c, const Area& a, Rng* rng) {
+std::vector<Eigen::Vector2d> RowStems(const StandConfig& c, const Area& a, random::Rng* rng) {
   const double th = c.row_angle_deg * M_PI / 180.0;
   const Eigen::Vector2d along(std::cos(th), std::sin(th)), across(-std::sin(th), std::cos(th));
   const Eigen::Vector2d centre(0.5 * (a.x_min + a.x_max), 0.5 * (a.y_min + a.y_max));
@@ -83,7 +83,7 @@ std::vector<Eigen::Vector2d> RowStems(const StandConfig& c, const Area& a, Rng* 
   return stems;
 }
 
-const Species& PickSpecies(const std::vector<Species>& species, const std::vector<double>& cdf, Rng* rng) {
+const Species& PickSpecies(const std::vector<Species>& species, const std::vector<double>& cdf, random::Rng* rng) {
   const double u = rng->Uniform();
   for (std::size_t i = 0; i < cdf.size(); ++i) {
     if (u < cdf[i]) return species[i];
@@ -102,7 +102,7 @@ bool ClearOfStems(const StemGrid& grid, const Eigen::Vector2d& p, double clearan
 }
 
 void AddUnderstory(const StandConfig& c, const Area& stand, const Area& open, const StemGrid& stems,
-                   Rng rng, std::uint32_t* next_id, Forest* f) {
+                   random::Rng rng, std::uint32_t* next_id, Forest* f) {
   const Terrain& t = f->terrain;
   const std::uint16_t shrub = f->MaterialIndex("shrub"), grass = f->MaterialIndex("grass");
   const std::uint16_t rock = f->MaterialIndex("rock");
@@ -231,7 +231,7 @@ Forest GenerateForest(const StandConfig& c, double size_x, double size_y, std::u
   f.size_x = size_x;
   f.size_y = size_y;
   f.materials = MaterialLibrary();
-  const Rng root(seed, "scenes.forest");
+  const random::Rng root(seed, "scenes.forest");
   f.terrain = GenerateTerrain(c, size_x, size_y, root.Fork("terrain"));
   f.terrain.material = f.MaterialIndex(c.ground_material);
 
@@ -239,7 +239,7 @@ Forest GenerateForest(const StandConfig& c, double size_x, double size_y, std::u
   const Area stand{x_split, size_x / 2, -size_y / 2, size_y / 2};
   const Area open{-size_x / 2, x_split, -size_y / 2, size_y / 2};
 
-  Rng layout_rng = root.Fork("layout");
+  random::Rng layout_rng = root.Fork("layout");
   const std::vector<Eigen::Vector2d> stems =
       c.layout == Layout::kRows ? RowStems(c, stand, &layout_rng) : RandomStems(c, stand, &layout_rng);
 
@@ -253,7 +253,7 @@ Forest GenerateForest(const StandConfig& c, double size_x, double size_y, std::u
     cdf.push_back((acc += s.fraction) / total);
   }
 
-  Rng tree_rng = root.Fork("trees");
+  random::Rng tree_rng = root.Fork("trees");
   std::uint32_t next_id = 1;
   StemGrid grid(2.0);
   for (const Eigen::Vector2d& p : stems) {

@@ -11,7 +11,7 @@ struct Wave {
 };
 
 // Four octaves of three randomly oriented sinusoids; amplitude halves with each octave.
-std::vector<Wave> DrawRelief(const StandConfig& c, Rng* rng) {
+std::vector<Wave> DrawRelief(const StandConfig& c, random::Rng* rng) {
   std::vector<Wave> waves;
   double wavelength = c.relief_wavelength_m, amplitude = c.relief_m / 3.0;
   for (int octave = 0; octave < 4; ++octave) {
@@ -28,7 +28,7 @@ std::vector<Wave> DrawRelief(const StandConfig& c, Rng* rng) {
 
 }  // namespace
 
-Terrain GenerateTerrain(const StandConfig& c, double size_x, double size_y, Rng rng) {
+Terrain GenerateTerrain(const StandConfig& c, double size_x, double size_y, random::Rng rng) {
   Terrain t;
   t.nx = static_cast<int>(std::ceil(size_x / c.terrain_resolution_m)) + 1;
   t.ny = static_cast<int>(std::ceil(size_y / c.terrain_resolution_m)) + 1;

@@ -2,13 +2,13 @@
 // Terrain heightfields: a tilted plane (the stand's slope) plus smooth fractal relief.
 
 #include "scenes/forest.hpp"
-#include "scenes/rng.hpp"
+#include "random/rng.hpp"
 #include "scenes/stand.hpp"
 
 namespace sylva::scenes {
 
 // A heightfield covering [-size_x/2, size_x/2] x [-size_y/2, size_y/2] at the stand's
 // resolution; heights are relative to the value at the centre (which is 0).
-Terrain GenerateTerrain(const StandConfig& config, double size_x, double size_y, Rng rng);
+Terrain GenerateTerrain(const StandConfig& config, double size_x, double size_y, random::Rng rng);
 
 }  // namespace sylva::scenes

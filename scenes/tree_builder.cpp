@@ -30,7 +30,7 @@ Object Trunk(const TreeSpec& t, const Stem& stem, double top_h, std::uint16_t ba
 }
 
 void EllipsoidalCrown(const TreeSpec& t, const Stem& stem, double hb, double rc,
-                      double trunk_top, std::uint16_t bark, std::uint16_t leaf, Rng* rng,
+                      double trunk_top, std::uint16_t bark, std::uint16_t leaf, random::Rng* rng,
                       Object* crown) {
   const Species& s = *t.species;
   const double half_len = 0.5 * (t.height_m - hb);
@@ -65,7 +65,7 @@ void EllipsoidalCrown(const TreeSpec& t, const Stem& stem, double hb, double rc,
 }
 
 void ConicalCrown(const TreeSpec& t, const Stem& stem, double hb, double rc, std::uint16_t bark,
-                  std::uint16_t leaf, Rng* rng, Object* crown) {
+                  std::uint16_t leaf, random::Rng* rng, Object* crown) {
   const Species& s = *t.species;
   const double len = t.height_m - hb;
   auto envelope = [&](double h) { return rc * std::clamp((t.height_m - h) / len, 0.0, 1.0); };
@@ -98,7 +98,7 @@ void ConicalCrown(const TreeSpec& t, const Stem& stem, double hb, double rc, std
 
 // Dead trees keep a few short bare branches (dead wood: fuel).
 Object DeadBranches(const TreeSpec& t, const Stem& stem, double top_h, std::uint16_t wood,
-                    Rng* rng) {
+                    random::Rng* rng) {
   Object o;
   o.cls = SemanticClass::kFuel;
   o.kind = "dead_branches";
@@ -127,7 +127,7 @@ double TrunkRadius(const Species& s, double dbh_m, double height_m, double h) {
   return std::max(0.025, r_bh * std::pow(f, s.taper_exponent));
 }
 
-void BuildTree(const TreeSpec& t, Rng* rng, std::uint32_t* next_id, Forest* forest) {
+void BuildTree(const TreeSpec& t, random::Rng* rng, std::uint32_t* next_id, Forest* forest) {
   const Species& s = *t.species;
   const double lean = rng->Uniform(0, 0.04), lean_az = rng->Uniform(0, 2 * M_PI);
   const Stem stem{t.base, Eigen::Vector3d(lean * std::cos(lean_az), lean * std::sin(lean_az), 1).normalized()};

@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "scenes/forest.hpp"
-#include "scenes/rng.hpp"
+#include "random/rng.hpp"
 #include "scenes/stand.hpp"
 
 namespace sylva::scenes {
@@ -27,6 +27,6 @@ double TrunkRadius(const Species& s, double dbh_m, double height_m, double h);
 
 // Appends the tree's objects (trunk; crown or dead branches) to `forest`, assigning instance ids
 // from `*next_id`, and its inventory record to forest->trees.
-void BuildTree(const TreeSpec& spec, Rng* rng, std::uint32_t* next_id, Forest* forest);
+void BuildTree(const TreeSpec& spec, random::Rng* rng, std::uint32_t* next_id, Forest* forest);
 
 }  // namespace sylva::scenes

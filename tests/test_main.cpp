@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include "sim/mujoco_support.hpp"
+#include "sim/world/mujoco_support.hpp"
 
 namespace {
 

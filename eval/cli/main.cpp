@@ -4,12 +4,12 @@
 #include <cstdio>
 
 #include "eval/cli/commands.hpp"
-#include "eval/results_db.hpp"
-#include "eval/config_error.hpp"
+#include "eval/study/results_db.hpp"
+#include "eval/config/config_error.hpp"
 #include "scenes/scene_file.hpp"
 #include "scenes/stand.hpp"
-#include "sim/flight_plan.hpp"
-#include "sim/mujoco_support.hpp"
+#include "sim/flight/flight_plan.hpp"
+#include "sim/world/mujoco_support.hpp"
 
 namespace {
 

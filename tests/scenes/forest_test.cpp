@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "scenes/rng.hpp"
+#include "random/rng.hpp"
 
 namespace sylva::scenes {
 namespace {
@@ -207,7 +207,7 @@ std::vector<Eigen::Vector3d> LocalSurface(const Part& p) {
 }
 
 TEST(PartBoundsTest, ContainsAndTightlyFitsSurfacePointsOfRotatedParts) {
-  Rng rng(9, "part_bounds_test");
+  random::Rng rng(9, "part_bounds_test");
   for (int trial = 0; trial < 24; ++trial) {
     const Shape shape = static_cast<Shape>(trial % 3);
     const Eigen::Vector3d axis(rng.Normal(), rng.Normal(), rng.Normal());

@@ -53,7 +53,7 @@ Built Build(const std::string& species, double dbh_m, double height_m, bool dead
   b.spec.height_m = height_m;
   b.spec.dead = dead;
   b.spec.charred = charred;
-  Rng rng(seed, "tree_builder_test");
+  random::Rng rng(seed, "tree_builder_test");
   BuildTree(b.spec, &rng, &b.next_id, &b.forest);
   b.spec.species = nullptr;  // `species` moves with the struct; the spec is only kept as data
   return b;
@@ -169,7 +169,7 @@ TEST(BuildTreeTest, CrownWidthMatchesTheRecordedCrownRadius) {
   // Clump centres sit within 0.62 rc of the crown axis and clump radii are at most
   // 1.2 * clump_radius_rel * rc (0.456 rc for oak), so the crown reaches at most 1.076 rc; the
   // smallest draws still reach 0.16 rc + 0.304 rc = 0.46 rc. Checked over 200 oaks of random size.
-  Rng sizes(3, "sizes");
+  random::Rng sizes(3, "sizes");
   for (int k = 0; k < 200; ++k) {
     const double dbh = sizes.Uniform(0.1, 0.7);
     const Built b =
@@ -202,7 +202,7 @@ double GeometricTop(const Forest& f, const Tree& t) {
 }
 
 TEST(BuildTreeTest, GeometryNeverRisesAboveTheRecordedHeight) {
-  Rng sizes(4, "sizes");
+  random::Rng sizes(4, "sizes");
   for (const std::string& species : SpeciesNames()) {
     for (int k = 0; k < 50; ++k) {
       const double dbh = sizes.Uniform(0.1, 0.7);
@@ -217,7 +217,7 @@ TEST(BuildTreeTest, GeometryNeverRisesAboveTheRecordedHeight) {
 // Every crown has a leader clump whose top is the recorded height (the LiDAR truth for tree
 // height), conical and ellipsoidal alike.
 TEST(BuildTreeTest, GeometryReachesTheRecordedHeight) {
-  Rng sizes(4, "sizes");
+  random::Rng sizes(4, "sizes");
   for (const std::string& species : SpeciesNames()) {
     for (int k = 0; k < 50; ++k) {
       const double dbh = sizes.Uniform(0.1, 0.7);

@@ -4,8 +4,8 @@
 
 #include "scenes/forest.hpp"
 #include "scenes/materials.hpp"
-#include "sim/ground_truth.hpp"
-#include "sim/world.hpp"
+#include "sim/flight/ground_truth.hpp"
+#include "sim/world/world.hpp"
 
 namespace sylva::sim::testing {
 

@@ -1,5 +1,6 @@
-// The ground-truth firewall (DESIGN.md): nothing under system/ may include a header from sim/,
-// scenes/, eval/ or hil/, and system/CMakeLists.txt may link no library of ours.
+// The ground-truth firewall (docs/design.md): nothing under system/ may include a header from
+// sim/, scenes/, eval/, hil/ or random/, and system/CMakeLists.txt may link no library of ours but
+// the messages.
 
 #include <gtest/gtest.h>
 
@@ -15,7 +16,7 @@ namespace {
 
 std::vector<std::string> ForbiddenIncludes(const fs::path& root) {
   // Also relative spellings such as "../sim/world.hpp" or "../../eval/run.hpp".
-  const std::regex include(R"re(^\s*#\s*include\s*[<"]\s*(\.\./)*(sim|scenes|eval|hil)/)re");
+  const std::regex include(R"re(^\s*#\s*include\s*[<"]\s*(\.\./)*(sim|scenes|eval|hil|random)/)re");
   std::vector<std::string> bad;
   for (const auto& entry : fs::recursive_directory_iterator(root / "system")) {
     if (!entry.is_regular_file()) continue;
@@ -47,12 +48,17 @@ TEST(Firewall, TheCheckCatchesAForbiddenInclude) {
   fs::remove_all(tmp);
 }
 
-TEST(Firewall, SystemLibraryLinksNothingOfOurs) {
+TEST(Firewall, SystemLibrariesLinkNothingOfOursButTheMessages) {
   std::ifstream in(fs::path(SYLVA_SOURCE_DIR) / "system" / "CMakeLists.txt");
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  for (const char* lib : {"sylva::", "sylva_scenes", "sylva_sim", "sylva_eval", "sylva_hil"}) {
-    EXPECT_EQ(text.find(lib), std::string::npos) << "system/ must not link " << lib;
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::regex ours(R"re(sylva(::|_)(\w+))re");
+  int links = 0;
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), ours); it != std::sregex_iterator(); ++it) {
+    if ((*it)[1] == "_") continue;  // sylva_library(...), the function that makes a library
+    EXPECT_EQ((*it)[2], "msgs") << "system/ must not link " << it->str();
+    ++links;
   }
+  EXPECT_GE(links, 1);  // the stack links the messages
 }
 
 }  // namespace

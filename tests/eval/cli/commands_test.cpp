@@ -4,7 +4,7 @@
 
 #include <filesystem>
 
-#include "eval/config_error.hpp"
+#include "eval/config/config_error.hpp"
 #include "scenes/scene_file.hpp"
 
 namespace sylva::eval::cli {

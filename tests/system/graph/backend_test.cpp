@@ -5,10 +5,10 @@
 #include <GeographicLib/LocalCartesian.hpp>
 #include <cmath>
 
-#include "../../sim/test_forests.hpp"
-#include "scenes/rng.hpp"
-#include "sim/imu.hpp"
-#include "sim/lidar.hpp"
+#include "tests/sim/test_forests.hpp"
+#include "random/rng.hpp"
+#include "sim/sensors/imu.hpp"
+#include "sim/sensors/lidar.hpp"
 #include "system/lio/features.hpp"
 #include "system/lio/scan_matcher.hpp"
 #include "system/lio/so3.hpp"
@@ -126,7 +126,7 @@ Eigen::Isometry3d Drifting(double t) {
 // from east-north-up (the stack's world has an arbitrary yaw).
 std::vector<msgs::GnssFix> Fixes(const sim::Trajectory& truth, double yaw) {
   const GeographicLib::LocalCartesian origin(41.2169, -8.5274, 120);
-  scenes::Rng rng(3, "backend_test.gnss");
+  random::Rng rng(3, "backend_test.gnss");
   std::vector<msgs::GnssFix> out;
   for (std::size_t i = 0; i < truth.size(); i += 200) {
     const Eigen::Vector3d p = truth[i].p_world_body + truth[i].q_world_body * Eigen::Vector3d(0, 0, 0.25);
@@ -227,7 +227,7 @@ TEST(Backend, BadGnssAndImuAreCountedNotUsed) {
 // A stand of trunks and crowns around a 6 m circle flown twice at 1 m/s, 2 m up.
 scenes::Forest Ring() {
   scenes::Forest f = sim::testing::FlatForest(80);
-  scenes::Rng rng(9, "backend_test.ring");
+  random::Rng rng(9, "backend_test.ring");
   for (int i = 0; i < 220; ++i) {
     const double x = rng.Uniform(-35, 35), y = rng.Uniform(-35, 35), r = std::hypot(x, y);
     if (r > 4.5 && r < 7.5) continue;  // the flown ring stays clear

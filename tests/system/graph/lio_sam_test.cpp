@@ -2,10 +2,10 @@
 
 #include <gtest/gtest.h>
 
-#include "../../sim/test_forests.hpp"
-#include "scenes/rng.hpp"
-#include "sim/imu.hpp"
-#include "sim/lidar.hpp"
+#include "tests/sim/test_forests.hpp"
+#include "random/rng.hpp"
+#include "sim/sensors/imu.hpp"
+#include "sim/sensors/lidar.hpp"
 
 namespace sylva::graph {
 namespace {
@@ -15,7 +15,7 @@ namespace {
 scenes::Forest Lane(bool trees) {
   scenes::Forest f = sim::testing::FlatForest(120);
   if (!trees) return f;
-  scenes::Rng rng(5, "lio_sam_test.lane");
+  random::Rng rng(5, "lio_sam_test.lane");
   for (int i = 0; i < 400; ++i) {
     const double x = rng.Uniform(-55, 55), y = rng.Uniform(-55, 55);
     if (std::abs(y) < 2.5) continue;

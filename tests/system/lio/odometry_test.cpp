@@ -2,10 +2,10 @@
 
 #include <gtest/gtest.h>
 
-#include "../../sim/test_forests.hpp"
-#include "scenes/rng.hpp"
-#include "sim/imu.hpp"
-#include "sim/lidar.hpp"
+#include "tests/sim/test_forests.hpp"
+#include "random/rng.hpp"
+#include "sim/sensors/imu.hpp"
+#include "sim/sensors/lidar.hpp"
 #include "system/lio/so3.hpp"
 
 namespace sylva::lio {
@@ -14,7 +14,7 @@ namespace {
 // A stand of trunks with crowns and shrubs on flat ground, with a 4 m wide lane along x.
 scenes::Forest Stand() {
   scenes::Forest f = sim::testing::FlatForest(120);
-  scenes::Rng rng(5, "odometry_test.stand");
+  random::Rng rng(5, "odometry_test.stand");
   for (int i = 0; i < 400; ++i) {
     const double x = rng.Uniform(-55, 55), y = rng.Uniform(-55, 55);
     if (std::abs(y) < 2.5) continue;

@@ -4,10 +4,10 @@
 
 #include <algorithm>
 
-#include "../../sim/test_forests.hpp"
+#include "tests/sim/test_forests.hpp"
 #include "scenes/generator.hpp"
-#include "scenes/rng.hpp"
-#include "sim/lidar.hpp"
+#include "random/rng.hpp"
+#include "sim/sensors/lidar.hpp"
 #include "system/lio/features.hpp"
 #include "system/lio/so3.hpp"
 
@@ -115,7 +115,7 @@ TEST_F(ScanMatcherTest, ACanopySeenFromAboveRegistersAtItsOwnHeight) {
 TEST(PointMap, NearestAgreesWithABruteForceSearch) {
   // Random points in a 6 m cube with 1 m cells; queries anywhere in it, k of 1, 5 and 16, radii
   // that reach one or two cells.
-  scenes::Rng rng(3, "scan_matcher_test.nearest");
+  random::Rng rng(3, "scan_matcher_test.nearest");
   std::vector<Eigen::Vector3f> points;
   PointMap map(1.0);
   for (int i = 0; i < 2000; ++i) {
