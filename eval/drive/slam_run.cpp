@@ -189,7 +189,7 @@ SlamSummary SlamRecorder::Finish(const std::string& out_dir, const std::vector<T
                    {"window_solves", b.window_solves},
                    {"global_solves", b.global_solves},
                    {"failed_solves", b.failed_solves},
-                   {"loop_closure_enabled", cfg.back_end.loop.enabled},
+                   {"loop_closure_enabled", cfg.back_end.loop_closure.enabled},
                    {"gps_enabled", cfg.back_end.gps.enabled}};
   // Diverged: registration lost for over 2 s, or (with truth) an ATE beyond 5 m.
   sum.diverged = st.worst_run > 20;

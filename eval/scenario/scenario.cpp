@@ -3,10 +3,9 @@
 #include <filesystem>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
-#include <sstream>
 
 #include "eval/config/yaml_config.hpp"
+#include "eval/config/yaml_document.hpp"
 #include "scenes/generator.hpp"
 
 namespace sylva::eval {
@@ -220,11 +219,11 @@ bool ParseUtc(const std::string& text, sim::UtcTime* t) {
 }
 
 template <class V>
-void VisitKernel(V& v, graph::RobustKernel& k) {
-  std::string name = graph::KernelName(k.kind);
+void VisitKernel(V& v, graph::Kernel& kernel, double& kernel_scale) {
+  std::string name = graph::KernelName(kernel);
   v.Choice("kernel", name, {"none", "huber", "cauchy"});
-  graph::ParseKernel(name, &k.kind);
-  v("kernel_scale", k.scale);
+  graph::ParseKernel(name, &kernel);
+  v("kernel_scale", kernel_scale);
 }
 
 template <class V>
@@ -239,16 +238,16 @@ void VisitSystem(V& v, SystemConfig& c) {
     x("edge_leaf_m", f.edge_leaf_m);
     x("plane_leaf_m", f.plane_leaf_m);
     x("use_accelerometer", f.use_accelerometer);
-    x("degenerate_eigenvalue", f.matcher.degenerate_eigenvalue);
-    x("max_iterations", f.matcher.max_iterations);
-    x("edge_threshold", f.features.edge_threshold);
-    x("plane_threshold", f.features.plane_threshold);
-    x("max_edges_per_subregion", f.features.max_edges_per_subregion);
-    x("max_planes_per_subregion", f.features.max_planes_per_subregion);
-    x("all_plane_points", f.features.all_plane_points);
-    std::string anchor = f.matcher.anchor == lio::ResidualAnchor::kNearest ? "nearest" : "centroid";
+    x("degenerate_eigenvalue", f.degenerate_eigenvalue);
+    x("max_iterations", f.max_iterations);
+    x("edge_threshold", f.edge_threshold);
+    x("plane_threshold", f.plane_threshold);
+    x("max_edges_per_subregion", f.max_edges_per_subregion);
+    x("max_planes_per_subregion", f.max_planes_per_subregion);
+    x("all_plane_points", f.all_plane_points);
+    std::string anchor = f.residual_anchor == lio::ResidualAnchor::kNearest ? "nearest" : "centroid";
     x.Choice("residual_anchor", anchor, {"nearest", "centroid"});
-    f.matcher.anchor = anchor == "nearest" ? lio::ResidualAnchor::kNearest : lio::ResidualAnchor::kCentroid;
+    f.residual_anchor = anchor == "nearest" ? lio::ResidualAnchor::kNearest : lio::ResidualAnchor::kCentroid;
   });
   v.Section("back_end", [&](auto& x) {
     x("enabled", b.enabled);
@@ -257,18 +256,18 @@ void VisitSystem(V& v, SystemConfig& c) {
     x("global_iterations", b.global_iterations);
   });
   v.Section("odometry_factors", [&](auto& x) {
-    x("sigma_rad", b.odometry.sigma_rad);
-    x("sigma_m", b.odometry.sigma_m);
-    x("degenerate_scale", b.odometry.degenerate_scale);
-    x("from_registration", b.odometry.from_registration);
-    x("residual_sigma_m", b.odometry.residual_sigma_m);
-    VisitKernel(x, b.odometry.robust);
+    x("sigma_rad", b.odometry_factors.sigma_rad);
+    x("sigma_m", b.odometry_factors.sigma_m);
+    x("degenerate_scale", b.odometry_factors.degenerate_scale);
+    x("from_registration", b.odometry_factors.from_registration);
+    x("residual_sigma_m", b.odometry_factors.residual_sigma_m);
+    VisitKernel(x, b.odometry_factors.kernel, b.odometry_factors.kernel_scale);
   });
   v.Section("imu_factors", [&](auto& x) {
-    x("enabled", b.imu.enabled);
-    x("min_sigma_rad", b.imu.min_sigma_rad);
-    x("min_sigma_v", b.imu.min_sigma_v);
-    x("min_sigma_m", b.imu.min_sigma_m);
+    x("enabled", b.imu_factors.enabled);
+    x("min_sigma_rad", b.imu_factors.min_sigma_rad);
+    x("min_sigma_v", b.imu_factors.min_sigma_v);
+    x("min_sigma_m", b.imu_factors.min_sigma_m);
   });
   v.Section("gps", [&](auto& x) {
     x("enabled", b.gps.enabled);
@@ -278,19 +277,19 @@ void VisitSystem(V& v, SystemConfig& c) {
     x("align_spread_m", b.gps.align_spread_m);
     x("global_every", b.gps.global_every);
     x("antenna_in_body", b.gps.antenna_in_body);
-    VisitKernel(x, b.gps.robust);
+    VisitKernel(x, b.gps.kernel, b.gps.kernel_scale);
   });
   v.Section("loop_closure", [&](auto& x) {
-    x("enabled", b.loop.enabled);
-    x("search_radius_m", b.loop.search_radius_m);
-    x("min_age_s", b.loop.min_age_s);
-    x("neighbours", b.loop.neighbours);
-    x("fitness_m2", b.loop.fitness_m2);
-    x("interval_s", b.loop.interval_s);
-    x("max_correction_m", b.loop.max_correction_m);
-    x("sigma_m", b.loop.sigma_m);
-    x("sigma_rad", b.loop.sigma_rad);
-    VisitKernel(x, b.loop.robust);
+    x("enabled", b.loop_closure.enabled);
+    x("search_radius_m", b.loop_closure.search_radius_m);
+    x("min_age_s", b.loop_closure.min_age_s);
+    x("neighbours", b.loop_closure.neighbours);
+    x("fitness_m2", b.loop_closure.fitness_m2);
+    x("interval_s", b.loop_closure.interval_s);
+    x("max_correction_m", b.loop_closure.max_correction_m);
+    x("sigma_m", b.loop_closure.sigma_m);
+    x("sigma_rad", b.loop_closure.sigma_rad);
+    VisitKernel(x, b.loop_closure.kernel, b.loop_closure.kernel_scale);
   });
 }
 
@@ -327,54 +326,8 @@ void Check(const ConfigSource& src, const std::string& prefix, const std::string
   src.Fail(field.empty() ? prefix : prefix + "." + field, rule);
 }
 
-void ValidateSystem(const SystemConfig& c, const ConfigSource& src) {
-  const lio::OdometryConfig& f = c.stack.front_end;
-  const graph::BackendConfig& b = c.stack.back_end;
-  const auto positive = [&](const char* key, double v) {
-    if (!(v > 0 && std::isfinite(v))) src.Fail(std::string("system.") + key, "must be a positive number");
-  };
-  positive("front_end.keyframe_m", f.keyframe_m);
-  positive("front_end.keyframe_rad", f.keyframe_rad);
-  positive("front_end.edge_leaf_m", f.edge_leaf_m);
-  positive("front_end.plane_leaf_m", f.plane_leaf_m);
-  positive("front_end.degenerate_eigenvalue", f.matcher.degenerate_eigenvalue);
-  if (f.local_map_keyframes < 1) src.Fail("system.front_end.local_map_keyframes", "must be at least 1");
-  if (f.matcher.max_iterations < 1) src.Fail("system.front_end.max_iterations", "must be at least 1");
-  positive("front_end.edge_threshold", f.features.edge_threshold);
-  positive("front_end.plane_threshold", f.features.plane_threshold);
-  if (f.features.max_edges_per_subregion < 0 || f.features.max_edges_per_subregion > 1000)
-    src.Fail("system.front_end.max_edges_per_subregion", "must be in [0, 1000]");
-  if (f.features.max_planes_per_subregion < 1 || f.features.max_planes_per_subregion > 1000)
-    src.Fail("system.front_end.max_planes_per_subregion", "must be in [1, 1000]");
-  if (b.window_keyframes < 2) src.Fail("system.back_end.window_keyframes", "must be at least 2");
-  if (b.window_iterations < 1) src.Fail("system.back_end.window_iterations", "must be at least 1");
-  if (b.global_iterations < 1) src.Fail("system.back_end.global_iterations", "must be at least 1");
-  positive("odometry_factors.sigma_rad", b.odometry.sigma_rad);
-  positive("odometry_factors.sigma_m", b.odometry.sigma_m);
-  if (!(b.odometry.degenerate_scale >= 1)) src.Fail("system.odometry_factors.degenerate_scale", "must be at least 1");
-  positive("odometry_factors.kernel_scale", b.odometry.robust.scale);
-  positive("imu_factors.min_sigma_rad", b.imu.min_sigma_rad);
-  positive("imu_factors.min_sigma_v", b.imu.min_sigma_v);
-  positive("imu_factors.min_sigma_m", b.imu.min_sigma_m);
-  positive("gps.max_sigma_m", b.gps.max_sigma_m);
-  positive("gps.min_sigma_m", b.gps.min_sigma_m);
-  positive("gps.align_spread_m", b.gps.align_spread_m);
-  positive("gps.kernel_scale", b.gps.robust.scale);
-  if (b.gps.global_every < 1) src.Fail("system.gps.global_every", "must be at least 1");
-  if (!b.gps.antenna_in_body.allFinite()) src.Fail("system.gps.antenna_in_body", "must be finite");
-  positive("loop_closure.search_radius_m", b.loop.search_radius_m);
-  if (!(b.loop.min_age_s >= 0)) src.Fail("system.loop_closure.min_age_s", "must be >= 0");
-  if (b.loop.neighbours < 0) src.Fail("system.loop_closure.neighbours", "must be >= 0");
-  positive("loop_closure.fitness_m2", b.loop.fitness_m2);
-  if (!(b.loop.interval_s >= 0)) src.Fail("system.loop_closure.interval_s", "must be >= 0");
-  positive("loop_closure.max_correction_m", b.loop.max_correction_m);
-  positive("loop_closure.sigma_m", b.loop.sigma_m);
-  positive("loop_closure.sigma_rad", b.loop.sigma_rad);
-  positive("loop_closure.kernel_scale", b.loop.robust.scale);
-}
-
 void Validate(const Scenario& s, const ConfigSource& src) {
-  ValidateSystem(s.system, src);
+  Check(src, "system", s.system.stack.Validate());  // the stack checks its own settings
   if (s.name.empty() || s.name.find('/') != std::string::npos) src.Fail("name", "must be a non-empty name without '/'");
   if (!(s.duration_s >= 0 && s.duration_s <= 36000)) src.Fail("duration_s", "must be in [0, 36000] (0: whole plan)");
   for (int i = 0; i < 2; ++i) {
@@ -445,21 +398,11 @@ Scenario DefaultScenario(const std::vector<std::string>& overrides) {
 
 Scenario ParseScenario(const std::string& text, const std::string& source_name, const std::vector<std::string>& overrides,
                        const std::string& default_name) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(source_name + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
-  }
-  return FromNode(root, source_name, overrides, default_name);
+  return FromNode(YamlDocument::Parse(text, source_name).root(), source_name, overrides, default_name);
 }
 
 Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path + ": cannot open scenario file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ParseScenario(ss.str(), path, overrides, std::filesystem::path(path).stem().string());
+  return FromNode(YamlDocument::Load(path, "scenario file").root(), path, overrides, std::filesystem::path(path).stem().string());
 }
 
 std::string ScenarioToYaml(const Scenario& scenario) {

@@ -5,38 +5,16 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <set>
-#include <sstream>
 
 #include "eval/config/config_error.hpp"
+#include "eval/config/yaml_document.hpp"
 
 namespace sylva::eval {
 namespace {
 
 namespace fs = std::filesystem;
-
-[[noreturn]] void Fail(const std::string& file, const YAML::Node& at, const std::string& key, const std::string& msg) {
-  const int line = at.Mark().line >= 0 ? at.Mark().line + 1 : 0;
-  throw ConfigError(file + (line > 0 ? ":" + std::to_string(line) : "") + ": " + key + ": " + msg);
-}
-
-std::string Text(const std::string& file, const YAML::Node& n, const std::string& key) {
-  if (!n.IsScalar()) Fail(file, n, key, "expected a single value");
-  return n.Scalar();
-}
-
-double Number(const std::string& file, const YAML::Node& n, const std::string& key) {
-  double v = 0;
-  try {
-    v = n.as<double>();
-  } catch (const YAML::Exception&) {
-    Fail(file, n, key, "expected a number");
-  }
-  if (!std::isfinite(v)) Fail(file, n, key, "expected a finite number");
-  return v;
-}
 
 std::string Fmt(double v) {
   char buf[32];
@@ -80,115 +58,117 @@ std::string SummaryProblem(const std::string& name, const Sweep& sweep) {
 
 }  // namespace
 
-Gate LoadGate(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path + ": cannot read the gate file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  YAML::Node root;
-  try {
-    root = YAML::Load(ss.str());
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
-  }
-  if (!root.IsMap()) throw ConfigError(path + ": a gate is a map of keys (name, sweep, criteria)");
-  CheckDuplicateKeys(root, path, "");
-  for (auto it = root.begin(); it != root.end(); ++it) {
-    const std::string k = it->first.Scalar();
-    if (k != "name" && k != "sweep" && k != "criteria") Fail(path, it->first, k, "unknown key (known here: criteria, name, sweep)");
-  }
-  Gate g;
-  g.file = path;
-  g.name = root["name"] ? Text(path, root["name"], "name") : fs::path(path).stem().string();
-  if (!root["sweep"]) throw ConfigError(path + ": sweep: missing (the study to run)");
-  const std::string sw = Text(path, root["sweep"], "sweep");
-  g.sweep_file = fs::path(sw).is_absolute() ? sw : (fs::path(path).parent_path() / sw).lexically_normal().string();
-  if (!fs::is_regular_file(g.sweep_file)) Fail(path, root["sweep"], "sweep", "no such sweep file: " + g.sweep_file);
-  g.sweep = LoadSweep(g.sweep_file);
+namespace {
 
+// A criterion on a curve (a summary, or a metric at a level): its level axis, variant and level.
+void ReadCurveCriterion(const YamlDocument& doc, const YAML::Node& c, const std::string& where, const Gate& g,
+                        const std::vector<std::size_t>& level_axes, const std::vector<SweepRun>& runs, GateCriterion* k) {
+  if (c["where"]) doc.Fail(c["where"], where + ".where", "only for means (a metric without a level)");
+  std::size_t L = 0;
+  if (c["level_axis"]) {
+    k->level_axis = doc.Text(c["level_axis"], where + ".level_axis");
+    const auto it = std::find_if(level_axes.begin(), level_axes.end(),
+                                 [&](std::size_t a) { return g.sweep.axes[a].name == k->level_axis; });
+    if (it == level_axes.end()) doc.Fail(c["level_axis"], where + ".level_axis", "not a numeric axis of the sweep");
+    L = *it;
+  } else if (level_axes.size() == 1) {
+    L = level_axes[0];
+    k->level_axis = g.sweep.axes[L].name;
+  } else {
+    doc.Fail(c, where + ".level_axis",
+             level_axes.empty() ? "the sweep has no numeric axis for curves" : "the sweep has several numeric axes: name one");
+  }
+  std::set<std::string> variants;
+  for (const auto& r : runs) variants.insert(VariantOf(g.sweep, r.params, L));
+  if (!variants.count(k->variant)) {
+    std::string list;
+    for (const auto& v : variants) list += (list.empty() ? "" : ", ") + v;
+    doc.Fail(c["variant"] ? c["variant"] : c, where + ".variant", "no variant '" + k->variant + "' (there are: " + list + ")");
+  }
+  if (k->level) {
+    std::vector<double> levels;
+    IsLevelAxis(g.sweep.axes[L], &levels);
+    if (std::none_of(levels.begin(), levels.end(), [&](double l) { return std::abs(l - *k->level) <= 1e-9 * std::max(1.0, std::abs(l)); }))
+      doc.Fail(c["level"], where + ".level", "axis " + k->level_axis + " has no level " + Fmt(*k->level));
+  }
+}
+
+// A criterion on a mean over runs: the runs it takes (`where`: axis names to labels).
+void ReadMeanCriterion(const YamlDocument& doc, const YAML::Node& c, const std::string& where, const Gate& g, GateCriterion* k) {
+  if (c["level_axis"] || c["variant"]) doc.Fail(c, where, "level_axis and variant go with a summary or a level");
+  const YAML::Node w = c["where"];
+  if (!w) return;
+  if (!w.IsMap()) doc.Fail(w, where + ".where", "expected a map of axis names to labels");
+  for (auto it = w.begin(); it != w.end(); ++it) {
+    const std::string axis = it->first.Scalar(), label = doc.Text(it->second, where + ".where." + axis);
+    const auto ax = std::find_if(g.sweep.axes.begin(), g.sweep.axes.end(), [&](const SweepAxis& a) { return a.name == axis; });
+    if (ax == g.sweep.axes.end()) doc.Fail(it->first, where + ".where." + axis, "no axis is named " + axis);
+    if (std::find(ax->labels.begin(), ax->labels.end(), label) == ax->labels.end())
+      doc.Fail(it->second, where + ".where." + axis, "axis " + axis + " has no step labelled '" + label + "'");
+    k->where.emplace_back(axis, label);
+  }
+}
+
+GateCriterion ReadCriterion(const YamlDocument& doc, const YAML::Node& c, const std::string& where, const Gate& g,
+                            const std::vector<std::size_t>& level_axes, const std::vector<SweepRun>& runs) {
+  if (!c.IsMap()) doc.Fail(c, where, "expected a map");
+  doc.CheckKeys(c, where, {"name", "summary", "metric", "level_axis", "variant", "level", "where", "min", "max"});
+  GateCriterion k;
+  k.line = c.Mark().line + 1;
+  if (c["summary"]) k.summary = doc.Text(c["summary"], where + ".summary");
+  if (c["metric"]) k.metric = doc.Text(c["metric"], where + ".metric");
+  if (k.summary.empty() == k.metric.empty()) doc.Fail(c, where, "give either summary or metric");
+  if (!k.summary.empty()) {
+    if (const std::string why = SummaryProblem(k.summary, g.sweep); !why.empty()) doc.Fail(c["summary"], where + ".summary", why);
+    if (c["level"]) doc.Fail(c["level"], where + ".level", "a summary covers every level: no level with summary");
+  }
   std::vector<std::string> metrics = g.sweep.metrics;
   metrics.push_back("success");
+  if (!k.metric.empty() && std::find(metrics.begin(), metrics.end(), k.metric) == metrics.end())
+    doc.Fail(c["metric"], where + ".metric", "the sweep does not collect '" + k.metric + "' (add it to its metrics)");
+  if (c["min"]) k.min = doc.Number(c["min"], where + ".min");
+  if (c["max"]) k.max = doc.Number(c["max"], where + ".max");
+  if (!k.min && !k.max) doc.Fail(c, where, "give min, max or both");
+  if (c["level"]) k.level = doc.Number(c["level"], where + ".level");
+  if (c["variant"]) k.variant = doc.Text(c["variant"], where + ".variant");
+  if (!k.summary.empty() || k.level) {
+    ReadCurveCriterion(doc, c, where, g, level_axes, runs, &k);
+  } else {
+    ReadMeanCriterion(doc, c, where, g, &k);
+  }
+  k.name = c["name"] ? doc.Text(c["name"], where + ".name") : k.summary + k.metric;
+  return k;
+}
+
+}  // namespace
+
+Gate LoadGate(const std::string& path) {
+  const YamlDocument doc = YamlDocument::Load(path, "gate file");
+  const YAML::Node& root = doc.root();
+  doc.ExpectMap("a gate", "name, sweep, criteria");
+  doc.CheckDuplicateKeys(root, "");
+  doc.CheckKeys(root, "", {"name", "sweep", "criteria"});
+  Gate g;
+  g.file = path;
+  g.name = root["name"] ? doc.Text(root["name"], "name") : fs::path(path).stem().string();
+  if (!root["sweep"]) throw ConfigError(path + ": sweep: missing (the study to run)");
+  const std::string sw = doc.Text(root["sweep"], "sweep");
+  g.sweep_file = fs::path(sw).is_absolute() ? sw : (fs::path(path).parent_path() / sw).lexically_normal().string();
+  if (!fs::is_regular_file(g.sweep_file)) doc.Fail(root["sweep"], "sweep", "no such sweep file: " + g.sweep_file);
+  g.sweep = LoadSweep(g.sweep_file);
+
   std::vector<std::size_t> level_axes;
   for (std::size_t a = 0; a < g.sweep.axes.size(); ++a) {
     if (IsLevelAxis(g.sweep.axes[a])) level_axes.push_back(a);
   }
-  const auto runs = ExpandSweep(g.sweep);
-
+  const std::vector<SweepRun> runs = ExpandSweep(g.sweep);
   const YAML::Node cs = root["criteria"];
   if (!cs || !cs.IsSequence() || cs.size() == 0) throw ConfigError(path + ": criteria: expected a non-empty list");
   std::set<std::string> names;
   for (std::size_t i = 0; i < cs.size(); ++i) {
-    const YAML::Node c = cs[i];
     const std::string where = "criteria[" + std::to_string(i) + "]";
-    if (!c.IsMap()) Fail(path, c, where, "expected a map");
-    static const std::set<std::string> keys = {"name", "summary", "metric", "level_axis", "variant", "level", "where", "min", "max"};
-    for (auto it = c.begin(); it != c.end(); ++it) {
-      if (!keys.count(it->first.Scalar()))
-        Fail(path, it->first, where + "." + it->first.Scalar(),
-             "unknown key (known here: level, level_axis, max, metric, min, name, summary, variant, where)");
-    }
-    GateCriterion k;
-    k.line = c.Mark().line + 1;
-    if (c["summary"]) k.summary = Text(path, c["summary"], where + ".summary");
-    if (c["metric"]) k.metric = Text(path, c["metric"], where + ".metric");
-    if (k.summary.empty() == k.metric.empty()) Fail(path, c, where, "give either summary or metric");
-    if (!k.summary.empty()) {
-      if (const std::string why = SummaryProblem(k.summary, g.sweep); !why.empty()) Fail(path, c["summary"], where + ".summary", why);
-      if (c["level"]) Fail(path, c["level"], where + ".level", "a summary covers every level: no level with summary");
-    }
-    if (!k.metric.empty() && std::find(metrics.begin(), metrics.end(), k.metric) == metrics.end())
-      Fail(path, c["metric"], where + ".metric", "the sweep does not collect '" + k.metric + "' (add it to its metrics)");
-    if (c["min"]) k.min = Number(path, c["min"], where + ".min");
-    if (c["max"]) k.max = Number(path, c["max"], where + ".max");
-    if (!k.min && !k.max) Fail(path, c, where, "give min, max or both");
-    if (c["level"]) k.level = Number(path, c["level"], where + ".level");
-    if (c["variant"]) k.variant = Text(path, c["variant"], where + ".variant");
-    const bool on_curve = !k.summary.empty() || k.level;
-    if (on_curve) {
-      if (c["where"]) Fail(path, c["where"], where + ".where", "only for means (a metric without a level)");
-      std::size_t L = 0;
-      if (c["level_axis"]) {
-        k.level_axis = Text(path, c["level_axis"], where + ".level_axis");
-        const auto it = std::find_if(level_axes.begin(), level_axes.end(),
-                                     [&](std::size_t a) { return g.sweep.axes[a].name == k.level_axis; });
-        if (it == level_axes.end()) Fail(path, c["level_axis"], where + ".level_axis", "not a numeric axis of the sweep");
-        L = *it;
-      } else if (level_axes.size() == 1) {
-        L = level_axes[0];
-        k.level_axis = g.sweep.axes[L].name;
-      } else {
-        Fail(path, c, where + ".level_axis",
-             level_axes.empty() ? "the sweep has no numeric axis for curves" : "the sweep has several numeric axes: name one");
-      }
-      std::set<std::string> variants;
-      for (const auto& r : runs) variants.insert(VariantOf(g.sweep, r.params, L));
-      if (!variants.count(k.variant)) {
-        std::string list;
-        for (const auto& v : variants) list += (list.empty() ? "" : ", ") + v;
-        Fail(path, c["variant"] ? c["variant"] : c, where + ".variant", "no variant '" + k.variant + "' (there are: " + list + ")");
-      }
-      if (k.level) {
-        std::vector<double> levels;
-        IsLevelAxis(g.sweep.axes[L], &levels);
-        if (std::none_of(levels.begin(), levels.end(), [&](double l) { return std::abs(l - *k.level) <= 1e-9 * std::max(1.0, std::abs(l)); }))
-          Fail(path, c["level"], where + ".level", "axis " + k.level_axis + " has no level " + Fmt(*k.level));
-      }
-    } else {
-      if (c["level_axis"] || c["variant"]) Fail(path, c, where, "level_axis and variant go with a summary or a level");
-      if (const YAML::Node w = c["where"]) {
-        if (!w.IsMap()) Fail(path, w, where + ".where", "expected a map of axis names to labels");
-        for (auto it = w.begin(); it != w.end(); ++it) {
-          const std::string axis = it->first.Scalar(), label = Text(path, it->second, where + ".where." + axis);
-          const auto ax = std::find_if(g.sweep.axes.begin(), g.sweep.axes.end(), [&](const SweepAxis& a) { return a.name == axis; });
-          if (ax == g.sweep.axes.end()) Fail(path, it->first, where + ".where." + axis, "no axis is named " + axis);
-          if (std::find(ax->labels.begin(), ax->labels.end(), label) == ax->labels.end())
-            Fail(path, it->second, where + ".where." + axis, "axis " + axis + " has no step labelled '" + label + "'");
-          k.where.emplace_back(axis, label);
-        }
-      }
-    }
-    k.name = c["name"] ? Text(path, c["name"], where + ".name") : k.summary + k.metric;
-    if (!names.insert(k.name).second) Fail(path, c, where + ".name", "two criteria are named '" + k.name + "'");
+    GateCriterion k = ReadCriterion(doc, cs[i], where, g, level_axes, runs);
+    if (!names.insert(k.name).second) doc.Fail(cs[i], where + ".name", "two criteria are named '" + k.name + "'");
     g.criteria.push_back(std::move(k));
   }
   return g;

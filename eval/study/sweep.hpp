@@ -20,8 +20,6 @@
 // Everything is checked before anything runs: every run's scenario is resolved with its
 // overrides, and an error names the sweep file, the line and the key.
 
-#include <yaml-cpp/yaml.h>
-
 #include <cstdint>
 #include <string>
 #include <utility>
@@ -63,9 +61,6 @@ struct SweepRun {
 // file, line and key.
 Sweep LoadSweep(const std::string& path);
 Sweep ParseSweep(const std::string& yaml_text, const std::string& source_name, const std::string& base_dir);
-
-// Throws ConfigError at the first key repeated in a map of `node` ("file:line: path: duplicate key").
-void CheckDuplicateKeys(const YAML::Node& node, const std::string& file, const std::string& where);
 
 // The runs: the grid of the axes times the seeds, seeds fastest.
 std::vector<SweepRun> ExpandSweep(const Sweep& sweep);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <initializer_list>
 #include <deque>
 #include <optional>
 
@@ -53,10 +54,10 @@ struct Factor {
   std::vector<std::pair<int, int>> blocks;  // (node, block) per parameter; node -1: the GPS alignment
 };
 
-ceres::LossFunction* MakeLoss(const RobustKernel& k) {
-  switch (k.kind) {
-    case Kernel::kHuber: return new ceres::HuberLoss(k.scale);
-    case Kernel::kCauchy: return new ceres::CauchyLoss(k.scale);
+ceres::LossFunction* MakeLoss(Kernel kernel, double scale) {
+  switch (kernel) {
+    case Kernel::kHuber: return new ceres::HuberLoss(scale);
+    case Kernel::kCauchy: return new ceres::CauchyLoss(scale);
     case Kernel::kNone: break;
   }
   return nullptr;
@@ -84,6 +85,56 @@ const char* KernelName(Kernel kind) {
     case Kernel::kNone: break;
   }
   return "none";
+}
+
+namespace {
+
+// "key: must be a positive number" unless v is finite and > 0.
+std::string Positive(const char* key, double v) {
+  return v > 0 && std::isfinite(v) ? std::string() : std::string(key) + ": must be a positive number";
+}
+
+// The first non-empty message, each prefixed with `section.`.
+std::string First(const std::string& section, std::initializer_list<std::string> errors) {
+  for (const std::string& e : errors) {
+    if (!e.empty()) return section.empty() ? e : section + "." + e;
+  }
+  return {};
+}
+
+}  // namespace
+
+std::string OdometryFactorConfig::Validate() const {
+  return First("", {Positive("sigma_rad", sigma_rad), Positive("sigma_m", sigma_m),
+                    degenerate_scale >= 1 ? "" : "degenerate_scale: must be at least 1",
+                    Positive("kernel_scale", kernel_scale)});
+}
+
+std::string ImuFactorConfig::Validate() const {
+  return First("", {Positive("min_sigma_rad", min_sigma_rad), Positive("min_sigma_v", min_sigma_v),
+                    Positive("min_sigma_m", min_sigma_m)});
+}
+
+std::string GpsConfig::Validate() const {
+  return First("", {Positive("max_sigma_m", max_sigma_m), Positive("min_sigma_m", min_sigma_m),
+                    Positive("align_spread_m", align_spread_m), Positive("kernel_scale", kernel_scale),
+                    global_every >= 1 ? "" : "global_every: must be at least 1",
+                    antenna_in_body.allFinite() ? "" : "antenna_in_body: must be finite"});
+}
+
+std::string LoopClosureConfig::Validate() const {
+  return First("", {Positive("search_radius_m", search_radius_m), min_age_s >= 0 ? "" : "min_age_s: must be >= 0",
+                    neighbours >= 0 ? "" : "neighbours: must be >= 0", Positive("fitness_m2", fitness_m2),
+                    interval_s >= 0 ? "" : "interval_s: must be >= 0", Positive("max_correction_m", max_correction_m),
+                    Positive("sigma_m", sigma_m), Positive("sigma_rad", sigma_rad), Positive("kernel_scale", kernel_scale)});
+}
+
+std::string BackendConfig::Validate() const {
+  return First("", {First("back_end", {window_keyframes >= 2 ? "" : "window_keyframes: must be at least 2",
+                                       window_iterations >= 1 ? "" : "window_iterations: must be at least 1",
+                                       global_iterations >= 1 ? "" : "global_iterations: must be at least 1"}),
+                    First("odometry_factors", {odometry_factors.Validate()}), First("imu_factors", {imu_factors.Validate()}),
+                    First("gps", {gps.Validate()}), First("loop_closure", {loop_closure.Validate()})});
 }
 
 struct Backend::Impl {
@@ -243,7 +294,7 @@ struct Backend::Impl {
       const auto& [k, g] = gps_pairs[i];
       const double fix_variance = g.sigma.head<2>().squaredNorm() / 2;
       if (!cfg.gps.always && !all && position_variance < fix_variance) continue;
-      AddFactor(FactorKind::kGps, GpsFactor::Create(g.enu, g.sigma, cfg.gps.antenna_in_body), MakeLoss(cfg.gps.robust),
+      AddFactor(FactorKind::kGps, GpsFactor::Create(g.enu, g.sigma, cfg.gps.antenna_in_body), MakeLoss(cfg.gps.kernel, cfg.gps.kernel_scale),
                 {{k, 0}, {k, 1}, {-1, 0}});
       const double shrink = fix_variance / (position_variance + fix_variance);
       position_variance *= shrink;
@@ -257,12 +308,12 @@ struct Backend::Impl {
   bool TryLoop(int k, KeyframeUpdate* up) {
     const Node& cur = *nodes[k];
     if (!cur.features) return false;
-    if (attempted_loop && msgs::NsToSeconds(cur.stamp - last_loop_attempt) < cfg.loop.interval_s) return false;
+    if (attempted_loop && msgs::NsToSeconds(cur.stamp - last_loop_attempt) < cfg.loop_closure.interval_s) return false;
     const Eigen::Vector3d pk = cur.Pose().translation();
     int best = -1;
-    double best_d = cfg.loop.search_radius_m;
+    double best_d = cfg.loop_closure.search_radius_m;
     for (int c = 0; c < k; ++c) {
-      if (msgs::NsToSeconds(cur.stamp - nodes[c]->stamp) < cfg.loop.min_age_s) break;  // in time order
+      if (msgs::NsToSeconds(cur.stamp - nodes[c]->stamp) < cfg.loop_closure.min_age_s) break;  // in time order
       const double d = (nodes[c]->Pose().translation() - pk).norm();
       if (d < best_d) best_d = d, best = c;
     }
@@ -273,9 +324,9 @@ struct Backend::Impl {
     const auto t0 = std::chrono::steady_clock::now();
     // The candidate's neighbourhood as a submap, in the world frame of the current estimates.
     std::vector<Eigen::Vector3f> edges, planes;
-    const int lo = std::max(0, best - cfg.loop.neighbours), hi = std::min(k - 1, best + cfg.loop.neighbours);
+    const int lo = std::max(0, best - cfg.loop_closure.neighbours), hi = std::min(k - 1, best + cfg.loop_closure.neighbours);
     for (int c = lo; c <= hi; ++c) {
-      if (!nodes[c]->features || msgs::NsToSeconds(cur.stamp - nodes[c]->stamp) < cfg.loop.min_age_s) continue;
+      if (!nodes[c]->features || msgs::NsToSeconds(cur.stamp - nodes[c]->stamp) < cfg.loop_closure.min_age_s) continue;
       const Eigen::Isometry3f T = (nodes[c]->Pose() * T_body_lidar).cast<float>();
       for (const auto& p : nodes[c]->features->edges) edges.push_back(T * p);
       for (const auto& p : nodes[c]->features->planes) planes.push_back(T * p);
@@ -304,15 +355,15 @@ struct Backend::Impl {
     const Eigen::Isometry3d T_body = m.T_map_sensor * T_body_lidar.inverse();
     const double correction = (T_body.translation() - pk).norm();
     if (!m.T_map_sensor.matrix().allFinite() || m.degenerate || m.edge_matches + m.plane_matches < 50 ||
-        coverage < 0.3 || fitness > cfg.loop.fitness_m2 || correction > cfg.loop.max_correction_m) {
+        coverage < 0.3 || fitness > cfg.loop_closure.fitness_m2 || correction > cfg.loop_closure.max_correction_m) {
       ++stats.loop_rejected;
       return false;
     }
     // The factor: candidate -> current as registered.
     const Eigen::Isometry3d T_c_k = nodes[best]->Pose().inverse() * T_body;
     Vector6d sigma;
-    sigma << Eigen::Vector3d::Constant(cfg.loop.sigma_rad), Eigen::Vector3d::Constant(cfg.loop.sigma_m);
-    AddFactor(FactorKind::kLoop, BetweenFactor::Create(T_c_k, sigma), MakeLoss(cfg.loop.robust), {{best, 0}, {best, 1}, {k, 0}, {k, 1}});
+    sigma << Eigen::Vector3d::Constant(cfg.loop_closure.sigma_rad), Eigen::Vector3d::Constant(cfg.loop_closure.sigma_m);
+    AddFactor(FactorKind::kLoop, BetweenFactor::Create(T_c_k, sigma), MakeLoss(cfg.loop_closure.kernel, cfg.loop_closure.kernel_scale), {{best, 0}, {best, 1}, {k, 0}, {k, 1}});
     ++stats.loop_closures;
     up->loop_closed = true;
     return true;
@@ -373,9 +424,9 @@ KeyframeUpdate Backend::AddKeyframe(const KeyframeInput& in) {
     prior.q0 = Eigen::Quaterniond(in.T_world_body.linear());
     prior.p0 = in.T_world_body.translation();
     prior.v0 = in.v_world;
-    prior.sigma_v = m.cfg.imu.prior_sigma_v;
-    prior.sigma_bg = m.cfg.imu.prior_sigma_bg;
-    prior.sigma_ba = m.cfg.imu.prior_sigma_ba;
+    prior.sigma_v = m.cfg.imu_factors.prior_sigma_v;
+    prior.sigma_bg = m.cfg.imu_factors.prior_sigma_bg;
+    prior.sigma_ba = m.cfg.imu_factors.prior_sigma_ba;
     m.AddFactor(FactorKind::kPrior, PriorFactor::Create(prior), nullptr, {{0, 0}, {0, 1}, {0, 2}, {0, 3}, {0, 4}});
   } else {
     Node& prev = *m.nodes.back();
@@ -383,10 +434,10 @@ KeyframeUpdate Backend::AddKeyframe(const KeyframeInput& in) {
     const Eigen::Isometry3d T_i_j = T_i.inverse() * in.T_world_body;  // T-Eq. 4.28
     node->SetPose(prev.Pose() * T_i_j);
     const Eigen::Vector3d bg(prev.bg), ba(prev.ba);
-    const lio::ImuPreintegration pre = lio::PreintegrateHeld(m.imu, prev.stamp, in.stamp_ns, bg, ba, m.cfg.imu.noise);
+    const lio::ImuPreintegration pre = lio::PreintegrateHeld(m.imu, prev.stamp, in.stamp_ns, bg, ba, m.cfg.imu_factors.noise);
     // Velocity: the IMU's prediction from the previous state where there is IMU, else the front end's.
     Eigen::Vector3d v = in.v_world;
-    if (m.cfg.imu.enabled && pre.samples() > 0) {
+    if (m.cfg.imu_factors.enabled && pre.samples() > 0) {
       lio::NavState si;
       si.R = prev.Pose().linear(), si.p = prev.Pose().translation(), si.v = Eigen::Vector3d(prev.v);
       const lio::NavState sj = pre.Predict(si, bg, ba, lio::GravityVector());
@@ -395,25 +446,25 @@ KeyframeUpdate Backend::AddKeyframe(const KeyframeInput& in) {
     for (int i = 0; i < 3; ++i) node->v[i] = v[i], node->bg[i] = bg[i], node->ba[i] = ba[i];
     m.nodes.push_back(std::move(node));
     m.factors_of_node.emplace_back();
-    const double s = in.degenerate ? m.cfg.odometry.degenerate_scale : 1.0;
+    const double s = in.degenerate ? m.cfg.odometry_factors.degenerate_scale : 1.0;
     Vector6d sigma;
-    sigma << Eigen::Vector3d::Constant(m.cfg.odometry.sigma_rad * s), Eigen::Vector3d::Constant(m.cfg.odometry.sigma_m * s);
+    sigma << Eigen::Vector3d::Constant(m.cfg.odometry_factors.sigma_rad * s), Eigen::Vector3d::Constant(m.cfg.odometry_factors.sigma_m * s);
     ceres::CostFunction* odometry = nullptr;
-    if (m.cfg.odometry.from_registration && in.registration_hessian.allFinite() && !in.registration_hessian.isZero()) {
+    if (m.cfg.odometry_factors.from_registration && in.registration_hessian.allFinite() && !in.registration_hessian.isZero()) {
       Vector6d floor;
-      floor << Eigen::Vector3d::Constant(m.cfg.odometry.sigma_rad), Eigen::Vector3d::Constant(m.cfg.odometry.sigma_m);
-      odometry = BetweenFactor::Create(T_i_j, RegistrationSqrtInformation(in.registration_hessian, m.cfg.odometry.residual_sigma_m,
+      floor << Eigen::Vector3d::Constant(m.cfg.odometry_factors.sigma_rad), Eigen::Vector3d::Constant(m.cfg.odometry_factors.sigma_m);
+      odometry = BetweenFactor::Create(T_i_j, RegistrationSqrtInformation(in.registration_hessian, m.cfg.odometry_factors.residual_sigma_m,
                                                                          in.T_world_body.linear(), floor));
     } else {
       odometry = BetweenFactor::Create(T_i_j, sigma);
     }
-    m.AddFactor(FactorKind::kOdometry, odometry, MakeLoss(m.cfg.odometry.robust), {{k - 1, 0}, {k - 1, 1}, {k, 0}, {k, 1}});
+    m.AddFactor(FactorKind::kOdometry, odometry, MakeLoss(m.cfg.odometry_factors.kernel, m.cfg.odometry_factors.kernel_scale), {{k - 1, 0}, {k - 1, 1}, {k, 0}, {k, 1}});
     ++m.stats.odometry_factors;
     // Chain propagation: heading error accumulates, and moves later steps sideways.
-    m.heading_variance += std::pow(m.cfg.odometry.sigma_rad * s, 2);
-    m.position_variance += std::pow(m.cfg.odometry.sigma_m * s, 2) + m.heading_variance * T_i_j.translation().squaredNorm();
-    if (m.cfg.imu.enabled && pre.samples() > 0 && pre.dt() > 1e-3) {
-      m.AddFactor(FactorKind::kImu, ImuFactor::Create(pre, m.cfg.imu.min_sigma_rad, m.cfg.imu.min_sigma_v, m.cfg.imu.min_sigma_m),
+    m.heading_variance += std::pow(m.cfg.odometry_factors.sigma_rad * s, 2);
+    m.position_variance += std::pow(m.cfg.odometry_factors.sigma_m * s, 2) + m.heading_variance * T_i_j.translation().squaredNorm();
+    if (m.cfg.imu_factors.enabled && pre.samples() > 0 && pre.dt() > 1e-3) {
+      m.AddFactor(FactorKind::kImu, ImuFactor::Create(pre, m.cfg.imu_factors.min_sigma_rad, m.cfg.imu_factors.min_sigma_v, m.cfg.imu_factors.min_sigma_m),
                   nullptr,
                   {{k - 1, 0}, {k - 1, 1}, {k - 1, 2}, {k - 1, 3}, {k - 1, 4}, {k, 0}, {k, 1}, {k, 2}, {k, 3}, {k, 4}});
       ++m.stats.imu_factors;
@@ -451,7 +502,7 @@ KeyframeUpdate Backend::AddKeyframe(const KeyframeInput& in) {
   const int first = std::max(0, static_cast<int>(m.nodes.size()) - m.cfg.window_keyframes);
   m.Solve(first, m.cfg.window_iterations, false);
   ++m.stats.window_solves;
-  if (m.cfg.loop.enabled && m.TryLoop(k, &up)) global = true;
+  if (m.cfg.loop_closure.enabled && m.TryLoop(k, &up)) global = true;
   if (global) {
     m.Solve(0, m.cfg.global_iterations, m.stats.gps_aligned);
     ++m.stats.global_solves;

@@ -14,11 +14,11 @@
 //   along the odometry chain since the last GPS factor, exceeds the fix's. The stack's world
 //   frame has an arbitrary yaw, so the world -> ENU alignment (yaw and translation) is estimated
 //   too, first in closed form once the fixes span `gps.align_spread_m`.
-// - Loop closure: the nearest older keyframe within `loop.search_radius_m` (and at least
-//   `loop.min_age_s` older), the new keyframe's features registered against the features of the
+// - Loop closure: the nearest older keyframe within `loop_closure.search_radius_m` (and at least
+//   `loop_closure.min_age_s` older), the new keyframe's features registered against the features of the
 //   candidate's neighbouring keyframes [c - u, c + u] (the scan matcher, point-to-line and
 //   point-to-plane), accepted when the mean squared distance of its planar points to the submap
-//   (PCL's fitness score) is under `loop.fitness_m2`.
+//   (PCL's fitness score) is under `loop_closure.fitness_m2`.
 // Robust kernels (Huber / Cauchy) are configurable per factor kind. No non-finite estimate ever
 // leaves: a failed or non-finite solve restores the previous estimates and is counted.
 
@@ -34,10 +34,6 @@
 namespace sylva::graph {
 
 enum class Kernel { kNone, kHuber, kCauchy };
-struct RobustKernel {
-  Kernel kind = Kernel::kNone;
-  double scale = 1.0;  // on the whitened residual (in standard deviations)
-};
 // "none", "huber", "cauchy"; false for another name.
 bool ParseKernel(const std::string& name, Kernel* kind);
 const char* KernelName(Kernel kind);
@@ -52,7 +48,9 @@ struct OdometryFactorConfig {
   // the IMU, which drifts there (6.6 m against 1.2 m).
   bool from_registration = false;
   double residual_sigma_m = 0.1;
-  RobustKernel robust;
+  Kernel kernel = Kernel::kNone;
+  double kernel_scale = 1.0;  // on the whitened residual (in standard deviations)
+  std::string Validate() const;
 };
 
 struct ImuFactorConfig {
@@ -67,6 +65,7 @@ struct ImuFactorConfig {
   // from yawing the map against the track (ATE 0.08-0.09 m against 0.09-0.24 m on seeds 1-3).
   // Under the canopy the tighter default does better.
   double min_sigma_rad = 5e-4, min_sigma_v = 1e-2, min_sigma_m = 1e-2;
+  std::string Validate() const;
 };
 
 struct GpsConfig {
@@ -78,10 +77,12 @@ struct GpsConfig {
   double align_spread_m = 20;               // fixes spanning this far (horizontally) fix the alignment's yaw
   int global_every = 3;                     // global optimisation after this many new GPS factors
   Eigen::Vector3d antenna_in_body = Eigen::Vector3d(0, 0, 0.25);
-  RobustKernel robust{Kernel::kHuber, 2.0};
+  Kernel kernel = Kernel::kHuber;
+  double kernel_scale = 2.0;
+  std::string Validate() const;
 };
 
-struct LoopConfig {
+struct LoopClosureConfig {
   bool enabled = true;
   double search_radius_m = 15;              // LIO-SAM's history keyframe search radius
   double min_age_s = 30;                    // and time difference
@@ -91,17 +92,24 @@ struct LoopConfig {
   double max_correction_m = 5;              // a registration that moves the keyframe farther is refused
   double sigma_m = 0.05, sigma_rad = 0.005; // the loop factor's
   // Huber: a true loop starts many sigmas off (the drift it corrects); Cauchy would mute it.
-  RobustKernel robust{Kernel::kHuber, 3.0};
+  Kernel kernel = Kernel::kHuber;
+  double kernel_scale = 3.0;
+  std::string Validate() const;
 };
 
 struct BackendConfig {
   bool enabled = true;                      // false: the front end's keyframes are the output
   int window_keyframes = 10;
   int window_iterations = 6, global_iterations = 20;
-  OdometryFactorConfig odometry;
-  ImuFactorConfig imu;
+  // The factors' settings, each its own YAML section beside back_end (system.odometry_factors,
+  // system.imu_factors, system.gps, system.loop_closure).
+  OdometryFactorConfig odometry_factors;
+  ImuFactorConfig imu_factors;
   GpsConfig gps;
-  LoopConfig loop;
+  LoopClosureConfig loop_closure;
+  // "key: rule" for the first bad setting, the key as the YAML names it from system
+  // ("back_end.window_keyframes", "loop_closure.sigma_m"); empty when valid.
+  std::string Validate() const;
 };
 
 struct KeyframeInput {

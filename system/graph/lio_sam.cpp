@@ -4,12 +4,17 @@
 
 namespace sylva::graph {
 
+std::string StackConfig::Validate() const {
+  if (std::string e = front_end.Validate(); !e.empty()) return "front_end." + e;
+  return back_end.Validate();
+}
+
 namespace {
 
 // Without the back end nobody estimates the accelerometer bias: the front end then predicts
 // translation at the registered velocity instead.
 StackConfig Resolved(StackConfig c) {
-  if (!c.back_end.enabled || !c.back_end.imu.enabled) c.front_end.use_accelerometer = false;
+  if (!c.back_end.enabled || !c.back_end.imu_factors.enabled) c.front_end.use_accelerometer = false;
   return c;
 }
 
@@ -47,7 +52,7 @@ StackScan LioSam::AddScan(const msgs::LidarScan& scan) {
     out.back = back_.AddKeyframe(in);
     if (out.back.changed) {
       front_.CorrectKeyframes(back_.Poses());
-      if (config_.back_end.imu.enabled) front_.SetImuState(back_.LastVelocity(), back_.LastBiasGyro(), back_.LastBiasAccel());
+      if (config_.back_end.imu_factors.enabled) front_.SetImuState(back_.LastVelocity(), back_.LastBiasGyro(), back_.LastBiasAccel());
     }
     out.back_end_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   }

@@ -23,6 +23,9 @@ struct StackConfig {
     return c;
   }();
   BackendConfig back_end;
+  // "key: rule" for the first bad setting, the key as the YAML names it under `system`
+  // ("front_end.keyframe_m", "loop_closure.sigma_m"); empty when valid.
+  std::string Validate() const;
 };
 
 struct StackScan {

@@ -5,6 +5,14 @@
 #include <map>
 
 namespace sylva::lio {
+
+std::string FeatureConfig::Validate() const {
+  if (!(edge_threshold > 0 && std::isfinite(edge_threshold))) return "edge_threshold: must be a positive number";
+  if (!(plane_threshold > 0 && std::isfinite(plane_threshold))) return "plane_threshold: must be a positive number";
+  if (max_edges_per_subregion < 0 || max_edges_per_subregion > 1000) return "max_edges_per_subregion: must be in [0, 1000]";
+  if (max_planes_per_subregion < 1 || max_planes_per_subregion > 1000) return "max_planes_per_subregion: must be in [1, 1000]";
+  return {};
+}
 namespace {
 
 struct RingPoint {

@@ -9,6 +9,7 @@
 // occlusion boundary (they move when the viewpoint does).
 
 #include <Eigen/Core>
+#include <string>
 #include <vector>
 
 #include "system/msgs/messages.hpp"
@@ -40,6 +41,7 @@ struct FeatureConfig {
   // degeneracy threshold and pin the horizontal position (a bare clearing: 2.9 m of error in
   // 6 s against 0.6 m).
   bool all_plane_points = false;
+  std::string Validate() const;  // "key: rule" for the first bad setting; empty when valid
 };
 
 struct ScanFeatures {

@@ -2,12 +2,26 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <string>
+#include <utility>
 
 #include "system/lio/deskew.hpp"
 #include "system/lio/so3.hpp"
 #include "system/msgs/time.hpp"
 
 namespace sylva::lio {
+
+std::string OdometryConfig::Validate() const {
+  const std::pair<const char*, double> positive[] = {
+      {"keyframe_m", keyframe_m}, {"keyframe_rad", keyframe_rad}, {"edge_leaf_m", edge_leaf_m}, {"plane_leaf_m", plane_leaf_m}};
+  for (const auto& [key, v] : positive) {
+    if (!(v > 0 && std::isfinite(v))) return std::string(key) + ": must be a positive number";
+  }
+  if (local_map_keyframes < 1) return "local_map_keyframes: must be at least 1";
+  if (std::string e = MatcherConfig::Validate(); !e.empty()) return e;
+  return FeatureConfig::Validate();
+}
 namespace {
 
 double MsSince(std::chrono::steady_clock::time_point t0) {
@@ -97,7 +111,7 @@ ScanEstimate LidarInertialOdometry::AddScan(const msgs::LidarScan& scan) {
   const msgs::LidarScan deskewed = Deskew(scan, motion);
   e.timing.deskew_ms = MsSince(t);
   t = std::chrono::steady_clock::now();
-  ScanFeatures f = ExtractFeatures(deskewed, config_.features);
+  ScanFeatures f = ExtractFeatures(deskewed, config_);
   f.edges = VoxelDownsample(f.edges, config_.edge_leaf_m);
   f.planes = VoxelDownsample(f.planes, config_.plane_leaf_m);
   e.edges = static_cast<int>(f.edges.size());
@@ -114,7 +128,7 @@ ScanEstimate LidarInertialOdometry::AddScan(const msgs::LidarScan& scan) {
   }
   t = std::chrono::steady_clock::now();
   if (!local_map_.empty()) {
-    e.match = MatchScanToMap(f.edges, f.planes, edge_map_, plane_map_, T_world_body * T_body_lidar_, config_.matcher);
+    e.match = MatchScanToMap(f.edges, f.planes, edge_map_, plane_map_, T_world_body * T_body_lidar_, config_);
     if (e.match.edge_matches + e.match.plane_matches >= 10 && e.match.T_map_sensor.matrix().allFinite()) {
       T_world_body = e.match.T_map_sensor * T_body_lidar_.inverse();
       e.registered = true;

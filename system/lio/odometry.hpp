@@ -22,9 +22,9 @@
 
 namespace sylva::lio {
 
-struct OdometryConfig {
-  FeatureConfig features;
-  MatcherConfig matcher;
+// The front end's settings: the feature extractor's and the scan matcher's (system.front_end
+// holds all of them, flat, under their own names) and its own.
+struct OdometryConfig : FeatureConfig, MatcherConfig {
   ImuNoise imu_noise;
   double keyframe_m = 1.0, keyframe_rad = 0.2;  // LIO-SAM's defaults
   int local_map_keyframes = 20;                 // the sliding window of sub-keyframes (T-Eq. 4.22-4.24)
@@ -36,6 +36,7 @@ struct OdometryConfig {
   // 0.05 m/s^2 bias is 2.5 cm of error a second and the registration follows it).
   bool use_accelerometer = false;
   double velocity_smoothing = 0.5;              // weight of the previous velocity
+  std::string Validate() const;                 // "key: rule" for the first bad setting; empty when valid
 };
 
 struct ScanTiming {

@@ -8,6 +8,12 @@
 
 namespace sylva::lio {
 
+std::string MatcherConfig::Validate() const {
+  if (!(degenerate_eigenvalue > 0 && std::isfinite(degenerate_eigenvalue))) return "degenerate_eigenvalue: must be a positive number";
+  if (max_iterations < 1) return "max_iterations: must be at least 1";
+  return {};
+}
+
 std::int64_t PointMap::Key(int x, int y, int z) const {
   return (static_cast<std::int64_t>(x) & 0x1FFFFF) | ((static_cast<std::int64_t>(y) & 0x1FFFFF) << 21) |
          ((static_cast<std::int64_t>(z) & 0x1FFFFF) << 42);
@@ -166,7 +172,7 @@ MatchResult MatchScanToMap(const std::vector<Eigen::Vector3f>& edges, const std:
     };
     Eigen::Vector3f nn[5];  // a feature's neighbours in the map, nearest first
     const auto anchor = [&](const Neighbourhood& f) -> Eigen::Vector3d {
-      return cfg.anchor == ResidualAnchor::kNearest ? nn[0].cast<double>() : f.mean;
+      return cfg.residual_anchor == ResidualAnchor::kNearest ? nn[0].cast<double>() : f.mean;
     };
     for (const auto& e : edges) {
       const Eigen::Vector3d p = R * e.cast<double>() + t;

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdint>
 #include <unordered_map>
+#include <string>
 #include <vector>
 
 namespace sylva::lio {
@@ -53,7 +54,7 @@ enum class ResidualAnchor { kNearest, kCentroid };
 
 struct MatcherConfig {
   int max_iterations = 30;
-  ResidualAnchor anchor = ResidualAnchor::kNearest;
+  ResidualAnchor residual_anchor = ResidualAnchor::kNearest;
   double max_neighbour_m = 1.0;       // the 5 neighbours must be this close
   double plane_fit_m = 0.2;           // and within this of their fitted plane
   // Steps this small end the iterations (correspondences switching keep steps at the mm level).
@@ -64,6 +65,7 @@ struct MatcherConfig {
   // there; but on a flat clearing 10 lets ground-ring artefacts hold the sensor in place, so the
   // over-canopy scenario sets 10 and the default stays 100.
   double degenerate_eigenvalue = 100;
+  std::string Validate() const;  // "key: rule" for the first bad setting; empty when valid
 };
 
 struct MatchResult {

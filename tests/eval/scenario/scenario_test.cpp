@@ -44,6 +44,9 @@ TEST(Scenario, BadFilesGiveTheirExpectedErrors) {
       {"system:\n  gps:\n    min_sigma_m: -1\n", {}, "bad.yaml:3: system.gps.min_sigma_m: must be a positive number"},
       {"system:\n  imu_factors:\n    min_sigma_rad: 0\n", {}, "bad.yaml:3: system.imu_factors.min_sigma_rad: must be a positive number"},
       {"system:\n  front_end:\n    max_edges_per_subregion: -1\n", {}, "bad.yaml:3: system.front_end.max_edges_per_subregion: must be in [0, 1000]"},
+      {"system:\n  front_end:\n    degenerate_eigenvalue: 0\n", {}, "bad.yaml:3: system.front_end.degenerate_eigenvalue: must be a positive number"},
+      {"system:\n  loop_closure:\n    sigma_m: 0\n", {}, "bad.yaml:3: system.loop_closure.sigma_m: must be a positive number"},
+      {"", {"system.odometry_factors.degenerate_scale=0.5"}, "--set system.odometry_factors.degenerate_scale=0.5: system.odometry_factors.degenerate_scale: must be at least 1"},
       {"", {"perturb.7.ratio=0.1"}, "--set perturb.7.ratio=0.1: 'perturb' has 0 items, no item 7"},
       {"flight:\n  plan: spiral\n", {}, "bad.yaml:2: flight.plan: expected one of lawnmower, loop, waypoints, got 'spiral'"},
       {"scene:\n  params:\n    dbh_mean_cm: 500\n", {}, "bad.yaml:3: scene.params.dbh_mean_cm: must be in [dbh_min_cm, dbh_max_cm]"},
@@ -120,12 +123,12 @@ TEST(Scenario, OverridesReachAnyKeyAndTheStandPresetFollowsTheStand) {
   EXPECT_DOUBLE_EQ(p.perturb[0].As<sim::perturb::Outliers>()->ratio, 0.2);
   EXPECT_DOUBLE_EQ(p.perturb[0].start_s, 5);
   EXPECT_DOUBLE_EQ(p.perturb[1].As<sim::perturb::Noise>()->range_noise_pct, 3);
-  EXPECT_EQ(DefaultScenario({"system.front_end.max_edges_per_subregion=0"}).system.stack.front_end.features.max_edges_per_subregion, 0);
+  EXPECT_EQ(DefaultScenario({"system.front_end.max_edges_per_subregion=0"}).system.stack.front_end.max_edges_per_subregion, 0);
   const Scenario t = DefaultScenario({"system.loop_closure.enabled=false", "system.gps.kernel=cauchy"});
-  EXPECT_FALSE(t.system.stack.back_end.loop.enabled);
-  EXPECT_EQ(t.system.stack.back_end.gps.robust.kind, graph::Kernel::kCauchy);
+  EXPECT_FALSE(t.system.stack.back_end.loop_closure.enabled);
+  EXPECT_EQ(t.system.stack.back_end.gps.kernel, graph::Kernel::kCauchy);
   EXPECT_TRUE(t.system.stack.back_end.gps.enabled);
-  EXPECT_DOUBLE_EQ(DefaultScenario({"system.imu_factors.min_sigma_rad=0.002"}).system.stack.back_end.imu.min_sigma_rad, 0.002);
+  EXPECT_DOUBLE_EQ(DefaultScenario({"system.imu_factors.min_sigma_rad=0.002"}).system.stack.back_end.imu_factors.min_sigma_rad, 0.002);
 }
 
 TEST(Scenario, TheResolvedYamlParsesBackToTheSameScenario) {

@@ -103,7 +103,7 @@ TEST(Backend, ExactOdometryAndASimulatedImuKeepTheTruthAndEstimateTheBiases) {
   sim::ImuConfig ic;
   const sim::ImuRecord imu = sim::SimulateImu(truth, ic, 7);
   BackendConfig cfg;
-  cfg.loop.enabled = false;
+  cfg.loop_closure.enabled = false;
   Backend b(Eigen::Isometry3d::Identity(), cfg);
   const Fed f = Feed(&b, truth, imu.samples, 0.5, NoDrift);
   ASSERT_EQ(f.estimate.size(), f.truth.size());
@@ -149,11 +149,11 @@ TEST(Backend, GpsFactorsPullADriftedGraphBack) {
   const sim::ImuRecord imu = sim::SimulateImu(truth, sim::ImuConfig{}, 7);
   const std::vector<msgs::GnssFix> gnss = Fixes(truth, 40 * M_PI / 180);
   BackendConfig cfg;
-  cfg.loop.enabled = false;
+  cfg.loop_closure.enabled = false;
   cfg.gps.enabled = false;
   cfg.gps.always = true;  // a factor at every keyframe (the gate has its own test)
-  cfg.odometry.sigma_m = 0.05;  // sigmas that own up to this much drift
-  cfg.odometry.sigma_rad = 0.004;
+  cfg.odometry_factors.sigma_m = 0.05;  // sigmas that own up to this much drift
+  cfg.odometry_factors.sigma_rad = 0.004;
   Backend without(Eigen::Isometry3d::Identity(), cfg);
   const Fed a = Feed(&without, truth, imu.samples, 0.5, Drifting, gnss);
   cfg.gps.enabled = true;
@@ -175,7 +175,7 @@ int GpsFactorsWith(bool degenerate) {
   const sim::ImuRecord imu = sim::SimulateImu(truth, sim::ImuConfig{}, 7);
   const std::vector<msgs::GnssFix> gnss = Fixes(truth, 0.3);
   BackendConfig cfg;
-  cfg.loop.enabled = false;
+  cfg.loop_closure.enabled = false;
   Backend b(Eigen::Isometry3d::Identity(), cfg);
   std::size_t next_imu = 0, next_gnss = 0;
   for (std::size_t i = 0; i < truth.size(); i += 500) {
@@ -262,9 +262,9 @@ double LastErrorWithLoopClosure(bool loop_closure, int* loops) {
   sim::LidarConfig lc;
   const sim::LidarSimulator lidar(world, lc, 4);
   BackendConfig cfg;
-  cfg.imu.enabled = false;
+  cfg.imu_factors.enabled = false;
   cfg.gps.enabled = false;
-  cfg.loop.enabled = loop_closure;
+  cfg.loop_closure.enabled = loop_closure;
   Backend b(lc.T_body_lidar, cfg);
   const auto drift = [](double t) {
     Eigen::Isometry3d D = Eigen::Isometry3d::Identity();

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "tests/sim/test_forests.hpp"
 #include "random/rng.hpp"
 #include "sim/sensors/imu.hpp"
@@ -98,6 +100,34 @@ TEST(LioSam, ADegenerateClearingIsDetectedAndStaysFinite) {
   EXPECT_GT(r.degenerate, r.scans / 2);  // flat ground: horizontal translation unconstrained
   EXPECT_LT(r.last_error_m, 1.0);        // the IMU holds the unconstrained directions
   EXPECT_LT(r.last_error_m, 0.5 * fe.last_error_m);  // which the front end alone cannot
+}
+
+TEST(LioSam, TheStackChecksItsOwnSettingsNamingTheKey) {
+  StackConfig c;
+  EXPECT_EQ(c.Validate(), "");  // the defaults
+  c.front_end.keyframe_m = 0;
+  EXPECT_EQ(c.Validate(), "front_end.keyframe_m: must be a positive number");
+  c = StackConfig{};
+  c.front_end.degenerate_eigenvalue = -1;  // the scan matcher's, under front_end
+  EXPECT_EQ(c.Validate(), "front_end.degenerate_eigenvalue: must be a positive number");
+  c = StackConfig{};
+  c.front_end.max_planes_per_subregion = 0;  // the feature extractor's
+  EXPECT_EQ(c.Validate(), "front_end.max_planes_per_subregion: must be in [1, 1000]");
+  c = StackConfig{};
+  c.back_end.window_keyframes = 1;
+  EXPECT_EQ(c.Validate(), "back_end.window_keyframes: must be at least 2");
+  c = StackConfig{};
+  c.back_end.loop_closure.sigma_m = 0;  // its own section beside back_end, as the YAML has it
+  EXPECT_EQ(c.Validate(), "loop_closure.sigma_m: must be a positive number");
+  c = StackConfig{};
+  c.back_end.gps.global_every = 0;
+  EXPECT_EQ(c.Validate(), "gps.global_every: must be at least 1");
+  c = StackConfig{};
+  c.back_end.imu_factors.min_sigma_v = std::nan("");
+  EXPECT_EQ(c.Validate(), "imu_factors.min_sigma_v: must be a positive number");
+  c = StackConfig{};
+  c.back_end.odometry_factors.degenerate_scale = 0.5;
+  EXPECT_EQ(c.Validate(), "odometry_factors.degenerate_scale: must be at least 1");
 }
 
 }  // namespace

@@ -93,7 +93,7 @@ double MeanHeightErrorOverTheCanopy(const sim::World& w, ResidualAnchor anchor) 
   for (const auto& q : VoxelDownsample(edges, 0.2)) edge_map.Add(q);
   for (const auto& q : VoxelDownsample(planes, 0.4)) plane_map.Add(q);
   MatcherConfig mc;
-  mc.anchor = anchor;
+  mc.residual_anchor = anchor;
   double sum = 0;
   const int n = 6;
   for (int k = 1; k <= n; ++k) {
