@@ -1,8 +1,8 @@
 // Camera rendering speed: sim::CameraRenderer::Render (MuJoCo offscreen on headless EGL, one pass
-// for RGB and the Truth's depth and instances, frustum and distance culling) on the default 1 ha forest, 640 x 480,
-// from over the canopy (30 m above ground, pitched 30 deg down) and from under it (3 m, level).
-// Target (issue 3): stereo at 10 Hz + multispectral at 15 Hz = 35 frames/s on 2 cores.
-// Counters: frames_per_s, geoms_drawn, triangles (of the colour pass).
+// for RGB and the Truth's depth and instances, frustum and distance culling) on the default 1 ha
+// forest, 640 x 480, from over the canopy (30 m above ground, pitched 30 deg down) and from under
+// it (3 m, level). Target (issue 3): stereo at 10 Hz + multispectral at 15 Hz = 35 frames/s on 2
+// cores. Counters: frames_per_s, geoms_drawn, triangles (of the colour pass).
 
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
@@ -36,7 +36,9 @@ Eigen::Isometry3d Pose(const Eigen::Vector3d& p, double pitch_deg) {
   level.col(0) = Eigen::Vector3d(0, -1, 0);
   level.col(1) = Eigen::Vector3d(0, 0, -1);
   level.col(2) = Eigen::Vector3d(1, 0, 0);
-  T.linear() = Eigen::AngleAxisd(pitch_deg * M_PI / 180, Eigen::Vector3d::UnitY()).toRotationMatrix() * level;
+  T.linear() =
+      Eigen::AngleAxisd(pitch_deg * M_PI / 180, Eigen::Vector3d::UnitY()).toRotationMatrix() *
+      level;
   T.translation() = p;
   return T;
 }
@@ -54,7 +56,8 @@ void BenchRender(benchmark::State& state, double height_m, double pitch_deg) {
     triangles = f.triangles_drawn;
     benchmark::DoNotOptimize(f.rgb.data());
   }
-  state.counters["frames_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["frames_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["geoms_drawn"] = drawn;
   state.counters["triangles"] = static_cast<double>(triangles);
   state.SetLabel(renderer->gl_renderer());
@@ -88,9 +91,15 @@ void BenchPayloadSecond(benchmark::State& state) {
       for (std::size_t k; (k = next++) < frames.size();) {
         const Frame& fr = frames[k];
         // Flying east at 3 m/s; the right camera 0.25 m to the right.
-        const Eigen::Isometry3d T = Pose({-20 + 3 * fr.t, 5 - (fr.kind == 1 ? 0.25 : 0.0), z}, 30.0);
-        sim::CameraFrame f = renderers[thread]->Render(T, c, fr.kind == 0, nullptr, 0, fr.kind == 2 ? sim::Bands::kRgn : sim::Bands::kRgb);
-        sim::ApplyImaging(c, 1, fr.kind == 0 ? "left" : fr.kind == 1 ? "right" : "multispectral", static_cast<int>(k), &f.rgb);
+        const Eigen::Isometry3d T =
+            Pose({-20 + 3 * fr.t, 5 - (fr.kind == 1 ? 0.25 : 0.0), z}, 30.0);
+        sim::CameraFrame f = renderers[thread]->Render(
+            T, c, fr.kind == 0, nullptr, 0, fr.kind == 2 ? sim::Bands::kRgn : sim::Bands::kRgb);
+        sim::ApplyImaging(c, 1,
+                          fr.kind == 0   ? "left"
+                          : fr.kind == 1 ? "right"
+                                         : "multispectral",
+                          static_cast<int>(k), &f.rgb);
         benchmark::DoNotOptimize(f.rgb.data());
       }
       renderers[thread]->Release();
@@ -100,8 +109,10 @@ void BenchPayloadSecond(benchmark::State& state) {
     work(0);
     for (auto& t : pool) t.join();
   }
-  state.counters["realtime_factor"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
-  // CPU seconds of every thread (the renderers and llvmpipe's rasteriser threads) per camera second.
+  state.counters["realtime_factor"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  // CPU seconds of every thread (the renderers and llvmpipe's rasteriser threads) per camera
+  // second.
   state.counters["cpu_s"] = (ProcessCpuSeconds() - cpu0) / static_cast<double>(state.iterations());
 }
 
@@ -112,13 +123,22 @@ int main(int argc, char** argv) {
   namespace sb = sylva::bench;
   // Two renderers first: they open the two displays as `sylva export -j 2` does (one llvmpipe
   // rasteriser thread each), and the one-renderer figures below then run on those displays.
-  benchmark::RegisterBenchmark("PayloadSecond", sb::BenchPayloadSecond)->Arg(2)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
-  benchmark::RegisterBenchmark("Render/over_canopy_30m", sb::BenchRender, 30.0, 30.0)->Unit(benchmark::kMillisecond)->UseRealTime();
-  benchmark::RegisterBenchmark("Render/under_canopy_3m", sb::BenchRender, 3.0, 0.0)->Unit(benchmark::kMillisecond)->UseRealTime();
-  return sb::RunWithRatios(argc, argv, {{"Over-canopy frames/s / 35 (stereo 10 Hz + multispectral 15 Hz)",
-                                          "Render/over_canopy_30m/real_time", "", "frames_per_s", 35},
-                                         {"Payload cameras real-time factor on 2 threads (target 1)",
-                                          "PayloadSecond/2/real_time", "", "realtime_factor", 1},
-                                         {"2 threads / 1 thread", "PayloadSecond/2/real_time",
-                                          "PayloadSecond/1/real_time", "realtime_factor", 0}});
+  benchmark::RegisterBenchmark("PayloadSecond", sb::BenchPayloadSecond)
+      ->Arg(2)
+      ->Arg(1)
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
+  benchmark::RegisterBenchmark("Render/over_canopy_30m", sb::BenchRender, 30.0, 30.0)
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
+  benchmark::RegisterBenchmark("Render/under_canopy_3m", sb::BenchRender, 3.0, 0.0)
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
+  return sb::RunWithRatios(argc, argv,
+                           {{"Over-canopy frames/s / 35 (stereo 10 Hz + multispectral 15 Hz)",
+                             "Render/over_canopy_30m/real_time", "", "frames_per_s", 35},
+                            {"Payload cameras real-time factor on 2 threads (target 1)",
+                             "PayloadSecond/2/real_time", "", "realtime_factor", 1},
+                            {"2 threads / 1 thread", "PayloadSecond/2/real_time",
+                             "PayloadSecond/1/real_time", "realtime_factor", 0}});
 }

@@ -55,8 +55,10 @@ void BenchScan(benchmark::State& state, const std::string& plan, bool dual) {
   }
   const double total = static_cast<double>(state.iterations()) * scans;
   state.counters["scans_per_s"] = benchmark::Counter(total, benchmark::Counter::kIsRate);
-  state.counters["realtime_factor"] = benchmark::Counter(total / c.rotation_hz, benchmark::Counter::kIsRate);
-  state.counters["rays_per_s"] = benchmark::Counter(static_cast<double>(rays * (dual ? 5 : 1)), benchmark::Counter::kIsRate);
+  state.counters["realtime_factor"] =
+      benchmark::Counter(total / c.rotation_hz, benchmark::Counter::kIsRate);
+  state.counters["rays_per_s"] =
+      benchmark::Counter(static_cast<double>(rays * (dual ? 5 : 1)), benchmark::Counter::kIsRate);
   state.counters["points_per_scan"] = static_cast<double>(points) / total;
 }
 
@@ -74,11 +76,12 @@ int main(int argc, char** argv) {
     }
   }
   std::vector<sb::Ratio> ratios = {
-      {"Single return over the canopy: real-time factor / 10x target", "Scan/lawnmower/single/real_time", "",
-       "realtime_factor", 10},
-      {"Single return under the canopy: real-time factor / 10x target", "Scan/loop/single/real_time", "",
-       "realtime_factor", 10},
-      {"Dual / single return time, over the canopy", "Scan/lawnmower/dual/real_time", "Scan/lawnmower/single/real_time"},
+      {"Single return over the canopy: real-time factor / 10x target",
+       "Scan/lawnmower/single/real_time", "", "realtime_factor", 10},
+      {"Single return under the canopy: real-time factor / 10x target",
+       "Scan/loop/single/real_time", "", "realtime_factor", 10},
+      {"Dual / single return time, over the canopy", "Scan/lawnmower/dual/real_time",
+       "Scan/lawnmower/single/real_time"},
   };
   return sb::RunWithRatios(argc, argv, std::move(ratios));
 }

@@ -14,9 +14,9 @@
 #include <memory>
 
 #include "bench/bench_support.hpp"
-#include "sim/payload/payload.hpp"
 #include "eval/drive/run.hpp"
 #include "sim/flight/flight.hpp"
+#include "sim/payload/payload.hpp"
 #include "system/graph/lio_sam.hpp"
 #include "system/lio/odometry.hpp"
 
@@ -32,19 +32,20 @@ struct Recording {
 };
 
 Recording Record(const std::string& scenario, double seconds) {
-    const eval::Scenario s = eval::LoadScenario(std::string(SYLVA_SOURCE_DIR) + "/scenarios/" + scenario + ".yaml",
-                                                {"duration_s=" + std::to_string(seconds)});
-    const eval::FlownScenario flown = eval::FlyScenario(s, false);
-    Recording r;
-    sim::Payload payload(s.sensors, s.perturb, s.seed, *flown.world, flown.flight.truth);
-    for (const sim::PayloadScan& p : payload.Scans(0, payload.scan_count(), 2)) {
-      if (!p.dropped) r.scans.push_back(p.frame.scan);
-    }
-    r.imu = payload.Imu();
-    if (s.system.stack.back_end.gps.enabled) r.gnss = payload.GnssFixes();
-    r.T_body_lidar = s.sensors.lidar.T_body_lidar;
-    r.stack = s.system.stack;
-    return r;
+  const eval::Scenario s =
+      eval::LoadScenario(std::string(SYLVA_SOURCE_DIR) + "/scenarios/" + scenario + ".yaml",
+                         {"duration_s=" + std::to_string(seconds)});
+  const eval::FlownScenario flown = eval::FlyScenario(s, false);
+  Recording r;
+  sim::Payload payload(s.sensors, s.perturb, s.seed, *flown.world, flown.flight.truth);
+  for (const sim::PayloadScan& p : payload.Scans(0, payload.scan_count(), 2)) {
+    if (!p.dropped) r.scans.push_back(p.frame.scan);
+  }
+  r.imu = payload.Imu();
+  if (s.system.stack.back_end.gps.enabled) r.gnss = payload.GnssFixes();
+  r.T_body_lidar = s.sensors.lidar.T_body_lidar;
+  r.stack = s.system.stack;
+  return r;
 }
 
 const Recording& UnderCanopy() {
@@ -59,7 +60,9 @@ const Recording& OverCanopy() {
 
 void Report(benchmark::State& state, std::vector<double> latency, double busy) {
   std::sort(latency.begin(), latency.end());
-  const auto at = [&](double q) { return latency[static_cast<std::size_t>(q * (latency.size() - 1))]; };
+  const auto at = [&](double q) {
+    return latency[static_cast<std::size_t>(q * (latency.size() - 1))];
+  };
   state.counters["latency_ms_median"] = at(0.5);
   state.counters["latency_ms_p95"] = at(0.95);
   state.counters["latency_ms_max"] = latency.back();
@@ -79,9 +82,11 @@ void BenchStack(benchmark::State& state, const Recording& rec) {
       const auto t0 = std::chrono::steady_clock::now();
       const msgs::TimeNs end = scan.stamp_ns + 100'000'000;
       while (next < rec.imu.size() && rec.imu[next].stamp_ns <= end) stack.AddImu(rec.imu[next++]);
-      while (next_gnss < rec.gnss.size() && rec.gnss[next_gnss].stamp_ns <= end) stack.AddGnss(rec.gnss[next_gnss++]);
+      while (next_gnss < rec.gnss.size() && rec.gnss[next_gnss].stamp_ns <= end)
+        stack.AddGnss(rec.gnss[next_gnss++]);
       benchmark::DoNotOptimize(stack.AddScan(scan));
-      const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      const double ms =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
       latency.push_back(ms);
       busy += ms;
     }
@@ -100,9 +105,11 @@ void BenchFrontEnd(benchmark::State& state) {
     busy = 0;
     for (const msgs::LidarScan& scan : rec.scans) {
       const auto t0 = std::chrono::steady_clock::now();
-      while (next < rec.imu.size() && rec.imu[next].stamp_ns <= scan.stamp_ns + 100'000'000) lio.AddImu(rec.imu[next++]);
+      while (next < rec.imu.size() && rec.imu[next].stamp_ns <= scan.stamp_ns + 100'000'000)
+        lio.AddImu(rec.imu[next++]);
       benchmark::DoNotOptimize(lio.AddScan(scan));
-      const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      const double ms =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
       latency.push_back(ms);
       busy += ms;
     }
@@ -115,18 +122,25 @@ void BenchFrontEnd(benchmark::State& state) {
 
 int main(int argc, char** argv) {
   namespace sb = sylva::bench;
-  benchmark::RegisterBenchmark("FrontEnd/under_canopy_loop_30s", sb::BenchFrontEnd)->Unit(benchmark::kSecond)->Iterations(1);
-  benchmark::RegisterBenchmark("Stack/under_canopy_loop_30s", [](benchmark::State& s) { sb::BenchStack(s, sb::UnderCanopy()); })
+  benchmark::RegisterBenchmark("FrontEnd/under_canopy_loop_30s", sb::BenchFrontEnd)
       ->Unit(benchmark::kSecond)
       ->Iterations(1);
-  benchmark::RegisterBenchmark("Stack/over_canopy_lawnmower_60s", [](benchmark::State& s) { sb::BenchStack(s, sb::OverCanopy()); })
+  benchmark::RegisterBenchmark("Stack/under_canopy_loop_30s",
+                               [](benchmark::State& s) { sb::BenchStack(s, sb::UnderCanopy()); })
+      ->Unit(benchmark::kSecond)
+      ->Iterations(1);
+  benchmark::RegisterBenchmark("Stack/over_canopy_lawnmower_60s",
+                               [](benchmark::State& s) { sb::BenchStack(s, sb::OverCanopy()); })
       ->Unit(benchmark::kSecond)
       ->Iterations(1);
   const char* under = "Stack/under_canopy_loop_30s/iterations:1";
   const char* over = "Stack/over_canopy_lawnmower_60s/iterations:1";
-  return sb::RunWithRatios(argc, argv, {{"Stack median latency under canopy / 20 ms target", under, "", "latency_ms_median", 20},
-                                         {"Stack p95 latency under canopy / 40 ms target", under, "", "latency_ms_p95", 40},
-                                         {"Stack median latency over canopy / 20 ms target", over, "", "latency_ms_median", 20},
-                                         {"Stack p95 latency over canopy / 40 ms target", over, "", "latency_ms_p95", 40},
-                                         {"Stack / front end median latency", under, "FrontEnd/under_canopy_loop_30s/iterations:1", "latency_ms_median", 1}});
+  return sb::RunWithRatios(
+      argc, argv,
+      {{"Stack median latency under canopy / 20 ms target", under, "", "latency_ms_median", 20},
+       {"Stack p95 latency under canopy / 40 ms target", under, "", "latency_ms_p95", 40},
+       {"Stack median latency over canopy / 20 ms target", over, "", "latency_ms_median", 20},
+       {"Stack p95 latency over canopy / 40 ms target", over, "", "latency_ms_p95", 40},
+       {"Stack / front end median latency", under, "FrontEnd/under_canopy_loop_30s/iterations:1",
+        "latency_ms_median", 1}});
 }

@@ -20,14 +20,16 @@ namespace fs = std::filesystem;
 
 void BenchRunner(benchmark::State& state) {
   const int runs = static_cast<int>(state.range(0)), jobs = static_cast<int>(state.range(1));
-  const fs::path dir = fs::temp_directory_path() / ("sylva_sweep_bench_" + std::to_string(getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("sylva_sweep_bench_" + std::to_string(getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   std::ofstream(dir / "tiny.yaml") << "name: tiny\nscene: {size_m: [40, 40]}\nduration_s: 1\n";
   std::string values;
   for (int k = 0; k < runs; ++k) values += (k ? ", " : "") + std::to_string(0.01 + 0.001 * k);
-  std::ofstream(dir / "sweep.yaml") << "name: bench\nbase: tiny.yaml\naxes:\n  - {key: sim.lidar.range_sigma_m, values: [" << values
-                                    << "]}\n";
+  std::ofstream(dir / "sweep.yaml")
+      << "name: bench\nbase: tiny.yaml\naxes:\n  - {key: sim.lidar.range_sigma_m, values: ["
+      << values << "]}\n";
   const eval::Sweep sweep = eval::LoadSweep((dir / "sweep.yaml").string());
   eval::SweepOutcome o;
   for (auto _ : state) {
@@ -53,11 +55,20 @@ void BenchRunner(benchmark::State& state) {
 
 int main(int argc, char** argv) {
   namespace sb = sylva::bench;
-  benchmark::RegisterBenchmark("Runner/runs_jobs", sb::BenchRunner)->Args({10, 1})->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
-  benchmark::RegisterBenchmark("Runner/runs_jobs", sb::BenchRunner)->Args({10, 2})->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
-  return sb::RunWithRatios(argc, argv,
-                           {{"Runner overhead per run, 1 job / 1 s target", "Runner/runs_jobs/10/1/iterations:1/real_time", "",
-                             "overhead_s_per_run", 1},
-                            {"Runner overhead per run, 2 jobs / 1 s target", "Runner/runs_jobs/10/2/iterations:1/real_time", "",
-                             "overhead_s_per_run", 1}});
+  benchmark::RegisterBenchmark("Runner/runs_jobs", sb::BenchRunner)
+      ->Args({10, 1})
+      ->Unit(benchmark::kSecond)
+      ->Iterations(1)
+      ->UseRealTime();
+  benchmark::RegisterBenchmark("Runner/runs_jobs", sb::BenchRunner)
+      ->Args({10, 2})
+      ->Unit(benchmark::kSecond)
+      ->Iterations(1)
+      ->UseRealTime();
+  return sb::RunWithRatios(
+      argc, argv,
+      {{"Runner overhead per run, 1 job / 1 s target",
+        "Runner/runs_jobs/10/1/iterations:1/real_time", "", "overhead_s_per_run", 1},
+       {"Runner overhead per run, 2 jobs / 1 s target",
+        "Runner/runs_jobs/10/2/iterations:1/real_time", "", "overhead_s_per_run", 1}});
 }

@@ -5,7 +5,8 @@
 //                tiles of small objects, with the UAV's visual body, as sim::World does)
 //                compiled by sim::LoadMjcfString
 //   World        the whole sim::World constructor, with and without the render model
-// Counters: primitives, terrain triangles, geoms, and the per-stage seconds that sim::World reports.
+// Counters: primitives, terrain triangles, geoms, and the per-stage seconds that sim::World
+// reports.
 
 #include <benchmark/benchmark.h>
 
@@ -55,8 +56,9 @@ void BenchRenderModel(benchmark::State& state, double side_m) {
   int geoms = 0;
   for (auto _ : state) {
     auto t0 = Clock::now();
-    const sim::RenderMjcf mjcf =
-        sim::BuildRenderMjcf(forest, sim::UavVisualMjcf(world_config.uav, world_config.payload_pitch_deg), world_config.render);
+    const sim::RenderMjcf mjcf = sim::BuildRenderMjcf(
+        forest, sim::UavVisualMjcf(world_config.uav, world_config.payload_pitch_deg),
+        world_config.render);
     mjcf_s += Since(t0);
     t0 = Clock::now();
     const sim::MjModelPtr model = sim::LoadMjcfString(mjcf.xml, "render model", mjcf.files);

@@ -26,7 +26,8 @@ std::uint64_t HashName(std::string_view name) {
   return h;
 }
 
-Rng::Rng(std::uint64_t seed, std::string_view stream_name) : seed_(seed ^ Rotl(HashName(stream_name), 17)) {
+Rng::Rng(std::uint64_t seed, std::string_view stream_name)
+    : seed_(seed ^ Rotl(HashName(stream_name), 17)) {
   std::uint64_t sm = seed_;
   for (auto& s : s_) s = SplitMix64(&sm);
 }

@@ -17,10 +17,10 @@ class Rng {
   Rng Fork(std::string_view child_name) const;
 
   std::uint64_t NextU64();
-  double Uniform();                        // [0, 1)
-  double Uniform(double lo, double hi);    // [lo, hi)
-  int UniformInt(int lo, int hi);          // [lo, hi], inclusive
-  double Normal();                         // standard normal (Marsaglia polar method)
+  double Uniform();                      // [0, 1)
+  double Uniform(double lo, double hi);  // [lo, hi)
+  int UniformInt(int lo, int hi);        // [lo, hi], inclusive
+  double Normal();                       // standard normal (Marsaglia polar method)
   double Normal(double mean, double sigma);
   // Normal truncated to [lo, hi] by rejection (falls back to clamping after 64 tries).
   double TruncatedNormal(double mean, double sigma, double lo, double hi);

@@ -74,7 +74,8 @@ Eigen::Quaterniond QuatFromZAxis(const Eigen::Vector3d& axis) {
   return Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis.normalized());
 }
 
-Part EllipsoidPart(const Eigen::Vector3d& centre, const Eigen::Vector3d& radii, double yaw, std::uint16_t material) {
+Part EllipsoidPart(const Eigen::Vector3d& centre, const Eigen::Vector3d& radii, double yaw,
+                   std::uint16_t material) {
   Part p;
   p.shape = Shape::kEllipsoid;
   p.material = material;

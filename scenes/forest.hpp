@@ -24,9 +24,9 @@ std::optional<SemanticClass> ParseClass(std::string_view name);
 
 struct Material {
   std::string name;
-  std::array<double, 3> rgb{};   // diffuse albedo, linear, 0..1
-  double nir = 0;                // NIR reflectance (~850 nm band of the Survey3W), 0..1
-  double lidar_903 = 0;          // LiDAR reflectivity at 903 nm, 0..1 (Lambertian)
+  std::array<double, 3> rgb{};  // diffuse albedo, linear, 0..1
+  double nir = 0;               // NIR reflectance (~850 nm band of the Survey3W), 0..1
+  double lidar_903 = 0;         // LiDAR reflectivity at 903 nm, 0..1 (Lambertian)
 };
 
 enum class Shape : std::uint8_t { kCylinder, kCapsule, kEllipsoid };
@@ -38,30 +38,30 @@ std::optional<Shape> ParseShape(std::string_view name);
 // capsule's caps; ellipsoid (rx, ry, rz) along local axes.
 struct Part {
   Shape shape = Shape::kCylinder;
-  std::uint16_t material = 0;    // index into Forest::materials
+  std::uint16_t material = 0;  // index into Forest::materials
   Eigen::Vector3d pos = Eigen::Vector3d::Zero();
   Eigen::Quaterniond quat = Eigen::Quaterniond::Identity();
   Eigen::Vector3d size = Eigen::Vector3d::Zero();
 };
 
 struct Object {
-  std::uint32_t id = 0;          // instance id, unique, > 0 (0 is the terrain)
+  std::uint32_t id = 0;  // instance id, unique, > 0 (0 is the terrain)
   SemanticClass cls = SemanticClass::kOther;
-  std::string kind;              // "trunk", "crown", "snag", "dead_branches", "shrub", "grass", "log", "rock"
-  std::int32_t tree = -1;        // index into Forest::trees for a tree's objects (trunk, crown,
-                                 // snag, dead_branches), else -1
+  std::string kind;  // "trunk", "crown", "snag", "dead_branches", "shrub", "grass", "log", "rock"
+  std::int32_t tree = -1;  // index into Forest::trees for a tree's objects (trunk, crown,
+                           // snag, dead_branches), else -1
   std::vector<Part> parts;
 };
 
 // A tree's inventory record: what a forester would measure. Used by statistics and as truth.
 struct Tree {
-  std::uint32_t trunk_id = 0;    // instance id of the trunk object
-  std::uint32_t crown_id = 0;    // instance id of the crown object (0 for dead trees)
+  std::uint32_t trunk_id = 0;  // instance id of the trunk object
+  std::uint32_t crown_id = 0;  // instance id of the crown object (0 for dead trees)
   std::string species;
   Eigen::Vector3d base = Eigen::Vector3d::Zero();  // stem base on the terrain (m)
-  double dbh_m = 0;              // diameter at breast height (1.3 m)
+  double dbh_m = 0;                                // diameter at breast height (1.3 m)
   double height_m = 0;
-  double crown_base_m = 0;       // height of the lowest live branch above the base
+  double crown_base_m = 0;  // height of the lowest live branch above the base
   double crown_radius_m = 0;
   bool dead = false;
 };
@@ -74,8 +74,8 @@ struct Terrain {
   std::vector<double> heights;
   std::uint16_t material = 0;
 
-  double Height(double x, double y) const;                  // bilinear, clamped at the edges
-  Eigen::Vector3d Normal(double x, double y) const;         // unit, from central differences
+  double Height(double x, double y) const;           // bilinear, clamped at the edges
+  Eigen::Vector3d Normal(double x, double y) const;  // unit, from central differences
   double MinHeight() const;
   double MaxHeight() const;
   double size_x() const { return dx * (nx - 1); }
@@ -83,9 +83,9 @@ struct Terrain {
 };
 
 struct Forest {
-  std::string stand;             // stand type name
+  std::string stand;  // stand type name
   std::uint64_t seed = 0;
-  double size_x = 0, size_y = 0; // m
+  double size_x = 0, size_y = 0;  // m
   Terrain terrain;
   std::vector<Material> materials;
   std::vector<Object> objects;
@@ -101,7 +101,8 @@ struct Forest {
 Eigen::Quaterniond QuatFromZAxis(const Eigen::Vector3d& axis);
 
 // An ellipsoid part with its local axes turned by `yaw` about z.
-Part EllipsoidPart(const Eigen::Vector3d& centre, const Eigen::Vector3d& radii, double yaw, std::uint16_t material);
+Part EllipsoidPart(const Eigen::Vector3d& centre, const Eigen::Vector3d& radii, double yaw,
+                   std::uint16_t material);
 
 // A cylinder or capsule part from `a` to `b` (axis ends; a capsule's caps extend beyond them).
 Part SegmentPart(Shape shape, const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius,

@@ -5,8 +5,8 @@
 #include <stdexcept>
 #include <unordered_map>
 
-#include "scenes/materials.hpp"
 #include "random/rng.hpp"
+#include "scenes/materials.hpp"
 #include "scenes/terrain_generator.hpp"
 #include "scenes/tree_builder.hpp"
 
@@ -35,7 +35,9 @@ class StemGrid {
 
  private:
   int Cell(double v) const { return static_cast<int>(std::floor(v / cell_)); }
-  static std::int64_t Key(int x, int y) { return (static_cast<std::int64_t>(x) << 32) ^ (y & 0xffffffffll); }
+  static std::int64_t Key(int x, int y) {
+    return (static_cast<std::int64_t>(x) << 32) ^ (y & 0xffffffffll);
+  }
   double cell_;
   std::unordered_map<std::int64_t, std::vector<Eigen::Vector2d>> cells_;
 };
@@ -74,8 +76,9 @@ std::vector<Eigen::Vector2d> RowStems(const StandConfig& c, const Area& a, rando
   std::vector<Eigen::Vector2d> stems;
   for (double v = -reach; v <= reach; v += c.row_spacing_m) {
     for (double u = -reach; u <= reach; u += c.tree_spacing_m) {
-      const Eigen::Vector2d p = centre + u * along + v * across +
-                                Eigen::Vector2d(rng->Normal(0, c.row_jitter_m), rng->Normal(0, c.row_jitter_m));
+      const Eigen::Vector2d p =
+          centre + u * along + v * across +
+          Eigen::Vector2d(rng->Normal(0, c.row_jitter_m), rng->Normal(0, c.row_jitter_m));
       const bool missing = rng->Bernoulli(c.missing_fraction);
       if (a.Contains(p) && !missing) stems.push_back(p);
     }
@@ -83,7 +86,8 @@ std::vector<Eigen::Vector2d> RowStems(const StandConfig& c, const Area& a, rando
   return stems;
 }
 
-const Species& PickSpecies(const std::vector<Species>& species, const std::vector<double>& cdf, random::Rng* rng) {
+const Species& PickSpecies(const std::vector<Species>& species, const std::vector<double>& cdf,
+                           random::Rng* rng) {
   const double u = rng->Uniform();
   for (std::size_t i = 0; i < cdf.size(); ++i) {
     if (u < cdf[i]) return species[i];
@@ -106,7 +110,8 @@ void AddUnderstory(const StandConfig& c, const Area& stand, const Area& open, co
   const Terrain& t = f->terrain;
   const std::uint16_t shrub = f->MaterialIndex("shrub"), grass = f->MaterialIndex("grass");
   const std::uint16_t rock = f->MaterialIndex("rock");
-  const std::uint16_t log_mat = f->MaterialIndex(c.ground_material == "ash" ? "charred_wood" : "dead_wood");
+  const std::uint16_t log_mat =
+      f->MaterialIndex(c.ground_material == "ash" ? "charred_wood" : "dead_wood");
   auto place = [&](const Area& a, double clearance) {
     for (int i = 0; i < 100; ++i) {
       const Eigen::Vector2d p = a.Sample(&rng);
@@ -121,7 +126,8 @@ void AddUnderstory(const StandConfig& c, const Area& stand, const Area& open, co
       Object o{0, SemanticClass::kFuel, "shrub", -1, {}};
       const int k = rng.UniformInt(3, 5);
       for (int j = 0; j < k; ++j) {
-        const Eigen::Vector2d q = p + Eigen::Vector2d(rng.Uniform(-0.5, 0.5), rng.Uniform(-0.5, 0.5)) * r;
+        const Eigen::Vector2d q =
+            p + Eigen::Vector2d(rng.Uniform(-0.5, 0.5), rng.Uniform(-0.5, 0.5)) * r;
         const Eigen::Vector3d radii(rng.Uniform(0.5, 0.8) * r, rng.Uniform(0.5, 0.8) * r,
                                     rng.Uniform(0.35, 0.5) * h);
         const double z = t.Height(q.x(), q.y()) + radii.z() * rng.Uniform(0.7, 1.0);
@@ -135,19 +141,22 @@ void AddUnderstory(const StandConfig& c, const Area& stand, const Area& open, co
       const Eigen::Vector2d p = place(a, 0.5);
       const double r = rng.Uniform(0.12, 0.3), rz = rng.Uniform(0.1, 0.3);
       Object o{0, SemanticClass::kFuel, "grass", -1, {}};
-      o.parts.push_back(EllipsoidPart({p.x(), p.y(), t.Height(p.x(), p.y()) + 0.5 * rz}, {r, r, rz}, 0, grass));
+      o.parts.push_back(
+          EllipsoidPart({p.x(), p.y(), t.Height(p.x(), p.y()) + 0.5 * rz}, {r, r, rz}, 0, grass));
       AddObject(std::move(o), next_id, f);
     }
   };
   auto logs = [&](const Area& a, int n) {
     for (int i = 0; i < n; ++i) {
       const Eigen::Vector2d p = place(a, 1.0);
-      const double len = rng.Uniform(2.0, 8.0), r = rng.Uniform(0.08, 0.25), az = rng.Uniform(0, M_PI);
+      const double len = rng.Uniform(2.0, 8.0), r = rng.Uniform(0.08, 0.25),
+                   az = rng.Uniform(0, M_PI);
       const Eigen::Vector2d d(std::cos(az), std::sin(az));
       const Eigen::Vector2d p1 = p - 0.5 * len * d, p2 = p + 0.5 * len * d;
       const Eigen::Vector3d a3(p1.x(), p1.y(), t.Height(p1.x(), p1.y()) + r);
       const Eigen::Vector3d b3(p2.x(), p2.y(), t.Height(p2.x(), p2.y()) + r);
-      Object o{0, SemanticClass::kFuel, "log", -1, {SegmentPart(Shape::kCapsule, a3, b3, r, log_mat)}};
+      Object o{
+          0, SemanticClass::kFuel, "log", -1, {SegmentPart(Shape::kCapsule, a3, b3, r, log_mat)}};
       AddObject(std::move(o), next_id, f);
     }
   };
@@ -157,7 +166,11 @@ void AddUnderstory(const StandConfig& c, const Area& stand, const Area& open, co
       const double r = rng.Uniform(0.2, 0.7);
       const Eigen::Vector3d radii(r, r * rng.Uniform(0.6, 1.0), r * rng.Uniform(0.4, 0.7));
       const Eigen::Vector3d c3(p.x(), p.y(), t.Height(p.x(), p.y()) + 0.3 * radii.z());
-      Object o{0, SemanticClass::kRock, "rock", -1, {EllipsoidPart(c3, radii, rng.Uniform(0, M_PI), rock)}};
+      Object o{0,
+               SemanticClass::kRock,
+               "rock",
+               -1,
+               {EllipsoidPart(c3, radii, rng.Uniform(0, M_PI), rock)}};
       AddObject(std::move(o), next_id, f);
     }
   };
@@ -187,36 +200,49 @@ std::string ValidateStand(const StandConfig& c) {
     }
     if (!(s.fraction > 0)) return bad("species.fraction", "must be > 0");
   }
-  if (!(c.dbh_min_cm > 0 && c.dbh_min_cm < c.dbh_max_cm)) return bad("dbh_min_cm", "must be in (0, dbh_max_cm)");
+  if (!(c.dbh_min_cm > 0 && c.dbh_min_cm < c.dbh_max_cm))
+    return bad("dbh_min_cm", "must be in (0, dbh_max_cm)");
   if (!(c.dbh_mean_cm >= c.dbh_min_cm && c.dbh_mean_cm <= c.dbh_max_cm))
     return bad("dbh_mean_cm", "must be in [dbh_min_cm, dbh_max_cm]");
   if (!(c.dbh_sd_cm >= 0)) return bad("dbh_sd_cm", "must be >= 0");
-  if (!(c.dead_fraction >= 0 && c.dead_fraction <= 1)) return bad("dead_fraction", "must be in [0, 1]");
-  if (!(c.min_spacing_m >= 0.3 && c.min_spacing_m <= 50)) return bad("min_spacing_m", "must be in [0.3, 50]");
-  if (!(c.row_spacing_m >= 1 && c.row_spacing_m <= 50)) return bad("row_spacing_m", "must be in [1, 50]");
-  if (!(c.tree_spacing_m >= 0.5 && c.tree_spacing_m <= 50)) return bad("tree_spacing_m", "must be in [0.5, 50]");
-  if (!(c.row_jitter_m >= 0 && c.row_jitter_m <= 5)) return bad("row_jitter_m", "must be in [0, 5]");
+  if (!(c.dead_fraction >= 0 && c.dead_fraction <= 1))
+    return bad("dead_fraction", "must be in [0, 1]");
+  if (!(c.min_spacing_m >= 0.3 && c.min_spacing_m <= 50))
+    return bad("min_spacing_m", "must be in [0.3, 50]");
+  if (!(c.row_spacing_m >= 1 && c.row_spacing_m <= 50))
+    return bad("row_spacing_m", "must be in [1, 50]");
+  if (!(c.tree_spacing_m >= 0.5 && c.tree_spacing_m <= 50))
+    return bad("tree_spacing_m", "must be in [0.5, 50]");
+  if (!(c.row_jitter_m >= 0 && c.row_jitter_m <= 5))
+    return bad("row_jitter_m", "must be in [0, 5]");
   // Random sequential placement jams at ~55 % of the plane covered by discs of the spacing.
   const double jam_per_ha = 0.55 / (M_PI * c.min_spacing_m * c.min_spacing_m / 4) * 1e4;
   if (c.layout == Layout::kRandom && c.stems_per_ha > 0.9 * jam_per_ha)
-    return bad("stems_per_ha", "cannot be placed at min_spacing_m; lower it or the spacing (at most 90 % of the jamming density)");
-  if (!(c.missing_fraction >= 0 && c.missing_fraction < 1)) return bad("missing_fraction", "must be in [0, 1)");
-  if (!(c.stand_fraction > 0 && c.stand_fraction <= 1)) return bad("stand_fraction", "must be in (0, 1]");
-  const std::pair<const char*, double> densities[] = {{"shrubs_per_ha", c.shrubs_per_ha},
-                                                        {"grass_tufts_per_ha", c.grass_tufts_per_ha},
-                                                        {"logs_per_ha", c.logs_per_ha},
-                                                        {"rocks_per_ha", c.rocks_per_ha},
-                                                        {"open_grass_tufts_per_ha", c.open_grass_tufts_per_ha}};
+    return bad("stems_per_ha",
+               "cannot be placed at min_spacing_m; lower it or the spacing (at most 90 % of the "
+               "jamming density)");
+  if (!(c.missing_fraction >= 0 && c.missing_fraction < 1))
+    return bad("missing_fraction", "must be in [0, 1)");
+  if (!(c.stand_fraction > 0 && c.stand_fraction <= 1))
+    return bad("stand_fraction", "must be in (0, 1]");
+  const std::pair<const char*, double> densities[] = {
+      {"shrubs_per_ha", c.shrubs_per_ha},
+      {"grass_tufts_per_ha", c.grass_tufts_per_ha},
+      {"logs_per_ha", c.logs_per_ha},
+      {"rocks_per_ha", c.rocks_per_ha},
+      {"open_grass_tufts_per_ha", c.open_grass_tufts_per_ha}};
   for (const auto& [name, v] : densities)
     if (!(v >= 0 && v <= 20000)) return bad(name, "must be in [0, 20000]");
-  if (!(c.shrub_height_max_m >= 0.7 && c.shrub_height_max_m <= 5)) return bad("shrub_height_max_m", "must be in [0.7, 5]");
+  if (!(c.shrub_height_max_m >= 0.7 && c.shrub_height_max_m <= 5))
+    return bad("shrub_height_max_m", "must be in [0.7, 5]");
   if (!(c.slope_pct >= 0 && c.slope_pct <= 60)) return bad("slope_pct", "must be in [0, 60]");
   if (!(c.relief_m >= 0 && c.relief_m <= 30)) return bad("relief_m", "must be in [0, 30]");
   if (!(c.relief_wavelength_m >= 5)) return bad("relief_wavelength_m", "must be >= 5");
   if (!(c.terrain_resolution_m >= 0.25 && c.terrain_resolution_m <= 10))
     return bad("terrain_resolution_m", "must be in [0.25, 10]");
   const auto& mats = MaterialLibrary();
-  if (std::none_of(mats.begin(), mats.end(), [&](const Material& m) { return m.name == c.ground_material; }))
+  if (std::none_of(mats.begin(), mats.end(),
+                   [&](const Material& m) { return m.name == c.ground_material; }))
     return bad("ground_material", "must name a material of the library");
   return {};
 }
@@ -240,8 +266,9 @@ Forest GenerateForest(const StandConfig& c, double size_x, double size_y, std::u
   const Area open{-size_x / 2, x_split, -size_y / 2, size_y / 2};
 
   random::Rng layout_rng = root.Fork("layout");
-  const std::vector<Eigen::Vector2d> stems =
-      c.layout == Layout::kRows ? RowStems(c, stand, &layout_rng) : RandomStems(c, stand, &layout_rng);
+  const std::vector<Eigen::Vector2d> stems = c.layout == Layout::kRows
+                                                 ? RowStems(c, stand, &layout_rng)
+                                                 : RandomStems(c, stand, &layout_rng);
 
   std::vector<Species> species;
   std::vector<double> cdf;
@@ -259,7 +286,8 @@ Forest GenerateForest(const StandConfig& c, double size_x, double size_y, std::u
   for (const Eigen::Vector2d& p : stems) {
     TreeSpec spec;
     spec.species = &PickSpecies(species, cdf, &tree_rng);
-    const double dbh_cm = tree_rng.TruncatedNormal(c.dbh_mean_cm, c.dbh_sd_cm, c.dbh_min_cm, c.dbh_max_cm);
+    const double dbh_cm =
+        tree_rng.TruncatedNormal(c.dbh_mean_cm, c.dbh_sd_cm, c.dbh_min_cm, c.dbh_max_cm);
     spec.dbh_m = dbh_cm / 100.0;
     spec.height_m = std::max(3.0, AllometricHeight(*spec.species, dbh_cm) *
                                       (1.0 + tree_rng.Normal(0, spec.species->height_sd_rel)));

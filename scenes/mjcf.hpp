@@ -12,7 +12,7 @@ struct MjcfOptions {
   std::string model_name = "sylva_forest";
   // Extra MJCF placed inside <worldbody> after the forest (for example a mocap UAV body).
   std::string extra_worldbody;
-  int offscreen_width = 1280;    // offscreen framebuffer (cameras render into it)
+  int offscreen_width = 1280;  // offscreen framebuffer (cameras render into it)
   int offscreen_height = 960;
   std::string hfield_file = "terrain.hfield";  // the terrain, written by TerrainHfield()
   // Extra MJCF placed inside <asset> (for example mesh declarations).

@@ -18,7 +18,9 @@ json PartToJson(const Part& p) {
                       p.quat.x(), p.quat.y(), p.quat.z(), p.size.x(), p.size.y(), p.size.z()});
 }
 
-Eigen::Vector3d Vec3(const json& j) { return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()}; }
+Eigen::Vector3d Vec3(const json& j) {
+  return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()};
+}
 
 Part PartFromJson(const json& j) {
   Part p;
@@ -28,14 +30,16 @@ Part PartFromJson(const json& j) {
   p.shape = *shape;
   p.material = j.at(1).get<std::uint16_t>();
   p.pos = {j.at(2).get<double>(), j.at(3).get<double>(), j.at(4).get<double>()};
-  p.quat = Eigen::Quaterniond(j.at(5).get<double>(), j.at(6).get<double>(), j.at(7).get<double>(), j.at(8).get<double>());
+  p.quat = Eigen::Quaterniond(j.at(5).get<double>(), j.at(6).get<double>(), j.at(7).get<double>(),
+                              j.at(8).get<double>());
   p.size = {j.at(9).get<double>(), j.at(10).get<double>(), j.at(11).get<double>()};
   return p;
 }
 
 // Reads `key` of `j`, naming the JSON path in the error.
 const json& At(const json& j, const std::string& key, const std::string& path) {
-  if (!j.is_object() || !j.contains(key)) throw std::invalid_argument("missing key '" + path + key + "'");
+  if (!j.is_object() || !j.contains(key))
+    throw std::invalid_argument("missing key '" + path + key + "'");
   return j.at(key);
 }
 
@@ -47,26 +51,34 @@ void CheckForest(const Forest& f) {
   const Terrain& t = f.terrain;
   if (!(t.dx > 0 && t.dy > 0 && std::isfinite(t.x0) && std::isfinite(t.y0)))
     throw std::invalid_argument("'terrain': dx and dy must be > 0 and x0, y0 finite");
-  if (std::abs(t.size_x() - f.size_x) > 1e-6 * f.size_x || std::abs(t.size_y() - f.size_y) > 1e-6 * f.size_y)
+  if (std::abs(t.size_x() - f.size_x) > 1e-6 * f.size_x ||
+      std::abs(t.size_y() - f.size_y) > 1e-6 * f.size_y)
     throw std::invalid_argument("'terrain' does not span 'size_m' ((nx - 1) dx and (ny - 1) dy)");
   for (double h : t.heights) {
     if (!std::isfinite(h)) throw std::invalid_argument("'terrain.heights' must be finite");
   }
-  if (t.material >= f.materials.size()) throw std::invalid_argument("'terrain.material' index out of range");
+  if (t.material >= f.materials.size())
+    throw std::invalid_argument("'terrain.material' index out of range");
   for (const Tree& tr : f.trees) {
-    if (!(tr.dbh_m > 0 && tr.height_m > 0 && finite(tr.base))) throw std::invalid_argument("a tree needs dbh_m > 0, height_m > 0 and a finite base");
-    if (!f.FindObject(tr.trunk_id)) throw std::invalid_argument("a tree's trunk_id " + std::to_string(tr.trunk_id) + " is no object");
+    if (!(tr.dbh_m > 0 && tr.height_m > 0 && finite(tr.base)))
+      throw std::invalid_argument("a tree needs dbh_m > 0, height_m > 0 and a finite base");
+    if (!f.FindObject(tr.trunk_id))
+      throw std::invalid_argument("a tree's trunk_id " + std::to_string(tr.trunk_id) +
+                                  " is no object");
   }
   for (std::size_t i = 0; i < f.objects.size(); ++i) {
     const Object& o = f.objects[i];
-    const std::string where = " (objects[" + std::to_string(i) + "], id " + std::to_string(o.id) + ")";
+    const std::string where =
+        " (objects[" + std::to_string(i) + "], id " + std::to_string(o.id) + ")";
     if (o.parts.empty()) throw std::invalid_argument("an object needs at least one part" + where);
     if (o.tree >= static_cast<std::int32_t>(f.trees.size()) || o.tree < -1)
       throw std::invalid_argument("'tree' index out of range" + where);
     for (const Part& p : o.parts) {
       const double qn = p.quat.norm();
-      if (!(std::abs(qn - 1.0) < 1e-6)) throw std::invalid_argument("a part's quaternion is not unit length" + where);
-      if (!finite(p.pos) || !finite(p.size)) throw std::invalid_argument("a part's position and size must be finite" + where);
+      if (!(std::abs(qn - 1.0) < 1e-6))
+        throw std::invalid_argument("a part's quaternion is not unit length" + where);
+      if (!finite(p.pos) || !finite(p.size))
+        throw std::invalid_argument("a part's position and size must be finite" + where);
       const int n = p.shape == Shape::kEllipsoid ? 3 : 2;
       for (int k = 0; k < n; ++k) {
         if (!(p.size[k] > 0)) throw std::invalid_argument("a part's size must be > 0" + where);
@@ -90,22 +102,36 @@ std::string SceneToJson(const Forest& f) {
   }
   j["materials"] = mats;
   const Terrain& t = f.terrain;
-  j["terrain"] = {{"nx", t.nx}, {"ny", t.ny}, {"x0", t.x0}, {"y0", t.y0}, {"dx", t.dx},
-                  {"dy", t.dy}, {"material", t.material}, {"heights", t.heights}};
+  j["terrain"] = {{"nx", t.nx},
+                  {"ny", t.ny},
+                  {"x0", t.x0},
+                  {"y0", t.y0},
+                  {"dx", t.dx},
+                  {"dy", t.dy},
+                  {"material", t.material},
+                  {"heights", t.heights}};
   json trees = json::array();
   for (const auto& tr : f.trees) {
-    trees.push_back({{"trunk_id", tr.trunk_id}, {"crown_id", tr.crown_id}, {"species", tr.species},
-                     {"base", {tr.base.x(), tr.base.y(), tr.base.z()}}, {"dbh_m", tr.dbh_m},
-                     {"height_m", tr.height_m}, {"crown_base_m", tr.crown_base_m},
-                     {"crown_radius_m", tr.crown_radius_m}, {"dead", tr.dead}});
+    trees.push_back({{"trunk_id", tr.trunk_id},
+                     {"crown_id", tr.crown_id},
+                     {"species", tr.species},
+                     {"base", {tr.base.x(), tr.base.y(), tr.base.z()}},
+                     {"dbh_m", tr.dbh_m},
+                     {"height_m", tr.height_m},
+                     {"crown_base_m", tr.crown_base_m},
+                     {"crown_radius_m", tr.crown_radius_m},
+                     {"dead", tr.dead}});
   }
   j["trees"] = trees;
   json objects = json::array();
   for (const auto& o : f.objects) {
     json parts = json::array();
     for (const auto& p : o.parts) parts.push_back(PartToJson(p));
-    objects.push_back({{"id", o.id}, {"class", ClassName(o.cls)}, {"kind", o.kind},
-                       {"tree", o.tree}, {"parts", parts}});
+    objects.push_back({{"id", o.id},
+                       {"class", ClassName(o.cls)},
+                       {"kind", o.kind},
+                       {"tree", o.tree},
+                       {"parts", parts}});
   }
   j["objects"] = objects;
   return j.dump() + "\n";
@@ -116,13 +142,16 @@ Forest SceneFromJson(const std::string& text, const std::string& source) {
   try {
     j = json::parse(text);
   } catch (const json::parse_error& e) {
-    throw SceneFileError(source + ": not valid JSON at byte " + std::to_string(e.byte) + ": " + e.what());
+    throw SceneFileError(source + ": not valid JSON at byte " + std::to_string(e.byte) + ": " +
+                         e.what());
   }
   std::string where;
   try {
-    if (At(j, "format", "") != kFormat) throw std::invalid_argument("'format' is not \"sylva.scene\"");
+    if (At(j, "format", "") != kFormat)
+      throw std::invalid_argument("'format' is not \"sylva.scene\"");
     if (At(j, "version", "").get<int>() != kVersion)
-      throw std::invalid_argument("'version' " + j["version"].dump() + " is not supported (expected 1)");
+      throw std::invalid_argument("'version' " + j["version"].dump() +
+                                  " is not supported (expected 1)");
     Forest f;
     f.stand = At(j, "stand", "").get<std::string>();
     f.seed = At(j, "seed", "").get<std::uint64_t>();

@@ -19,6 +19,6 @@ std::string SceneToJson(const Forest& forest);
 Forest SceneFromJson(const std::string& text, const std::string& source_name);
 
 void SaveScene(const Forest& forest, const std::string& path);  // throws std::runtime_error on I/O
-Forest LoadScene(const std::string& path);                       // throws SceneFileError
+Forest LoadScene(const std::string& path);                      // throws SceneFileError
 
 }  // namespace sylva::scenes

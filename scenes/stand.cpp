@@ -14,15 +14,14 @@ std::string JoinNames(const std::vector<std::string>& names) {
 }  // namespace
 
 const std::vector<std::string>& StandTypes() {
-  static const std::vector<std::string> kTypes = {"pine_plantation", "mixed_broadleaf",
-                                                  "dense_understory", "sparse_burned",
-                                                  "clearing_edge"};
+  static const std::vector<std::string> kTypes = {
+      "pine_plantation", "mixed_broadleaf", "dense_understory", "sparse_burned", "clearing_edge"};
   return kTypes;
 }
 
 const std::vector<std::string>& SpeciesNames() {
-  static const std::vector<std::string> kNames = {"maritime_pine", "eucalyptus", "oak",
-                                                  "chestnut", "birch"};
+  static const std::vector<std::string> kNames = {"maritime_pine", "eucalyptus", "oak", "chestnut",
+                                                  "birch"};
   return kNames;
 }
 

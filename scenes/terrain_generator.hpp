@@ -1,8 +1,8 @@
 #pragma once
 // Terrain heightfields: a tilted plane (the stand's slope) plus smooth fractal relief.
 
-#include "scenes/forest.hpp"
 #include "random/rng.hpp"
+#include "scenes/forest.hpp"
 #include "scenes/stand.hpp"
 
 namespace sylva::scenes {

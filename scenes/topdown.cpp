@@ -36,7 +36,8 @@ void DrawTerrain(cairo_t* cr, const Forest& f, const View& v) {
       const double x = t.x0 + (ix + 0.5) * t.dx, y = t.y0 + (iy + 0.5) * t.dy;
       const double shade = 0.55 + 0.45 * std::max(0.0, t.Normal(x, y).dot(sun));
       SetColour(cr, (base * shade * 1.3).cwiseMin(1.0));
-      cairo_rectangle(cr, v.Px(x - 0.5 * t.dx), v.Py(y + 0.5 * t.dy), t.dx * v.scale + 0.6, t.dy * v.scale + 0.6);
+      cairo_rectangle(cr, v.Px(x - 0.5 * t.dx), v.Py(y + 0.5 * t.dy), t.dx * v.scale + 0.6,
+                      t.dy * v.scale + 0.6);
       cairo_fill(cr);
     }
   }
@@ -142,19 +143,25 @@ void DrawScaleBar(cairo_t* cr, const View& v, double x0, double y0) {
 
 Eigen::Vector3d ClassColour(SemanticClass c) {
   switch (c) {
-    case SemanticClass::kGround: return {0.80, 0.70, 0.55};
-    case SemanticClass::kTrunk: return {0.45, 0.23, 0.07};
-    case SemanticClass::kCanopy: return {0.13, 0.55, 0.13};
-    case SemanticClass::kFuel: return {0.90, 0.62, 0.00};
-    case SemanticClass::kRock: return {0.50, 0.50, 0.50};
-    case SemanticClass::kOther: return {0.80, 0.47, 0.65};
+    case SemanticClass::kGround:
+      return {0.80, 0.70, 0.55};
+    case SemanticClass::kTrunk:
+      return {0.45, 0.23, 0.07};
+    case SemanticClass::kCanopy:
+      return {0.13, 0.55, 0.13};
+    case SemanticClass::kFuel:
+      return {0.90, 0.62, 0.00};
+    case SemanticClass::kRock:
+      return {0.50, 0.50, 0.50};
+    case SemanticClass::kOther:
+      return {0.80, 0.47, 0.65};
   }
   return {0, 0, 0};
 }
 
 void WriteTopdownPng(const Forest& f, const TopdownOptions& opt, const std::string& png_path) {
-  const double scale = opt.pixels_per_m > 0 ? opt.pixels_per_m
-                                            : opt.max_side_px / std::max(f.size_x, f.size_y);
+  const double scale =
+      opt.pixels_per_m > 0 ? opt.pixels_per_m : opt.max_side_px / std::max(f.size_x, f.size_y);
   const View v{scale, -0.5 * f.size_x, 0.5 * f.size_y};
   const int width = static_cast<int>(std::ceil(f.size_x * scale)) + 2 * kMargin + kLegendWidth;
   const int height = static_cast<int>(std::ceil(f.size_y * scale)) + 2 * kMargin + kTitleHeight;
@@ -176,9 +183,11 @@ void WriteTopdownPng(const Forest& f, const TopdownOptions& opt, const std::stri
   cairo_select_font_face(cr.get(), "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_BOLD);
   cairo_set_font_size(cr.get(), 16);
   cairo_move_to(cr.get(), kMargin, 24);
-  const std::string title = !opt.title.empty() ? opt.title
-      : fmt::format("{}  {:g} m x {:g} m  seed {}  ({} trees, {} objects)", f.stand, f.size_x,
-                    f.size_y, f.seed, f.trees.size(), f.objects.size());
+  const std::string title =
+      !opt.title.empty()
+          ? opt.title
+          : fmt::format("{}  {:g} m x {:g} m  seed {}  ({} trees, {} objects)", f.stand, f.size_x,
+                        f.size_y, f.seed, f.trees.size(), f.objects.size());
   cairo_show_text(cr.get(), title.c_str());
   const double legend_x = v.Px(-v.x_min) + 20;
   DrawLegend(cr.get(), opt, legend_x, kTitleHeight + kMargin);

@@ -11,10 +11,10 @@
 namespace sylva::scenes {
 
 struct TopdownOptions {
-  double pixels_per_m = 0;             // 0: fit the longer side into max_side_px
+  double pixels_per_m = 0;  // 0: fit the longer side into max_side_px
   int max_side_px = 1400;
-  std::string title;                   // drawn above the map; empty: stand, size and seed
-  std::vector<Eigen::Vector3d> path;   // world positions (m), drawn as a line with start/end marks
+  std::string title;                  // drawn above the map; empty: stand, size and seed
+  std::vector<Eigen::Vector3d> path;  // world positions (m), drawn as a line with start/end marks
   std::string path_label = "flown path";
 };
 
@@ -22,6 +22,7 @@ struct TopdownOptions {
 Eigen::Vector3d ClassColour(SemanticClass c);
 
 // Renders and writes `png_path`; throws std::runtime_error naming the file on failure.
-void WriteTopdownPng(const Forest& forest, const TopdownOptions& options, const std::string& png_path);
+void WriteTopdownPng(const Forest& forest, const TopdownOptions& options,
+                     const std::string& png_path);
 
 }  // namespace sylva::scenes

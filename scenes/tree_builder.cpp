@@ -29,9 +29,8 @@ Object Trunk(const TreeSpec& t, const Stem& stem, double top_h, std::uint16_t ba
   return o;
 }
 
-void EllipsoidalCrown(const TreeSpec& t, const Stem& stem, double hb, double rc,
-                      double trunk_top, std::uint16_t bark, std::uint16_t leaf, random::Rng* rng,
-                      Object* crown) {
+void EllipsoidalCrown(const TreeSpec& t, const Stem& stem, double hb, double rc, double trunk_top,
+                      std::uint16_t bark, std::uint16_t leaf, random::Rng* rng, Object* crown) {
   const Species& s = *t.species;
   const double half_len = 0.5 * (t.height_m - hb);
   const Eigen::Vector3d centre = stem.At(hb + half_len);
@@ -40,8 +39,9 @@ void EllipsoidalCrown(const TreeSpec& t, const Stem& stem, double hb, double rc,
   const double rz_top = std::min(0.8 * r_top, 0.45 * half_len + 0.3);
   const Eigen::Vector3d top = stem.At(t.height_m - rz_top);
   crown->parts.push_back(EllipsoidPart(top, {r_top, r_top, rz_top}, rng->Uniform(0, M_PI), leaf));
-  crown->parts.push_back(SegmentPart(Shape::kCapsule, stem.At(trunk_top), top,
-                                 std::max(0.025, 0.3 * TrunkRadius(s, t.dbh_m, t.height_m, trunk_top)), bark));
+  crown->parts.push_back(
+      SegmentPart(Shape::kCapsule, stem.At(trunk_top), top,
+                  std::max(0.025, 0.3 * TrunkRadius(s, t.dbh_m, t.height_m, trunk_top)), bark));
   const int n = rng->UniformInt(s.clumps_min, s.clumps_max) - 1;
   for (int i = 0; i < n; ++i) {
     // Clump centres spread through the envelope, biased outward (foliage is at the surface).
@@ -55,12 +55,12 @@ void EllipsoidalCrown(const TreeSpec& t, const Stem& stem, double hb, double rc,
                                                  rr * half_len * std::sin(el));
     c.z() = std::clamp(c.z(), t.base.z() + hb + rz_clump, t.base.z() + t.height_m - rz_clump);
     crown->parts.push_back(EllipsoidPart(c, {r_clump, r_clump * rng->Uniform(0.8, 1.0), rz_clump},
-                                 rng->Uniform(0, M_PI), leaf));
+                                         rng->Uniform(0, M_PI), leaf));
     // A branch carries each clump: from the stem, below the clump, out to its centre.
     const double h_fork = std::clamp(c.z() - t.base.z() - 1.2, hb, trunk_top);
     const double r_fork = TrunkRadius(s, t.dbh_m, t.height_m, h_fork);
-    crown->parts.push_back(SegmentPart(Shape::kCapsule, stem.At(h_fork), c,
-                                   std::max(0.025, 0.3 * r_fork), bark));
+    crown->parts.push_back(
+        SegmentPart(Shape::kCapsule, stem.At(h_fork), c, std::max(0.025, 0.3 * r_fork), bark));
   }
 }
 
@@ -77,7 +77,8 @@ void ConicalCrown(const TreeSpec& t, const Stem& stem, double hb, double rc, std
       const Eigen::Vector3d dir(std::cos(az), std::sin(az), 0.15);
       const Eigen::Vector3d root = stem.At(h);
       const double r = std::max(0.02, 0.2 * TrunkRadius(s, t.dbh_m, t.height_m, h));
-      crown->parts.push_back(SegmentPart(Shape::kCapsule, root, root + length * dir.normalized(), r, bark));
+      crown->parts.push_back(
+          SegmentPart(Shape::kCapsule, root, root + length * dir.normalized(), r, bark));
     }
   }
   // Needle clumps stacked along the cone; the top one is the leader.
@@ -109,7 +110,8 @@ Object DeadBranches(const TreeSpec& t, const Stem& stem, double top_h, std::uint
     const Eigen::Vector3d dir(std::cos(az), std::sin(az), rng->Uniform(-0.2, 0.5));
     const Eigen::Vector3d root = stem.At(h);
     const double r = std::max(0.02, 0.25 * TrunkRadius(*t.species, t.dbh_m, t.height_m, h));
-    o.parts.push_back(SegmentPart(Shape::kCapsule, root, root + rng->Uniform(0.6, 2.0) * dir.normalized(), r, wood));
+    o.parts.push_back(SegmentPart(Shape::kCapsule, root,
+                                  root + rng->Uniform(0.6, 2.0) * dir.normalized(), r, wood));
   }
   return o;
 }
@@ -130,7 +132,8 @@ double TrunkRadius(const Species& s, double dbh_m, double height_m, double h) {
 void BuildTree(const TreeSpec& t, random::Rng* rng, std::uint32_t* next_id, Forest* forest) {
   const Species& s = *t.species;
   const double lean = rng->Uniform(0, 0.04), lean_az = rng->Uniform(0, 2 * M_PI);
-  const Stem stem{t.base, Eigen::Vector3d(lean * std::cos(lean_az), lean * std::sin(lean_az), 1).normalized()};
+  const Stem stem{
+      t.base, Eigen::Vector3d(lean * std::cos(lean_az), lean * std::sin(lean_az), 1).normalized()};
 
   Tree record;
   record.species = s.name;
@@ -142,8 +145,8 @@ void BuildTree(const TreeSpec& t, random::Rng* rng, std::uint32_t* next_id, Fore
   record.crown_base_m = t.dead ? t.height_m : t.height_m * (1.0 - s.crown_ratio);
   const int tree_index = static_cast<int>(forest->trees.size());
 
-  const std::uint16_t bark = forest->MaterialIndex(
-      t.dead ? (t.charred ? "charred_wood" : "dead_wood") : s.bark_material);
+  const std::uint16_t bark =
+      forest->MaterialIndex(t.dead ? (t.charred ? "charred_wood" : "dead_wood") : s.bark_material);
   const double trunk_top = t.dead ? t.height_m
                            : s.crown_shape == CrownShape::kConical
                                ? 0.95 * t.height_m

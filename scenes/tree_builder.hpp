@@ -4,8 +4,8 @@
 
 #include <vector>
 
-#include "scenes/forest.hpp"
 #include "random/rng.hpp"
+#include "scenes/forest.hpp"
 #include "scenes/stand.hpp"
 
 namespace sylva::scenes {
@@ -16,7 +16,7 @@ struct TreeSpec {
   double dbh_m = 0.3;
   double height_m = 20;
   bool dead = false;
-  bool charred = false;   // burned stand: dead wood is charred
+  bool charred = false;  // burned stand: dead wood is charred
 };
 
 // Chapman-Richards height (m) of a species at a DBH (cm), without the residual.

@@ -33,7 +33,8 @@ std::string Read(const fs::path& p) {
 std::set<std::string> Names(const std::string& text) {
   std::set<std::string> names;
   const std::regex name(R"(sylva::\w+)");
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), name); it != std::sregex_iterator(); ++it) {
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), name); it != std::sregex_iterator();
+       ++it) {
     names.insert(it->str());
   }
   return names;
@@ -83,7 +84,8 @@ std::set<std::string> Reach(const Libraries& libs, const std::string& from) {
 std::string Owner(const Libraries& libs, const std::string& path) {
   std::string best, best_folder;
   for (const auto& [name, lib] : libs) {
-    if (path.rfind(lib.folder, 0) == 0 && lib.folder.size() > best_folder.size()) best = name, best_folder = lib.folder;
+    if (path.rfind(lib.folder, 0) == 0 && lib.folder.size() > best_folder.size())
+      best = name, best_folder = lib.folder;
   }
   return best;
 }
@@ -109,7 +111,8 @@ std::vector<std::string> BackArrows(const fs::path& root, const Libraries& libs)
         if (!std::regex_search(line, m, include)) continue;
         const std::string target = Owner(libs, m[1]);
         if (target.empty() || target == name || reach.count(target)) continue;
-        bad.push_back(rel + ":" + std::to_string(n) + ": " + m[1].str() + " (" + name + " -> " + target + ")");
+        bad.push_back(rel + ":" + std::to_string(n) + ": " + m[1].str() + " (" + name + " -> " +
+                      target + ")");
       }
     }
   }
@@ -133,7 +136,8 @@ TEST(Design, TheTableNamesEveryLibraryCMakeBuildsWithItsLinks) {
   for (const auto& [name, lib] : built) {
     const auto it = table.find(name);
     ASSERT_NE(it, table.end()) << name << " is built but not in docs/design.md";
-    EXPECT_EQ(it->second.links, lib.links) << name << ": docs/design.md and its CMakeLists.txt link different libraries";
+    EXPECT_EQ(it->second.links, lib.links)
+        << name << ": docs/design.md and its CMakeLists.txt link different libraries";
   }
   for (const auto& [name, lib] : table) {
     EXPECT_TRUE(built.count(name)) << name << " is in docs/design.md but not built";
@@ -146,13 +150,15 @@ TEST(Design, NoIncludePointsBackUp) {
   const Libraries table = ParseTable(Read(kRoot / "docs" / "design.md"));
   ASSERT_FALSE(table.empty());
   const std::vector<std::string> bad = BackArrows(kRoot, table);
-  EXPECT_TRUE(bad.empty()) << bad.size() << " includes against the arrows, first " << (bad.empty() ? "" : bad.front());
+  EXPECT_TRUE(bad.empty()) << bad.size() << " includes against the arrows, first "
+                           << (bad.empty() ? "" : bad.front());
 }
 
 TEST(Design, TheChecksCatchADriftAndABackArrow) {
   const std::string doc =
       "<!-- libraries: begin -->\n| library | folder | links |\n|---|---|---|\n"
-      "| `sylva::low` | `a/low/` | |\n| `sylva::high` | `a/high/` | `sylva::low` |\n| `sylva::a` | `a/` | `sylva::high` |\n"
+      "| `sylva::low` | `a/low/` | |\n| `sylva::high` | `a/high/` | `sylva::low` |\n| `sylva::a` | "
+      "`a/` | `sylva::high` |\n"
       "<!-- libraries: end -->\n";
   const Libraries table = ParseTable(doc);
   ASSERT_EQ(table.size(), 3u);
@@ -164,13 +170,15 @@ TEST(Design, TheChecksCatchADriftAndABackArrow) {
   Libraries cyclic = table;
   cyclic["sylva::low"].links.insert("sylva::a");
   EXPECT_FALSE(Acyclic(cyclic));
-  EXPECT_NE(ParseTargets("sylva::high: sylva::low\n").at("sylva::high").links, ParseTargets("sylva::high: \n").at("sylva::high").links);
+  EXPECT_NE(ParseTargets("sylva::high: sylva::low\n").at("sylva::high").links,
+            ParseTargets("sylva::high: \n").at("sylva::high").links);
 
   const fs::path tmp = fs::temp_directory_path() / "sylva_design_probe";
   fs::remove_all(tmp);
   fs::create_directories(tmp / "a" / "low");
   fs::create_directories(tmp / "a" / "high");
-  std::ofstream(tmp / "a" / "high" / "ok.cpp") << "#include \"a/low/x.hpp\"\n#include \"a/high/ok.hpp\"\n#include <vector>\n";
+  std::ofstream(tmp / "a" / "high" / "ok.cpp")
+      << "#include \"a/low/x.hpp\"\n#include \"a/high/ok.hpp\"\n#include <vector>\n";
   std::ofstream(tmp / "a" / "low" / "bad.cpp") << "// up\n#include \"a/high/ok.hpp\"\n";
   const std::vector<std::string> bad = BackArrows(tmp, table);
   ASSERT_EQ(bad.size(), 1u);

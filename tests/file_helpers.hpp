@@ -15,9 +15,10 @@ namespace sylva::testing {
 // A fresh, empty folder under the system's temporary folder, named by `prefix`, this process and
 // the running test (CTest runs tests two at a time, each in a process of its own).
 inline std::filesystem::path FreshTestFolder(const std::string& prefix) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                    (prefix + "_" + std::to_string(getpid()) + "_" +
-                                     ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() /
+      (prefix + "_" + std::to_string(getpid()) + "_" +
+       ::testing::UnitTest::GetInstance()->current_test_info()->name());
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;

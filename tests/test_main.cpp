@@ -8,7 +8,9 @@
 namespace {
 
 class MujocoWarningListener : public testing::EmptyTestEventListener {
-  void OnTestStart(const testing::TestInfo&) override { before_ = sylva::sim::MujocoWarningCount(); }
+  void OnTestStart(const testing::TestInfo&) override {
+    before_ = sylva::sim::MujocoWarningCount();
+  }
   void OnTestEnd(const testing::TestInfo& info) override {
     const long after = sylva::sim::MujocoWarningCount();
     if (after != before_ && std::string(info.name()).find("Warning") == std::string::npos) {

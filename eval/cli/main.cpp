@@ -4,8 +4,8 @@
 #include <cstdio>
 
 #include "eval/cli/commands.hpp"
-#include "eval/study/results_db.hpp"
 #include "eval/config/config_error.hpp"
+#include "eval/study/results_db.hpp"
 #include "scenes/scene_file.hpp"
 #include "scenes/stand.hpp"
 #include "sim/flight/flight_plan.hpp"
@@ -19,7 +19,8 @@ int Fail(const std::string& what) {
 }
 
 std::string OneLine(std::string s) {
-  for (char& c : s) if (c == '\n') c = ' ';
+  for (char& c : s)
+    if (c == '\n') c = ' ';
   while (!s.empty() && s.back() == ' ') s.pop_back();
   return s;
 }
@@ -28,76 +29,103 @@ std::string OneLine(std::string s) {
 
 int main(int argc, char** argv) {
   using namespace sylva::eval::cli;
-  CLI::App app{"Sylva: simulation-backed test and evaluation of multi-sensor SLAM in forests", "sylva"};
+  CLI::App app{"Sylva: simulation-backed test and evaluation of multi-sensor SLAM in forests",
+               "sylva"};
   app.set_version_flag("--version", "sylva 0.1.0");
   app.require_subcommand(1);
 
   RunArgs run;
-  auto* run_cmd = app.add_subcommand("run", "Run a scenario end to end into a run folder (no file: the built-in default)");
+  auto* run_cmd = app.add_subcommand(
+      "run", "Run a scenario end to end into a run folder (no file: the built-in default)");
   run_cmd->add_option("scenario", run.scenario, "Scenario YAML file")->check(CLI::ExistingFile);
   run_cmd->add_option("--out,-o", run.out, "Run folder (default: runs/<scenario name>)");
-  run_cmd->add_option("--set", run.overrides, "Override a scenario key: key.path=value (repeatable)")
+  run_cmd
+      ->add_option("--set", run.overrides, "Override a scenario key: key.path=value (repeatable)")
       ->allow_extra_args(false)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   run_cmd->add_flag("--quiet,-q", run.quiet, "No progress or log on stderr");
   run_cmd->add_flag("!--no-report", run.report, "Do not write OUT/report/index.html");
 
   SceneArgs scene;
-  auto* scene_cmd = app.add_subcommand("scene", "Generate a forest: scene.json, scene.xml (MJCF) and topdown.png");
-  scene_cmd->add_option("--stand", scene.stand, "Stand type")->check(CLI::IsMember(sylva::scenes::StandTypes()));
+  auto* scene_cmd = app.add_subcommand(
+      "scene", "Generate a forest: scene.json, scene.xml (MJCF) and topdown.png");
+  scene_cmd->add_option("--stand", scene.stand, "Stand type")
+      ->check(CLI::IsMember(sylva::scenes::StandTypes()));
   scene_cmd->add_option("--size", scene.size, "Size WxH in metres (default 100x100)");
   scene_cmd->add_option("--seed", scene.seed, "Random seed (a non-negative integer)");
   scene_cmd->add_option("--out,-o", scene.out, "Output folder")->required();
-  scene_cmd->add_option("--set", scene.overrides, "Override a stand parameter: scene.params.KEY=value (repeatable)")
+  scene_cmd
+      ->add_option("--set", scene.overrides,
+                   "Override a stand parameter: scene.params.KEY=value (repeatable)")
       ->allow_extra_args(false)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
 
-
   ExportArgs exp;
-  auto* export_cmd = app.add_subcommand("export", "Write a scenario's payload as a dataset (KITTI .bin, PCD, imu.csv, NMEA, TUM)");
+  auto* export_cmd = app.add_subcommand(
+      "export", "Write a scenario's payload as a dataset (KITTI .bin, PCD, imu.csv, NMEA, TUM)");
   export_cmd->add_option("scenario", exp.scenario, "Scenario YAML file")->check(CLI::ExistingFile);
   export_cmd->add_option("--out,-o", exp.out, "Dataset folder")->required();
-  export_cmd->add_option("--set", exp.overrides, "Override a scenario key: key.path=value (repeatable)")
+  export_cmd
+      ->add_option("--set", exp.overrides, "Override a scenario key: key.path=value (repeatable)")
       ->allow_extra_args(false)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   export_cmd->add_flag("--quiet,-q", exp.quiet, "No progress on stderr");
-  export_cmd->add_option("-j,--threads", exp.threads, "Threads for the LiDAR (output identical for any count)");
+  export_cmd->add_option("-j,--threads", exp.threads,
+                         "Threads for the LiDAR (output identical for any count)");
 
   ScoreArgs score;
-  auto* score_cmd = app.add_subcommand("score", "Score a trajectory against ground truth (ATE, RPE, drift; evo's definitions)");
-  score_cmd->add_option("--gt", score.gt, "Ground-truth TUM file")->required()->check(CLI::ExistingFile);
-  score_cmd->add_option("--est", score.est, "Estimated TUM file")->required()->check(CLI::ExistingFile);
+  auto* score_cmd = app.add_subcommand(
+      "score", "Score a trajectory against ground truth (ATE, RPE, drift; evo's definitions)");
+  score_cmd->add_option("--gt", score.gt, "Ground-truth TUM file")
+      ->required()
+      ->check(CLI::ExistingFile);
+  score_cmd->add_option("--est", score.est, "Estimated TUM file")
+      ->required()
+      ->check(CLI::ExistingFile);
   score_cmd->add_option("--align", score.align, "Alignment: se3 (default), sim3, yaw, none");
-  score_cmd->add_option("--delta", score.deltas, "RPE segment lengths in metres (default 10 20 50)")->delimiter(',');
-  score_cmd->add_option("--max-dt", score.max_dt_s, "Association tolerance in seconds (default 0.01)");
+  score_cmd->add_option("--delta", score.deltas, "RPE segment lengths in metres (default 10 20 50)")
+      ->delimiter(',');
+  score_cmd->add_option("--max-dt", score.max_dt_s,
+                        "Association tolerance in seconds (default 0.01)");
   score_cmd->add_option("--json", score.json, "Also write the score as JSON to this file");
 
   SlamArgs slam;
-  auto* slam_cmd = app.add_subcommand("slam", "Run the SLAM stack on a dataset folder (as sylva export writes it)");
+  auto* slam_cmd = app.add_subcommand(
+      "slam", "Run the SLAM stack on a dataset folder (as sylva export writes it)");
   slam_cmd->add_option("--dataset", slam.dataset, "Dataset folder")->required();
   slam_cmd->add_option("--out,-o", slam.out, "Output folder")->required();
-  slam_cmd->add_option("--set", slam.overrides, "Override a stack key: system.key.path=value (repeatable)")
+  slam_cmd
+      ->add_option("--set", slam.overrides,
+                   "Override a stack key: system.key.path=value (repeatable)")
       ->allow_extra_args(false)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   slam_cmd->add_flag("--quiet,-q", slam.quiet, "No progress on stderr");
 
   SweepArgs sweep;
-  auto* sweep_cmd = app.add_subcommand("sweep", "Run a sweep (grid over scenario keys x seeds) into a results database");
+  auto* sweep_cmd = app.add_subcommand(
+      "sweep", "Run a sweep (grid over scenario keys x seeds) into a results database");
   sweep_cmd->add_option("file", sweep.file, "Sweep YAML file")->check(CLI::ExistingFile);
   sweep_cmd->add_option("--out,-o", sweep.out, "Sweep folder (default: sweeps/<sweep name>)");
   sweep_cmd->add_option("-j,--jobs", sweep.jobs, "Runs at a time (separate processes)");
-  sweep_cmd->add_flag("--dry-run", sweep.dry_run, "List the runs (and which are finished) and stop");
+  sweep_cmd->add_flag("--dry-run", sweep.dry_run,
+                      "List the runs (and which are finished) and stop");
   sweep_cmd->add_flag("--retry-failed", sweep.retry_failed, "Run failed runs again");
   sweep_cmd->add_flag("--quiet,-q", sweep.quiet, "No progress on stderr");
   sweep_cmd->add_flag("!--no-report", sweep.report, "Do not write OUT/report/index.html");
-  sweep_cmd->add_flag("--slurm", sweep.slurm, "Write OUT/slurm/sweep.sbatch (a job array, a task per grid point) and stop");
-  sweep_cmd->add_option("--slurm-partition", sweep.slurm_partition, "Partition for --slurm (default: the cluster's)");
-  sweep_cmd->add_option("--slurm-time", sweep.slurm_time, "Time limit per array task for --slurm (default 02:00:00)");
-  sweep_cmd->add_option("--task", sweep.task, "Run grid point N only, records to OUT/records (what a Slurm task does)");
-  sweep_cmd->add_option("--merge", sweep.merge, "Build DIR/results.sqlite from the Slurm tasks' records in DIR/records");
+  sweep_cmd->add_flag("--slurm", sweep.slurm,
+                      "Write OUT/slurm/sweep.sbatch (a job array, a task per grid point) and stop");
+  sweep_cmd->add_option("--slurm-partition", sweep.slurm_partition,
+                        "Partition for --slurm (default: the cluster's)");
+  sweep_cmd->add_option("--slurm-time", sweep.slurm_time,
+                        "Time limit per array task for --slurm (default 02:00:00)");
+  sweep_cmd->add_option("--task", sweep.task,
+                        "Run grid point N only, records to OUT/records (what a Slurm task does)");
+  sweep_cmd->add_option("--merge", sweep.merge,
+                        "Build DIR/results.sqlite from the Slurm tasks' records in DIR/records");
 
   GateArgs gate;
-  auto* gate_cmd = app.add_subcommand("gate", "Run a study and check its thresholds (JUnit XML, exit code 1 on a failure)");
+  auto* gate_cmd = app.add_subcommand(
+      "gate", "Run a study and check its thresholds (JUnit XML, exit code 1 on a failure)");
   gate_cmd->add_option("file", gate.file, "Gate YAML file")->required()->check(CLI::ExistingFile);
   gate_cmd->add_option("--junit", gate.junit, "Write JUnit XML here");
   gate_cmd->add_option("--out,-o", gate.out, "The study's folder (default: sweeps/<sweep name>)");
@@ -113,7 +141,8 @@ int main(int argc, char** argv) {
     names += (names.empty() ? "" : ", ") + sub->get_name();
     known = known || sub->get_name() == first;
   }
-  if (!first.empty() && first[0] != '-' && !known) return Fail("unknown command '" + first + "' (commands: " + names + "; see sylva --help)");
+  if (!first.empty() && first[0] != '-' && !known)
+    return Fail("unknown command '" + first + "' (commands: " + names + "; see sylva --help)");
 
   try {
     app.parse(argc, argv);

@@ -32,7 +32,8 @@ std::string ConfigSource::Locate(const std::string& key_path) const {
   std::string p = key_path;
   while (true) {
     if (auto it = overrides_.find(p); it != overrides_.end()) return Shown(p);
-    if (auto it = lines_.find(p); it != lines_.end()) return file_ + ":" + std::to_string(it->second);
+    if (auto it = lines_.find(p); it != lines_.end())
+      return file_ + ":" + std::to_string(it->second);
     const auto dot = p.find_last_of(".[");
     if (dot == std::string::npos) break;
     p = p.substr(0, dot);
@@ -71,11 +72,12 @@ void ApplyOverride(const std::string& assignment, YAML::Node* root, ConfigSource
       // that type, appended when there is none (perturb.outliers.ratio=0.1).
       const std::string& which = keys[++i];
       std::size_t index = next.size();
-      if (!which.empty() && std::all_of(which.begin(), which.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+      if (!which.empty() &&
+          std::all_of(which.begin(), which.end(), [](char c) { return c >= '0' && c <= '9'; })) {
         index = which.size() > 9 ? next.size() + 1000000000 : std::stoul(which);
         if (index >= next.size())
-          throw ConfigError("--set " + assignment + ": '" + keys[i - 1] + "' has " + std::to_string(next.size()) +
-                            " items, no item " + which);
+          throw ConfigError("--set " + assignment + ": '" + keys[i - 1] + "' has " +
+                            std::to_string(next.size()) + " items, no item " + which);
       } else {
         for (std::size_t k = 0; k < next.size() && index == next.size(); ++k) {
           const YAML::Node t = next[k].IsMap() ? next[k]["type"] : YAML::Node();
@@ -87,7 +89,8 @@ void ApplyOverride(const std::string& assignment, YAML::Node* root, ConfigSource
           next.push_back(fresh);
         }
       }
-      if (!next[index].IsMap()) throw ConfigError("--set " + assignment + ": item '" + which + "' is not a map of keys");
+      if (!next[index].IsMap())
+        throw ConfigError("--set " + assignment + ": item '" + which + "' is not a map of keys");
       // The parser names the item by its index: errors there point back at this override.
       std::string bracketed;
       for (std::size_t k = 0; k + 1 < i; ++k) bracketed += keys[k] + ".";
@@ -98,7 +101,8 @@ void ApplyOverride(const std::string& assignment, YAML::Node* root, ConfigSource
       chain.push_back(next[index]);
       continue;
     }
-    if (!next && i + 2 < keys.size() && std::find(typed_lists.begin(), typed_lists.end(), keys[i]) != typed_lists.end()) {
+    if (!next && i + 2 < keys.size() &&
+        std::find(typed_lists.begin(), typed_lists.end(), keys[i]) != typed_lists.end()) {
       // A typed list not there yet: start it.
       chain.back()[keys[i]] = YAML::Node(YAML::NodeType::Sequence);
       --i;
@@ -123,8 +127,8 @@ YamlIn::YamlIn(const YAML::Node& map, std::string path, ConfigSource* source)
   for (auto it = map_.begin(); it != map_.end(); ++it) {
     const std::string key = it->first.Scalar();
     if (!seen.insert(key).second) {
-      throw ConfigError(source_->file() + ":" + std::to_string(it->first.Mark().line + 1) + ": " + Join(key.c_str()) +
-                        ": duplicate key");
+      throw ConfigError(source_->file() + ":" + std::to_string(it->first.Mark().line + 1) + ": " +
+                        Join(key.c_str()) + ": duplicate key");
     }
     source_->RecordLine(Join(key.c_str()), it->first.Mark().line + 1);
   }
@@ -179,7 +183,8 @@ void YamlIn::operator()(const char* key, int& v) {
 void YamlIn::operator()(const char* key, std::uint64_t& v) {
   const YAML::Node n = Scalar(key);
   if (!n) return;
-  if (!n.Scalar().empty() && n.Scalar()[0] == '-') Fail(key, "expected a non-negative integer, got " + Show(n));
+  if (!n.Scalar().empty() && n.Scalar()[0] == '-')
+    Fail(key, "expected a non-negative integer, got " + Show(n));
   try {
     v = n.as<std::uint64_t>();
   } catch (const YAML::Exception&) {
@@ -216,10 +221,12 @@ void YamlIn::Choice(const char* key, std::string& v, const std::vector<std::stri
   Fail(key, "expected one of " + list + ", got " + Show(n));
 }
 
-std::vector<double> YamlIn::Numbers(const char* key, const YAML::Node& n, std::size_t min, std::size_t max) {
+std::vector<double> YamlIn::Numbers(const char* key, const YAML::Node& n, std::size_t min,
+                                    std::size_t max) {
   if (!n.IsSequence() || n.size() < min || n.size() > max) {
     Fail(key, min == max ? "expected a list of " + std::to_string(min) + " numbers, got " + Show(n)
-                         : "expected a list of " + std::to_string(min) + " to " + std::to_string(max) + " numbers");
+                         : "expected a list of " + std::to_string(min) + " to " +
+                               std::to_string(max) + " numbers");
   }
   std::vector<double> out;
   for (const auto& item : n) {

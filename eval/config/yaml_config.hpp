@@ -26,7 +26,8 @@ class ConfigSource {
   }
   // `shown_as`: the path as the user wrote it, when it differs (perturb.outliers.ratio for
   // perturb[0].ratio).
-  void RecordOverride(const std::string& key_path, const std::string& text, const std::string& shown_as = "") {
+  void RecordOverride(const std::string& key_path, const std::string& text,
+                      const std::string& shown_as = "") {
     overrides_[key_path] = text;
     if (!shown_as.empty()) aliases_[key_path] = shown_as;
   }
@@ -99,13 +100,16 @@ class YamlIn {
   // One of `choices` (the value stays when the key is absent).
   void Choice(const char* key, std::string& v, const std::vector<std::string>& choices);
   bool Has(const char* key) const { return map_.IsMap() && map_[key]; }
-  [[noreturn]] void Fail(const char* key, const std::string& message) const { source_->Fail(Join(key), message); }
+  [[noreturn]] void Fail(const char* key, const std::string& message) const {
+    source_->Fail(Join(key), message);
+  }
   std::string Join(const char* key) const { return path_.empty() ? key : path_ + "." + key; }
 
  private:
   YAML::Node Take(const char* key);
   YAML::Node Scalar(const char* key);
-  std::vector<double> Numbers(const char* key, const YAML::Node& n, std::size_t min, std::size_t max);
+  std::vector<double> Numbers(const char* key, const YAML::Node& n, std::size_t min,
+                              std::size_t max);
   YAML::Node map_;
   std::string path_;
   ConfigSource* source_;
@@ -117,7 +121,10 @@ class YamlOut {
   static constexpr bool kReading = false;
   explicit YamlOut(YAML::Emitter* e) : e_(e) {}
   template <class T>
-  void operator()(const char* key, T& v) { *e_ << YAML::Key << key << YAML::Value; Emit(v); }
+  void operator()(const char* key, T& v) {
+    *e_ << YAML::Key << key << YAML::Value;
+    Emit(v);
+  }
   template <class T, class F>
   void List(const char* key, std::vector<T>* items, F&& f) {
     *e_ << YAML::Key << key << YAML::Value << YAML::BeginSeq;

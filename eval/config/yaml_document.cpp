@@ -8,7 +8,9 @@
 
 namespace sylva::eval {
 
-std::string KeyPath(const std::string& where, const std::string& key) { return where.empty() ? key : where + "." + key; }
+std::string KeyPath(const std::string& where, const std::string& key) {
+  return where.empty() ? key : where + "." + key;
+}
 
 YamlDocument YamlDocument::Load(const std::string& path, const std::string& what) {
   std::ifstream in(path);
@@ -22,17 +24,21 @@ YamlDocument YamlDocument::Parse(const std::string& text, const std::string& sou
   try {
     return YamlDocument(YAML::Load(text), source_name);
   } catch (const YAML::Exception& e) {
-    throw ConfigError(source_name + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
+    throw ConfigError(source_name + ":" + std::to_string(e.mark.line + 1) +
+                      ": not valid YAML: " + e.msg);
   }
 }
 
-void YamlDocument::Fail(const YAML::Node& at, const std::string& key, const std::string& message) const {
+void YamlDocument::Fail(const YAML::Node& at, const std::string& key,
+                        const std::string& message) const {
   const int line = at.Mark().line >= 0 ? at.Mark().line + 1 : 0;
-  throw ConfigError(file_ + (line > 0 ? ":" + std::to_string(line) : "") + ": " + key + ": " + message);
+  throw ConfigError(file_ + (line > 0 ? ":" + std::to_string(line) : "") + ": " + key + ": " +
+                    message);
 }
 
 void YamlDocument::ExpectMap(const std::string& kind, const std::string& keys_hint) const {
-  if (!root_.IsMap()) throw ConfigError(file_ + ": " + kind + " is a map of keys (" + keys_hint + ")");
+  if (!root_.IsMap())
+    throw ConfigError(file_ + ": " + kind + " is a map of keys (" + keys_hint + ")");
 }
 
 void YamlDocument::CheckDuplicateKeys(const YAML::Node& n, const std::string& where) const {
@@ -44,11 +50,13 @@ void YamlDocument::CheckDuplicateKeys(const YAML::Node& n, const std::string& wh
       CheckDuplicateKeys(it->second, path);
     }
   } else if (n.IsSequence()) {
-    for (std::size_t i = 0; i < n.size(); ++i) CheckDuplicateKeys(n[i], where + "[" + std::to_string(i) + "]");
+    for (std::size_t i = 0; i < n.size(); ++i)
+      CheckDuplicateKeys(n[i], where + "[" + std::to_string(i) + "]");
   }
 }
 
-void YamlDocument::CheckKeys(const YAML::Node& map, const std::string& where, const std::set<std::string>& known) const {
+void YamlDocument::CheckKeys(const YAML::Node& map, const std::string& where,
+                             const std::set<std::string>& known) const {
   for (auto it = map.begin(); it != map.end(); ++it) {
     const std::string k = it->first.Scalar();
     if (known.count(k)) continue;
@@ -66,7 +74,8 @@ std::string YamlDocument::Text(const YAML::Node& n, const std::string& key) cons
 std::vector<std::string> YamlDocument::TextList(const YAML::Node& n, const std::string& key) const {
   if (!n.IsSequence() || n.size() == 0) Fail(n, key, "expected a non-empty list of values");
   std::vector<std::string> out;
-  for (std::size_t i = 0; i < n.size(); ++i) out.push_back(Text(n[i], key + "[" + std::to_string(i) + "]"));
+  for (std::size_t i = 0; i < n.size(); ++i)
+    out.push_back(Text(n[i], key + "[" + std::to_string(i) + "]"));
   return out;
 }
 

@@ -24,13 +24,15 @@ class YamlDocument {
   const std::string& file() const { return file_; }
 
   // "file:line: key: message" at the node's line (the file alone when the node has none).
-  [[noreturn]] void Fail(const YAML::Node& at, const std::string& key, const std::string& message) const;
+  [[noreturn]] void Fail(const YAML::Node& at, const std::string& key,
+                         const std::string& message) const;
   // The root must be a map; `keys_hint` says which ("name, base, axes, ...").
   void ExpectMap(const std::string& kind, const std::string& keys_hint) const;
   // The first key repeated in any map under `node` ("file:line: path: duplicate key").
   void CheckDuplicateKeys(const YAML::Node& node, const std::string& where) const;
   // Every key of `map` is one of `known` ("unknown key (known here: a, b)").
-  void CheckKeys(const YAML::Node& map, const std::string& where, const std::set<std::string>& known) const;
+  void CheckKeys(const YAML::Node& map, const std::string& where,
+                 const std::set<std::string>& known) const;
 
   // A single value as its text.
   std::string Text(const YAML::Node& n, const std::string& key) const;
@@ -40,7 +42,8 @@ class YamlDocument {
   double Number(const YAML::Node& n, const std::string& key) const;
 
  private:
-  YamlDocument(YAML::Node root, std::string file) : root_(std::move(root)), file_(std::move(file)) {}
+  YamlDocument(YAML::Node root, std::string file)
+      : root_(std::move(root)), file_(std::move(file)) {}
   YAML::Node root_;
   std::string file_;
 };

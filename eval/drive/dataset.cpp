@@ -28,7 +28,8 @@ msgs::LidarScan ReadPcd(const std::string& path) {
   std::string data;
   for (int line_no = 1; offset < bytes.size(); ++line_no) {
     const std::size_t end = bytes.find('\n', offset);
-    if (end == std::string::npos) throw ConfigError(path + ":" + std::to_string(line_no) + ": header ends without DATA");
+    if (end == std::string::npos)
+      throw ConfigError(path + ":" + std::to_string(line_no) + ": header ends without DATA");
     std::istringstream line(bytes.substr(offset, end - offset));
     offset = end + 1;
     std::string key;
@@ -45,7 +46,8 @@ msgs::LidarScan ReadPcd(const std::string& path) {
       if (!(line >> points) || points < 0) throw ConfigError(where + ": POINTS must be a count");
     } else if (key == "DATA") {
       line >> data;
-      if (data != "binary") throw ConfigError(where + ": only DATA binary is read (got '" + data + "')");
+      if (data != "binary")
+        throw ConfigError(where + ": only DATA binary is read (got '" + data + "')");
       break;
     }
   }
@@ -59,11 +61,13 @@ msgs::LidarScan ReadPcd(const std::string& path) {
     stride += static_cast<std::size_t>(sizes[i]);
   }
   for (const char* f : {"x", "y", "z"}) {
-    if (!at.count(f) || at[f].second != 4) throw ConfigError(path + ": field " + f + " (float32) is missing");
+    if (!at.count(f) || at[f].second != 4)
+      throw ConfigError(path + ": field " + f + " (float32) is missing");
   }
   if (bytes.size() - offset != stride * static_cast<std::size_t>(points)) {
-    throw ConfigError(path + ": byte " + std::to_string(offset) + ": " + std::to_string(bytes.size() - offset) +
-                      " data bytes for " + std::to_string(points) + " points of " + std::to_string(stride) + " bytes");
+    throw ConfigError(path + ": byte " + std::to_string(offset) + ": " +
+                      std::to_string(bytes.size() - offset) + " data bytes for " +
+                      std::to_string(points) + " points of " + std::to_string(stride) + " bytes");
   }
   const auto get = [&](const char* name, std::size_t base, auto* out) {
     const auto it = at.find(name);
@@ -76,7 +80,8 @@ msgs::LidarScan ReadPcd(const std::string& path) {
     const std::size_t base = offset + static_cast<std::size_t>(i) * stride;
     msgs::LidarPoint& p = scan.points[static_cast<std::size_t>(i)];
     get("x", base, &p.x), get("y", base, &p.y), get("z", base, &p.z);
-    get("intensity", base, &p.intensity), get("ring", base, &p.ring), get("time", base, &p.time_offset_s);
+    get("intensity", base, &p.intensity), get("ring", base, &p.ring),
+        get("time", base, &p.time_offset_s);
   }
   return scan;
 }
@@ -99,7 +104,8 @@ Dataset OpenDataset(const std::string& dir) {
   const fs::path root(dir);
   if (!fs::is_directory(root)) throw ConfigError("--dataset " + dir + ": not a folder");
   const fs::path pcd = root / "velodyne_pcd";
-  if (!fs::is_directory(pcd)) throw ConfigError(pcd.string() + ": missing (the LiDAR scans as PCD with ring and time)");
+  if (!fs::is_directory(pcd))
+    throw ConfigError(pcd.string() + ": missing (the LiDAR scans as PCD with ring and time)");
   for (const auto& e : fs::directory_iterator(pcd)) {
     if (e.path().extension() == ".pcd") d.scan_files.push_back(e.path().string());
   }
@@ -109,11 +115,13 @@ Dataset OpenDataset(const std::string& dir) {
     char* end = nullptr;
     const double t = std::strtod(times[i].c_str(), &end);
     if (end == times[i].c_str() || !std::isfinite(t))
-      throw ConfigError((root / "times.txt").string() + ":" + std::to_string(i + 1) + ": expected a time in seconds");
+      throw ConfigError((root / "times.txt").string() + ":" + std::to_string(i + 1) +
+                        ": expected a time in seconds");
     d.scan_stamps_ns.push_back(static_cast<msgs::TimeNs>(std::llround(t * 1e9)));
   }
   if (d.scan_stamps_ns.size() != d.scan_files.size()) {
-    throw ConfigError((root / "times.txt").string() + ": " + std::to_string(d.scan_stamps_ns.size()) + " stamps for " +
+    throw ConfigError((root / "times.txt").string() + ": " +
+                      std::to_string(d.scan_stamps_ns.size()) + " stamps for " +
                       std::to_string(d.scan_files.size()) + " scans in velodyne_pcd/");
   }
   const std::vector<std::string> imu = Lines(root / "imu.csv");
@@ -121,8 +129,10 @@ Dataset OpenDataset(const std::string& dir) {
     msgs::ImuSample s;
     long long t = 0;
     double v[6];
-    if (std::sscanf(imu[i].c_str(), "%lld,%lf,%lf,%lf,%lf,%lf,%lf", &t, &v[0], &v[1], &v[2], &v[3], &v[4], &v[5]) != 7)
-      throw ConfigError((root / "imu.csv").string() + ":" + std::to_string(i + 1) + ": expected t_ns,ax,ay,az,gx,gy,gz");
+    if (std::sscanf(imu[i].c_str(), "%lld,%lf,%lf,%lf,%lf,%lf,%lf", &t, &v[0], &v[1], &v[2], &v[3],
+                    &v[4], &v[5]) != 7)
+      throw ConfigError((root / "imu.csv").string() + ":" + std::to_string(i + 1) +
+                        ": expected t_ns,ax,ay,az,gx,gy,gz");
     s.stamp_ns = t;
     s.accel_mps2 = Eigen::Vector3d(v[0], v[1], v[2]);
     s.gyro_radps = Eigen::Vector3d(v[3], v[4], v[5]);
@@ -134,10 +144,13 @@ Dataset OpenDataset(const std::string& dir) {
       msgs::GnssFix f;
       long long t = 0;
       double e = 0, n = 0, u = 0;
-      if (std::sscanf(gnss[i].c_str(), "%lld,%lf,%lf,%lf,%d,%d,%lf,%lf,%lf,%lf", &t, &f.latitude_deg, &f.longitude_deg,
-                      &f.altitude_m, &f.quality, &f.satellites, &f.hdop, &e, &n, &u) != 10)
-        throw ConfigError((root / "gnss.csv").string() + ":" + std::to_string(i + 1) +
-                          ": expected t_ns,lat_deg,lon_deg,alt_m,quality,satellites,hdop,sigma_e_m,sigma_n_m,sigma_u_m");
+      if (std::sscanf(gnss[i].c_str(), "%lld,%lf,%lf,%lf,%d,%d,%lf,%lf,%lf,%lf", &t,
+                      &f.latitude_deg, &f.longitude_deg, &f.altitude_m, &f.quality, &f.satellites,
+                      &f.hdop, &e, &n, &u) != 10)
+        throw ConfigError(
+            (root / "gnss.csv").string() + ":" + std::to_string(i + 1) +
+            ": expected "
+            "t_ns,lat_deg,lon_deg,alt_m,quality,satellites,hdop,sigma_e_m,sigma_n_m,sigma_u_m");
       f.stamp_ns = t;
       f.sigma_enu_m = Eigen::Vector3d(e, n, u);
       d.gnss.push_back(f);
@@ -147,7 +160,8 @@ Dataset OpenDataset(const std::string& dir) {
   try {
     const YAML::Node c = YAML::LoadFile(calib.string());
     const YAML::Node T = c["T_body_lidar"];
-    if (!T || !T.IsSequence() || T.size() != 16) throw ConfigError(calib.string() + ": T_body_lidar must be 16 numbers (a 4 x 4 matrix)");
+    if (!T || !T.IsSequence() || T.size() != 16)
+      throw ConfigError(calib.string() + ": T_body_lidar must be 16 numbers (a 4 x 4 matrix)");
     Eigen::Matrix4d M;
     for (int k = 0; k < 16; ++k) M(k / 4, k % 4) = T[k].as<double>();
     d.T_body_lidar.matrix() = M;

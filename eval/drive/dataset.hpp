@@ -1,8 +1,9 @@
 #pragma once
 // Reading a dataset folder as `sylva export` writes it (or as a converted real recording would
 // be laid out): the LiDAR scans from velodyne_pcd/*.pcd (fields x y z intensity ring time) with
-// their stamps from times.txt, the IMU from imu.csv, GNSS fixes from gnss.csv when present, T_body_lidar from calib.yaml, and gt.tum
-// when present. Bad files give a ConfigError naming the file and the line or byte offset.
+// their stamps from times.txt, the IMU from imu.csv, GNSS fixes from gnss.csv when present,
+// T_body_lidar from calib.yaml, and gt.tum when present. Bad files give a ConfigError naming the
+// file and the line or byte offset.
 
 #include <optional>
 #include <string>
@@ -22,7 +23,7 @@ struct Dataset {
   std::vector<std::string> scan_files;       // sorted
   std::vector<msgs::TimeNs> scan_stamps_ns;  // times.txt, one per scan file
   std::vector<msgs::ImuSample> imu;
-  std::vector<msgs::GnssFix> gnss;           // gnss.csv when present (fixes, receiver clock)
+  std::vector<msgs::GnssFix> gnss;  // gnss.csv when present (fixes, receiver clock)
   Eigen::Isometry3d T_body_lidar = Eigen::Isometry3d::Identity();
   std::optional<std::vector<TumPose>> ground_truth;
 };

@@ -5,22 +5,22 @@
 
 #include <atomic>
 #include <chrono>
-#include <memory>
-#include <mutex>
-#include <thread>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <memory>
+#include <mutex>
+#include <thread>
 
-#include "eval/drive/progress.hpp"
 #include "eval/drive/fly.hpp"
+#include "eval/drive/progress.hpp"
 #include "eval/metrics/tum.hpp"
-#include "sim/sensors/camera.hpp"
-#include "sim/sensors/clock.hpp"
 #include "sim/flight/flight.hpp"
 #include "sim/payload/payload.hpp"
 #include "sim/perturb/apply.hpp"
+#include "sim/sensors/camera.hpp"
+#include "sim/sensors/clock.hpp"
 #include "sim/sensors/sync_board.hpp"
 #include "sim/sensors/vlp32c.hpp"
 
@@ -52,11 +52,13 @@ std::string KittiBin(const msgs::LidarScan& s) {
 std::string Pcd(const msgs::LidarScan& s) {
   std::string b = fmt::format(
       "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS x y z intensity ring time\n"
-      "SIZE 4 4 4 4 2 4\nTYPE F F F F U F\nCOUNT 1 1 1 1 1 1\nWIDTH {0}\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\n"
+      "SIZE 4 4 4 4 2 4\nTYPE F F F F U F\nCOUNT 1 1 1 1 1 1\nWIDTH {0}\nHEIGHT 1\nVIEWPOINT 0 0 0 "
+      "1 0 0 0\n"
       "POINTS {0}\nDATA binary\n",
       s.points.size());
   for (const auto& p : s.points) {
-    Put(&b, p.x), Put(&b, p.y), Put(&b, p.z), Put(&b, p.intensity), Put(&b, p.ring), Put(&b, p.time_offset_s);
+    Put(&b, p.x), Put(&b, p.y), Put(&b, p.z), Put(&b, p.intensity), Put(&b, p.ring),
+        Put(&b, p.time_offset_s);
   }
   return b;
 }
@@ -72,20 +74,25 @@ std::string Labels(const sim::LidarFrame& f) {
 // Every instance id the Truth files use: the terrain (0), the forest's objects and the dynamic
 // agents (ids from sim::kAgentIdBase, class `other`), with their class (as lidar_labels and
 // image_2_classes store it), kind and tree.
-std::string InstancesCsv(const scenes::Forest& forest, const std::vector<sim::Perturbation>& perturb) {
+std::string InstancesCsv(const scenes::Forest& forest,
+                         const std::vector<sim::Perturbation>& perturb) {
   std::string csv = "id,class,class_id,kind,tree\n";
-  const auto row = [&](std::uint32_t id, scenes::SemanticClass cls, const std::string& kind, int tree) {
-    csv += fmt::format("{},{},{},{},{}\n", id, scenes::ClassName(cls), static_cast<int>(cls), kind, tree);
+  const auto row = [&](std::uint32_t id, scenes::SemanticClass cls, const std::string& kind,
+                       int tree) {
+    csv += fmt::format("{},{},{},{},{}\n", id, scenes::ClassName(cls), static_cast<int>(cls), kind,
+                       tree);
   };
   row(0, scenes::SemanticClass::kGround, "terrain", -1);
   for (const scenes::Object& o : forest.objects) row(o.id, o.cls, o.kind, o.tree);
-  for (std::uint32_t id : sim::AgentIds(perturb)) row(id, scenes::SemanticClass::kOther, "agent", -1);
+  for (std::uint32_t id : sim::AgentIds(perturb))
+    row(id, scenes::SemanticClass::kOther, "agent", -1);
   return csv;
 }
 
 // The class of each pixel of a Truth frame (one byte each, row-major): scenes::SemanticClass by
 // the pixel's instance, 255 for the sky. `class_of`: class by instance id (the forest's).
-std::string ClassImage(const std::vector<std::uint32_t>& instance, const std::vector<std::uint8_t>& class_of) {
+std::string ClassImage(const std::vector<std::uint32_t>& instance,
+                       const std::vector<std::uint8_t>& class_of) {
   constexpr char kSky = static_cast<char>(255);
   std::string b(instance.size(), kSky);
   for (std::size_t i = 0; i < instance.size(); ++i) {
@@ -111,7 +118,8 @@ std::string Matrix34(const Eigen::Isometry3d& T) {
 std::string Matrix44Yaml(const Eigen::Isometry3d& T) {
   std::string s = "[";
   for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) s += fmt::format("{}{:.9g}", (r || c) ? ", " : "", T.matrix()(r, c));
+    for (int c = 0; c < 4; ++c)
+      s += fmt::format("{}{:.9g}", (r || c) ? ", " : "", T.matrix()(r, c));
   return s + "]";
 }
 
@@ -119,28 +127,34 @@ std::string CalibYaml(const Scenario& s) {
   const Eigen::Isometry3d& T = s.sensors.lidar.T_body_lidar;
   std::string y = "# Extrinsics are T_body_sensor (sensor frame in the body = IMU frame).\n";
   y += "T_body_lidar: " + Matrix44Yaml(T) + "  # row-major 4 x 4\n";
-  y += fmt::format("lidar:\n  model: VLP-32C\n  rotation_hz: {}\n  beams:  # laser id: [elevation_deg, azimuth_offset_deg]\n",
-                   s.sensors.lidar.rotation_hz);
+  y += fmt::format(
+      "lidar:\n  model: VLP-32C\n  rotation_hz: {}\n  beams:  # laser id: [elevation_deg, "
+      "azimuth_offset_deg]\n",
+      s.sensors.lidar.rotation_hz);
   for (int i = 0; i < sim::kVlp32cLasers; ++i) {
-    y += fmt::format("    - [{}, {}]\n", sim::Vlp32cBeams()[i].elevation_deg, sim::Vlp32cBeams()[i].azimuth_offset_deg);
+    y += fmt::format("    - [{}, {}]\n", sim::Vlp32cBeams()[i].elevation_deg,
+                     sim::Vlp32cBeams()[i].azimuth_offset_deg);
   }
-  y += fmt::format("imu:\n  rate_hz: {}\n  accelerometer_noise_density: {}\n  accelerometer_random_walk: {}\n"
-                   "  gyroscope_noise_density: {}\n  gyroscope_random_walk: {}\n",
-                   s.sensors.imu.rate_hz, s.sensors.imu.accel.noise_density, s.sensors.imu.accel.random_walk,
-                   s.sensors.imu.gyro.noise_density, s.sensors.imu.gyro.random_walk);
+  y += fmt::format(
+      "imu:\n  rate_hz: {}\n  accelerometer_noise_density: {}\n  accelerometer_random_walk: {}\n"
+      "  gyroscope_noise_density: {}\n  gyroscope_random_walk: {}\n",
+      s.sensors.imu.rate_hz, s.sensors.imu.accel.noise_density, s.sensors.imu.accel.random_walk,
+      s.sensors.imu.gyro.noise_density, s.sensors.imu.gyro.random_walk);
   if (s.sensors.cameras.enabled) {
     // Intrinsics in pixels; distortion is OpenCV's radial-tangential [k1, k2, p1, p2, k3].
     const sim::CamerasConfig& c = s.sensors.cameras;
     const sim::CameraMounts m = sim::PayloadCameraMounts(c);
     y += "cameras:\n";
-    const auto camera = [&](const char* name, const sim::CameraConfig& config, const Eigen::Isometry3d& T, double rate_hz,
-                            const char* folder) {
+    const auto camera = [&](const char* name, const sim::CameraConfig& config,
+                            const Eigen::Isometry3d& T, double rate_hz, const char* folder) {
       const msgs::CameraIntrinsics k = sim::Intrinsics(config);
-      y += fmt::format("  {}:\n    folder: {}\n    rate_hz: {}\n    T_body_camera: {}\n", name, folder, rate_hz, Matrix44Yaml(T));
-      y += fmt::format("    resolution: [{}, {}]\n    intrinsics: [{}, {}, {}, {}]  # fx fy cx cy\n", k.width, k.height, k.fx,
-                       k.fy, k.cx, k.cy);
-      y += fmt::format("    distortion: [{}, {}, {}, {}, {}]\n", k.distortion[0], k.distortion[1], k.distortion[2],
-                       k.distortion[3], k.distortion[4]);
+      y += fmt::format("  {}:\n    folder: {}\n    rate_hz: {}\n    T_body_camera: {}\n", name,
+                       folder, rate_hz, Matrix44Yaml(T));
+      y +=
+          fmt::format("    resolution: [{}, {}]\n    intrinsics: [{}, {}, {}, {}]  # fx fy cx cy\n",
+                      k.width, k.height, k.fx, k.fy, k.cx, k.cy);
+      y += fmt::format("    distortion: [{}, {}, {}, {}, {}]\n", k.distortion[0], k.distortion[1],
+                       k.distortion[2], k.distortion[3], k.distortion[4]);
     };
     camera("left", c.stereo, m.left, c.stereo_rate_hz, "image_2");
     camera("right", c.stereo, m.right, c.stereo_rate_hz, "image_3");
@@ -162,10 +176,12 @@ void WritePng(const fs::path& path, int w, int h, const std::vector<std::uint8_t
   if (ok && setjmp(png_jmpbuf(png))) ok = false;  // libpng reports errors by longjmp
   if (ok) {
     png_init_io(png, file);
-    png_set_IHDR(png, info, static_cast<png_uint_32>(w), static_cast<png_uint_32>(h), 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
-                 PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_set_IHDR(png, info, static_cast<png_uint_32>(w), static_cast<png_uint_32>(h), 8,
+                 PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
+                 PNG_FILTER_TYPE_DEFAULT);
     png_set_compression_level(png, 1);
-    png_set_compression_strategy(png, 2);  // Z_HUFFMAN_ONLY: no string matching (noise has none to find)
+    png_set_compression_strategy(png,
+                                 2);  // Z_HUFFMAN_ONLY: no string matching (noise has none to find)
     png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
     png_write_info(png, info);
     for (int y = 0; y < h; ++y) png_write_row(png, &rgb[3 * static_cast<std::size_t>(y) * w]);
@@ -186,11 +202,14 @@ std::string Raw(const std::vector<T>& v) {
 // and written by `threads` renderers (one EGL context each), each taking the next shot; every
 // image's noise has its own seed and its file name comes from the shot, so the files do not
 // depend on the thread count.
-long ExportCameras(sim::Payload* payload, const sim::World& world, const fs::path& dir, std::FILE* log_out, int threads) {
-  for (const char* sub : {"image_2", "image_3", "image_2_depth", "image_2_instances", "image_2_classes", "nir"}) {
+long ExportCameras(sim::Payload* payload, const sim::World& world, const fs::path& dir,
+                   std::FILE* log_out, int threads) {
+  for (const char* sub :
+       {"image_2", "image_3", "image_2_depth", "image_2_instances", "image_2_classes", "nir"}) {
     fs::create_directories(dir / sub);
   }
-  std::vector<std::uint8_t> class_of(1, static_cast<std::uint8_t>(scenes::SemanticClass::kGround));  // by instance id
+  std::vector<std::uint8_t> class_of(
+      1, static_cast<std::uint8_t>(scenes::SemanticClass::kGround));  // by instance id
   for (const scenes::Object& o : world.forest().objects) {
     if (o.id >= class_of.size()) class_of.resize(o.id + 1, 255);
     class_of[o.id] = static_cast<std::uint8_t>(o.cls);
@@ -199,8 +218,10 @@ long ExportCameras(sim::Payload* payload, const sim::World& world, const fs::pat
   const std::vector<sim::CameraShot>& shots = payload->CameraShots();
   std::string times_cam, times_nir;
   for (const sim::CameraShot& shot : shots) {
-    if (shot.camera == Camera::kMultispectral) times_nir += fmt::format("{:.9f}\n", msgs::NsToSeconds(shot.stamp_ns));
-    if (shot.camera == Camera::kRight) times_cam += fmt::format("{:.9f}\n", msgs::NsToSeconds(shot.stamp_ns));
+    if (shot.camera == Camera::kMultispectral)
+      times_nir += fmt::format("{:.9f}\n", msgs::NsToSeconds(shot.stamp_ns));
+    if (shot.camera == Camera::kRight)
+      times_cam += fmt::format("{:.9f}\n", msgs::NsToSeconds(shot.stamp_ns));
   }
   threads = std::max(1, std::min<int>(threads, static_cast<int>(shots.size())));
   std::vector<std::unique_ptr<sim::CameraRenderer>> renderers(threads);
@@ -213,7 +234,8 @@ long ExportCameras(sim::Payload* payload, const sim::World& world, const fs::pat
       Write(dir / "image_2_instances" / (stem + ".bin"), Raw(f.instance));
       Write(dir / "image_2_classes" / (stem + ".bin"), ClassImage(f.instance, class_of));
     } else {
-      WritePng(dir / (shot.camera == Camera::kRight ? "image_3" : "nir") / (stem + ".png"), f.width, f.height, f.rgb);
+      WritePng(dir / (shot.camera == Camera::kRight ? "image_3" : "nir") / (stem + ".png"), f.width,
+               f.height, f.rgb);
     }
   };
   Progress bar("cameras", log_out);
@@ -222,11 +244,14 @@ long ExportCameras(sim::Payload* payload, const sim::World& world, const fs::pat
   std::mutex error_mutex;
   auto work = [&](int thread) {
     try {
-      if (!renderers[thread]) renderers[thread] = std::make_unique<sim::CameraRenderer>(world, thread, threads);
+      if (!renderers[thread])
+        renderers[thread] = std::make_unique<sim::CameraRenderer>(world, thread, threads);
       for (std::size_t k; (k = next++) < shots.size();) {
         write(shots[k], payload->Render(shots[k], renderers[thread].get()));
         const std::size_t n = ++done;
-        if (thread == 0) bar.Update(static_cast<double>(n) / shots.size(), fmt::format("image {}/{}", n, shots.size()));
+        if (thread == 0)
+          bar.Update(static_cast<double>(n) / shots.size(),
+                     fmt::format("image {}/{}", n, shots.size()));
       }
       renderers[thread]->Release();
     } catch (const std::exception& e) {
@@ -249,16 +274,20 @@ long ExportCameras(sim::Payload* payload, const sim::World& world, const fs::pat
 
 }  // namespace
 
-ExportSummary ExportDataset(const Scenario& s, const std::string& out_dir, std::FILE* log_out, int threads) {
+ExportSummary ExportDataset(const Scenario& s, const std::string& out_dir, std::FILE* log_out,
+                            int threads) {
   const auto wall0 = std::chrono::steady_clock::now();
   const fs::path dir(out_dir);
-  for (const char* sub : {"velodyne", "velodyne_pcd", "lidar_labels"}) fs::create_directories(dir / sub);
+  for (const char* sub : {"velodyne", "velodyne_pcd", "lidar_labels"})
+    fs::create_directories(dir / sub);
   Write(dir / "scenario.yaml", ScenarioToYaml(s));
 
-  if (log_out) std::fprintf(log_out, "export: forest, world and flight for '%s'...\n", s.name.c_str());
+  if (log_out)
+    std::fprintf(log_out, "export: forest, world and flight for '%s'...\n", s.name.c_str());
   // MuJoCo's forest model is for the cameras only.
   FlightStages stages;
-  stages.after_stage = [&](const std::string& stage, double, const scenes::Forest& forest, const FlownScenario&) {
+  stages.after_stage = [&](const std::string& stage, double, const scenes::Forest& forest,
+                           const FlownScenario&) {
     if (stage == "world") Write(dir / "instances.csv", InstancesCsv(forest, s.perturb));
   };
   const FlownScenario flown = FlyScenario(s, s.sensors.cameras.enabled, stages);
@@ -276,8 +305,10 @@ ExportSummary ExportDataset(const Scenario& s, const std::string& out_dir, std::
     const msgs::CameraIntrinsics k = sim::Intrinsics(s.sensors.cameras.stereo);
     const double b = s.sensors.cameras.baseline_m;
     const std::string p2 = fmt::format("{} 0 {} 0 0 {} {} 0 0 0 1 0", k.fx, k.cx, k.fy, k.cy);
-    const std::string p3 = fmt::format("{} 0 {} {} 0 {} {} 0 0 0 1 0", k.fx, k.cx, -k.fx * b, k.fy, k.cy);
-    Write(dir / "calib.txt", "P2: " + p2 + "\nP3: " + p3 + "\nTr: " + Matrix34(s.sensors.lidar.T_body_lidar) + "\n");
+    const std::string p3 =
+        fmt::format("{} 0 {} {} 0 {} {} 0 0 0 1 0", k.fx, k.cx, -k.fx * b, k.fy, k.cy);
+    Write(dir / "calib.txt",
+          "P2: " + p2 + "\nP3: " + p3 + "\nTr: " + Matrix34(s.sensors.lidar.T_body_lidar) + "\n");
   }
 
   sim::Payload payload(s.sensors, s.perturb, s.seed, world, truth);
@@ -308,20 +339,24 @@ ExportSummary ExportDataset(const Scenario& s, const std::string& out_dir, std::
   const std::vector<msgs::ImuSample> imu = payload.Imu();
   std::string csv = "t_ns,ax_mps2,ay_mps2,az_mps2,gx_radps,gy_radps,gz_radps\n";
   for (const auto& m : imu) {
-    csv += fmt::format("{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", m.stamp_ns, m.accel_mps2.x(), m.accel_mps2.y(),
-                       m.accel_mps2.z(), m.gyro_radps.x(), m.gyro_radps.y(), m.gyro_radps.z());
+    csv += fmt::format("{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", m.stamp_ns,
+                       m.accel_mps2.x(), m.accel_mps2.y(), m.accel_mps2.z(), m.gyro_radps.x(),
+                       m.gyro_radps.y(), m.gyro_radps.z());
   }
   Write(dir / "imu.csv", csv);
   sum.imu_samples = static_cast<long>(imu.size());
 
-  std::string nmea, fixes = "t_ns,lat_deg,lon_deg,alt_m,quality,satellites,hdop,sigma_e_m,sigma_n_m,sigma_u_m\n";
+  std::string nmea,
+      fixes = "t_ns,lat_deg,lon_deg,alt_m,quality,satellites,hdop,sigma_e_m,sigma_n_m,sigma_u_m\n";
   for (const auto& f : payload.GnssFixes()) {
     nmea += f.nmea;
-    fixes += fmt::format("{},{:.9f},{:.9f},{:.4f},{},{},{:.2f},{:.3f},{:.3f},{:.3f}\n", f.stamp_ns, f.latitude_deg, f.longitude_deg,
-                         f.altitude_m, f.quality, f.satellites, f.hdop, f.sigma_enu_m.x(), f.sigma_enu_m.y(), f.sigma_enu_m.z());
+    fixes += fmt::format("{},{:.9f},{:.9f},{:.4f},{},{},{:.2f},{:.3f},{:.3f},{:.3f}\n", f.stamp_ns,
+                         f.latitude_deg, f.longitude_deg, f.altitude_m, f.quality, f.satellites,
+                         f.hdop, f.sigma_enu_m.x(), f.sigma_enu_m.y(), f.sigma_enu_m.z());
   }
   std::string pps = "true_ns,nuc_ns,jetson_ns\n";  // the PPS edge as each computer latched it
-  for (const sim::PpsStamp& e : payload.Pps()) pps += fmt::format("{},{},{}\n", e.true_ns, e.nuc_ns, e.jetson_ns);
+  for (const sim::PpsStamp& e : payload.Pps())
+    pps += fmt::format("{},{},{}\n", e.true_ns, e.nuc_ns, e.jetson_ns);
   Write(dir / "gnss.nmea", nmea);
   Write(dir / "gnss.csv", fixes);
   Write(dir / "pps.csv", pps);
@@ -330,11 +365,13 @@ ExportSummary ExportDataset(const Scenario& s, const std::string& out_dir, std::
   for (const sim::SyncStamp& m : payload.SyncNmea()) {
     const std::string& sentence = m.message.sentence;
     const std::string line = sentence.substr(0, sentence.find_last_not_of("\r\n") + 1);
-    sync += fmt::format("{},{},{},{},\"{}\"\n", m.message.pps_true_ns, m.message.received_ns, m.nuc_ns, m.jetson_ns, line);
+    sync += fmt::format("{},{},{},{},\"{}\"\n", m.message.pps_true_ns, m.message.received_ns,
+                        m.nuc_ns, m.jetson_ns, line);
   }
   Write(dir / "sync_nmea.csv", sync);
   sum.gnss_fixes = static_cast<long>(payload.Gnss().fixes.size());
-  if (s.sensors.cameras.enabled) sum.camera_frames = ExportCameras(&payload, world, dir, log_out, threads);
+  if (s.sensors.cameras.enabled)
+    sum.camera_frames = ExportCameras(&payload, world, dir, log_out, threads);
   sum.perturbations = payload.stats();
   sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return sum;

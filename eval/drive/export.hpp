@@ -33,8 +33,8 @@ namespace sylva::eval {
 struct ExportSummary {
   int scans = 0;
   long points = 0, imu_samples = 0, gnss_fixes = 0;
-  double seconds = 0;           // wall time
-  double flight_seconds = 0;    // simulated
+  double seconds = 0;         // wall time
+  double flight_seconds = 0;  // simulated
   sim::PerturbationStats perturbations;
   long camera_frames = 0;
 };
@@ -42,6 +42,7 @@ struct ExportSummary {
 // LiDAR scans are simulated on `threads` threads; the output is bit-identical whatever the
 // count (each scan has its own random stream and scans are written in order).
 // Throws ConfigError / SceneFileError / PlanError on bad input.
-ExportSummary ExportDataset(const Scenario& scenario, const std::string& out_dir, std::FILE* log_out, int threads = 1);
+ExportSummary ExportDataset(const Scenario& scenario, const std::string& out_dir,
+                            std::FILE* log_out, int threads = 1);
 
 }  // namespace sylva::eval

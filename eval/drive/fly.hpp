@@ -46,6 +46,7 @@ struct FlightStages {
       after_stage;
   std::function<void(double fraction)> progress;
 };
-FlownScenario FlyScenario(const Scenario& scenario, bool render_model, const FlightStages& stages = {});
+FlownScenario FlyScenario(const Scenario& scenario, bool render_model,
+                          const FlightStages& stages = {});
 
 }  // namespace sylva::eval

@@ -13,8 +13,8 @@
 #include <string>
 
 #include "eval/drive/fly.hpp"
-#include "eval/scenario/scenario.hpp"
 #include "eval/drive/slam_run.hpp"
+#include "eval/scenario/scenario.hpp"
 #include "scenes/forest.hpp"
 #include "sim/flight/flight.hpp"
 

@@ -40,7 +40,8 @@ struct SlamRecorder::State {
   std::vector<msgs::TimeNs> stamps;
   std::vector<int> features, matched;  // offered to the registration, and with a correspondence
   std::string timing =
-      "stamp_ns,deskew_ms,features_ms,match_ms,map_ms,back_end_ms,loop_ms,total_ms,edges,planes,edge_matches,plane_matches,"
+      "stamp_ns,deskew_ms,features_ms,match_ms,map_ms,back_end_ms,loop_ms,total_ms,edges,planes,"
+      "edge_matches,plane_matches,"
       "iterations,min_eigenvalue,registered,degenerate,keyframe,loop_closed,global\n";
   int degenerate = 0, unregistered = 0, run = 0, worst_run = 0;
   double busy_s = 0;  // time spent in the stack
@@ -62,11 +63,13 @@ void SlamRecorder::AddGnss(const msgs::GnssFix& fix) {
   state_->busy_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-void SlamRecorder::AddScanInOrder(const msgs::LidarScan& scan, double scan_s, const std::vector<msgs::ImuSample>& imu,
-                                  std::size_t* next_imu, const std::vector<msgs::GnssFix>& gnss, std::size_t* next_gnss) {
+void SlamRecorder::AddScanInOrder(const msgs::LidarScan& scan, double scan_s,
+                                  const std::vector<msgs::ImuSample>& imu, std::size_t* next_imu,
+                                  const std::vector<msgs::GnssFix>& gnss, std::size_t* next_gnss) {
   const msgs::TimeNs end = scan.stamp_ns + msgs::SecondsToNs(scan_s);
   while (*next_imu < imu.size() && imu[*next_imu].stamp_ns <= end) AddImu(imu[(*next_imu)++]);
-  while (*next_gnss < gnss.size() && gnss[*next_gnss].stamp_ns <= end) AddGnss(gnss[(*next_gnss)++]);
+  while (*next_gnss < gnss.size() && gnss[*next_gnss].stamp_ns <= end)
+    AddGnss(gnss[(*next_gnss)++]);
   AddScan(scan);
 }
 
@@ -85,15 +88,17 @@ void SlamRecorder::AddScan(const msgs::LidarScan& scan) {
   st.unregistered += !e.registered;
   st.run = e.registered || st.scans.size() == 1 ? 0 : st.run + 1;
   st.worst_run = std::max(st.worst_run, st.run);
-  st.timing += fmt::format("{},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{},{},{},{},{},{:.1f},{},{},{},{},{}\n", e.stamp_ns,
-                           e.timing.deskew_ms, e.timing.features_ms, e.timing.match_ms, e.timing.map_ms, out.back_end_ms,
-                           out.back.loop_ms, out.total_ms, e.edges, e.planes, e.match.edge_matches, e.match.plane_matches,
-                           e.match.iterations, e.match.min_eigenvalue, e.registered ? 1 : 0, e.degenerate ? 1 : 0,
-                           e.keyframe ? 1 : 0, out.back.loop_closed ? 1 : 0, out.back.global ? 1 : 0);
+  st.timing += fmt::format(
+      "{},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{},{},{},{},{},{:.1f},{},{},{},{},{}\n",
+      e.stamp_ns, e.timing.deskew_ms, e.timing.features_ms, e.timing.match_ms, e.timing.map_ms,
+      out.back_end_ms, out.back.loop_ms, out.total_ms, e.edges, e.planes, e.match.edge_matches,
+      e.match.plane_matches, e.match.iterations, e.match.min_eigenvalue, e.registered ? 1 : 0,
+      e.degenerate ? 1 : 0, e.keyframe ? 1 : 0, out.back.loop_closed ? 1 : 0,
+      out.back.global ? 1 : 0);
 }
 
-double Resilience(const std::vector<msgs::TimeNs>& stamps, const std::vector<int>& features, const std::vector<int>& matched,
-                  double window_s, double kappa) {
+double Resilience(const std::vector<msgs::TimeNs>& stamps, const std::vector<int>& features,
+                  const std::vector<int>& matched, double window_s, double kappa) {
   // P-Eq. 12 over windows of window_s: eps_i, the share of the window's features the
   // registration found no correspondence for.
   double sum = 0;
@@ -114,7 +119,8 @@ double Resilience(const std::vector<msgs::TimeNs>& stamps, const std::vector<int
   return windows ? sum / windows : 0.0;
 }
 
-double Throughput(const std::vector<msgs::TimeNs>& stamps, const std::vector<double>& latency_ms, double period_s) {
+double Throughput(const std::vector<msgs::TimeNs>& stamps, const std::vector<double>& latency_ms,
+                  double period_s) {
   // P-Eq. 13 with the measured latencies replayed at the sensor's rate: scan k arrives a period
   // after its stamp, waits for the previous one, takes its latency; the share done a period
   // after the last arrival.
@@ -152,7 +158,8 @@ SlamSummary SlamRecorder::Finish(const std::string& out_dir, const std::vector<T
   std::ofstream(fs::path(out_dir) / "timing.csv") << st.timing;
   sum.latency_ms_median = Percentile(st.latency, 0.5);
   sum.latency_ms_p95 = Percentile(st.latency, 0.95);
-  sum.latency_ms_max = st.latency.empty() ? 0 : *std::max_element(st.latency.begin(), st.latency.end());
+  sum.latency_ms_max =
+      st.latency.empty() ? 0 : *std::max_element(st.latency.begin(), st.latency.end());
   const double span_s = st.scans.size() > 1 ? st.scans.back().t_s - st.scans.front().t_s + 0.1 : 0;
   sum.realtime_factor = st.busy_s > 0 ? span_s / st.busy_s : 0;
   sum.resilience = Resilience(st.stamps, st.features, st.matched);
@@ -175,7 +182,8 @@ SlamSummary SlamRecorder::Finish(const std::string& out_dir, const std::vector<T
                    {"unregistered_scans", sum.unregistered}};
   const graph::BackendStats& b = sum.back_end;
   const graph::StackConfig& cfg = st.stack.config();
-  m["stack"] = cfg.back_end.enabled ? "lio front end + Ceres back end" : "lio front end only (back end disabled)";
+  m["stack"] = cfg.back_end.enabled ? "lio front end + Ceres back end"
+                                    : "lio front end only (back end disabled)";
   m["back_end"] = {{"enabled", cfg.back_end.enabled},
                    {"imu_factors", b.imu_factors},
                    {"odometry_factors", b.odometry_factors},
@@ -229,16 +237,18 @@ SlamSummary SlamRecorder::Finish(const std::string& out_dir, const std::vector<T
   return sum;
 }
 
-SlamSummary RunSlamOnDataset(const Dataset& d, const graph::StackConfig& config, const std::string& out_dir,
-                             std::FILE* log_out) {
+SlamSummary RunSlamOnDataset(const Dataset& d, const graph::StackConfig& config,
+                             const std::string& out_dir, std::FILE* log_out) {
   SlamRecorder rec(d.T_body_lidar, config);
   std::size_t next_imu = 0, next_gnss = 0;
   Progress bar("slam", log_out);
   for (std::size_t k = 0; k < d.scan_files.size(); ++k) {
     msgs::LidarScan scan = ReadPcd(d.scan_files[k]);
     scan.stamp_ns = d.scan_stamps_ns[k];
-    rec.AddScanInOrder(scan, config.front_end.scan_duration_s, d.imu, &next_imu, d.gnss, &next_gnss);
-    bar.Update(static_cast<double>(k + 1) / d.scan_files.size(), fmt::format("scan {}/{}", k + 1, d.scan_files.size()));
+    rec.AddScanInOrder(scan, config.front_end.scan_duration_s, d.imu, &next_imu, d.gnss,
+                       &next_gnss);
+    bar.Update(static_cast<double>(k + 1) / d.scan_files.size(),
+               fmt::format("scan {}/{}", k + 1, d.scan_files.size()));
   }
   bar.Done();
   return rec.Finish(out_dir, d.ground_truth ? &*d.ground_truth : nullptr);

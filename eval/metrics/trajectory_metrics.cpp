@@ -25,10 +25,13 @@ struct Pose {
 };
 
 // The relative motion from a to b: a^-1 b.
-Pose Between(const Pose& a, const Pose& b) { return {a.R.transpose() * b.R, a.R.transpose() * (b.p - a.p)}; }
+Pose Between(const Pose& a, const Pose& b) {
+  return {a.R.transpose() * b.R, a.R.transpose() * (b.p - a.p)};
+}
 
 // Yaw-only alignment (rotation about z and translation), least squares in closed form.
-void AlignYaw(const Eigen::Matrix3Xd& est, const Eigen::Matrix3Xd& gt, Eigen::Matrix3d* R, Eigen::Vector3d* t) {
+void AlignYaw(const Eigen::Matrix3Xd& est, const Eigen::Matrix3Xd& gt, Eigen::Matrix3d* R,
+              Eigen::Vector3d* t) {
   const Eigen::Vector3d me = est.rowwise().mean(), mg = gt.rowwise().mean();
   double s = 0, c = 0;
   for (Eigen::Index i = 0; i < est.cols(); ++i) {
@@ -44,10 +47,14 @@ void AlignYaw(const Eigen::Matrix3Xd& est, const Eigen::Matrix3Xd& gt, Eigen::Ma
 
 const char* AlignmentName(Alignment a) {
   switch (a) {
-    case Alignment::kSe3: return "se3";
-    case Alignment::kSim3: return "sim3";
-    case Alignment::kYaw: return "yaw";
-    case Alignment::kNone: return "none";
+    case Alignment::kSe3:
+      return "se3";
+    case Alignment::kSim3:
+      return "sim3";
+    case Alignment::kYaw:
+      return "yaw";
+    case Alignment::kNone:
+      return "none";
   }
   return "?";
 }
@@ -76,26 +83,30 @@ ErrorStats Stats(std::vector<double> v) {
   return s;
 }
 
-TrajectoryScore ScoreTrajectory(const std::vector<TumPose>& truth, const std::vector<TumPose>& estimate,
-                                const ScoreConfig& c) {
+TrajectoryScore ScoreTrajectory(const std::vector<TumPose>& truth,
+                                const std::vector<TumPose>& estimate, const ScoreConfig& c) {
   TrajectoryScore r;
   r.estimated = static_cast<int>(estimate.size());
   r.align = c.align;
   // Association: each estimate pose with the truth pose nearest in time, within max_dt.
   std::vector<Pose> gt, est;
   for (const TumPose& e : estimate) {
-    const auto it = std::lower_bound(truth.begin(), truth.end(), e.t_s, [](const TumPose& p, double t) { return p.t_s < t; });
+    const auto it = std::lower_bound(truth.begin(), truth.end(), e.t_s,
+                                     [](const TumPose& p, double t) { return p.t_s < t; });
     const TumPose* best = nullptr;
     if (it != truth.end()) best = &*it;
-    if (it != truth.begin() && (!best || std::abs(std::prev(it)->t_s - e.t_s) < std::abs(best->t_s - e.t_s))) best = &*std::prev(it);
+    if (it != truth.begin() &&
+        (!best || std::abs(std::prev(it)->t_s - e.t_s) < std::abs(best->t_s - e.t_s)))
+      best = &*std::prev(it);
     if (!best || std::abs(best->t_s - e.t_s) > c.max_dt_s + 1e-9) continue;
     gt.push_back({best->q.normalized().toRotationMatrix(), best->p});
     est.push_back({e.q.normalized().toRotationMatrix(), e.p});
   }
   r.matched = static_cast<int>(gt.size());
   if (r.matched < 3) {
-    throw ConfigError(fmt::format("only {} of {} estimated poses have a ground-truth pose within {} s: nothing to score",
-                                  r.matched, r.estimated, c.max_dt_s));
+    throw ConfigError(fmt::format(
+        "only {} of {} estimated poses have a ground-truth pose within {} s: nothing to score",
+        r.matched, r.estimated, c.max_dt_s));
   }
 
   // Alignment on positions: truth ~ scale R est + t.
@@ -180,12 +191,15 @@ TrajectoryScore ScoreTrajectory(const std::vector<TumPose>& truth, const std::ve
 }
 
 std::string FormatScore(const TrajectoryScore& s) {
-  std::string out = fmt::format("poses: {} estimated, {} matched; alignment {}", s.estimated, s.matched, AlignmentName(s.align));
+  std::string out = fmt::format("poses: {} estimated, {} matched; alignment {}", s.estimated,
+                                s.matched, AlignmentName(s.align));
   if (s.align == Alignment::kSim3) out += fmt::format(" (scale {:.6f})", s.scale);
   out += fmt::format("; truth path {:.1f} m\n", s.path_length_m);
   const auto row = [](const char* name, const ErrorStats& e, const char* unit) {
-    return fmt::format("{:<22} rmse {:9.4f}  mean {:9.4f}  median {:9.4f}  std {:9.4f}  min {:9.4f}  max {:9.4f}  {} (n={})\n",
-                       name, e.rmse, e.mean, e.median, e.std, e.min, e.max, unit, e.count);
+    return fmt::format(
+        "{:<22} rmse {:9.4f}  mean {:9.4f}  median {:9.4f}  std {:9.4f}  min {:9.4f}  max {:9.4f}  "
+        "{} (n={})\n",
+        name, e.rmse, e.mean, e.median, e.std, e.min, e.max, unit, e.count);
   };
   out += row("ATE translation", s.ate_trans_m, "m");
   out += row("ATE rotation", s.ate_rot_deg, "deg");
@@ -193,22 +207,32 @@ std::string FormatScore(const TrajectoryScore& s) {
     out += row(fmt::format("RPE {:g} m translation", r.delta_m).c_str(), r.trans_m, "m");
     out += row(fmt::format("RPE {:g} m rotation", r.delta_m).c_str(), r.rot_deg, "deg");
   }
-  out += fmt::format("drift (KITTI-style)    {:.4f} %  {:.6f} deg/m\n", s.drift_pct, s.drift_deg_per_m);
+  out += fmt::format("drift (KITTI-style)    {:.4f} %  {:.6f} deg/m\n", s.drift_pct,
+                     s.drift_deg_per_m);
   return out;
 }
 
 std::string ScoreJson(const TrajectoryScore& s) {
   const auto stats = [](const ErrorStats& e) {
-    return nlohmann::json{{"count", e.count}, {"rmse", e.rmse}, {"mean", e.mean}, {"median", e.median},
-                          {"std", e.std},     {"min", e.min},   {"max", e.max}};
+    return nlohmann::json{{"count", e.count},   {"rmse", e.rmse}, {"mean", e.mean},
+                          {"median", e.median}, {"std", e.std},   {"min", e.min},
+                          {"max", e.max}};
   };
-  nlohmann::json j{{"estimated", s.estimated}, {"matched", s.matched}, {"alignment", AlignmentName(s.align)},
-                   {"scale", s.scale},         {"path_length_m", s.path_length_m},
-                   {"ate_trans_m", stats(s.ate_trans_m)}, {"ate_rot_deg", stats(s.ate_rot_deg)},
-                   {"drift_pct", s.drift_pct}, {"drift_deg_per_m", s.drift_deg_per_m}};
+  nlohmann::json j{{"estimated", s.estimated},
+                   {"matched", s.matched},
+                   {"alignment", AlignmentName(s.align)},
+                   {"scale", s.scale},
+                   {"path_length_m", s.path_length_m},
+                   {"ate_trans_m", stats(s.ate_trans_m)},
+                   {"ate_rot_deg", stats(s.ate_rot_deg)},
+                   {"drift_pct", s.drift_pct},
+                   {"drift_deg_per_m", s.drift_deg_per_m}};
   j["rpe"] = nlohmann::json::array();
   for (const RpeStats& r : s.rpe) {
-    j["rpe"].push_back({{"delta_m", r.delta_m}, {"trans_m", stats(r.trans_m)}, {"rot_deg", stats(r.rot_deg)}, {"trans_pct", r.trans_pct}});
+    j["rpe"].push_back({{"delta_m", r.delta_m},
+                        {"trans_m", stats(r.trans_m)},
+                        {"rot_deg", stats(r.rot_deg)},
+                        {"trans_pct", r.trans_pct}});
   }
   return j.dump(2) + "\n";
 }

@@ -14,8 +14,8 @@ void WriteTum(const std::vector<TumPose>& poses, const std::string& path) {
   char line[256];
   for (const auto& p : poses) {
     const Eigen::Quaterniond q = p.q.normalized();
-    std::snprintf(line, sizeof(line), "%.6f %.6f %.6f %.6f %.9f %.9f %.9f %.9f\n", p.t_s, p.p.x(), p.p.y(), p.p.z(),
-                  q.x(), q.y(), q.z(), q.w());
+    std::snprintf(line, sizeof(line), "%.6f %.6f %.6f %.6f %.9f %.9f %.9f %.9f\n", p.t_s, p.p.x(),
+                  p.p.y(), p.p.z(), q.x(), q.y(), q.z(), q.w());
     out << line;
   }
   if (!out) throw std::runtime_error("failed writing " + path);
@@ -37,9 +37,11 @@ std::vector<TumPose> ReadTum(const std::string& path) {
     if (!std::isfinite(p.t_s) || !p.p.allFinite() || !std::isfinite(qx + qy + qz + qw))
       throw ConfigError(where + ": a value is not a finite number");
     if (!poses.empty() && !(p.t_s > poses.back().t_s))
-      throw ConfigError(where + ": timestamps must increase (" + std::to_string(p.t_s) + " after " + std::to_string(poses.back().t_s) + ")");
+      throw ConfigError(where + ": timestamps must increase (" + std::to_string(p.t_s) + " after " +
+                        std::to_string(poses.back().t_s) + ")");
     p.q = Eigen::Quaterniond(qw, qx, qy, qz);
-    if (std::abs(p.q.norm() - 1.0) > 1e-3) throw ConfigError(path + ":" + std::to_string(n) + ": quaternion is not unit length");
+    if (std::abs(p.q.norm() - 1.0) > 1e-3)
+      throw ConfigError(path + ":" + std::to_string(n) + ": quaternion is not unit length");
     poses.push_back(p);
   }
   return poses;

@@ -21,7 +21,8 @@ std::string WriteReport(ReportKind kind, const std::string& dir) {
   const std::string script = ReportScript();
   if (!std::filesystem::is_regular_file(script)) return script + ": the report script is missing";
   // Debian's python3, which has python3-matplotlib (a python3 earlier on PATH may not).
-  const std::string python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  const std::string python =
+      std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
   int err[2];
   if (pipe(err) != 0) return "cannot start the report script (pipe)";
   const pid_t pid = fork();
@@ -40,14 +41,16 @@ std::string WriteReport(ReportKind kind, const std::string& dir) {
     close(err[1]);
     const std::string mode = kind == ReportKind::kRun ? "run" : "sweep";
     std::vector<char*> argv = {const_cast<char*>(python.c_str()), const_cast<char*>(script.c_str()),
-                               const_cast<char*>(mode.c_str()), const_cast<char*>(dir.c_str()), nullptr};
+                               const_cast<char*>(mode.c_str()), const_cast<char*>(dir.c_str()),
+                               nullptr};
     execvp(argv[0], argv.data());
     _exit(127);
   }
   close(err[1]);
   std::string text;
   char buf[4096];
-  for (ssize_t n; (n = read(err[0], buf, sizeof buf)) > 0;) text.append(buf, static_cast<std::size_t>(n));
+  for (ssize_t n; (n = read(err[0], buf, sizeof buf)) > 0;)
+    text.append(buf, static_cast<std::size_t>(n));
   close(err[0]);
   int status = 0;
   while (waitpid(pid, &status, 0) < 0) {
@@ -58,7 +61,8 @@ std::string WriteReport(ReportKind kind, const std::string& dir) {
   while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
   const auto nl = text.find_last_of('\n');
   std::string last = nl == std::string::npos ? text : text.substr(nl + 1);
-  if (WIFEXITED(status) && WEXITSTATUS(status) == 127 && last.empty()) last = python + ": cannot be started";
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 127 && last.empty())
+    last = python + ": cannot be started";
   return last.empty() ? "the report script failed" : last;
 }
 

@@ -1,8 +1,8 @@
 #include "eval/scenario/scenario.hpp"
 
-#include <filesystem>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 
 #include "eval/config/yaml_config.hpp"
 #include "eval/config/yaml_document.hpp"
@@ -53,7 +53,8 @@ void VisitScene(V& v, SceneSource& s) {
   v.Choice("stand", s.stand, scenes::StandTypes());
   v("size_m", s.size_m);
   v("file", s.file);
-  if constexpr (V::kReading) s.params = scenes::StandPreset(s.stand);  // overrides apply to the preset
+  if constexpr (V::kReading)
+    s.params = scenes::StandPreset(s.stand);  // overrides apply to the preset
   v.Section("params", [&](auto& p) { VisitStand(p, s.params); });
 }
 
@@ -167,7 +168,8 @@ void VisitSensors(V& v, sim::SensorsConfig& s) {
     x("stereo_rate_hz", c.stereo_rate_hz);
     x("baseline_m", c.baseline_m);
     x("multispectral_rate_hz", c.multispectral_rate_hz);
-    const std::pair<const char*, sim::CameraConfig*> cams[] = {{"stereo", &c.stereo}, {"multispectral", &c.multispectral}};
+    const std::pair<const char*, sim::CameraConfig*> cams[] = {{"stereo", &c.stereo},
+                                                               {"multispectral", &c.multispectral}};
     for (const auto& [name, cam] : cams) {
       x.Section(name, [&](auto& y) {
         y("width", cam->width);
@@ -194,8 +196,10 @@ void VisitSensors(V& v, sim::SensorsConfig& s) {
     x("baud", s.sync_board.baud);
   });
   v.Section("clocks", [&](auto& x) {
-    const std::pair<const char*, sim::ClockConfig*> clocks[] = {{"lidar", &s.lidar_clock}, {"imu", &s.imu_clock},
-                                                                {"gnss", &s.gnss_clock}, {"nuc", &s.nuc_clock},
+    const std::pair<const char*, sim::ClockConfig*> clocks[] = {{"lidar", &s.lidar_clock},
+                                                                {"imu", &s.imu_clock},
+                                                                {"gnss", &s.gnss_clock},
+                                                                {"nuc", &s.nuc_clock},
                                                                 {"jetson", &s.jetson_clock}};
     for (const auto& [name, clock] : clocks) {
       x.Section(name, [&](auto& y) {
@@ -211,11 +215,13 @@ void VisitSensors(V& v, sim::SensorsConfig& s) {
 // "YYYY-MM-DDThh:mm:ss[.s]Z" -> UtcTime; false when malformed.
 bool ParseUtc(const std::string& text, sim::UtcTime* t) {
   int n = 0;
-  if (std::sscanf(text.c_str(), "%4d-%2d-%2dT%2d:%2d:%lfZ%n", &t->year, &t->month, &t->day, &t->hour, &t->minute, &t->second,
-                  &n) != 6 || n != static_cast<int>(text.size()))
+  if (std::sscanf(text.c_str(), "%4d-%2d-%2dT%2d:%2d:%lfZ%n", &t->year, &t->month, &t->day,
+                  &t->hour, &t->minute, &t->second, &n) != 6 ||
+      n != static_cast<int>(text.size()))
     return false;
-  return t->year >= 1980 && t->year <= 2100 && t->month >= 1 && t->month <= 12 && t->day >= 1 && t->day <= 31 &&
-         t->hour >= 0 && t->hour < 24 && t->minute >= 0 && t->minute < 60 && t->second >= 0 && t->second < 60;
+  return t->year >= 1980 && t->year <= 2100 && t->month >= 1 && t->month <= 12 && t->day >= 1 &&
+         t->day <= 31 && t->hour >= 0 && t->hour < 24 && t->minute >= 0 && t->minute < 60 &&
+         t->second >= 0 && t->second < 60;
 }
 
 template <class V>
@@ -245,9 +251,11 @@ void VisitSystem(V& v, SystemConfig& c) {
     x("max_edges_per_subregion", f.max_edges_per_subregion);
     x("max_planes_per_subregion", f.max_planes_per_subregion);
     x("all_plane_points", f.all_plane_points);
-    std::string anchor = f.residual_anchor == lio::ResidualAnchor::kNearest ? "nearest" : "centroid";
+    std::string anchor =
+        f.residual_anchor == lio::ResidualAnchor::kNearest ? "nearest" : "centroid";
     x.Choice("residual_anchor", anchor, {"nearest", "centroid"});
-    f.residual_anchor = anchor == "nearest" ? lio::ResidualAnchor::kNearest : lio::ResidualAnchor::kCentroid;
+    f.residual_anchor =
+        anchor == "nearest" ? lio::ResidualAnchor::kNearest : lio::ResidualAnchor::kCentroid;
   });
   v.Section("back_end", [&](auto& x) {
     x("enabled", b.enabled);
@@ -321,22 +329,28 @@ void Check(const ConfigSource& src, const std::string& prefix, const std::string
   if (error.empty()) return;
   const auto colon = error.find(':');
   std::string field = colon == std::string::npos ? "" : error.substr(0, colon);
-  if (const auto comma = field.find(','); comma != std::string::npos) field = field.substr(0, comma);
+  if (const auto comma = field.find(','); comma != std::string::npos)
+    field = field.substr(0, comma);
   const std::string rule = colon == std::string::npos ? error : error.substr(colon + 2);
   src.Fail(field.empty() ? prefix : prefix + "." + field, rule);
 }
 
 void Validate(const Scenario& s, const ConfigSource& src) {
   Check(src, "system", s.system.stack.Validate());  // the stack checks its own settings
-  if (s.name.empty() || s.name.find('/') != std::string::npos) src.Fail("name", "must be a non-empty name without '/'");
-  if (!(s.duration_s >= 0 && s.duration_s <= 36000)) src.Fail("duration_s", "must be in [0, 36000] (0: whole plan)");
+  if (s.name.empty() || s.name.find('/') != std::string::npos)
+    src.Fail("name", "must be a non-empty name without '/'");
+  if (!(s.duration_s >= 0 && s.duration_s <= 36000))
+    src.Fail("duration_s", "must be in [0, 36000] (0: whole plan)");
   for (int i = 0; i < 2; ++i) {
-    if (!(s.scene.size_m[i] >= 10 && s.scene.size_m[i] <= 1000)) src.Fail("scene.size_m", "each side must be in [10, 1000] m");
+    if (!(s.scene.size_m[i] >= 10 && s.scene.size_m[i] <= 1000))
+      src.Fail("scene.size_m", "each side must be in [10, 1000] m");
   }
   // The cameras' render model takes ~0.3 GB per hectare: keep a run within this machine's memory.
-  if (s.scene.size_m[0] * s.scene.size_m[1] > 25e4) src.Fail("scene.size_m", "the area is limited to 25 ha (e.g. 500 x 500 m)");
+  if (s.scene.size_m[0] * s.scene.size_m[1] > 25e4)
+    src.Fail("scene.size_m", "the area is limited to 25 ha (e.g. 500 x 500 m)");
   const auto& l = s.flight.loop;
-  if (std::abs(l.centre.x()) > s.scene.size_m[0] / 2 || std::abs(l.centre.y()) > s.scene.size_m[1] / 2)
+  if (std::abs(l.centre.x()) > s.scene.size_m[0] / 2 ||
+      std::abs(l.centre.y()) > s.scene.size_m[1] / 2)
     src.Fail("flight.loop.centre", "must lie inside the forest");
   Check(src, "scene.params", scenes::ValidateStand(s.scene.params));
   Check(src, "flight", sim::ValidatePlan(s.flight));
@@ -348,31 +362,42 @@ void Validate(const Scenario& s, const ConfigSource& src) {
   Check(src, "sim.imu", s.sensors.imu.Validate());
   Check(src, "sim.gnss", s.sensors.gnss.Validate());
   const std::pair<const char*, const sim::ClockConfig*> clocks[] = {
-      {"lidar", &s.sensors.lidar_clock}, {"imu", &s.sensors.imu_clock}, {"gnss", &s.sensors.gnss_clock},
-      {"nuc", &s.sensors.nuc_clock}, {"jetson", &s.sensors.jetson_clock}};
-  for (const auto& [name, clock] : clocks) Check(src, std::string("sim.clocks.") + name, clock->Validate());
+      {"lidar", &s.sensors.lidar_clock},
+      {"imu", &s.sensors.imu_clock},
+      {"gnss", &s.sensors.gnss_clock},
+      {"nuc", &s.sensors.nuc_clock},
+      {"jetson", &s.sensors.jetson_clock}};
+  for (const auto& [name, clock] : clocks)
+    Check(src, std::string("sim.clocks.") + name, clock->Validate());
   Check(src, "sim.sync_board", s.sensors.sync_board.Validate());
   Check(src, "sim.cameras.stereo", s.sensors.cameras.stereo.Validate());
   Check(src, "sim.cameras.multispectral", s.sensors.cameras.multispectral.Validate());
   const auto& cams = s.sensors.cameras;
-  if (!(cams.stereo_rate_hz > 0 && cams.stereo_rate_hz <= 60)) src.Fail("sim.cameras.stereo_rate_hz", "must be in (0, 60]");
+  if (!(cams.stereo_rate_hz > 0 && cams.stereo_rate_hz <= 60))
+    src.Fail("sim.cameras.stereo_rate_hz", "must be in (0, 60]");
   if (!(cams.multispectral_rate_hz > 0 && cams.multispectral_rate_hz <= 60))
     src.Fail("sim.cameras.multispectral_rate_hz", "must be in (0, 60]");
-  if (!(cams.baseline_m > 0 && cams.baseline_m <= 2)) src.Fail("sim.cameras.baseline_m", "must be in (0, 2]");
-  for (std::size_t i = 0; i < s.perturb.size(); ++i) Check(src, "perturb[" + std::to_string(i) + "]", s.perturb[i].Validate());
+  if (!(cams.baseline_m > 0 && cams.baseline_m <= 2))
+    src.Fail("sim.cameras.baseline_m", "must be in (0, 2]");
+  for (std::size_t i = 0; i < s.perturb.size(); ++i)
+    Check(src, "perturb[" + std::to_string(i) + "]", s.perturb[i].Validate());
   sim::UtcTime utc;
-  if (!ParseUtc(s.sensors.gnss_start_utc, &utc)) src.Fail("sim.gnss.start_utc", "expected YYYY-MM-DDThh:mm:ssZ (UTC)");
-  if (!(s.output.gt_rate_hz > 0 && s.output.gt_rate_hz <= 1000)) src.Fail("output.gt_rate_hz", "must be in (0, 1000]");
+  if (!ParseUtc(s.sensors.gnss_start_utc, &utc))
+    src.Fail("sim.gnss.start_utc", "expected YYYY-MM-DDThh:mm:ssZ (UTC)");
+  if (!(s.output.gt_rate_hz > 0 && s.output.gt_rate_hz <= 1000))
+    src.Fail("output.gt_rate_hz", "must be in (0, 1000]");
   const double stride = 1000.0 / s.output.gt_rate_hz;  // truth is sampled at 1 kHz
   if (std::abs(stride - std::round(stride)) > 1e-9)
     src.Fail("output.gt_rate_hz", "must divide 1000 Hz (1000, 500, 250, 200, 100, 50, ...)");
 }
 
-Scenario FromNode(YAML::Node root, const std::string& source_name, const std::vector<std::string>& overrides,
-                  const std::string& default_name = "") {
+Scenario FromNode(YAML::Node root, const std::string& source_name,
+                  const std::vector<std::string>& overrides, const std::string& default_name = "") {
   ConfigSource src(source_name);
   if (!root || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
-  if (!root.IsMap()) throw ConfigError(source_name + ": a scenario is a map of keys (name, seed, scene, flight, ...)");
+  if (!root.IsMap())
+    throw ConfigError(source_name +
+                      ": a scenario is a map of keys (name, seed, scene, flight, ...)");
   for (const auto& o : overrides) ApplyOverride(o, &root, &src, {"perturb"});
   Scenario s;
   if (!default_name.empty() && !root["name"]) s.name = default_name;
@@ -382,8 +407,8 @@ Scenario FromNode(YAML::Node root, const std::string& source_name, const std::ve
   Validate(s, src);
   ParseUtc(s.sensors.gnss_start_utc, &s.sensors.gnss.start_utc);
   s.sensors.lidar.T_body_lidar = sim::LidarMount(s.sensors);
-  if (!s.scene.file.empty() && std::filesystem::path(s.scene.file).is_relative() && source_name.find('/') != std::string::npos &&
-      !std::filesystem::exists(s.scene.file)) {
+  if (!s.scene.file.empty() && std::filesystem::path(s.scene.file).is_relative() &&
+      source_name.find('/') != std::string::npos && !std::filesystem::exists(s.scene.file)) {
     // A scene file is looked up next to the scenario when it is not found as given.
     s.scene.file = (std::filesystem::path(source_name).parent_path() / s.scene.file).string();
   }
@@ -396,13 +421,15 @@ Scenario DefaultScenario(const std::vector<std::string>& overrides) {
   return FromNode(YAML::Node(YAML::NodeType::Map), "(built-in default scenario)", overrides);
 }
 
-Scenario ParseScenario(const std::string& text, const std::string& source_name, const std::vector<std::string>& overrides,
-                       const std::string& default_name) {
-  return FromNode(YamlDocument::Parse(text, source_name).root(), source_name, overrides, default_name);
+Scenario ParseScenario(const std::string& text, const std::string& source_name,
+                       const std::vector<std::string>& overrides, const std::string& default_name) {
+  return FromNode(YamlDocument::Parse(text, source_name).root(), source_name, overrides,
+                  default_name);
 }
 
 Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
-  return FromNode(YamlDocument::Load(path, "scenario file").root(), path, overrides, std::filesystem::path(path).stem().string());
+  return FromNode(YamlDocument::Load(path, "scenario file").root(), path, overrides,
+                  std::filesystem::path(path).stem().string());
 }
 
 std::string ScenarioToYaml(const Scenario& scenario) {

@@ -25,29 +25,30 @@ struct SceneSource {
 };
 
 struct PayloadConfig {
-  double mount_pitch_deg = 30;   // SPEC.md: payload pitched 30 degrees (brackets in 15 deg steps)
+  double mount_pitch_deg = 30;  // SPEC.md: payload pitched 30 degrees (brackets in 15 deg steps)
 };
 
 // The system under test, as `sylva run` drives it.
 struct SystemConfig {
-  bool enabled = true;           // false: simulate and write the truth only
-  graph::StackConfig stack;      // keys: system.front_end, back_end, odometry_factors, imu_factors, gps, loop_closure
+  bool enabled = true;  // false: simulate and write the truth only
+  graph::StackConfig
+      stack;  // keys: system.front_end, back_end, odometry_factors, imu_factors, gps, loop_closure
 };
 
 struct OutputConfig {
-  double gt_rate_hz = 100;       // rate of gt.tum (the simulation keeps 1 kHz internally)
+  double gt_rate_hz = 100;  // rate of gt.tum (the simulation keeps 1 kHz internally)
 };
 
 struct Scenario {
   std::string name = "default";
   std::uint64_t seed = 1;
-  double duration_s = 0;         // 0: the whole flight plan
+  double duration_s = 0;  // 0: the whole flight plan
   SceneSource scene;
   sim::FlightPlanConfig flight;
   sim::ControllerGains controller;
   sim::UavConfig uav;
   PayloadConfig payload;
-  sim::SensorsConfig sensors;    // YAML key `sim`
+  sim::SensorsConfig sensors;              // YAML key `sim`
   std::vector<sim::Perturbation> perturb;  // applied in order, each in its window
   SystemConfig system;
   OutputConfig output;
@@ -63,7 +64,8 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
 // Parses YAML text (`source_name` is used in messages; `default_name` names a scenario that
 // has no `name` key, after overrides).
 Scenario ParseScenario(const std::string& yaml_text, const std::string& source_name,
-                       const std::vector<std::string>& overrides = {}, const std::string& default_name = "");
+                       const std::vector<std::string>& overrides = {},
+                       const std::string& default_name = "");
 
 // The fully resolved scenario as YAML (every key, defaults included); parsing it gives the same.
 std::string ScenarioToYaml(const Scenario& scenario);

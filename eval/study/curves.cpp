@@ -19,9 +19,10 @@ bool Numeric(const std::string& s, double* v) {
 
 // Two-sided 95 % Student's t quantile for `dof` degrees of freedom.
 double T95(int dof) {
-  static const double table[] = {0, 12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228,
-                                 2.201, 2.179, 2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086,
-                                 2.080, 2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048, 2.045, 2.042};
+  static const double table[] = {0,     12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365,
+                                 2.306, 2.262,  2.228, 2.201, 2.179, 2.160, 2.145, 2.131,
+                                 2.120, 2.110,  2.101, 2.093, 2.086, 2.080, 2.074, 2.069,
+                                 2.064, 2.060,  2.056, 2.052, 2.048, 2.045, 2.042};
   if (dof <= 0) return 0;
   if (dof <= 30) return table[dof];
   return 1.96 + 2.4 / dof;  // approaches the normal quantile
@@ -32,7 +33,6 @@ double Trapezoid(const std::vector<double>& x, const std::vector<double>& y) {
   for (std::size_t i = 1; i < x.size(); ++i) a += 0.5 * (y[i] + y[i - 1]) * (x[i] - x[i - 1]);
   return a;
 }
-
 
 struct Cell {
   double level = 0;
@@ -57,7 +57,8 @@ std::pair<double, double> MeanInterval(const std::vector<double>& v) {
   double ss = 0;
   for (const double x : v) ss += (x - mean) * (x - mean);
   const double sd = std::sqrt(ss / static_cast<double>(v.size() - 1));
-  return {mean, T95(static_cast<int>(v.size()) - 1) * sd / std::sqrt(static_cast<double>(v.size()))};
+  return {mean,
+          T95(static_cast<int>(v.size()) - 1) * sd / std::sqrt(static_cast<double>(v.size()))};
 }
 
 bool IsErrorMetric(const std::string& metric) {
@@ -74,7 +75,8 @@ bool IsLevelAxis(const SweepAxis& axis, std::vector<double>* levels) {
   return true;
 }
 
-std::string VariantOf(const Sweep& sweep, const std::vector<std::pair<std::string, std::string>>& params,
+std::string VariantOf(const Sweep& sweep,
+                      const std::vector<std::pair<std::string, std::string>>& params,
                       std::size_t level_axis) {
   std::string v;
   for (std::size_t a = 0; a < sweep.axes.size() && a < params.size(); ++a) {
@@ -91,7 +93,8 @@ Curves ComputeCurves(const Sweep& sweep, const std::vector<RunRecord>& records) 
   const std::vector<SweepRun> runs = ExpandSweep(sweep);
 
   std::vector<std::string> metrics = sweep.metrics;
-  if (std::find(metrics.begin(), metrics.end(), "success") == metrics.end()) metrics.push_back("success");
+  if (std::find(metrics.begin(), metrics.end(), "success") == metrics.end())
+    metrics.push_back("success");
   metrics.erase(std::remove(metrics.begin(), metrics.end(), "wall_s"), metrics.end());
 
   for (std::size_t L = 0; L < sweep.axes.size(); ++L) {
@@ -124,7 +127,8 @@ Curves ComputeCurves(const Sweep& sweep, const std::vector<RunRecord>& records) 
     }
 
     // Mean per metric per level, for the curves and for CE against the baseline.
-    std::map<std::string, std::map<std::string, std::map<std::size_t, double>>> means;  // variant, metric, step
+    std::map<std::string, std::map<std::string, std::map<std::size_t, double>>>
+        means;  // variant, metric, step
     for (const auto& [variant, by_step] : cells) {
       for (const std::string& m : metrics) {
         for (const auto& [step, cell] : by_step) {
@@ -141,7 +145,8 @@ Curves ComputeCurves(const Sweep& sweep, const std::vector<RunRecord>& records) 
           if (values.empty()) continue;
           const auto [mean, half] = MeanInterval(values);
           CurvePoint p;
-          p.metric = m, p.level_axis = axis.name, p.variant = variant, p.level = cell.label, p.level_value = cell.level;
+          p.metric = m, p.level_axis = axis.name, p.variant = variant, p.level = cell.label,
+          p.level_value = cell.level;
           p.n = static_cast<int>(values.size());
           p.mean = mean, p.ci_low = mean - half, p.ci_high = mean + half;
           out.points.push_back(p);
@@ -155,7 +160,7 @@ Curves ComputeCurves(const Sweep& sweep, const std::vector<RunRecord>& records) 
         out.summaries.push_back({axis.name, variant, name, value});
       };
       std::vector<std::pair<double, double>> rate;  // level, success rate
-      std::vector<double> ates;                    // every run; failed: infinite
+      std::vector<double> ates;                     // every run; failed: infinite
       std::optional<double> first_failure;
       std::vector<double> resilience, throughput;
       for (const auto& [step, cell] : by_step) {
@@ -168,8 +173,10 @@ Curves ComputeCurves(const Sweep& sweep, const std::vector<RunRecord>& records) 
           ates.push_back(r->status == "ok" && a != r->metrics.end() && std::isfinite(a->second)
                              ? a->second
                              : std::numeric_limits<double>::infinity());
-          if (auto x = r->metrics.find("resilience"); r->status == "ok" && x != r->metrics.end()) resilience.push_back(x->second);
-          if (auto x = r->metrics.find("throughput"); r->status == "ok" && x != r->metrics.end()) throughput.push_back(x->second);
+          if (auto x = r->metrics.find("resilience"); r->status == "ok" && x != r->metrics.end())
+            resilience.push_back(x->second);
+          if (auto x = r->metrics.find("throughput"); r->status == "ok" && x != r->metrics.end())
+            throughput.push_back(x->second);
         }
         rate.emplace_back(cell.level, ok / static_cast<double>(cell.runs.size()));
       }
@@ -203,10 +210,12 @@ Curves ComputeCurves(const Sweep& sweep, const std::vector<RunRecord>& records) 
           double others = 0;
           for (const auto& [step, v] : mine) others += step == clean ? 0 : v;
           others /= static_cast<double>(mine.size() - 1);
-          add("rr:" + m, others > 0 ? std::optional<double>(mine.at(clean) / others) : std::nullopt);
+          add("rr:" + m,
+              others > 0 ? std::optional<double>(mine.at(clean) / others) : std::nullopt);
         }
         // Corruption error against the baseline variant, on the levels both have.
-        if (const auto b = baseline_of.find(variant); b != baseline_of.end() && means.count(b->second)) {
+        if (const auto b = baseline_of.find(variant);
+            b != baseline_of.end() && means.count(b->second)) {
           const auto& base = means[b->second][m];
           double num = 0, den = 0;
           for (const auto& [step, v] : mine) {
@@ -222,16 +231,17 @@ Curves ComputeCurves(const Sweep& sweep, const std::vector<RunRecord>& records) 
   return out;
 }
 
-std::optional<double> FindSummary(const Curves& c, const std::string& level_axis, const std::string& variant,
-                                  const std::string& name) {
+std::optional<double> FindSummary(const Curves& c, const std::string& level_axis,
+                                  const std::string& variant, const std::string& name) {
   for (const auto& s : c.summaries) {
     if (s.level_axis == level_axis && s.variant == variant && s.name == name) return s.value;
   }
   return std::nullopt;
 }
 
-std::optional<double> FindPoint(const Curves& c, const std::string& metric, const std::string& level_axis,
-                                const std::string& variant, double level_value) {
+std::optional<double> FindPoint(const Curves& c, const std::string& metric,
+                                const std::string& level_axis, const std::string& variant,
+                                double level_value) {
   for (const auto& p : c.points) {
     if (p.metric == metric && p.level_axis == level_axis && p.variant == variant &&
         std::abs(p.level_value - level_value) <= 1e-9 * std::max(1.0, std::abs(level_value)))

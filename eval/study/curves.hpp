@@ -43,16 +43,18 @@ bool IsErrorMetric(const std::string& metric);
 // Whether an axis's labels are all numbers (then its levels go to `levels`).
 bool IsLevelAxis(const SweepAxis& axis, std::vector<double>* levels = nullptr);
 // The variant of a run's parameters (axis -> label, in axis order) on level axis `level_axis`.
-std::string VariantOf(const Sweep& sweep, const std::vector<std::pair<std::string, std::string>>& params,
+std::string VariantOf(const Sweep& sweep,
+                      const std::vector<std::pair<std::string, std::string>>& params,
                       std::size_t level_axis);
 
 // `records`: the sweep's runs (others are ignored).
 Curves ComputeCurves(const Sweep& sweep, const std::vector<RunRecord>& records);
 
 // The value of a summary or of a curve point; absent when there is none.
-std::optional<double> FindSummary(const Curves& c, const std::string& level_axis, const std::string& variant,
-                                  const std::string& name);
-std::optional<double> FindPoint(const Curves& c, const std::string& metric, const std::string& level_axis,
-                                const std::string& variant, double level_value);
+std::optional<double> FindSummary(const Curves& c, const std::string& level_axis,
+                                  const std::string& variant, const std::string& name);
+std::optional<double> FindPoint(const Curves& c, const std::string& metric,
+                                const std::string& level_axis, const std::string& variant,
+                                double level_value);
 
 }  // namespace sylva::eval

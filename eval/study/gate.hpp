@@ -34,8 +34,8 @@ namespace sylva::eval {
 
 struct GateCriterion {
   std::string name;
-  std::string summary;                 // a summary name, or
-  std::string metric;                  // a metric (curve point with a level, else a mean)
+  std::string summary;  // a summary name, or
+  std::string metric;   // a metric (curve point with a level, else a mean)
   std::string level_axis, variant = "all";
   std::optional<double> level;
   std::vector<std::pair<std::string, std::string>> where;  // axis -> label filter (means)
@@ -45,7 +45,7 @@ struct GateCriterion {
 
 struct Gate {
   std::string name, file;
-  std::string sweep_file;              // resolved
+  std::string sweep_file;  // resolved
   Sweep sweep;
   std::vector<GateCriterion> criteria;
 };
@@ -54,16 +54,18 @@ struct CriterionResult {
   std::string name;
   std::optional<double> value;
   bool passed = false;
-  std::string message;                 // "auc_success (perturb.noise..., all) = 0.83 >= min 0.5"
+  std::string message;  // "auc_success (perturb.noise..., all) = 0.83 >= min 0.5"
 };
 
 // Reads and checks a gate file and its sweep; throws ConfigError naming file, line and key.
 Gate LoadGate(const std::string& path);
 
-std::vector<CriterionResult> EvaluateGate(const Gate& gate, const std::vector<RunRecord>& records, const Curves& curves);
+std::vector<CriterionResult> EvaluateGate(const Gate& gate, const std::vector<RunRecord>& records,
+                                          const Curves& curves);
 
 // JUnit XML: a testsuite named after the gate, one testcase per criterion (failure element with
 // the message when it failed), the values in system-out.
-std::string GateJUnit(const Gate& gate, const std::vector<CriterionResult>& results, double seconds);
+std::string GateJUnit(const Gate& gate, const std::vector<CriterionResult>& results,
+                      double seconds);
 
 }  // namespace sylva::eval

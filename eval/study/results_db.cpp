@@ -28,7 +28,8 @@ CREATE TABLE IF NOT EXISTS summaries (
 class Statement {
  public:
   Statement(sqlite3* db, const char* sql) : db_(db) {
-    if (sqlite3_prepare_v2(db, sql, -1, &s_, nullptr) != SQLITE_OK) throw DbError(std::string("sqlite: ") + sqlite3_errmsg(db));
+    if (sqlite3_prepare_v2(db, sql, -1, &s_, nullptr) != SQLITE_OK)
+      throw DbError(std::string("sqlite: ") + sqlite3_errmsg(db));
   }
   ~Statement() { sqlite3_finalize(s_); }
   Statement& Bind(int i, const std::string& v) {
@@ -66,9 +67,11 @@ class Statement {
   sqlite3_stmt* s_ = nullptr;
 };
 
-void Flatten(const nlohmann::json& j, const std::string& prefix, std::map<std::string, double>* out) {
+void Flatten(const nlohmann::json& j, const std::string& prefix,
+             std::map<std::string, double>* out) {
   if (j.is_object()) {
-    for (auto it = j.begin(); it != j.end(); ++it) Flatten(it.value(), prefix.empty() ? it.key() : prefix + "." + it.key(), out);
+    for (auto it = j.begin(); it != j.end(); ++it)
+      Flatten(it.value(), prefix.empty() ? it.key() : prefix + "." + it.key(), out);
   } else if (j.is_boolean()) {
     (*out)[prefix] = j.get<bool>() ? 1.0 : 0.0;
   } else if (j.is_number()) {
@@ -86,7 +89,8 @@ std::map<std::string, double> FlattenMetrics(const std::string& json_text) {
 }
 
 ResultsDb::ResultsDb(const std::string& path) : path_(path) {
-  if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) != SQLITE_OK) {
+  if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) !=
+      SQLITE_OK) {
     const std::string msg = db_ ? sqlite3_errmsg(db_) : "out of memory";
     sqlite3_close(db_);
     db_ = nullptr;
@@ -94,7 +98,8 @@ ResultsDb::ResultsDb(const std::string& path) : path_(path) {
   }
   sqlite3_busy_timeout(db_, 10000);
   try {
-    // Rollback journal with full syncs: a commit survives the process being killed (and power loss).
+    // Rollback journal with full syncs: a commit survives the process being killed (and power
+    // loss).
     Exec("PRAGMA synchronous = FULL;");
     Exec(kSchema);
   } catch (...) {
@@ -143,14 +148,22 @@ void ResultsDb::SetMeta(const std::map<std::string, std::string>& values) {
 void ResultsDb::Record(const RunRecord& r) {
   Exec("BEGIN IMMEDIATE");
   try {
-    Statement del_p(db_, "DELETE FROM params WHERE run_id = ?"), del_m(db_, "DELETE FROM metrics WHERE run_id = ?");
+    Statement del_p(db_, "DELETE FROM params WHERE run_id = ?"),
+        del_m(db_, "DELETE FROM metrics WHERE run_id = ?");
     del_p.Bind(1, r.id).Run();
     del_m.Bind(1, r.id).Run();
     Statement run(db_,
-                  "INSERT OR REPLACE INTO runs (id, seed, status, reason, exit_code, wall_s, finished_utc, folder, metrics_json) "
+                  "INSERT OR REPLACE INTO runs (id, seed, status, reason, exit_code, wall_s, "
+                  "finished_utc, folder, metrics_json) "
                   "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
-    run.Bind(1, r.id).Bind(2, static_cast<std::int64_t>(r.seed)).Bind(3, r.status).Bind(4, r.reason);
-    run.Bind(5, static_cast<std::int64_t>(r.exit_code)).Bind(6, r.wall_s).Bind(7, r.finished_utc).Bind(8, r.folder);
+    run.Bind(1, r.id)
+        .Bind(2, static_cast<std::int64_t>(r.seed))
+        .Bind(3, r.status)
+        .Bind(4, r.reason);
+    run.Bind(5, static_cast<std::int64_t>(r.exit_code))
+        .Bind(6, r.wall_s)
+        .Bind(7, r.finished_utc)
+        .Bind(8, r.folder);
     run.Bind(9, r.metrics_json).Run();
     Statement p(db_, "INSERT INTO params (run_id, axis, value) VALUES (?, ?, ?)");
     for (const auto& [axis, value] : r.params) p.Bind(1, r.id).Bind(2, axis).Bind(3, value).Run();
@@ -181,7 +194,8 @@ std::vector<RunRecord> ResultsDb::Records() const {
   std::map<std::string, std::size_t> at;
   {
     Statement s(db_,
-                "SELECT id, seed, status, reason, exit_code, wall_s, finished_utc, folder, metrics_json FROM runs ORDER BY id");
+                "SELECT id, seed, status, reason, exit_code, wall_s, finished_utc, folder, "
+                "metrics_json FROM runs ORDER BY id");
     while (s.Step()) {
       RunRecord r;
       r.id = s.Text(0);
@@ -196,27 +210,40 @@ std::vector<RunRecord> ResultsDb::Records() const {
   }
   Statement p(db_, "SELECT run_id, axis, value FROM params ORDER BY run_id, rowid");
   while (p.Step()) {
-    if (auto it = at.find(p.Text(0)); it != at.end()) out[it->second].params.emplace_back(p.Text(1), p.Text(2));
+    if (auto it = at.find(p.Text(0)); it != at.end())
+      out[it->second].params.emplace_back(p.Text(1), p.Text(2));
   }
   Statement m(db_, "SELECT run_id, name, value FROM metrics");
   while (m.Step()) {
-    if (auto it = at.find(m.Text(0)); it != at.end()) out[it->second].metrics[m.Text(1)] = m.Real(2);
+    if (auto it = at.find(m.Text(0)); it != at.end())
+      out[it->second].metrics[m.Text(1)] = m.Real(2);
   }
   return out;
 }
 
-void ResultsDb::ReplaceCurves(const std::vector<CurvePoint>& points, const std::vector<CurveSummary>& summaries) {
+void ResultsDb::ReplaceCurves(const std::vector<CurvePoint>& points,
+                              const std::vector<CurveSummary>& summaries) {
   Exec("BEGIN IMMEDIATE");
   try {
     Exec("DELETE FROM curves; DELETE FROM summaries;");
     Statement c(db_,
-                "INSERT INTO curves (metric, level_axis, variant, level, level_value, n, mean, ci_low, ci_high) "
+                "INSERT INTO curves (metric, level_axis, variant, level, level_value, n, mean, "
+                "ci_low, ci_high) "
                 "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
     for (const CurvePoint& p : points) {
-      c.Bind(1, p.metric).Bind(2, p.level_axis).Bind(3, p.variant).Bind(4, p.level).Bind(5, p.level_value);
-      c.Bind(6, static_cast<std::int64_t>(p.n)).Bind(7, p.mean).Bind(8, p.ci_low).Bind(9, p.ci_high).Run();
+      c.Bind(1, p.metric)
+          .Bind(2, p.level_axis)
+          .Bind(3, p.variant)
+          .Bind(4, p.level)
+          .Bind(5, p.level_value);
+      c.Bind(6, static_cast<std::int64_t>(p.n))
+          .Bind(7, p.mean)
+          .Bind(8, p.ci_low)
+          .Bind(9, p.ci_high)
+          .Run();
     }
-    Statement m(db_, "INSERT INTO summaries (level_axis, variant, name, value) VALUES (?, ?, ?, ?)");
+    Statement m(db_,
+                "INSERT INTO summaries (level_axis, variant, name, value) VALUES (?, ?, ?, ?)");
     for (const CurveSummary& x : summaries) {
       m.Bind(1, x.level_axis).Bind(2, x.variant).Bind(3, x.name);
       if (x.value) m.Bind(4, *x.value);  // else NULL

@@ -27,13 +27,13 @@ namespace sylva::eval {
 struct RunRecord {
   std::string id;
   std::uint64_t seed = 0;
-  std::string status = "ok";           // "ok" or "failed"
-  std::string reason;                  // why it failed
+  std::string status = "ok";  // "ok" or "failed"
+  std::string reason;         // why it failed
   int exit_code = 0;
   double wall_s = 0;
   std::string finished_utc;
-  std::string folder;                  // relative to the sweep folder
-  std::string metrics_json;            // metrics.json as written by the run ("" when none)
+  std::string folder;        // relative to the sweep folder
+  std::string metrics_json;  // metrics.json as written by the run ("" when none)
   std::vector<std::pair<std::string, std::string>> params;  // axis -> label
   std::map<std::string, double> metrics;
 };
@@ -48,7 +48,7 @@ struct CurvePoint {
 
 struct CurveSummary {
   std::string level_axis, variant, name;
-  std::optional<double> value;   // absent: undefined (NULL in the database)
+  std::optional<double> value;  // absent: undefined (NULL in the database)
 };
 
 class DbError : public std::runtime_error {
@@ -72,7 +72,8 @@ class ResultsDb {
   std::vector<std::string> Ids() const;
   std::vector<RunRecord> Records() const;  // by id
   // Replaces the curves and summaries tables (one transaction).
-  void ReplaceCurves(const std::vector<CurvePoint>& points, const std::vector<CurveSummary>& summaries);
+  void ReplaceCurves(const std::vector<CurvePoint>& points,
+                     const std::vector<CurveSummary>& summaries);
 
  private:
   void Exec(const std::string& sql) const;

@@ -17,8 +17,11 @@ namespace {
 namespace fs = std::filesystem;
 
 bool ValidKeyPath(const std::string& k) {
-  if (k.empty() || k.front() == '.' || k.back() == '.' || k.find("..") != std::string::npos) return false;
-  return std::all_of(k.begin(), k.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.'; });
+  if (k.empty() || k.front() == '.' || k.back() == '.' || k.find("..") != std::string::npos)
+    return false;
+  return std::all_of(k.begin(), k.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.';
+  });
 }
 std::uint64_t Fnv1a(const std::string& s) {
   std::uint64_t h = 1469598103934665603ull;
@@ -35,10 +38,15 @@ std::uint64_t Fnv1a(const std::string& s) {
 }  // namespace
 
 const std::vector<std::string>& KnownMetrics() {
-  static const std::vector<std::string> names = {
-      "ate_rmse_m", "ate_rot_rmse_deg", "rpe_trans_pct", "diverged", "degenerate_scans", "unregistered_scans",
-      "keyframes", "scans", "loop_closures", "latency_ms_median", "latency_ms_p95", "latency_ms_max", "peak_rss_mb",
-      "realtime_factor", "resilience", "throughput", "success", "wall_s"};
+  static const std::vector<std::string> names = {"ate_rmse_m",       "ate_rot_rmse_deg",
+                                                 "rpe_trans_pct",    "diverged",
+                                                 "degenerate_scans", "unregistered_scans",
+                                                 "keyframes",        "scans",
+                                                 "loop_closures",    "latency_ms_median",
+                                                 "latency_ms_p95",   "latency_ms_max",
+                                                 "peak_rss_mb",      "realtime_factor",
+                                                 "resilience",       "throughput",
+                                                 "success",          "wall_s"};
   return names;
 }
 
@@ -62,8 +70,8 @@ std::string ReadName(const YamlDocument& doc) {
     return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
   });
   if (!ok) {
-    throw ConfigError(doc.file() + (n ? ":" + std::to_string(n.Mark().line + 1) : "") + ": name: '" + name +
-                      "': letters, digits, '.', '_' and '-' only");
+    throw ConfigError(doc.file() + (n ? ":" + std::to_string(n.Mark().line + 1) : "") +
+                      ": name: '" + name + "': letters, digits, '.', '_' and '-' only");
   }
   return name;
 }
@@ -84,7 +92,8 @@ std::vector<std::string> ReadSet(const YamlDocument& doc) {
 }
 
 // An axis's keys and values: `key` and `values`, or `zip` (keys to equal-length lists).
-void ReadAxisValues(const YamlDocument& doc, const YAML::Node& a, const std::string& where, SweepAxis* ax) {
+void ReadAxisValues(const YamlDocument& doc, const YAML::Node& a, const std::string& where,
+                    SweepAxis* ax) {
   if (a["key"]) {
     if (a["zip"]) doc.Fail(a["zip"], where + ".zip", "an axis has either key and values, or zip");
     ax->keys = {doc.Text(a["key"], where + ".key")};
@@ -92,8 +101,10 @@ void ReadAxisValues(const YamlDocument& doc, const YAML::Node& a, const std::str
     ax->values = {doc.TextList(a["values"], where + ".values")};
     ax->name = ax->keys[0];
   } else if (const YAML::Node z = a["zip"]) {
-    if (!z.IsMap() || z.size() == 0) doc.Fail(z, where + ".zip", "expected a map of dotted keys to equal-length lists");
-    if (a["values"]) doc.Fail(a["values"], where + ".values", "a zipped axis has its values under zip");
+    if (!z.IsMap() || z.size() == 0)
+      doc.Fail(z, where + ".zip", "expected a map of dotted keys to equal-length lists");
+    if (a["values"])
+      doc.Fail(a["values"], where + ".values", "a zipped axis has its values under zip");
     for (auto it = z.begin(); it != z.end(); ++it) {
       ax->keys.push_back(it->first.Scalar());
       ax->values.push_back(doc.TextList(it->second, where + ".zip." + ax->keys.back()));
@@ -110,22 +121,28 @@ void ReadAxisValues(const YamlDocument& doc, const YAML::Node& a, const std::str
 }
 
 // An axis's labels: given (one per step, distinct), or its values joined.
-void ReadAxisLabels(const YamlDocument& doc, const YAML::Node& a, const std::string& where, SweepAxis* ax) {
+void ReadAxisLabels(const YamlDocument& doc, const YAML::Node& a, const std::string& where,
+                    SweepAxis* ax) {
   const std::size_t steps = ax->values.front().size();
   {
     // Two steps with the same values would be one run under two labels.
     std::set<std::string> tuples;
     for (std::size_t st = 0; st < steps; ++st) {
       std::string t;
-      for (std::size_t k = 0; k < ax->keys.size(); ++k) t += ax->keys[k] + "=" + ax->values[k][st] + "\n";
-      if (!tuples.insert(t).second) doc.Fail(a, where, "step " + std::to_string(st + 1) + " repeats an earlier step's values");
+      for (std::size_t k = 0; k < ax->keys.size(); ++k)
+        t += ax->keys[k] + "=" + ax->values[k][st] + "\n";
+      if (!tuples.insert(t).second)
+        doc.Fail(a, where, "step " + std::to_string(st + 1) + " repeats an earlier step's values");
     }
   }
   if (const YAML::Node l = a["labels"]) {
     ax->labels = doc.TextList(l, where + ".labels");
     if (ax->labels.size() != steps)
-      doc.Fail(l, where + ".labels", "has " + std::to_string(ax->labels.size()) + " labels for " + std::to_string(steps) + " values");
-    if (std::set<std::string>(ax->labels.begin(), ax->labels.end()).size() != steps) doc.Fail(l, where + ".labels", "labels repeat");
+      doc.Fail(l, where + ".labels",
+               "has " + std::to_string(ax->labels.size()) + " labels for " + std::to_string(steps) +
+                   " values");
+    if (std::set<std::string>(ax->labels.begin(), ax->labels.end()).size() != steps)
+      doc.Fail(l, where + ".labels", "labels repeat");
     return;
   }
   for (std::size_t st = 0; st < steps; ++st) {
@@ -133,7 +150,8 @@ void ReadAxisLabels(const YamlDocument& doc, const YAML::Node& a, const std::str
     for (std::size_t k = 0; k < ax->keys.size(); ++k) label += (k ? "," : "") + ax->values[k][st];
     ax->labels.push_back(label);
   }
-  if (std::set<std::string>(ax->labels.begin(), ax->labels.end()).size() != steps) doc.Fail(a, where, "values repeat");
+  if (std::set<std::string>(ax->labels.begin(), ax->labels.end()).size() != steps)
+    doc.Fail(a, where, "values repeat");
 }
 
 // axes: each a key and its values or zipped keys, no key twice, none in `set`.
@@ -152,12 +170,14 @@ std::vector<SweepAxis> ReadAxes(const YamlDocument& doc, const std::vector<std::
     ReadAxisValues(doc, a, where, &ax);
     for (const auto& k : ax.keys) {
       if (!ValidKeyPath(k)) doc.Fail(a, where, "'" + k + "' is not a dotted key path");
-      if (std::any_of(set.begin(), set.end(), [&](const std::string& o) { return o.rfind(k + "=", 0) == 0; }))
+      if (std::any_of(set.begin(), set.end(),
+                      [&](const std::string& o) { return o.rfind(k + "=", 0) == 0; }))
         doc.Fail(a, where, "key " + k + " is in set too (the axis would override it)");
       if (k == "seed") doc.Fail(a, where, "seeds come from the sweep's `seeds`, not an axis");
       if (!keys.insert(k).second) doc.Fail(a, where, "key " + k + " is on two axes");
     }
-    if (!names.insert(ax.name).second) doc.Fail(a, where + ".name", "two axes are named " + ax.name);
+    if (!names.insert(ax.name).second)
+      doc.Fail(a, where + ".name", "two axes are named " + ax.name);
     ReadAxisLabels(doc, a, where, &ax);
     axes.push_back(std::move(ax));
   }
@@ -180,14 +200,17 @@ std::vector<std::uint64_t> ReadSeeds(const YamlDocument& doc) {
     for (int k = 1; k <= n; ++k) seeds.push_back(static_cast<std::uint64_t>(k));
     return seeds;
   }
-  if (!s.IsSequence() || s.size() == 0) doc.Fail(s, "seeds", "expected a count or a non-empty list of seeds");
+  if (!s.IsSequence() || s.size() == 0)
+    doc.Fail(s, "seeds", "expected a count or a non-empty list of seeds");
   for (std::size_t i = 0; i < s.size(); ++i) {
     const std::string key = "seeds[" + std::to_string(i) + "]", t = doc.Text(s[i], key);
-    if (t.empty() || t.size() > 19 || !std::all_of(t.begin(), t.end(), [](char c) { return c >= '0' && c <= '9'; }))
+    if (t.empty() || t.size() > 19 ||
+        !std::all_of(t.begin(), t.end(), [](char c) { return c >= '0' && c <= '9'; }))
       doc.Fail(s[i], key, "expected a non-negative integer below 10^19, got '" + t + "'");
     seeds.push_back(std::stoull(t));
   }
-  if (std::set<std::uint64_t>(seeds.begin(), seeds.end()).size() != seeds.size()) doc.Fail(s, "seeds", "seeds repeat");
+  if (std::set<std::uint64_t>(seeds.begin(), seeds.end()).size() != seeds.size())
+    doc.Fail(s, "seeds", "seeds repeat");
   return seeds;
 }
 
@@ -200,12 +223,14 @@ std::vector<std::string> ReadMetrics(const YamlDocument& doc) {
   for (std::size_t i = 0; i < list.size(); ++i) {
     const std::string& name = list[i];
     const bool nested = (name.rfind("est_scans.", 0) == 0 || name.rfind("est_keyframes.", 0) == 0 ||
-                         name.rfind("back_end.", 0) == 0) && ValidKeyPath(name);
+                         name.rfind("back_end.", 0) == 0) &&
+                        ValidKeyPath(name);
     if (nested || std::find(known.begin(), known.end(), name) != known.end()) continue;
     std::string list_text;
     for (const auto& k : known) list_text += (list_text.empty() ? "" : ", ") + k;
     doc.Fail(m[i], "metrics[" + std::to_string(i) + "]",
-             "unknown metric '" + name + "' (known: " + list_text + ", or est_scans./est_keyframes./back_end. paths)");
+             "unknown metric '" + name + "' (known: " + list_text +
+                 ", or est_scans./est_keyframes./back_end. paths)");
   }
   return list;
 }
@@ -224,15 +249,18 @@ double ReadSuccessAte(const YamlDocument& doc, double ate_max_m) {
 }
 
 // baseline: axis names to one of their labels.
-std::vector<std::pair<std::string, std::string>> ReadBaseline(const YamlDocument& doc, const std::vector<SweepAxis>& axes) {
+std::vector<std::pair<std::string, std::string>> ReadBaseline(const YamlDocument& doc,
+                                                              const std::vector<SweepAxis>& axes) {
   std::vector<std::pair<std::string, std::string>> out;
   const YAML::Node b = doc.root()["baseline"];
   if (!b) return out;
-  if (!b.IsMap() || b.size() == 0) doc.Fail(b, "baseline", "expected a map of axis names to labels");
+  if (!b.IsMap() || b.size() == 0)
+    doc.Fail(b, "baseline", "expected a map of axis names to labels");
   for (auto it = b.begin(); it != b.end(); ++it) {
     const std::string axis = it->first.Scalar(), key = "baseline." + axis;
     const std::string label = doc.Text(it->second, key);
-    const auto ax = std::find_if(axes.begin(), axes.end(), [&](const SweepAxis& a) { return a.name == axis; });
+    const auto ax =
+        std::find_if(axes.begin(), axes.end(), [&](const SweepAxis& a) { return a.name == axis; });
     if (ax == axes.end()) doc.Fail(it->first, key, "no axis is named " + axis);
     if (std::find(ax->labels.begin(), ax->labels.end(), label) == ax->labels.end())
       doc.Fail(it->second, key, "axis " + axis + " has no step labelled '" + label + "'");
@@ -247,7 +275,8 @@ void CheckRunsResolve(const YamlDocument& doc, const Sweep& sw) {
   std::size_t grid = 1;
   for (const auto& ax : sw.axes) grid *= ax.steps();
   if (grid * sw.seeds.size() > 100000)
-    throw ConfigError(doc.file() + ": " + std::to_string(grid * sw.seeds.size()) + " runs: a sweep has at most 100000");
+    throw ConfigError(doc.file() + ": " + std::to_string(grid * sw.seeds.size()) +
+                      " runs: a sweep has at most 100000");
   const std::vector<SweepRun> all = ExpandSweep(sw);
   for (std::size_t r = 0; r < all.size(); r += sw.seeds.size()) {  // the seed changes nothing here
     try {
@@ -259,17 +288,20 @@ void CheckRunsResolve(const YamlDocument& doc, const Sweep& sw) {
       int line = 0;
       for (std::size_t a = 0; a < sw.axes.size(); ++a) {
         for (const auto& k : sw.axes[a].keys) {
-          if (msg.rfind("--set " + k + "=", 0) == 0) where = "axes[" + std::to_string(a) + "] (" + k + ")", line = sw.axes[a].line;
+          if (msg.rfind("--set " + k + "=", 0) == 0)
+            where = "axes[" + std::to_string(a) + "] (" + k + ")", line = sw.axes[a].line;
         }
       }
       for (const auto& o : sw.set) {
-        if (msg.rfind("--set " + o.substr(0, o.find('=')) + "=", 0) == 0 && where == "base") where = "set." + o.substr(0, o.find('='));
+        if (msg.rfind("--set " + o.substr(0, o.find('=')) + "=", 0) == 0 && where == "base")
+          where = "set." + o.substr(0, o.find('='));
       }
       if (where.rfind("set.", 0) == 0) {
         const YAML::Node n = doc.root()["set"][where.substr(4)];
         if (n) line = n.Mark().line + 1;
       }
-      throw ConfigError(doc.file() + (line > 0 ? ":" + std::to_string(line) : "") + ": " + where + ": " + msg);
+      throw ConfigError(doc.file() + (line > 0 ? ":" + std::to_string(line) : "") + ": " + where +
+                        ": " + msg);
     }
   }
 }
@@ -277,7 +309,8 @@ void CheckRunsResolve(const YamlDocument& doc, const Sweep& sw) {
 Sweep ReadSweep(const YamlDocument& doc, const std::string& base_dir) {
   doc.ExpectMap("a sweep", "name, base, axes, seeds, metrics");
   doc.CheckDuplicateKeys(doc.root(), "");
-  doc.CheckKeys(doc.root(), "", {"name", "base", "set", "axes", "seeds", "metrics", "success", "baseline"});
+  doc.CheckKeys(doc.root(), "",
+                {"name", "base", "set", "axes", "seeds", "metrics", "success", "baseline"});
   Sweep sw;
   sw.file = doc.file();
   sw.name = ReadName(doc);
@@ -298,7 +331,8 @@ Sweep ReadSweep(const YamlDocument& doc, const std::string& base_dir) {
 
 }  // namespace
 
-Sweep ParseSweep(const std::string& yaml_text, const std::string& source_name, const std::string& base_dir) {
+Sweep ParseSweep(const std::string& yaml_text, const std::string& source_name,
+                 const std::string& base_dir) {
   return ReadSweep(YamlDocument::Parse(yaml_text, source_name), base_dir);
 }
 
@@ -318,7 +352,8 @@ std::vector<SweepRun> ExpandSweep(const Sweep& sweep) {
       for (std::size_t a = 0; a < sweep.axes.size(); ++a) {
         const SweepAxis& ax = sweep.axes[a];
         r.params.emplace_back(ax.name, ax.labels[step[a]]);
-        for (std::size_t k = 0; k < ax.keys.size(); ++k) axis_overrides.push_back(ax.keys[k] + "=" + ax.values[k][step[a]]);
+        for (std::size_t k = 0; k < ax.keys.size(); ++k)
+          axis_overrides.push_back(ax.keys[k] + "=" + ax.values[k][step[a]]);
       }
       r.id = RunId(axis_overrides, seed);
       r.overrides = sweep.set;

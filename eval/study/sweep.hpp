@@ -28,19 +28,19 @@
 namespace sylva::eval {
 
 struct SweepAxis {
-  std::string name;                                   // the key for a one-key axis
-  std::vector<std::string> keys;                      // one, or the zipped keys
-  std::vector<std::vector<std::string>> values;       // values[k][step], YAML scalars as text
-  std::vector<std::string> labels;                    // one per step
-  int line = 0;                                       // in the sweep file
+  std::string name;                              // the key for a one-key axis
+  std::vector<std::string> keys;                 // one, or the zipped keys
+  std::vector<std::vector<std::string>> values;  // values[k][step], YAML scalars as text
+  std::vector<std::string> labels;               // one per step
+  int line = 0;                                  // in the sweep file
   std::size_t steps() const { return labels.size(); }
 };
 
 struct Sweep {
   std::string name;
-  std::string file;                                   // the sweep file as given
-  std::string base;                                   // the base scenario's path (resolved)
-  std::vector<std::string> set;                       // "key=value" for every run
+  std::string file;              // the sweep file as given
+  std::string base;              // the base scenario's path (resolved)
+  std::vector<std::string> set;  // "key=value" for every run
   std::vector<SweepAxis> axes;
   std::vector<std::uint64_t> seeds;
   std::vector<std::string> metrics;
@@ -50,23 +50,25 @@ struct Sweep {
 };
 
 struct SweepRun {
-  std::string id;                                     // stable: from the parameters and the seed
+  std::string id;  // stable: from the parameters and the seed
   std::uint64_t seed = 1;
-  std::vector<std::size_t> steps;                     // the step of each axis
+  std::vector<std::size_t> steps;                           // the step of each axis
   std::vector<std::pair<std::string, std::string>> params;  // axis name -> label
-  std::vector<std::string> overrides;                 // sweep.set, then the axes' keys, then the seed
+  std::vector<std::string> overrides;  // sweep.set, then the axes' keys, then the seed
 };
 
 // Reads and checks a sweep file (and every run it expands to); throws ConfigError naming the
 // file, line and key.
 Sweep LoadSweep(const std::string& path);
-Sweep ParseSweep(const std::string& yaml_text, const std::string& source_name, const std::string& base_dir);
+Sweep ParseSweep(const std::string& yaml_text, const std::string& source_name,
+                 const std::string& base_dir);
 
 // The runs: the grid of the axes times the seeds, seeds fastest.
 std::vector<SweepRun> ExpandSweep(const Sweep& sweep);
 
-// "r" + 16 hex digits of a 64-bit hash (FNV-1a, then mixed) of the sorted key=value overrides of the axes and
-// the seed: the same parameters give the same id in any sweep file and any order of axes.
+// "r" + 16 hex digits of a 64-bit hash (FNV-1a, then mixed) of the sorted key=value overrides of
+// the axes and the seed: the same parameters give the same id in any sweep file and any order of
+// axes.
 std::string RunId(std::vector<std::string> axis_overrides, std::uint64_t seed);
 
 // Top-level metrics of metrics.json a sweep may name (nested ones below est_scans,

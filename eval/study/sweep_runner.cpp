@@ -1,8 +1,8 @@
 #include "eval/study/sweep_runner.hpp"
 
 #include <fcntl.h>
-#include <sys/file.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -17,14 +17,13 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 
 #include "eval/config/config_error.hpp"
 #include "eval/study/curves.hpp"
 #include "eval/study/results_db.hpp"
-
-#include <nlohmann/json.hpp>
 
 namespace sylva::eval {
 namespace {
@@ -67,8 +66,10 @@ std::string LastLine(const fs::path& p) {
 
 std::string Minutes(double s) {
   char buf[32];
-  if (s < 60) std::snprintf(buf, sizeof buf, "%.0f s", s);
-  else std::snprintf(buf, sizeof buf, "%dm%02ds", static_cast<int>(s) / 60, static_cast<int>(s) % 60);
+  if (s < 60)
+    std::snprintf(buf, sizeof buf, "%.0f s", s);
+  else
+    std::snprintf(buf, sizeof buf, "%dm%02ds", static_cast<int>(s) / 60, static_cast<int>(s) % 60);
   return buf;
 }
 
@@ -104,7 +105,8 @@ pid_t StartRun(const Sweep& sweep, const SweepRun& r, const fs::path& out, const
   const fs::path folder = out / "runs" / r.id;
   fs::remove_all(folder);
   fs::create_directories(folder);
-  std::vector<std::string> args = {"run", sweep.base, "--out", folder.string(), "--quiet", "--no-report"};
+  std::vector<std::string> args = {"run",           sweep.base, "--out",
+                                   folder.string(), "--quiet",  "--no-report"};
   for (const auto& ov : r.overrides) args.insert(args.end(), {"--set", ov});
   const pid_t pid = Launch(exe, args, folder / "stderr.log");
   if (pid < 0) throw DbError("sylva sweep: fork failed");
@@ -112,7 +114,8 @@ pid_t StartRun(const Sweep& sweep, const SweepRun& r, const fs::path& out, const
 }
 
 // The record of a finished run from its wait status and folder.
-RunRecord FinishRun(const Sweep& sweep, const SweepRun& r, const fs::path& out, int status, double wall) {
+RunRecord FinishRun(const Sweep& sweep, const SweepRun& r, const fs::path& out, int status,
+                    double wall) {
   RunRecord rec;
   rec.id = r.id;
   rec.seed = r.seed;
@@ -124,8 +127,9 @@ RunRecord FinishRun(const Sweep& sweep, const SweepRun& r, const fs::path& out, 
   rec.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   if (rec.exit_code != 0) {
     rec.status = "failed";
-    rec.reason = WIFSIGNALED(status) ? std::string("killed by signal ") + std::to_string(WTERMSIG(status))
-                                     : "exit code " + std::to_string(rec.exit_code);
+    rec.reason = WIFSIGNALED(status)
+                     ? std::string("killed by signal ") + std::to_string(WTERMSIG(status))
+                     : "exit code " + std::to_string(rec.exit_code);
     const std::string last = LastLine(folder / "stderr.log");
     if (!last.empty()) rec.reason += ": " + last;
   } else if (!fs::exists(folder / "metrics.json")) {
@@ -140,7 +144,8 @@ RunRecord FinishRun(const Sweep& sweep, const SweepRun& r, const fs::path& out, 
     } else {
       const auto ate = rec.metrics.find("ate_rmse_m");
       const auto div = rec.metrics.find("diverged");
-      const bool ok = ate != rec.metrics.end() && std::isfinite(ate->second) && ate->second <= sweep.success_ate_max_m &&
+      const bool ok = ate != rec.metrics.end() && std::isfinite(ate->second) &&
+                      ate->second <= sweep.success_ate_max_m &&
                       (div == rec.metrics.end() || div->second == 0);
       rec.metrics["success"] = ok ? 1 : 0;
     }
@@ -155,12 +160,17 @@ RunRecord FinishRun(const Sweep& sweep, const SweepRun& r, const fs::path& out, 
 void ClaimDatabase(ResultsDb& db, const Sweep& sweep, const std::string& out) {
   const std::string fingerprint = SweepFingerprint(sweep);
   if (const auto existing = db.Meta("fingerprint"); existing && *existing != fingerprint) {
-    throw ConfigError(out + ": holds the results of another sweep (" + db.Meta("file").value_or("?") +
+    throw ConfigError(out + ": holds the results of another sweep (" +
+                      db.Meta("file").value_or("?") +
                       ", another base scenario or set); use a new --out folder");
   }
   if (!db.Meta("fingerprint")) {
-    db.SetMeta({{"name", sweep.name}, {"file", sweep.file}, {"base", sweep.base}, {"fingerprint", fingerprint},
-                {"created_utc", UtcNow()}, {"success_ate_max_m", std::to_string(sweep.success_ate_max_m)}});
+    db.SetMeta({{"name", sweep.name},
+                {"file", sweep.file},
+                {"base", sweep.base},
+                {"fingerprint", fingerprint},
+                {"created_utc", UtcNow()},
+                {"success_ate_max_m", std::to_string(sweep.success_ate_max_m)}});
   }
 }
 
@@ -204,13 +214,15 @@ void ListSweep(const Sweep& sweep, const std::string& out, std::FILE* to) {
     for (const RunRecord& r : db.Records()) status[r.id] = r.status == "ok" ? "done" : "failed";
   }
   const auto runs = ExpandSweep(sweep);
-  std::fprintf(to, "%s: %zu runs (%zu grid points x %zu seeds) of %s\n", sweep.name.c_str(), runs.size(),
-               runs.size() / sweep.seeds.size(), sweep.seeds.size(), sweep.base.c_str());
+  std::fprintf(to, "%s: %zu runs (%zu grid points x %zu seeds) of %s\n", sweep.name.c_str(),
+               runs.size(), runs.size() / sweep.seeds.size(), sweep.seeds.size(),
+               sweep.base.c_str());
   for (const SweepRun& r : runs) {
     std::string params;
     for (const auto& [axis, label] : r.params) params += "  " + axis + "=" + label;
     const auto it = status.find(r.id);
-    std::fprintf(to, "%s  %-6s  seed=%llu%s\n", r.id.c_str(), it == status.end() ? "to run" : it->second.c_str(),
+    std::fprintf(to, "%s  %-6s  seed=%llu%s\n", r.id.c_str(),
+                 it == status.end() ? "to run" : it->second.c_str(),
                  static_cast<unsigned long long>(r.seed), params.c_str());
   }
 }
@@ -238,11 +250,13 @@ SweepOutcome RunSweep(const Sweep& sweep, const SweepOptions& opt) {
     todo.push_back(&r);
   }
   if (opt.log) {
-    std::fprintf(opt.log, "sweep %s: %d runs, %d finished before, %zu to run, %d at a time -> %s\n", sweep.name.c_str(),
-                 o.total, o.skipped, todo.size(), opt.jobs, (out / "results.sqlite").c_str());
+    std::fprintf(opt.log, "sweep %s: %d runs, %d finished before, %zu to run, %d at a time -> %s\n",
+                 sweep.name.c_str(), o.total, o.skipped, todo.size(), opt.jobs,
+                 (out / "results.sqlite").c_str());
   }
   const std::string exe = opt.sylva.empty() ? SelfExe() : opt.sylva;
-  std::signal(SIGCHLD, SIG_DFL);  // an inherited SIG_IGN would reap the runs before waitpid sees them
+  std::signal(SIGCHLD,
+              SIG_DFL);  // an inherited SIG_IGN would reap the runs before waitpid sees them
 
   struct Running {
     const SweepRun* run;
@@ -262,7 +276,8 @@ SweepOutcome RunSweep(const Sweep& sweep, const SweepOptions& opt) {
     const pid_t pid = waitpid(-1, &status, 0);
     if (pid < 0) {
       if (errno == EINTR) continue;
-      throw DbError(std::string("sylva sweep: waiting for the runs failed: ") + std::strerror(errno));
+      throw DbError(std::string("sylva sweep: waiting for the runs failed: ") +
+                    std::strerror(errno));
     }
     const auto it = running.find(pid);
     if (it == running.end()) continue;
@@ -293,14 +308,17 @@ SweepOutcome RunSweep(const Sweep& sweep, const SweepOptions& opt) {
       std::string params;
       for (const auto& [axis, label] : r.params) params += axis + "=" + label + " ";
       if (tty) std::fprintf(opt.log, "\r\033[K");  // over the bar
-      std::fprintf(opt.log, "[%d/%zu] %s %sseed=%llu: %s %.1f s%s  (%d failed, %zu running, ETA %s)\n", done, todo.size(),
-                   r.id.c_str(), params.c_str(), static_cast<unsigned long long>(r.seed), rec.status.c_str(), wall, what.c_str(),
-                   o.failed, running.size(), Minutes(eta).c_str());
+      std::fprintf(
+          opt.log, "[%d/%zu] %s %sseed=%llu: %s %.1f s%s  (%d failed, %zu running, ETA %s)\n", done,
+          todo.size(), r.id.c_str(), params.c_str(), static_cast<unsigned long long>(r.seed),
+          rec.status.c_str(), wall, what.c_str(), o.failed, running.size(), Minutes(eta).c_str());
       if (tty && static_cast<std::size_t>(done) < todo.size()) {
         // A bar under the lines on a terminal: done, failed, running, ETA.
-        const int width = 30, filled = static_cast<int>(width * done / static_cast<double>(todo.size()));
-        std::fprintf(opt.log, "sweep [%s%s] %d/%zu done, %d failed, %zu running, ETA %s", std::string(filled, '#').c_str(),
-                     std::string(width - filled, ' ').c_str(), done, todo.size(), o.failed, running.size(), Minutes(eta).c_str());
+        const int width = 30,
+                  filled = static_cast<int>(width * done / static_cast<double>(todo.size()));
+        std::fprintf(opt.log, "sweep [%s%s] %d/%zu done, %d failed, %zu running, ETA %s",
+                     std::string(filled, '#').c_str(), std::string(width - filled, ' ').c_str(),
+                     done, todo.size(), o.failed, running.size(), Minutes(eta).c_str());
       }
       std::fflush(opt.log);
     }
@@ -317,9 +335,17 @@ namespace {
 nlohmann::json ToJson(const RunRecord& r) {
   nlohmann::json params = nlohmann::json::array();
   for (const auto& [axis, label] : r.params) params.push_back({axis, label});
-  return {{"id", r.id}, {"seed", r.seed}, {"status", r.status}, {"reason", r.reason}, {"exit_code", r.exit_code},
-          {"wall_s", r.wall_s}, {"finished_utc", r.finished_utc}, {"folder", r.folder}, {"metrics_json", r.metrics_json},
-          {"params", params}, {"metrics", r.metrics}};
+  return {{"id", r.id},
+          {"seed", r.seed},
+          {"status", r.status},
+          {"reason", r.reason},
+          {"exit_code", r.exit_code},
+          {"wall_s", r.wall_s},
+          {"finished_utc", r.finished_utc},
+          {"folder", r.folder},
+          {"metrics_json", r.metrics_json},
+          {"params", params},
+          {"metrics", r.metrics}};
 }
 
 RunRecord FromJson(const nlohmann::json& j) {
@@ -333,7 +359,8 @@ RunRecord FromJson(const nlohmann::json& j) {
   r.finished_utc = j.at("finished_utc").get<std::string>();
   r.folder = j.at("folder").get<std::string>();
   r.metrics_json = j.at("metrics_json").get<std::string>();
-  for (const auto& p : j.at("params")) r.params.emplace_back(p.at(0).get<std::string>(), p.at(1).get<std::string>());
+  for (const auto& p : j.at("params"))
+    r.params.emplace_back(p.at(0).get<std::string>(), p.at(1).get<std::string>());
   r.metrics = j.at("metrics").get<std::map<std::string, double>>();
   return r;
 }
@@ -359,10 +386,13 @@ std::string ShellQuote(const std::string& s) {
 
 }  // namespace
 
-int GridPoints(const Sweep& sweep) { return static_cast<int>(ExpandSweep(sweep).size() / sweep.seeds.size()); }
+int GridPoints(const Sweep& sweep) {
+  return static_cast<int>(ExpandSweep(sweep).size() / sweep.seeds.size());
+}
 
-std::string WriteSlurmScript(const Sweep& sweep, const std::string& sweep_file, const std::string& out,
-                             const std::string& sylva, const SlurmOptions& o) {
+std::string WriteSlurmScript(const Sweep& sweep, const std::string& sweep_file,
+                             const std::string& out, const std::string& sylva,
+                             const SlurmOptions& o) {
   const fs::path dir = fs::absolute(out);
   fs::create_directories(dir / "slurm");
   const std::string exe = fs::absolute(sylva.empty() ? SelfExe() : sylva).string();
@@ -372,7 +402,8 @@ std::string WriteSlurmScript(const Sweep& sweep, const std::string& sweep_file, 
   const fs::path script = dir / "slurm" / "sweep.sbatch";
   std::ofstream f(script);
   f << "#!/bin/bash\n"
-    << "# " << sweep.name << ": " << GridPoints(sweep) << " grid points x " << sweep.seeds.size() << " seeds, one array task per grid point.\n"
+    << "# " << sweep.name << ": " << GridPoints(sweep) << " grid points x " << sweep.seeds.size()
+    << " seeds, one array task per grid point.\n"
     << "# Submit with: sbatch " << script.string() << "\n"
     << "# When the tasks are done: " << exe << " sweep --merge " << dir.string() << "\n"
     << "#SBATCH --job-name=sylva-" << sweep.name << "\n"
@@ -382,8 +413,8 @@ std::string WriteSlurmScript(const Sweep& sweep, const std::string& sweep_file, 
     << "#SBATCH --mem=" << o.memory << "\n"
     << "#SBATCH --time=" << o.time_limit << "\n";
   if (!o.partition.empty()) f << "#SBATCH --partition=" << o.partition << "\n";
-  f << "exec " << ShellQuote(exe) << " sweep " << ShellQuote(file) << " --out " << ShellQuote(dir.string())
-    << " --task \"$SLURM_ARRAY_TASK_ID\"\n";
+  f << "exec " << ShellQuote(exe) << " sweep " << ShellQuote(file) << " --out "
+    << ShellQuote(dir.string()) << " --task \"$SLURM_ARRAY_TASK_ID\"\n";
   f.close();
   fs::permissions(script, fs::perms::owner_exec | fs::perms::group_exec, fs::perm_options::add);
   return script.string();
@@ -394,9 +425,12 @@ void CheckSlurmFingerprint(const Sweep& sweep, const std::string& out) {
   std::ifstream in(fs::path(out) / "slurm" / "fingerprint");
   std::string fingerprint;
   std::getline(in, fingerprint);
-  if (fingerprint.empty()) throw ConfigError(out + ": no slurm/fingerprint (not a folder written by sylva sweep --slurm)");
+  if (fingerprint.empty())
+    throw ConfigError(out + ": no slurm/fingerprint (not a folder written by sylva sweep --slurm)");
   if (fingerprint != SweepFingerprint(sweep))
-    throw ConfigError(out + ": its records are of another sweep (another base scenario or set); use a new --out folder");
+    throw ConfigError(out +
+                      ": its records are of another sweep (another base scenario or set); use a "
+                      "new --out folder");
 }
 
 int RunSlurmTask(const Sweep& sweep, const std::string& out, int task, const std::string& sylva) {
@@ -404,7 +438,8 @@ int RunSlurmTask(const Sweep& sweep, const std::string& out, int task, const std
   const auto runs = ExpandSweep(sweep);
   const int points = GridPoints(sweep);
   if (task < 0 || task >= points)
-    throw ConfigError("--task " + std::to_string(task) + ": the sweep has grid points 0 to " + std::to_string(points - 1));
+    throw ConfigError("--task " + std::to_string(task) + ": the sweep has grid points 0 to " +
+                      std::to_string(points - 1));
   const fs::path dir(out);
   fs::create_directories(dir / "runs");
   const std::string exe = sylva.empty() ? SelfExe() : sylva;
@@ -416,13 +451,16 @@ int RunSlurmTask(const Sweep& sweep, const std::string& out, int task, const std
     const pid_t pid = StartRun(sweep, r, dir, exe);
     int status = 0;
     while (waitpid(pid, &status, 0) < 0) {
-      if (errno != EINTR) throw DbError(std::string("sylva sweep: waiting for the run failed: ") + std::strerror(errno));
+      if (errno != EINTR)
+        throw DbError(std::string("sylva sweep: waiting for the run failed: ") +
+                      std::strerror(errno));
     }
-    const RunRecord rec = FinishRun(sweep, r, dir, status, std::chrono::duration<double>(Clock::now() - start).count());
+    const RunRecord rec = FinishRun(sweep, r, dir, status,
+                                    std::chrono::duration<double>(Clock::now() - start).count());
     WriteRecordFile(dir / "records", rec);
     failed += rec.status == "ok" ? 0 : 1;
-    std::fprintf(stderr, "%s %s %.1f s%s%s\n", r.id.c_str(), rec.status.c_str(), rec.wall_s, rec.reason.empty() ? "" : ": ",
-                 rec.reason.c_str());
+    std::fprintf(stderr, "%s %s %.1f s%s%s\n", r.id.c_str(), rec.status.c_str(), rec.wall_s,
+                 rec.reason.empty() ? "" : ": ", rec.reason.c_str());
   }
   return failed;
 }
@@ -434,7 +472,9 @@ SweepOutcome MergeRecords(const std::string& out, const std::string& sweep_file)
   if (file.empty()) {
     std::ifstream in(dir / "slurm" / "sweep_file");
     std::getline(in, file);
-    if (file.empty()) throw ConfigError(out + ": no slurm/sweep_file (not a folder written by sylva sweep --slurm)");
+    if (file.empty())
+      throw ConfigError(out +
+                        ": no slurm/sweep_file (not a folder written by sylva sweep --slurm)");
   }
   const Sweep sweep = LoadSweep(file);
   CheckSlurmFingerprint(sweep, out);

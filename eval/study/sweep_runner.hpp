@@ -14,17 +14,17 @@
 namespace sylva::eval {
 
 struct SweepOptions {
-  std::string out;                 // the sweep folder
+  std::string out;  // the sweep folder
   int jobs = 1;
-  bool retry_failed = false;       // run failed runs again (otherwise they count as finished)
-  std::string sylva;               // the executable for the runs (default: this process's)
-  std::FILE* log = stderr;         // progress lines; null: silent
+  bool retry_failed = false;  // run failed runs again (otherwise they count as finished)
+  std::string sylva;          // the executable for the runs (default: this process's)
+  std::FILE* log = stderr;    // progress lines; null: silent
 };
 
 struct SweepOutcome {
   int total = 0, skipped = 0, ok = 0, failed = 0;
   double wall_s = 0;
-  double run_wall_s = 0;           // the runs' own wall time, summed (this invocation's runs)
+  double run_wall_s = 0;  // the runs' own wall time, summed (this invocation's runs)
 };
 
 // Throws ConfigError when the folder holds another sweep's results (another base or set),
@@ -37,14 +37,15 @@ SweepOutcome RunSweep(const Sweep& sweep, const SweepOptions& options);
 // OUT/records/<id>.json (no shared database on a cluster file system); `sylva sweep --merge OUT`
 // then builds OUT/results.sqlite from the records, one transaction each, and the curves.
 struct SlurmOptions {
-  std::string partition;           // empty: the cluster's default
+  std::string partition;  // empty: the cluster's default
   std::string time_limit = "02:00:00";
   int cpus_per_task = 1;
   std::string memory = "2G";
 };
 // Returns the script's path. `sweep_file` is the sweep's path as the tasks will read it.
-std::string WriteSlurmScript(const Sweep& sweep, const std::string& sweep_file, const std::string& out,
-                             const std::string& sylva, const SlurmOptions& options);
+std::string WriteSlurmScript(const Sweep& sweep, const std::string& sweep_file,
+                             const std::string& out, const std::string& sylva,
+                             const SlurmOptions& options);
 int GridPoints(const Sweep& sweep);
 // Runs grid point `task`'s runs that have no record yet. Returns the number that failed. Throws
 // ConfigError when OUT/slurm was written for another sweep.

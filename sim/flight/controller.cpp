@@ -29,9 +29,11 @@ ControlOutput Controller::Compute(const ControlState& s, const ReferenceSample& 
   const Eigen::Vector3d e_p = ref.p - s.p, e_v = ref.v - s.v;
   integral_ += e_p * dt;
   integral_ = integral_.cwiseMax(-2.0).cwiseMin(2.0);  // anti wind-up (m s)
-  const Eigen::Vector3d a_cmd = ref.a + gains_.kp_pos * e_p + gains_.kd_pos * e_v + gains_.ki_pos * integral_;
+  const Eigen::Vector3d a_cmd =
+      ref.a + gains_.kp_pos * e_p + gains_.kd_pos * e_v + gains_.ki_pos * integral_;
   // Required force: m (a + g) minus what drag already provides.
-  Eigen::Vector3d f = uav_.mass_kg * (a_cmd + Eigen::Vector3d(0, 0, kGravity)) - DragForce(uav_, s.v);
+  Eigen::Vector3d f =
+      uav_.mass_kg * (a_cmd + Eigen::Vector3d(0, 0, kGravity)) - DragForce(uav_, s.v);
   f.z() = std::max(f.z(), 0.2 * uav_.mass_kg * kGravity);
   // Tilt limit: keep the vertical component, shrink the horizontal one.
   const double max_tilt = uav_.max_tilt_deg * M_PI / 180.0;

@@ -11,22 +11,22 @@
 namespace sylva::sim {
 
 struct ControllerGains {
-  double kp_pos = 2.25;   // 1/s^2   (natural frequency 1.5 rad/s)
-  double kd_pos = 2.7;    // 1/s     (damping 0.9)
-  double ki_pos = 0.2;    // 1/s^3   integral on position error (wind, model mismatch)
-  double k_att = 36;      // 1/s^2   attitude loop, per unit inertia
-  double k_rate = 10;     // 1/s
+  double kp_pos = 2.25;  // 1/s^2   (natural frequency 1.5 rad/s)
+  double kd_pos = 2.7;   // 1/s     (damping 0.9)
+  double ki_pos = 0.2;   // 1/s^3   integral on position error (wind, model mismatch)
+  double k_att = 36;     // 1/s^2   attitude loop, per unit inertia
+  double k_rate = 10;    // 1/s
   std::string Validate() const;
 };
 
 struct ControlState {
-  Eigen::Vector3d p, v;               // world
-  Eigen::Quaterniond q;               // world <- body
+  Eigen::Vector3d p, v;  // world
+  Eigen::Quaterniond q;  // world <- body
   Eigen::Vector3d omega_body;
 };
 
 struct ControlOutput {
-  double thrust_n = 0;                // along body +z
+  double thrust_n = 0;  // along body +z
   Eigen::Vector3d torque_body = Eigen::Vector3d::Zero();
   bool tilt_limited = false, thrust_limited = false;
 };

@@ -11,8 +11,10 @@ namespace sylva::sim {
 namespace {
 
 bool Finite(const mjData* d, int nq, int nv) {
-  for (int i = 0; i < nq; ++i) if (!std::isfinite(d->qpos[i])) return false;
-  for (int i = 0; i < nv; ++i) if (!std::isfinite(d->qvel[i])) return false;
+  for (int i = 0; i < nq; ++i)
+    if (!std::isfinite(d->qpos[i])) return false;
+  for (int i = 0; i < nv; ++i)
+    if (!std::isfinite(d->qvel[i])) return false;
   return true;
 }
 
@@ -38,9 +40,12 @@ FlightResult Fly(const World& world, const ReferenceTrajectory& ref, const Fligh
   Controller controller(uav, config.gains);
   double thrust = uav.mass_kg * kGravity;  // rotors spun up for hover
   Eigen::Vector3d torque = Eigen::Vector3d::Zero();
-  const double duration = config.max_duration_s > 0 ? std::min(config.max_duration_s, ref.duration_s()) : ref.duration_s();
+  const double duration = config.max_duration_s > 0
+                              ? std::min(config.max_duration_s, ref.duration_s())
+                              : ref.duration_s();
   const long steps = static_cast<long>(std::floor(duration / dt + 1e-9)) + 1;
-  const double lag = uav.thrust_time_constant_s > 0 ? std::min(1.0, dt / uav.thrust_time_constant_s) : 1.0;
+  const double lag =
+      uav.thrust_time_constant_s > 0 ? std::min(1.0, dt / uav.thrust_time_constant_s) : 1.0;
 
   FlightResult result;
   result.airframe.reserve(steps);
@@ -87,8 +92,9 @@ FlightResult Fly(const World& world, const ReferenceTrajectory& ref, const Fligh
       const NearestSurface n = world.rays().Nearest(s.p, uav.radius_m);
       if (n.found) {
         if (st.proximity_violations++ == 0) {
-          st.first_violation = fmt::format("t = {:.2f} s at ({:.1f}, {:.1f}, {:.1f}) m: {:.2f} m from object {}",
-                                           t, s.p.x(), s.p.y(), s.p.z(), n.distance, n.object_id);
+          st.first_violation =
+              fmt::format("t = {:.2f} s at ({:.1f}, {:.1f}, {:.1f}) m: {:.2f} m from object {}", t,
+                          s.p.x(), s.p.y(), s.p.z(), n.distance, n.object_id);
         }
       }
     }
@@ -101,8 +107,9 @@ FlightResult Fly(const World& world, const ReferenceTrajectory& ref, const Fligh
     const double above = s.p.z() - world.GroundHeight(s.p.x(), s.p.y());
     if (err > config.max_tracking_error_m || above < 0) {
       st.diverged = true;
-      st.divergence = fmt::format("t = {:.3f} s at ({:.1f}, {:.1f}, {:.1f}) m: {}", t, s.p.x(), s.p.y(), s.p.z(),
-                                  above < 0 ? "below the terrain" : fmt::format("{:.1f} m off the reference", err));
+      st.divergence = fmt::format(
+          "t = {:.3f} s at ({:.1f}, {:.1f}, {:.1f}) m: {}", t, s.p.x(), s.p.y(), s.p.z(),
+          above < 0 ? "below the terrain" : fmt::format("{:.1f} m off the reference", err));
       break;
     }
     if (progress && k % report_every == 0) progress(static_cast<double>(k) / steps);

@@ -14,7 +14,8 @@ using Eigen::Vector2d;
 using Eigen::Vector3d;
 
 // Samples a 2D polyline every `step` metres and lifts it to `height` above the terrain.
-std::vector<Vector3d> OverTerrain(const World& w, const std::vector<Vector2d>& xy, double height, double step) {
+std::vector<Vector3d> OverTerrain(const World& w, const std::vector<Vector2d>& xy, double height,
+                                  double step) {
   std::vector<Vector3d> out;
   for (std::size_t i = 0; i + 1 < xy.size(); ++i) {
     const Vector2d d = xy[i + 1] - xy[i];
@@ -45,9 +46,11 @@ Path LawnmowerPath(const World& w, const LawnmowerConfig& c) {
   const auto& f = w.forest();
   std::array<double, 4> a = c.area;
   if (a == std::array<double, 4>{0, 0, 0, 0}) {
-    a = {-f.size_x / 2 + c.margin_m, -f.size_y / 2 + c.margin_m, f.size_x / 2 - c.margin_m, f.size_y / 2 - c.margin_m};
+    a = {-f.size_x / 2 + c.margin_m, -f.size_y / 2 + c.margin_m, f.size_x / 2 - c.margin_m,
+         f.size_y / 2 - c.margin_m};
   }
-  if (!(a[2] > a[0] && a[3] > a[1])) throw PlanError("lawnmower: the survey area is empty (forest too small for the margin?)");
+  if (!(a[2] > a[0] && a[3] > a[1]))
+    throw PlanError("lawnmower: the survey area is empty (forest too small for the margin?)");
   // Lines along `heading` across the rotated bounding box of the area, clipped to the area.
   const double th = c.heading_deg * M_PI / 180.0;
   const Vector2d u(std::cos(th), std::sin(th)), n(-std::sin(th), std::cos(th));
@@ -55,7 +58,8 @@ Path LawnmowerPath(const World& w, const LawnmowerConfig& c) {
   const double hx = 0.5 * (a[2] - a[0]), hy = 0.5 * (a[3] - a[1]);
   const double half_u = std::abs(u.x()) * hx + std::abs(u.y()) * hy;
   const double half_n = std::abs(n.x()) * hx + std::abs(n.y()) * hy;
-  const int lines = std::max(1, static_cast<int>(std::floor(2 * half_n / c.line_spacing_m + 1e-9)) + 1);
+  const int lines =
+      std::max(1, static_cast<int>(std::floor(2 * half_n / c.line_spacing_m + 1e-9)) + 1);
   const double first = -0.5 * (lines - 1) * c.line_spacing_m;
   std::vector<Vector2d> xy;
   for (int i = 0; i < lines; ++i) {
@@ -71,8 +75,10 @@ Path LawnmowerPath(const World& w, const LawnmowerConfig& c) {
     }
     if (s1 <= s0) continue;
     const Vector2d p0 = mid + s0 * u, p1 = mid + s1 * u;
-    if (i % 2 == 0) xy.insert(xy.end(), {p0, p1});
-    else xy.insert(xy.end(), {p1, p0});
+    if (i % 2 == 0)
+      xy.insert(xy.end(), {p0, p1});
+    else
+      xy.insert(xy.end(), {p1, p0});
   }
   if (xy.size() < 2) throw PlanError("lawnmower: no survey line fits the area");
   return Path{OverTerrain(w, xy, c.altitude_m, 2.0), false};
@@ -83,7 +89,8 @@ Path WaypointPath(const World& w, const WaypointsConfig& c) {
   Path path;
   path.closed = c.closed;
   for (const Vector3d& p : c.points) {
-    path.points.push_back({p.x(), p.y(), c.z_above_ground ? w.GroundHeight(p.x(), p.y()) + p.z() : p.z()});
+    path.points.push_back(
+        {p.x(), p.y(), c.z_above_ground ? w.GroundHeight(p.x(), p.y()) + p.z() : p.z()});
   }
   return path;
 }
@@ -101,16 +108,20 @@ std::string PlanConflict::Describe(const World& w, double required_m) const {
   std::string what = "the terrain";
   if (object_id != 0) {
     const scenes::Object* o = w.forest().FindObject(object_id);
-    what = fmt::format("object {} ({} {})", object_id, o ? std::string(scenes::ClassName(o->cls)) : "?",
-                       o ? o->kind : "?");
+    what = fmt::format("object {} ({} {})", object_id,
+                       o ? std::string(scenes::ClassName(o->cls)) : "?", o ? o->kind : "?");
     if (o && o->tree >= 0) what += fmt::format(" of tree {}", o->tree);
   }
-  if (outside) return fmt::format("leaves the forest at ({:.1f}, {:.1f}, {:.1f}) m, t = {:.1f} s", where.x(), where.y(), where.z(), t_s);
-  if (object_id == 0 && distance_m < 0)
-    return fmt::format("goes {:.2f} m below the terrain at ({:.1f}, {:.1f}, {:.1f}) m, t = {:.1f} s", -distance_m, where.x(),
+  if (outside)
+    return fmt::format("leaves the forest at ({:.1f}, {:.1f}, {:.1f}) m, t = {:.1f} s", where.x(),
                        where.y(), where.z(), t_s);
-  return fmt::format("passes {:.2f} m from {} at ({:.1f}, {:.1f}, {:.1f}) m, t = {:.1f} s (needs {:.2f} m)",
-                     distance_m, what, where.x(), where.y(), where.z(), t_s, required_m);
+  if (object_id == 0 && distance_m < 0)
+    return fmt::format(
+        "goes {:.2f} m below the terrain at ({:.1f}, {:.1f}, {:.1f}) m, t = {:.1f} s", -distance_m,
+        where.x(), where.y(), where.z(), t_s);
+  return fmt::format(
+      "passes {:.2f} m from {} at ({:.1f}, {:.1f}, {:.1f}) m, t = {:.1f} s (needs {:.2f} m)",
+      distance_m, what, where.x(), where.y(), where.z(), t_s, required_m);
 }
 
 PlanConflict CheckPlan(const World& w, const ReferenceTrajectory& ref, double required_m) {
@@ -143,8 +154,9 @@ ReferenceTrajectory PlanFlight(const World& w, const FlightPlanConfig& c) {
     path = WaypointPath(w, c.waypoints), speed = c.waypoints.speed_mps;
   }
   if (speed > w.config().uav.max_speed_mps)
-    throw PlanError(fmt::format("flight plan '{}': speed {:g} m/s exceeds the airframe's max_speed_mps {:g}", c.plan, speed,
-                                w.config().uav.max_speed_mps));
+    throw PlanError(
+        fmt::format("flight plan '{}': speed {:g} m/s exceeds the airframe's max_speed_mps {:g}",
+                    c.plan, speed, w.config().uav.max_speed_mps));
   ProfileConfig profile = Profile(c, speed);
   ReferenceTrajectory ref;
   try {
@@ -163,7 +175,9 @@ ReferenceTrajectory PlanFlight(const World& w, const FlightPlanConfig& c) {
     }
     conflict = CheckPlan(w, ref, required);
   }
-  if (conflict.found) throw PlanError(fmt::format("flight plan '{}' refused: it {}", c.plan, conflict.Describe(w, required)));
+  if (conflict.found)
+    throw PlanError(
+        fmt::format("flight plan '{}' refused: it {}", c.plan, conflict.Describe(w, required)));
   return ref;
 }
 
@@ -171,9 +185,11 @@ std::string ValidatePlan(const FlightPlanConfig& c) {
   if (c.plan != "lawnmower" && c.plan != "loop" && c.plan != "waypoints")
     return "plan: must be one of lawnmower, loop, waypoints";
   const auto& l = c.lawnmower;
-  if (!(l.altitude_m >= 1 && l.altitude_m <= 500)) return "lawnmower.altitude_m: must be in [1, 500]";
+  if (!(l.altitude_m >= 1 && l.altitude_m <= 500))
+    return "lawnmower.altitude_m: must be in [1, 500]";
   if (!(l.speed_mps > 0 && l.speed_mps <= 20)) return "lawnmower.speed_mps: must be in (0, 20]";
-  if (!(l.line_spacing_m >= 1 && l.line_spacing_m <= 500)) return "lawnmower.line_spacing_m: must be in [1, 500]";
+  if (!(l.line_spacing_m >= 1 && l.line_spacing_m <= 500))
+    return "lawnmower.line_spacing_m: must be in [1, 500]";
   if (!(l.margin_m >= 0)) return "lawnmower.margin_m: must be >= 0";
   const auto& p = c.loop;
   if (!(p.height_m >= 0.5 && p.height_m <= 100)) return "loop.height_m: must be in [0.5, 100]";
@@ -181,11 +197,16 @@ std::string ValidatePlan(const FlightPlanConfig& c) {
   if (!(p.length_m >= 10 && p.length_m <= 2000)) return "loop.length_m: must be in [10, 2000]";
   if (!(p.waypoints >= 4 && p.waypoints <= 64)) return "loop.waypoints: must be in [4, 64]";
   if (!(p.grid_m >= 0.1 && p.grid_m <= 2)) return "loop.grid_m: must be in [0.1, 2]";
-  if (!(c.waypoints.speed_mps > 0 && c.waypoints.speed_mps <= 20)) return "waypoints.speed_mps: must be in (0, 20]";
-  if (c.plan == "waypoints" && c.waypoints.points.size() < 2) return "waypoints.points: needs at least two points";
-  if (!(c.max_accel_mps2 > 0.05 && c.max_accel_mps2 <= 10)) return "max_accel_mps2: must be in (0.05, 10]";
-  if (!(c.max_lateral_accel_mps2 > 0.05 && c.max_lateral_accel_mps2 <= 10)) return "max_lateral_accel_mps2: must be in (0.05, 10]";
-  if (!(c.corner_radius_m >= 0.2 && c.corner_radius_m <= 50)) return "corner_radius_m: must be in [0.2, 50]";
+  if (!(c.waypoints.speed_mps > 0 && c.waypoints.speed_mps <= 20))
+    return "waypoints.speed_mps: must be in (0, 20]";
+  if (c.plan == "waypoints" && c.waypoints.points.size() < 2)
+    return "waypoints.points: needs at least two points";
+  if (!(c.max_accel_mps2 > 0.05 && c.max_accel_mps2 <= 10))
+    return "max_accel_mps2: must be in (0.05, 10]";
+  if (!(c.max_lateral_accel_mps2 > 0.05 && c.max_lateral_accel_mps2 <= 10))
+    return "max_lateral_accel_mps2: must be in (0.05, 10]";
+  if (!(c.corner_radius_m >= 0.2 && c.corner_radius_m <= 50))
+    return "corner_radius_m: must be in [0.2, 50]";
   if (!(c.hover_s >= 0 && c.hover_s <= 60)) return "hover_s: must be in [0, 60]";
   if (!(c.clearance_m >= 0 && c.clearance_m <= 20)) return "clearance_m: must be in [0, 20]";
   return {};

@@ -15,19 +15,19 @@
 namespace sylva::sim {
 
 struct LawnmowerConfig {
-  double altitude_m = 30;          // above ground (thesis, ch. 6)
+  double altitude_m = 30;  // above ground (thesis, ch. 6)
   double speed_mps = 3;
   double line_spacing_m = 20;
-  double margin_m = 10;            // from the forest edge, when `area` is unset
-  double heading_deg = 0;          // direction of the survey lines from +x
+  double margin_m = 10;                    // from the forest edge, when `area` is unset
+  double heading_deg = 0;                  // direction of the survey lines from +x
   std::array<double, 4> area{0, 0, 0, 0};  // x_min y_min x_max y_max (m); all 0: forest - margin
 };
 
 struct WaypointsConfig {
   double speed_mps = 2;
   std::vector<Eigen::Vector3d> points;  // x y (m) and z
-  bool z_above_ground = true;      // z is height above the terrain (else absolute)
-  bool closed = false;             // return to the first point
+  bool z_above_ground = true;           // z is height above the terrain (else absolute)
+  bool closed = false;                  // return to the first point
 };
 
 struct FlightPlanConfig {
@@ -39,16 +39,16 @@ struct FlightPlanConfig {
   double max_lateral_accel_mps2 = 1.0;
   double corner_radius_m = 4;
   double hover_s = 2;
-  double clearance_m = 0.5;        // required free space beyond the UAV radius (m)
+  double clearance_m = 0.5;  // required free space beyond the UAV radius (m)
 };
 
 struct PlanConflict {
   bool found = false;
   double t_s = 0;
   Eigen::Vector3d where = Eigen::Vector3d::Zero();  // reference position at the conflict
-  std::uint32_t object_id = 0;                       // 0 = terrain
-  double distance_m = 0;                             // to the nearest surface (< 0: below ground)
-  bool outside = false;                              // leaves the forest's area
+  std::uint32_t object_id = 0;                      // 0 = terrain
+  double distance_m = 0;                            // to the nearest surface (< 0: below ground)
+  bool outside = false;                             // leaves the forest's area
   std::string Describe(const World& world, double required_m) const;
 };
 

@@ -10,7 +10,8 @@ BodyState Interpolate(const Trajectory& truth, msgs::TimeNs t_ns) {
   if (t_ns <= truth.front().t_ns) return truth.front();
   if (t_ns >= truth.back().t_ns) return truth.back();
   const msgs::TimeNs dt = truth.size() > 1 ? truth[1].t_ns - truth[0].t_ns : 1;
-  const std::size_t i = std::min(static_cast<std::size_t>((t_ns - truth.front().t_ns) / dt), truth.size() - 2);
+  const std::size_t i =
+      std::min(static_cast<std::size_t>((t_ns - truth.front().t_ns) / dt), truth.size() - 2);
   const BodyState& a = truth[i];
   const BodyState& b = truth[i + 1];
   const double w = static_cast<double>(t_ns - a.t_ns) / static_cast<double>(b.t_ns - a.t_ns);

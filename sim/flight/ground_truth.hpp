@@ -12,13 +12,14 @@
 namespace sylva::sim {
 
 struct BodyState {
-  msgs::TimeNs t_ns = 0;                                  // true time since flight start
-  Eigen::Vector3d p_world_body = Eigen::Vector3d::Zero(); // position (m)
+  msgs::TimeNs t_ns = 0;                                   // true time since flight start
+  Eigen::Vector3d p_world_body = Eigen::Vector3d::Zero();  // position (m)
   Eigen::Quaterniond q_world_body = Eigen::Quaterniond::Identity();
-  Eigen::Vector3d v_world = Eigen::Vector3d::Zero();      // velocity (m/s)
-  Eigen::Vector3d a_world = Eigen::Vector3d::Zero();      // acceleration, gravity not included (m/s^2)
-  Eigen::Vector3d omega_body = Eigen::Vector3d::Zero();   // angular rate in the body frame (rad/s)
-  Eigen::Vector3d alpha_body = Eigen::Vector3d::Zero();   // angular acceleration, body frame (rad/s^2)
+  Eigen::Vector3d v_world = Eigen::Vector3d::Zero();  // velocity (m/s)
+  Eigen::Vector3d a_world = Eigen::Vector3d::Zero();  // acceleration, gravity not included (m/s^2)
+  Eigen::Vector3d omega_body = Eigen::Vector3d::Zero();  // angular rate in the body frame (rad/s)
+  Eigen::Vector3d alpha_body =
+      Eigen::Vector3d::Zero();  // angular acceleration, body frame (rad/s^2)
 };
 
 using Trajectory = std::vector<BodyState>;

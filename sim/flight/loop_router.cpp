@@ -21,17 +21,24 @@ struct ClearanceGrid {
   bool Inside(int i, int j) const { return i >= 0 && j >= 0 && i < nx && j < ny; }
   float At(int i, int j) const { return clearance[j * nx + i]; }
   std::pair<int, int> CellOf(const Vector2d& p) const {
-    return {static_cast<int>(std::floor((p.x() - x0) / step)), static_cast<int>(std::floor((p.y() - y0) / step))};
+    return {static_cast<int>(std::floor((p.x() - x0) / step)),
+            static_cast<int>(std::floor((p.y() - y0) / step))};
   }
 };
 
 ClearanceGrid BuildGrid(const World& w, const LoopConfig& c, double radius, double cap) {
   const auto& f = w.forest();
   const double reach = radius + 8.0;
-  const double x_lo = std::max(c.centre.x() - reach, -f.size_x / 2 + 1), x_hi = std::min(c.centre.x() + reach, f.size_x / 2 - 1);
-  const double y_lo = std::max(c.centre.y() - reach, -f.size_y / 2 + 1), y_hi = std::min(c.centre.y() + reach, f.size_y / 2 - 1);
-  ClearanceGrid g{x_lo, y_lo, c.grid_m, std::max(1, static_cast<int>((x_hi - x_lo) / c.grid_m)),
-                  std::max(1, static_cast<int>((y_hi - y_lo) / c.grid_m)), {}};
+  const double x_lo = std::max(c.centre.x() - reach, -f.size_x / 2 + 1),
+               x_hi = std::min(c.centre.x() + reach, f.size_x / 2 - 1);
+  const double y_lo = std::max(c.centre.y() - reach, -f.size_y / 2 + 1),
+               y_hi = std::min(c.centre.y() + reach, f.size_y / 2 - 1);
+  ClearanceGrid g{x_lo,
+                  y_lo,
+                  c.grid_m,
+                  std::max(1, static_cast<int>((x_hi - x_lo) / c.grid_m)),
+                  std::max(1, static_cast<int>((y_hi - y_lo) / c.grid_m)),
+                  {}};
   g.clearance.resize(static_cast<std::size_t>(g.nx) * g.ny);
   for (int j = 0; j < g.ny; ++j) {
     for (int i = 0; i < g.nx; ++i) {
@@ -50,12 +57,14 @@ struct Hole {
   double radius;
 };
 
-bool SegmentFree(const ClearanceGrid& g, const Vector2d& a, const Vector2d& b, double need, const Hole& hole) {
+bool SegmentFree(const ClearanceGrid& g, const Vector2d& a, const Vector2d& b, double need,
+                 const Hole& hole) {
   const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / (0.25 * g.step))));
   for (int k = 0; k <= n; ++k) {
     const Vector2d p = a + (b - a) * (static_cast<double>(k) / n);
     const auto [i, j] = g.CellOf(p);
-    if (!g.Inside(i, j) || g.At(i, j) < need || (p - hole.centre).norm() < hole.radius) return false;
+    if (!g.Inside(i, j) || g.At(i, j) < need || (p - hole.centre).norm() < hole.radius)
+      return false;
   }
   return true;
 }
@@ -65,8 +74,9 @@ bool SegmentFree(const ClearanceGrid& g, const Vector2d& a, const Vector2d& b, d
 // from copy 0 to copy 1 (downwards is forbidden); from the start cell in copy 0 to the same cell
 // in copy 1. Cells within 0.3 radius of the centre are off limits (the loop encloses them).
 // Steps cost their length, more where clearance is small or far from the radius.
-std::vector<std::pair<int, int>> ShortestWindingLoop(const ClearanceGrid& g, const Vector2d& centre, double radius,
-                                                     const Hole& hole, std::pair<int, int> start, double need,
+std::vector<std::pair<int, int>> ShortestWindingLoop(const ClearanceGrid& g, const Vector2d& centre,
+                                                     double radius, const Hole& hole,
+                                                     std::pair<int, int> start, double need,
                                                      double prefer) {
   const int n = g.nx * g.ny;
   std::vector<double> cost(2 * n, 1e18);
@@ -96,7 +106,8 @@ std::vector<std::pair<int, int>> ShortestWindingLoop(const ClearanceGrid& g, con
           if (a.y() >= 0 && b.y() < 0) continue;      // clockwise: not allowed
         }
         if (next_layer > 1) continue;
-        const double w = 1.0 + 2.0 * std::max(0.0, (prefer - clear) / prefer) + 4.0 * std::abs(b.norm() - radius) / radius;
+        const double w = 1.0 + 2.0 * std::max(0.0, (prefer - clear) / prefer) +
+                         4.0 * std::abs(b.norm() - radius) / radius;
         const int next = next_layer * n + (j + dj) * g.nx + i + di;
         const double nc = c0 + std::hypot(di, dj) * g.step * w;
         if (nc < cost[next]) {
@@ -109,13 +120,14 @@ std::vector<std::pair<int, int>> ShortestWindingLoop(const ClearanceGrid& g, con
   }
   std::vector<std::pair<int, int>> cells;
   if (parent[goal] < 0) return cells;
-  for (int st = parent[goal]; st != -1; st = parent[st]) cells.push_back({(st % n) % g.nx, (st % n) / g.nx});
+  for (int st = parent[goal]; st != -1; st = parent[st])
+    cells.push_back({(st % n) % g.nx, (st % n) / g.nx});
   std::reverse(cells.begin(), cells.end());  // starts at the start cell, ends next to it
   return cells;
 }
 
-std::vector<Vector2d> Route(const ClearanceGrid& g, const LoopConfig& c, double radius, double hole_fraction,
-                            double need, double required) {
+std::vector<Vector2d> Route(const ClearanceGrid& g, const LoopConfig& c, double radius,
+                            double hole_fraction, double need, double required) {
   // Start on the ray, at the free cell nearest to centre + (radius, 0) with y >= centre.y.
   std::pair<int, int> start{-1, -1};
   double best = 1e18;
@@ -129,13 +141,16 @@ std::vector<Vector2d> Route(const ClearanceGrid& g, const LoopConfig& c, double 
     }
   }
   if (start.first < 0 || best > 0.5 * radius)
-    throw PlanError(fmt::format("loop: no free space near ({:.1f}, {:.1f}) at {:.1f} m above ground with {:.2f} m clearance",
-                                target.x(), target.y(), c.height_m, required));
+    throw PlanError(
+        fmt::format("loop: no free space near ({:.1f}, {:.1f}) at {:.1f} m above ground with "
+                    "{:.2f} m clearance",
+                    target.x(), target.y(), c.height_m, required));
   const Hole hole{c.centre, hole_fraction * radius};
   const auto walk = ShortestWindingLoop(g, c.centre, radius, hole, start, need, need + 2.0);
   if (walk.size() < 4)
-    throw PlanError(fmt::format("loop: no loop around ({:.1f}, {:.1f}) at {:.1f} m above ground with {:.2f} m clearance",
-                                c.centre.x(), c.centre.y(), c.height_m, required));
+    throw PlanError(fmt::format(
+        "loop: no loop around ({:.1f}, {:.1f}) at {:.1f} m above ground with {:.2f} m clearance",
+        c.centre.x(), c.centre.y(), c.height_m, required));
   // Line-of-sight shortcuts, no longer than length / waypoints so that the loop keeps its size.
   const double max_jump = 2 * M_PI * radius / c.waypoints;
   std::vector<Vector2d> route;

@@ -51,12 +51,14 @@ std::vector<T> SmoothSeries(const std::vector<T>& in, double sigma) {
   const int half = static_cast<int>(std::ceil(3 * sigma));
   std::vector<double> kernel(2 * half + 1);
   double total = 0;
-  for (int k = -half; k <= half; ++k) total += kernel[k + half] = std::exp(-0.5 * k * k / (sigma * sigma));
+  for (int k = -half; k <= half; ++k)
+    total += kernel[k + half] = std::exp(-0.5 * k * k / (sigma * sigma));
   const int n = static_cast<int>(in.size());
   std::vector<T> out(in.size());
   for (int i = 0; i < n; ++i) {
     T sum = in[i] * 0.0;
-    for (int k = -half; k <= half; ++k) sum += in[std::clamp(i + k, 0, n - 1)] * (kernel[k + half] / total);
+    for (int k = -half; k <= half; ++k)
+      sum += in[std::clamp(i + k, 0, n - 1)] * (kernel[k + half] / total);
     out[i] = sum;
   }
   return out;
@@ -77,15 +79,20 @@ std::vector<double> SpeedProfile(const std::vector<Vector3d>& p, const std::vect
     }
   }
   v.front() = v.back() = 0;
-  for (int i = 1; i < n; ++i) v[i] = std::min(v[i], std::sqrt(v[i - 1] * v[i - 1] + 2 * c.max_accel_mps2 * (s[i] - s[i - 1])));
-  for (int i = n - 2; i >= 0; --i) v[i] = std::min(v[i], std::sqrt(v[i + 1] * v[i + 1] + 2 * c.max_accel_mps2 * (s[i + 1] - s[i])));
+  for (int i = 1; i < n; ++i)
+    v[i] =
+        std::min(v[i], std::sqrt(v[i - 1] * v[i - 1] + 2 * c.max_accel_mps2 * (s[i] - s[i - 1])));
+  for (int i = n - 2; i >= 0; --i)
+    v[i] =
+        std::min(v[i], std::sqrt(v[i + 1] * v[i + 1] + 2 * c.max_accel_mps2 * (s[i + 1] - s[i])));
   return v;
 }
 
 }  // namespace
 
 ReferenceTrajectory::ReferenceTrajectory(const Path& path, const ProfileConfig& c) {
-  if (path.points.size() < 2) throw std::invalid_argument("a flight path needs at least two points");
+  if (path.points.size() < 2)
+    throw std::invalid_argument("a flight path needs at least two points");
   std::vector<Vector3d> p = Densify(path);
   p = SmoothPath(p, std::max(1, static_cast<int>(c.corner_radius_m / kDs / 2)), path.closed);
   std::vector<double> s(p.size(), 0.0);
@@ -96,7 +103,8 @@ ReferenceTrajectory::ReferenceTrajectory(const Path& path, const ProfileConfig& 
 
   // Time along the path, then positions on a uniform time grid (with the hovers).
   std::vector<double> t(p.size(), 0.0);
-  for (std::size_t i = 1; i < p.size(); ++i) t[i] = t[i - 1] + 2 * (s[i] - s[i - 1]) / std::max(v[i] + v[i - 1], 1e-3);
+  for (std::size_t i = 1; i < p.size(); ++i)
+    t[i] = t[i - 1] + 2 * (s[i] - s[i - 1]) / std::max(v[i] + v[i - 1], 1e-3);
   std::vector<Vector3d> pos;
   const int hover = static_cast<int>(std::lround(c.hover_s / kDt));
   for (int i = 0; i < hover; ++i) pos.push_back(p.front());
@@ -126,7 +134,8 @@ ReferenceTrajectory::ReferenceTrajectory(const Path& path, const ProfileConfig& 
   double last = 0;
   bool found = false;
   for (int i = 0; i < n && !found; ++i) {
-    if (samples_[i].v.head<2>().norm() > 0.05) last = std::atan2(samples_[i].v.y(), samples_[i].v.x()), found = true;
+    if (samples_[i].v.head<2>().norm() > 0.05)
+      last = std::atan2(samples_[i].v.y(), samples_[i].v.x()), found = true;
   }
   for (int i = 0; i < n; ++i) {
     const Eigen::Vector2d vxy = samples_[i].v.head<2>();

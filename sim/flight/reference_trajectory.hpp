@@ -14,17 +14,18 @@ struct Path {
 };
 
 struct ProfileConfig {
-  double speed_mps = 3;              // cruise speed
-  double max_accel_mps2 = 1.0;       // along-track acceleration limit
+  double speed_mps = 3;         // cruise speed
+  double max_accel_mps2 = 1.0;  // along-track acceleration limit
   double max_lateral_accel_mps2 = 1.0;
-  double corner_radius_m = 4;        // path smoothing scale at corners
-  double hover_s = 2;                // hover before and after
+  double corner_radius_m = 4;  // path smoothing scale at corners
+  double hover_s = 2;          // hover before and after
 };
 
 struct ReferenceSample {
   double t_s = 0;
-  Eigen::Vector3d p = Eigen::Vector3d::Zero(), v = Eigen::Vector3d::Zero(), a = Eigen::Vector3d::Zero();
-  double yaw = 0, yaw_rate = 0;      // heading from +x, counter-clockwise (rad, rad/s)
+  Eigen::Vector3d p = Eigen::Vector3d::Zero(), v = Eigen::Vector3d::Zero(),
+                  a = Eigen::Vector3d::Zero();
+  double yaw = 0, yaw_rate = 0;  // heading from +x, counter-clockwise (rad, rad/s)
 };
 
 class ReferenceTrajectory {

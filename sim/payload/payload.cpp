@@ -19,8 +19,8 @@ Eigen::Isometry3d Pose(const BodyState& s) {
 
 }  // namespace
 
-Payload::Payload(const SensorsConfig& sensors, const std::vector<Perturbation>& perturb, std::uint64_t seed,
-                 const World& world, const Trajectory& truth)
+Payload::Payload(const SensorsConfig& sensors, const std::vector<Perturbation>& perturb,
+                 std::uint64_t seed, const World& world, const Trajectory& truth)
     : sensors_(sensors),
       perturb_(perturb),
       seed_(seed),
@@ -54,7 +54,8 @@ std::vector<PayloadScan> Payload::Scans(int first, int n, int threads) {
     LidarFrame& f = out[k].frame;
     PerturbLidar(perturb_, sensors_.lidar, seed_, first + k, &f, &out[k].dropped, &stats_);
     if (out[k].dropped) continue;
-    f.scan.stamp_ns = lidar_clock_.Stamp(f.true_stamp_ns) + ClockError(perturb_, "lidar", f.true_stamp_ns);
+    f.scan.stamp_ns =
+        lidar_clock_.Stamp(f.true_stamp_ns) + ClockError(perturb_, "lidar", f.true_stamp_ns);
   }
   return out;
 }
@@ -64,19 +65,22 @@ std::vector<msgs::ImuSample> Payload::Imu() {
   PerturbImu(perturb_, sensors_.imu, seed_, &imu, &stats_);
   DeviceClock clock(sensors_.imu_clock, seed_, "imu");
   std::vector<msgs::ImuSample> out = imu.samples;
-  for (msgs::ImuSample& m : out) m.stamp_ns = clock.Stamp(m.stamp_ns) + ClockError(perturb_, "imu", m.stamp_ns);
+  for (msgs::ImuSample& m : out)
+    m.stamp_ns = clock.Stamp(m.stamp_ns) + ClockError(perturb_, "imu", m.stamp_ns);
   return out;
 }
 
 const GnssRecord& Payload::Gnss() {
-  if (!gnss_) gnss_ = SimulateGnss(world_, truth_, sensors_.gnss, seed_, GnssConditionsOf(perturb_));
+  if (!gnss_)
+    gnss_ = SimulateGnss(world_, truth_, sensors_.gnss, seed_, GnssConditionsOf(perturb_));
   return *gnss_;
 }
 
 std::vector<msgs::GnssFix> Payload::GnssFixes() {
   DeviceClock clock(sensors_.gnss_clock, seed_, "gnss");
   std::vector<msgs::GnssFix> out = Gnss().fixes;
-  for (msgs::GnssFix& f : out) f.stamp_ns = clock.Stamp(f.stamp_ns) + ClockError(perturb_, "gnss", f.stamp_ns);
+  for (msgs::GnssFix& f : out)
+    f.stamp_ns = clock.Stamp(f.stamp_ns) + ClockError(perturb_, "gnss", f.stamp_ns);
   return out;
 }
 
@@ -131,7 +135,8 @@ const std::vector<CameraShot>& Payload::CameraShots() {
   for (int i = 0; i < n_ms; ++i) {
     const msgs::TimeNs t = truth_.front().t_ns + msgs::SecondsToNs(i / c.multispectral_rate_hz);
     if (Silenced(perturb_, "multispectral", t)) continue;
-    shots_->push_back({CameraShot::Camera::kMultispectral, i, t, jetson_clock_.Stamp(t), ms_files++});
+    shots_->push_back(
+        {CameraShot::Camera::kMultispectral, i, t, jetson_clock_.Stamp(t), ms_files++});
   }
   return *shots_;
 }
@@ -144,14 +149,23 @@ CameraFrame Payload::Render(const CameraShot& shot, CameraRenderer* renderer) co
   CameraConfig config = stereo ? c.stereo : c.multispectral;
   config.exposure = CameraExposure(perturb_, camera, shot.t_ns, config.exposure);
   const CameraMounts mounts = PayloadCameraMounts(c);
-  const Eigen::Isometry3d& mount = left ? mounts.left : stereo ? mounts.right : mounts.multispectral;
+  const Eigen::Isometry3d& mount = left     ? mounts.left
+                                   : stereo ? mounts.right
+                                            : mounts.multispectral;
   // The camera's pose at any time of its exposure and readout (motion blur, rolling shutter).
-  const CameraRenderer::PoseAt pose_at = [&](msgs::TimeNs t) { return Pose(Interpolate(truth_, t)) * mount; };
+  const CameraRenderer::PoseAt pose_at = [&](msgs::TimeNs t) {
+    return Pose(Interpolate(truth_, t)) * mount;
+  };
   // Truth for the left camera only; the multispectral camera records R, G and NIR.
-  CameraFrame f = renderer->Render(pose_at, shot.t_ns, config, left, stereo ? &stereo_agents_ : &multispectral_agents_,
+  CameraFrame f = renderer->Render(pose_at, shot.t_ns, config, left,
+                                   stereo ? &stereo_agents_ : &multispectral_agents_,
                                    stereo ? Bands::kRgb : Bands::kRgn);
   OccludeImage(perturb_, camera, shot.t_ns, Intrinsics(config), &f);
-  ApplyImaging(config, seed_, left ? "left" : stereo ? "right" : "multispectral", shot.index, &f.rgb);
+  ApplyImaging(config, seed_,
+               left     ? "left"
+               : stereo ? "right"
+                        : "multispectral",
+               shot.index, &f.rgb);
   BlurImage(perturb_, camera, shot.t_ns, f.width, f.height, &f.rgb);
   return f;
 }

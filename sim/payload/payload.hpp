@@ -54,8 +54,8 @@ struct CameraShot {
 class Payload {
  public:
   // `world` and `truth` (the body frame, 1 kHz) must outlive the payload.
-  Payload(const SensorsConfig& sensors, const std::vector<Perturbation>& perturb, std::uint64_t seed, const World& world,
-          const Trajectory& truth);
+  Payload(const SensorsConfig& sensors, const std::vector<Perturbation>& perturb,
+          std::uint64_t seed, const World& world, const Trajectory& truth);
 
   const SensorsConfig& sensors() const { return sensors_; }
 

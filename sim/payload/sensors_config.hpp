@@ -16,7 +16,7 @@ namespace sylva::sim {
 
 // Stereo pair (Alvium 1800 U-2040c, 8.5 mm) and multispectral (Survey3W R-G-NIR) cameras.
 struct CamerasConfig {
-  bool enabled = false;            // rendering costs ~70 ms a frame on one core of this CPU: opt in
+  bool enabled = false;  // rendering costs ~70 ms a frame on one core of this CPU: opt in
   CameraConfig stereo;
   double stereo_rate_hz = 10;
   double baseline_m = 0.25;
@@ -39,10 +39,10 @@ CameraMounts PayloadCameraMounts(const CamerasConfig& cameras);
 struct SensorsConfig {
   LidarConfig lidar;
   Eigen::Vector3d lidar_position_m = Eigen::Vector3d(0, 0, 0.1);  // in the body (IMU) frame
-  Eigen::Vector3d lidar_rpy_deg = Eigen::Vector3d::Zero();         // roll, pitch, yaw in the body frame
+  Eigen::Vector3d lidar_rpy_deg = Eigen::Vector3d::Zero();  // roll, pitch, yaw in the body frame
   ImuConfig imu;
   GnssConfig gnss;
-  std::string gnss_start_utc = "2024-06-01T10:00:00Z";            // UTC at t = 0
+  std::string gnss_start_utc = "2024-06-01T10:00:00Z";  // UTC at t = 0
   // Device clocks (thesis: LiDAR and receiver locked to PPS; two chrony-disciplined computers).
   ClockConfig lidar_clock{0, 0, 1e-6, {}};
   ClockConfig imu_clock{0, 0, 1e-6, {}};

@@ -23,15 +23,15 @@ struct PerturbationStats {
 };
 
 // In place. A dropped scan comes back with no points and `dropped` set.
-void PerturbLidar(const std::vector<Perturbation>& ps, const LidarConfig& lidar, std::uint64_t seed, int scan_index,
-                  LidarFrame* frame, bool* dropped, PerturbationStats* stats);
-void PerturbImu(const std::vector<Perturbation>& ps, const ImuConfig& imu, std::uint64_t seed, ImuRecord* record,
-                PerturbationStats* stats);
+void PerturbLidar(const std::vector<Perturbation>& ps, const LidarConfig& lidar, std::uint64_t seed,
+                  int scan_index, LidarFrame* frame, bool* dropped, PerturbationStats* stats);
+void PerturbImu(const std::vector<Perturbation>& ps, const ImuConfig& imu, std::uint64_t seed,
+                ImuRecord* record, PerturbationStats* stats);
 // What the GNSS receiver suffers at each epoch, for SimulateGnss (a copy of `ps` is kept).
 GnssConditionsAt GnssConditionsOf(const std::vector<Perturbation>& ps);
 // A camera image (8-bit RGB) at true time t under the active blur perturbations.
-void BlurImage(const std::vector<Perturbation>& ps, const std::string& camera, msgs::TimeNs t_ns, int width, int height,
-               std::vector<std::uint8_t>* rgb);
+void BlurImage(const std::vector<Perturbation>& ps, const std::string& camera, msgs::TimeNs t_ns,
+               int width, int height, std::vector<std::uint8_t>* rgb);
 
 // An occlusion on a camera image at true time t: pixels whose ray lies in an active sector get
 // the body (or black for a mask), before the imaging noise. Truth (when the frame has it):
@@ -42,8 +42,8 @@ void OccludeImage(const std::vector<Perturbation>& ps, const std::string& camera
 // The walkers of every dynamic_agents perturbation that targets `sensor`, for it to intersect or
 // draw (the same walkers, with the same instance ids, for every sensor: each set is seeded by its
 // perturbation's place, and the perturbations' ids follow on from kAgentIdBase in their order).
-std::vector<AgentSet> MakeAgents(const std::vector<Perturbation>& ps, const scenes::Forest& forest, std::uint64_t seed,
-                                 const std::string& sensor = "lidar");
+std::vector<AgentSet> MakeAgents(const std::vector<Perturbation>& ps, const scenes::Forest& forest,
+                                 std::uint64_t seed, const std::string& sensor = "lidar");
 // The instance ids of every dynamic_agents perturbation's walkers, whatever sensors they target.
 std::vector<std::uint32_t> AgentIds(const std::vector<Perturbation>& ps);
 

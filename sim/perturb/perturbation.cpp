@@ -43,8 +43,10 @@ unsigned SensorBit(const std::string& sensor) {
 namespace perturb {
 
 std::string Noise::Validate() const {
-  if (!(scale >= 1 && scale <= 100)) return "scale: must be in [1, 100] (noise is added, never removed)";
-  if (!(range_noise_pct >= 0 && range_noise_pct <= 100)) return "range_noise_pct: must be in [0, 100]";
+  if (!(scale >= 1 && scale <= 100))
+    return "scale: must be in [1, 100] (noise is added, never removed)";
+  if (!(range_noise_pct >= 0 && range_noise_pct <= 100))
+    return "range_noise_pct: must be in [0, 100]";
   return {};
 }
 
@@ -110,7 +112,8 @@ bool Perturbation::Targets(const std::string& sensor) const {
 
 std::string Perturbation::Validate() const {
   for (const auto& s : sensors) {
-    if (!(SensorBit(s) & KindSensors(kind))) return "sensors: '" + s + "' is not a target of " + type();
+    if (!(SensorBit(s) & KindSensors(kind)))
+      return "sensors: '" + s + "' is not a target of " + type();
   }
   if (!(start_s >= 0 && end_s > start_s)) return "start_s: the window needs 0 <= start_s < end_s";
   return std::visit([](const auto& k) { return k.Validate(); }, kind);
@@ -119,7 +122,8 @@ std::string Perturbation::Validate() const {
 double NoiseScale(const std::vector<Perturbation>& ps, const std::string& sensor, msgs::TimeNs t) {
   double s = 1.0;
   for (const auto& p : ps) {
-    if (const auto* n = p.As<perturb::Noise>(); n && p.Targets(sensor) && p.Active(t)) s *= n->scale;
+    if (const auto* n = p.As<perturb::Noise>(); n && p.Targets(sensor) && p.Active(t))
+      s *= n->scale;
   }
   return s;
 }
@@ -131,14 +135,17 @@ bool Silenced(const std::vector<Perturbation>& ps, const std::string& sensor, ms
   return false;
 }
 
-double CameraExposure(const std::vector<Perturbation>& ps, const std::string& camera, msgs::TimeNs t, double exposure) {
+double CameraExposure(const std::vector<Perturbation>& ps, const std::string& camera,
+                      msgs::TimeNs t, double exposure) {
   for (const auto& p : ps) {
-    if (const auto* l = p.As<perturb::LowLight>(); l && p.Targets(camera) && p.Active(t)) exposure *= l->scale;
+    if (const auto* l = p.As<perturb::LowLight>(); l && p.Targets(camera) && p.Active(t))
+      exposure *= l->scale;
   }
   return exposure;
 }
 
-msgs::TimeNs ClockError(const std::vector<Perturbation>& ps, const std::string& sensor, msgs::TimeNs t) {
+msgs::TimeNs ClockError(const std::vector<Perturbation>& ps, const std::string& sensor,
+                        msgs::TimeNs t) {
   double extra = 0;
   for (const auto& p : ps) {
     if (const auto* c = p.As<perturb::Clock>(); c && p.Targets(sensor) && p.Active(t)) {

@@ -70,13 +70,15 @@ struct Outliers {
 
 struct Dropout {
   static constexpr const char* kType = "dropout";
-  static constexpr unsigned kSensors = kLidarSensor | kImuSensor | kGnssSensor | kStereoSensor | kMultispectralSensor;
+  static constexpr unsigned kSensors =
+      kLidarSensor | kImuSensor | kGnssSensor | kStereoSensor | kMultispectralSensor;
   std::string Validate() const { return {}; }
 };
 
 struct Clock {
   static constexpr const char* kType = "clock";
-  static constexpr unsigned kSensors = kLidarSensor | kImuSensor | kGnssSensor | kStereoSensor | kMultispectralSensor;
+  static constexpr unsigned kSensors =
+      kLidarSensor | kImuSensor | kGnssSensor | kStereoSensor | kMultispectralSensor;
   double offset_step_s = 0, drift_ppm = 0;
   std::string Validate() const;
 };
@@ -149,9 +151,9 @@ void Visit(V& v, DynamicAgents& p) {
 
 }  // namespace perturb
 
-using PerturbationKind = std::variant<perturb::Noise, perturb::Occlusion, perturb::Outliers, perturb::Dropout,
-                                      perturb::Clock, perturb::GnssDenial, perturb::LowLight, perturb::Blur,
-                                      perturb::DynamicAgents>;
+using PerturbationKind = std::variant<perturb::Noise, perturb::Occlusion, perturb::Outliers,
+                                      perturb::Dropout, perturb::Clock, perturb::GnssDenial,
+                                      perturb::LowLight, perturb::Blur, perturb::DynamicAgents>;
 
 // The kinds' YAML names, in PerturbationKind's order.
 const std::vector<std::string>& PerturbationTypes();
@@ -173,17 +175,20 @@ struct Perturbation {
   std::string Validate() const;  // empty when valid; "field: rule"
 };
 
-constexpr std::uint32_t kOutlierId = 0xFFFFFFFFu;   // LidarPointTruth::object_id of a spurious point
+constexpr std::uint32_t kOutlierId = 0xFFFFFFFFu;  // LidarPointTruth::object_id of a spurious point
 constexpr std::uint32_t kOccluderId = 0xFFFFFFFDu;  // instance id of an occluding body
 
 // The product of the active noise scales of `sensor` at true time t.
-double NoiseScale(const std::vector<Perturbation>& ps, const std::string& sensor, msgs::TimeNs t_ns);
+double NoiseScale(const std::vector<Perturbation>& ps, const std::string& sensor,
+                  msgs::TimeNs t_ns);
 // Whether a dropout silences `sensor` at true time t.
 bool Silenced(const std::vector<Perturbation>& ps, const std::string& sensor, msgs::TimeNs t_ns);
 // A camera's exposure at true time t under the active low_light perturbations: `exposure` (the
 // camera's) scaled.
-double CameraExposure(const std::vector<Perturbation>& ps, const std::string& camera, msgs::TimeNs t_ns, double exposure);
+double CameraExposure(const std::vector<Perturbation>& ps, const std::string& camera,
+                      msgs::TimeNs t_ns, double exposure);
 // Extra clock error of `sensor` at true time t from clock perturbations (ns).
-msgs::TimeNs ClockError(const std::vector<Perturbation>& ps, const std::string& sensor, msgs::TimeNs t_ns);
+msgs::TimeNs ClockError(const std::vector<Perturbation>& ps, const std::string& sensor,
+                        msgs::TimeNs t_ns);
 
 }  // namespace sylva::sim

@@ -21,8 +21,9 @@ struct CameraRenderer::Remap {
   int width = 0, height = 0;
   double fx = 0;
   std::array<double, 5> distortion{};
-  double render_fx = 0;    // the pinhole's focal length (shorter: a wider view)
-  std::vector<float> src;  // per output pixel: x, y in the pinhole image (pixel units, centres at .5)
+  double render_fx = 0;  // the pinhole's focal length (shorter: a wider view)
+  std::vector<float>
+      src;  // per output pixel: x, y in the pinhole image (pixel units, centres at .5)
 };
 
 struct CameraRenderer::Gl {
@@ -30,7 +31,8 @@ struct CameraRenderer::Gl {
   mjvScene scene;
   mjrContext context;
   mjvOption option;
-  int tex_rgn = -1, tex_truth = -1, tex_plain = -1;  // the render model's R-G-NIR, Truth and white textures
+  int tex_rgn = -1, tex_truth = -1,
+      tex_plain = -1;  // the render model's R-G-NIR, Truth and white textures
   // The programs the passes draw with (camera_shading.hpp), by their lights' kinds (directional or
   // not) and whether they write the surface ids too.
   struct Program {
@@ -50,12 +52,15 @@ struct CameraRenderer::Gl {
     std::uint32_t id;
   };
   std::vector<DrawnAgent> agents;  // of the Truth's sub-exposure
-  std::vector<std::int8_t> group_level;  // per level-of-detail group: the level drawn (< 0: undecided, or none)
+  std::vector<std::int8_t>
+      group_level;  // per level-of-detail group: the level drawn (< 0: undecided, or none)
 };
 
 void CameraRenderer::PrepareRemap(const CameraConfig& c, Remap* map) {
   const msgs::CameraIntrinsics k = Intrinsics(c);
-  if (map->width == c.width && map->height == c.height && map->fx == k.fx && map->distortion == c.distortion) return;
+  if (map->width == c.width && map->height == c.height && map->fx == k.fx &&
+      map->distortion == c.distortion)
+    return;
   map->width = c.width;
   map->height = c.height;
   map->fx = k.fx;
@@ -67,9 +72,11 @@ void CameraRenderer::PrepareRemap(const CameraConfig& c, Remap* map) {
   double scale = 1;
   for (int y = 0; y < c.height; ++y) {
     for (int x = 0; x < c.width; ++x) {
-      const Eigen::Vector2d u = Undistort(c.distortion, {(x + 0.5 - k.cx) / k.fx, (y + 0.5 - k.cy) / k.fy});
+      const Eigen::Vector2d u =
+          Undistort(c.distortion, {(x + 0.5 - k.cx) / k.fx, (y + 0.5 - k.cy) / k.fy});
       rays[static_cast<std::size_t>(y) * c.width + x] = u;
-      scale = std::max({scale, std::abs(u.x()) * k.fx / (k.cx - 2), std::abs(u.y()) * k.fy / (k.cy - 2)});
+      scale = std::max(
+          {scale, std::abs(u.x()) * k.fx / (k.cx - 2), std::abs(u.y()) * k.fy / (k.cy - 2)});
     }
   }
   map->render_fx = k.fx / scale;
@@ -85,7 +92,8 @@ namespace {
 // The Truth's flat colour for the agents, which have no surface texel: never a surface's
 // id, which keeps every channel under 255 (EncodeSurface).
 constexpr std::uint8_t kAgentTruthRgb[3] = {255, 0, 0};
-const std::array<float, 4> kAgentTruthId = {kAgentTruthRgb[0] / 255.0f, kAgentTruthRgb[1] / 255.0f, kAgentTruthRgb[2] / 255.0f, 1.0f};
+const std::array<float, 4> kAgentTruthId = {kAgentTruthRgb[0] / 255.0f, kAgentTruthRgb[1] / 255.0f,
+                                            kAgentTruthRgb[2] / 255.0f, 1.0f};
 
 bool IsColour(const unsigned char* px, const std::uint8_t (&rgb)[3]) {
   return px[0] == rgb[0] && px[1] == rgb[1] && px[2] == rgb[2];
@@ -104,7 +112,10 @@ int RasterThreads(int renderers) {
 }  // namespace
 
 CameraRenderer::CameraRenderer(const World& world, int slot, int renderers, Shading shading)
-    : world_(world), shading_(shading), egl_(slot, RasterThreads(renderers)), gl_(std::make_unique<Gl>()) {
+    : world_(world),
+      shading_(shading),
+      egl_(slot, RasterThreads(renderers)),
+      gl_(std::make_unique<Gl>()) {
   const mjModel* m = world_.render_model();
   if (!m) throw std::runtime_error("camera: the world was built without its render model");
   InstallMujocoHandlers();
@@ -120,7 +131,8 @@ CameraRenderer::CameraRenderer(const World& world, int slot, int renderers, Shad
   gl_->tex_rgn = mj_name2id(m, mjOBJ_TEXTURE, kRgnTexture);
   gl_->tex_truth = mj_name2id(m, mjOBJ_TEXTURE, kTruthTexture);
   gl_->tex_plain = mj_name2id(m, mjOBJ_TEXTURE, kPlainTexture);
-  if (gl_->tex_rgn < 0 || gl_->tex_truth < 0 || gl_->tex_plain < 0) throw std::runtime_error("camera: the render model has no surface textures");
+  if (gl_->tex_rgn < 0 || gl_->tex_truth < 0 || gl_->tex_plain < 0)
+    throw std::runtime_error("camera: the render model has no surface textures");
   for (const char* name : {kColourTexture, kRgnTexture, kTruthTexture, kPlainTexture}) {
     glBindTexture(GL_TEXTURE_2D, gl_->context.texture[mj_name2id(m, mjOBJ_TEXTURE, name)]);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
@@ -133,8 +145,11 @@ CameraRenderer::CameraRenderer(const World& world, int slot, int renderers, Shad
     glBindRenderbuffer(GL_RENDERBUFFER, gl_->ids_buffer);
     glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, gl_->context.offWidth, gl_->context.offHeight);
     glBindFramebuffer(GL_FRAMEBUFFER, gl_->context.offFBO);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, GL_RENDERBUFFER, gl_->ids_buffer);
-    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) throw std::runtime_error("camera: the GL cannot add a colour buffer to MuJoCo's offscreen framebuffer");
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, GL_RENDERBUFFER,
+                              gl_->ids_buffer);
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+      throw std::runtime_error(
+          "camera: the GL cannot add a colour buffer to MuJoCo's offscreen framebuffer");
   }
   mjv_defaultOption(&gl_->option);
   for (int g = 0; g < mjNGROUP; ++g) gl_->option.geomgroup[g] = g < 3;  // not the UAV (group 3)
@@ -158,25 +173,29 @@ CameraRenderer::~CameraRenderer() {
   mjv_freeScene(&gl_->scene);
 }
 
-CameraFrame CameraRenderer::Render(const Eigen::Isometry3d& T_world_cam, const CameraConfig& c, bool truth,
-                                   const std::vector<AgentSet>* agents, msgs::TimeNs t_ns, Bands bands) {
+CameraFrame CameraRenderer::Render(const Eigen::Isometry3d& T_world_cam, const CameraConfig& c,
+                                   bool truth, const std::vector<AgentSet>* agents,
+                                   msgs::TimeNs t_ns, Bands bands) {
   return Render([&](msgs::TimeNs) { return T_world_cam; }, t_ns, c, truth, agents, bands);
 }
 
 unsigned CameraRenderer::Program(const mjvScene& scn, bool ids) {
   // MuJoCo enables GL lights 0.. for the scene's lights in order, at most 8.
   std::vector<bool> directional(std::min(scn.nlight, 8));
-  for (std::size_t i = 0; i < directional.size(); ++i) directional[i] = scn.lights[i].directional != 0;
+  for (std::size_t i = 0; i < directional.size(); ++i)
+    directional[i] = scn.lights[i].directional != 0;
   for (const Gl::Program& p : gl_->programs) {
     if (p.directional == directional && p.ids == ids) return p.id;
   }
-  gl_->programs.push_back({directional, ids, CompileCameraProgram(ids, directional, kAgentTruthId)});
+  gl_->programs.push_back(
+      {directional, ids, CompileCameraProgram(ids, directional, kAgentTruthId)});
   return gl_->programs.back().id;
 }
 
-void CameraRenderer::Prepare(const Eigen::Isometry3d& T_world_cam, msgs::TimeNs t_ns, const CameraConfig& c,
-                             const msgs::CameraIntrinsics& k, int row0, int row1, const std::vector<AgentSet>* agents,
-                             bool truth_pass, bool record_agents, Bands bands, CameraFrame* stats) {
+void CameraRenderer::Prepare(const Eigen::Isometry3d& T_world_cam, msgs::TimeNs t_ns,
+                             const CameraConfig& c, const msgs::CameraIntrinsics& k, int row0,
+                             int row1, const std::vector<AgentSet>* agents, bool truth_pass,
+                             bool record_agents, Bands bands, CameraFrame* stats) {
   const mjModel* m = world_.render_model();
   mjvScene& scn = gl_->scene;
   mjvCamera free_camera;
@@ -189,16 +208,19 @@ void CameraRenderer::Prepare(const Eigen::Isometry3d& T_world_cam, msgs::TimeNs 
   // of the group's box inside the image's side planes.
   const Eigen::Vector3d eye = T_world_cam.translation(), axis = T_world_cam.linear().col(2);
   const Eigen::Matrix3d R_cam_world = T_world_cam.linear().transpose();
-  const double half_diag = std::atan(std::hypot(std::max(k.cx, c.width - k.cx), std::max(k.cy - row0, row1 - k.cy)) / k.fx);
+  const double half_diag = std::atan(
+      std::hypot(std::max(k.cx, c.width - k.cx), std::max(k.cy - row0, row1 - k.cy)) / k.fx);
   const auto side_planes = [&](int top_row, int bottom_row) {
-    return std::array<Eigen::Vector3d, 4>{Eigen::Vector3d(k.fx, 0, k.cx).normalized(),                 // left edge
-                                          Eigen::Vector3d(-k.fx, 0, c.width - k.cx).normalized(),      // right
-                                          Eigen::Vector3d(0, k.fy, k.cy - top_row).normalized(),       // top
-                                          Eigen::Vector3d(0, -k.fy, bottom_row - k.cy).normalized()};  // bottom
+    return std::array<Eigen::Vector3d, 4>{
+        Eigen::Vector3d(k.fx, 0, k.cx).normalized(),                 // left edge
+        Eigen::Vector3d(-k.fx, 0, c.width - k.cx).normalized(),      // right
+        Eigen::Vector3d(0, k.fy, k.cy - top_row).normalized(),       // top
+        Eigen::Vector3d(0, -k.fy, bottom_row - k.cy).normalized()};  // bottom
   };
   // Culled by the rows' view; levels chosen in the whole image's, so that every band of a rolling
   // shutter draws a tile at the same level.
-  const std::array<Eigen::Vector3d, 4> planes = side_planes(row0, row1), image_planes = side_planes(0, c.height);
+  const std::array<Eigen::Vector3d, 4> planes = side_planes(row0, row1),
+                                       image_planes = side_planes(0, c.height);
   const std::vector<TessellationConfig>& levels = world_.config().render.levels;
   const double pixel_error = c.lod_pixel_error;
   const std::vector<LodGroup>& groups = world_.render_groups();
@@ -219,10 +241,12 @@ void CameraRenderer::Prepare(const Eigen::Isometry3d& T_world_cam, msgs::TimeNs 
         const double near = groups[info->group].NearestDepthInView(eye, R_cam_world, image_planes);
         level = std::isinf(near) ? kOutOfView : 0;
         for (int l = static_cast<int>(levels.size()) - 1; l > 0 && level == 0; --l) {
-          if (levels[l].max_error_m * k.fx <= pixel_error * near) level = static_cast<std::int8_t>(l);
+          if (levels[l].max_error_m * k.fx <= pixel_error * near)
+            level = static_cast<std::int8_t>(l);
         }
       }
-      keep = info->lod < 0 ? level != kOutOfView : info->lod == level;  // a terrain tile: every level
+      keep =
+          info->lod < 0 ? level != kOutOfView : info->lod == level;  // a terrain tile: every level
     }
     if (keep && g.objtype == mjOBJ_GEOM) {
       const Eigen::Vector3d to = Eigen::Vector3d(g.pos[0], g.pos[1], g.pos[2]) - eye;
@@ -241,7 +265,8 @@ void CameraRenderer::Prepare(const Eigen::Isometry3d& T_world_cam, msgs::TimeNs 
     // none with these options) would take the previous geom's texel in the program.
     if (!keep || g.texid < 0) continue;
     if (info && info->lod > 0) ++coarse;
-    if (g.objtype == mjOBJ_GEOM && g.type == mjGEOM_MESH) triangles += m->mesh_facenum[m->geom_dataid[g.objid]];
+    if (g.objtype == mjOBJ_GEOM && g.type == mjGEOM_MESH)
+      triangles += m->mesh_facenum[m->geom_dataid[g.objid]];
     if (truth_pass) {
       // Truth: the surface-id texture, unlit (the emission saturates the lit colour to white,
       // which the texture then multiplies: each texel exactly).
@@ -263,7 +288,8 @@ void CameraRenderer::Prepare(const Eigen::Isometry3d& T_world_cam, msgs::TimeNs 
   for (int i = 0; i < kept; ++i) {
     const mjvGeom& g = scn.geoms[i];
     const RenderGeom* info = g.objtype == mjOBJ_GEOM ? world_.RenderGeomInfo(g.objid) : nullptr;
-    const double d = (Eigen::Vector3d(g.pos[0], g.pos[1], g.pos[2]) - eye).norm() + (info && info->lod < 0 ? m->geom_rbound[g.objid] : 0.0);
+    const double d = (Eigen::Vector3d(g.pos[0], g.pos[1], g.pos[2]) - eye).norm() +
+                     (info && info->lod < 0 ? m->geom_rbound[g.objid] : 0.0);
     order[i] = {d, i};
   }
   std::sort(order.begin(), order.end());
@@ -271,14 +297,17 @@ void CameraRenderer::Prepare(const Eigen::Isometry3d& T_world_cam, msgs::TimeNs 
   for (int i = 0; i < kept; ++i) scn.geoms[i] = gl_->sorted[order[i].second];
   // Dynamic agents: upright capsules; in the Truth all in one flat colour, told apart
   // afterwards by where the pixel's point lies (gl_->agents: those of every band).
-  float agent_rgba[4] = {AgentSet::kRgb[0], AgentSet::kRgb[1], bands == Bands::kRgn ? static_cast<float>(AgentSet::kNir) : AgentSet::kRgb[2], 1.0f};
+  float agent_rgba[4] = {
+      AgentSet::kRgb[0], AgentSet::kRgb[1],
+      bands == Bands::kRgn ? static_cast<float>(AgentSet::kNir) : AgentSet::kRgb[2], 1.0f};
   if (truth_pass) {
     for (int ch = 0; ch < 3; ++ch) agent_rgba[ch] = kAgentTruthRgb[ch] / 255.0f;
   }
   int drawn_agents = 0;
   for (const AgentSet& set : agents ? *agents : std::vector<AgentSet>{}) {
     if (!set.Present(t_ns)) continue;
-    for (int a = 0; a < set.size() && kept < scn.maxgeom && drawn_agents < kMaxDrawnAgents; ++a, ++drawn_agents) {
+    for (int a = 0; a < set.size() && kept < scn.maxgeom && drawn_agents < kMaxDrawnAgents;
+         ++a, ++drawn_agents) {
       const Eigen::Vector3d foot = set.Position(a, t_ns);
       const mjtNum size[3] = {set.radius(), 0.5 * set.height() - set.radius(), 0};
       const mjtNum pos[3] = {foot.x(), foot.y(), foot.z() + 0.5 * set.height()};
@@ -292,7 +321,8 @@ void CameraRenderer::Prepare(const Eigen::Isometry3d& T_world_cam, msgs::TimeNs 
         g.specular = 0.0f;
       }
       if (record_agents) {
-        gl_->agents.push_back({foot + Eigen::Vector3d(0, 0, set.radius()), foot + Eigen::Vector3d(0, 0, set.height() - set.radius()),
+        gl_->agents.push_back({foot + Eigen::Vector3d(0, 0, set.radius()),
+                               foot + Eigen::Vector3d(0, 0, set.height() - set.radius()),
                                set.id(a)});
       }
     }
@@ -322,12 +352,13 @@ void CameraRenderer::Prepare(const Eigen::Isometry3d& T_world_cam, msgs::TimeNs 
   }
 }
 
-CameraFrame CameraRenderer::Render(const PoseAt& pose_at, msgs::TimeNs t_ns, const CameraConfig& c, bool truth,
-                                   const std::vector<AgentSet>* agents, Bands bands) {
+CameraFrame CameraRenderer::Render(const PoseAt& pose_at, msgs::TimeNs t_ns, const CameraConfig& c,
+                                   bool truth, const std::vector<AgentSet>* agents, Bands bands) {
   if (std::string e = c.Validate(); !e.empty()) throw std::invalid_argument("camera." + e);
   egl_.MakeCurrent();
   mjvScene& scn = gl_->scene;
-  const bool distorted = std::any_of(c.distortion.begin(), c.distortion.end(), [](double d) { return d != 0; });
+  const bool distorted =
+      std::any_of(c.distortion.begin(), c.distortion.end(), [](double d) { return d != 0; });
   if (distorted) PrepareRemap(c, &gl_->remap);
   msgs::CameraIntrinsics k = Intrinsics(c);  // of the pinhole image rendered
   if (distorted) k.fx = k.fy = gl_->remap.render_fx;
@@ -345,7 +376,7 @@ CameraFrame CameraRenderer::Render(const PoseAt& pose_at, msgs::TimeNs t_ns, con
   ids.resize(3 * n);
   depth.resize(n);
   std::vector<std::uint32_t> sum(samples > 1 ? 3 * n : 0, 0);
-  std::vector<Eigen::Isometry3d> row_pose(c.height);  // of the middle sub-exposure
+  std::vector<Eigen::Isometry3d> row_pose(c.height);     // of the middle sub-exposure
   std::vector<Eigen::Isometry3d> sample_pose(c.height);  // of the sub-exposure being rendered
   CameraFrame f;
   gl_->agents.clear();
@@ -354,14 +385,17 @@ CameraFrame CameraRenderer::Render(const PoseAt& pose_at, msgs::TimeNs t_ns, con
   const bool program = shading_ == Shading::kProgram;
   const GLenum both[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
   for (int sample = 0; sample < samples; ++sample) {
-    const msgs::TimeNs ts = t_ns + msgs::SecondsToNs(c.exposure_time_s * ((sample + 0.5) / samples - 0.5));
+    const msgs::TimeNs ts =
+        t_ns + msgs::SecondsToNs(c.exposure_time_s * ((sample + 0.5) / samples - 0.5));
     const bool with_truth = truth && sample == middle;
     for (int segment = 0; segment <= (with_truth && !program ? 1 : 0); ++segment) {
       for (int b = 0; b < bands_n; ++b) {
         const int row0 = b * c.height / bands_n, row1 = (b + 1) * c.height / bands_n;
-        const msgs::TimeNs tb = ts + msgs::SecondsToNs(c.rolling_shutter_s * 0.5 * (row0 + row1) / c.height);
+        const msgs::TimeNs tb =
+            ts + msgs::SecondsToNs(c.rolling_shutter_s * 0.5 * (row0 + row1) / c.height);
         const Eigen::Isometry3d T = pose_at(tb);
-        Prepare(T, tb, c, k, row0, row1, agents, segment == 1, with_truth && segment == 0, bands, sample == middle && segment == 0 ? &f : nullptr);
+        Prepare(T, tb, c, k, row0, row1, agents, segment == 1, with_truth && segment == 0, bands,
+                sample == middle && segment == 0 ? &f : nullptr);
         std::fill(sample_pose.begin() + row0, sample_pose.begin() + row1, T);
         if (sample == middle) std::fill(row_pose.begin() + row0, row_pose.begin() + row1, T);
         const mjrRect viewport = {0, c.height - row1, c.width, row1 - row0};
@@ -388,7 +422,8 @@ CameraFrame CameraRenderer::Render(const PoseAt& pose_at, msgs::TimeNs t_ns, con
         glReadBuffer(GL_COLOR_ATTACHMENT0);
         glPixelStorei(GL_PACK_ALIGNMENT, 1);
         glReadPixels(0, 0, c.width, c.height, GL_RGBA, GL_UNSIGNED_BYTE, gl_->rgba.data());
-        if (with_truth) glReadPixels(0, 0, c.width, c.height, GL_DEPTH_COMPONENT, GL_FLOAT, depth.data());
+        if (with_truth)
+          glReadPixels(0, 0, c.width, c.height, GL_DEPTH_COMPONENT, GL_FLOAT, depth.data());
         PaintSky(gl_->rgba, sample_pose, k, bands, &rgb);
         if (program && with_truth) {  // the surface ids, from the second colour buffer
           glReadBuffer(GL_COLOR_ATTACHMENT1);
@@ -403,7 +438,8 @@ CameraFrame CameraRenderer::Render(const PoseAt& pose_at, msgs::TimeNs t_ns, con
     for (std::size_t i = 0; i < sum.size(); ++i) sum[i] += rgb[i];
   }
   if (samples > 1) {
-    for (std::size_t i = 0; i < sum.size(); ++i) rgb[i] = static_cast<unsigned char>((sum[i] + samples / 2) / samples);
+    for (std::size_t i = 0; i < sum.size(); ++i)
+      rgb[i] = static_cast<unsigned char>((sum[i] + samples / 2) / samples);
   }
 
   // OpenGL rows run bottom-up; depth is the z-buffer of a perspective projection.
@@ -411,7 +447,8 @@ CameraFrame CameraRenderer::Render(const PoseAt& pose_at, msgs::TimeNs t_ns, con
   f.height = c.height;
   f.rgb.resize(3 * n);
   for (int y = 0; y < c.height; ++y) {
-    std::copy_n(&rgb[3 * static_cast<std::size_t>(c.height - 1 - y) * c.width], 3 * c.width, &f.rgb[3 * static_cast<std::size_t>(y) * c.width]);
+    std::copy_n(&rgb[3 * static_cast<std::size_t>(c.height - 1 - y) * c.width], 3 * c.width,
+                &f.rgb[3 * static_cast<std::size_t>(y) * c.width]);
   }
   if (!truth) return distorted ? Resample(f, gl_->remap) : f;
   f.depth_m.resize(n);
@@ -420,7 +457,8 @@ CameraFrame CameraRenderer::Render(const PoseAt& pose_at, msgs::TimeNs t_ns, con
   const double zn = c.near_m, zf = c.max_distance_m;
   const std::vector<RenderSurface>& surfaces = world_.render_surfaces();
   for (int y = 0; y < c.height; ++y) {
-    const std::size_t src_row = static_cast<std::size_t>(c.height - 1 - y) * c.width, dst_row = static_cast<std::size_t>(y) * c.width;
+    const std::size_t src_row = static_cast<std::size_t>(c.height - 1 - y) * c.width,
+                      dst_row = static_cast<std::size_t>(y) * c.width;
     for (int x = 0; x < c.width; ++x) {
       const std::size_t s = src_row + x, t = dst_row + x;
       const double d = depth[s];
@@ -456,8 +494,10 @@ CameraFrame CameraRenderer::Render(const PoseAt& pose_at, msgs::TimeNs t_ns, con
   return distorted ? Resample(f, gl_->remap) : f;
 }
 
-void CameraRenderer::PaintSky(const std::vector<unsigned char>& rgba, const std::vector<Eigen::Isometry3d>& row_pose,
-                              const msgs::CameraIntrinsics& k, Bands bands, std::vector<unsigned char>* rgb) {
+void CameraRenderer::PaintSky(const std::vector<unsigned char>& rgba,
+                              const std::vector<Eigen::Isometry3d>& row_pose,
+                              const msgs::CameraIntrinsics& k, Bands bands,
+                              std::vector<unsigned char>* rgb) {
   // A gradient from the horizon to the zenith by the sine of the ray's elevation (the horizon
   // colour below it); the multispectral camera's NIR of the sky is the mean of its R and G.
   const int width = k.width, height = k.height;
@@ -470,7 +510,8 @@ void CameraRenderer::PaintSky(const std::vector<unsigned char>& rgba, const std:
     const int y = height - 1 - y_gl;  // OpenGL rows run bottom-up
     const std::size_t row = static_cast<std::size_t>(y_gl) * width;
     const Eigen::Matrix3d& R = row_pose[y].linear();
-    const Eigen::Vector3d base = R * Eigen::Vector3d(-k.cx / k.fx, (y + 0.5 - k.cy) / k.fy, 1.0), step = R.col(0) / k.fx;
+    const Eigen::Vector3d base = R * Eigen::Vector3d(-k.cx / k.fx, (y + 0.5 - k.cy) / k.fy, 1.0),
+                          step = R.col(0) / k.fx;
     for (int x = 0; x < width; ++x) {
       const unsigned char* drawn = &rgba[4 * (row + x)];
       unsigned char* px = &(*rgb)[3 * (row + x)];
@@ -480,7 +521,9 @@ void CameraRenderer::PaintSky(const std::vector<unsigned char>& rgba, const std:
       }
       const Eigen::Vector3d ray = base + (x + 0.5) * step;
       const double t = std::max(0.0, ray.z() / ray.norm());
-      for (int ch = 0; ch < 3; ++ch) px[ch] = static_cast<unsigned char>(horizon[ch] + t * rise[ch]);  // positive: truncation rounds
+      for (int ch = 0; ch < 3; ++ch)
+        px[ch] =
+            static_cast<unsigned char>(horizon[ch] + t * rise[ch]);  // positive: truncation rounds
       if (bands == Bands::kRgn) px[2] = static_cast<unsigned char>((px[0] + px[1] + 1) / 2);
     }
   }
@@ -508,7 +551,8 @@ CameraFrame CameraRenderer::Resample(const CameraFrame& p, const Remap& map) con
     const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
     if (x0 < 0 || y0 < 0 || x0 + 1 >= p.width || y0 + 1 >= p.height) continue;
     const double ax = x - x0, ay = y - y0;
-    const std::size_t a = static_cast<std::size_t>(y0) * p.width + x0, b = a + 1, c = a + p.width, d = c + 1;
+    const std::size_t a = static_cast<std::size_t>(y0) * p.width + x0, b = a + 1, c = a + p.width,
+                      d = c + 1;
     for (int ch = 0; ch < 3; ++ch) {
       const double v = (1 - ay) * ((1 - ax) * p.rgb[3 * a + ch] + ax * p.rgb[3 * b + ch]) +
                        ay * ((1 - ax) * p.rgb[3 * c + ch] + ax * p.rgb[3 * d + ch]);

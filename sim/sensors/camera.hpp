@@ -16,21 +16,21 @@
 #include <string>
 #include <vector>
 
-#include "sim/world/agents.hpp"
 #include "sim/sensors/camera_model.hpp"
 #include "sim/sensors/egl_context.hpp"
+#include "sim/world/agents.hpp"
 #include "sim/world/world.hpp"
 #include "system/msgs/messages.hpp"
 
 namespace sylva::sim {
 
 constexpr std::uint32_t kSkyId = 0xFFFFFFFEu;  // instance id of pixels that see no geometry
-constexpr std::int32_t kAgentMaterial = -2;     // CameraFrame::material of pixels that see an agent
-constexpr int kMaxDrawnAgents = 256;            // per frame (the scene's spare capacity)
+constexpr std::int32_t kAgentMaterial = -2;    // CameraFrame::material of pixels that see an agent
+constexpr int kMaxDrawnAgents = 256;           // per frame (the scene's spare capacity)
 
 struct CameraFrame {
   int width = 0, height = 0;
-  std::vector<std::uint8_t> rgb;        // row-major, top row first, 3 channels
+  std::vector<std::uint8_t> rgb;  // row-major, top row first, 3 channels
   // Truth (empty when rendered without it):
   std::vector<float> depth_m;           // Truth: z along the optical axis (0 for sky)
   std::vector<std::uint32_t> instance;  // Truth: instance id (0 terrain, kSkyId sky)
@@ -59,7 +59,8 @@ class CameraRenderer {
   // std::runtime_error when the world has none or EGL fails. `slot` of `renderers` working at
   // once: each slot its own display where there are several, and the cores shared out among
   // their rasterisers (see EglContext).
-  explicit CameraRenderer(const World& world, int slot = 0, int renderers = 1, Shading shading = Shading::kProgram);
+  explicit CameraRenderer(const World& world, int slot = 0, int renderers = 1,
+                          Shading shading = Shading::kProgram);
   ~CameraRenderer();
   CameraRenderer(const CameraRenderer&) = delete;
   CameraRenderer& operator=(const CameraRenderer&) = delete;
@@ -67,13 +68,15 @@ class CameraRenderer {
   // truth = false: RGB only (depth, instance and material stay empty; the fixed pipeline draws
   // one pass instead of two).
   // `agents` (may be null): dynamic agents drawn where they are at true time t_ns.
-  CameraFrame Render(const Eigen::Isometry3d& T_world_cam, const CameraConfig& config, bool truth = true,
-                     const std::vector<AgentSet>* agents = nullptr, msgs::TimeNs t_ns = 0, Bands bands = Bands::kRgb);
+  CameraFrame Render(const Eigen::Isometry3d& T_world_cam, const CameraConfig& config,
+                     bool truth = true, const std::vector<AgentSet>* agents = nullptr,
+                     msgs::TimeNs t_ns = 0, Bands bands = Bands::kRgb);
   // A moving camera: T_world_cam at any true time, for motion blur and rolling shutter; the
   // frame is taken at t_ns (the middle of the exposure, the first row's readout).
   using PoseAt = std::function<Eigen::Isometry3d(msgs::TimeNs)>;
-  CameraFrame Render(const PoseAt& pose_at, msgs::TimeNs t_ns, const CameraConfig& config, bool truth = true,
-                     const std::vector<AgentSet>* agents = nullptr, Bands bands = Bands::kRgb);
+  CameraFrame Render(const PoseAt& pose_at, msgs::TimeNs t_ns, const CameraConfig& config,
+                     bool truth = true, const std::vector<AgentSet>* agents = nullptr,
+                     Bands bands = Bands::kRgb);
 
   const std::string& gl_renderer() const { return egl_.renderer(); }
   // Releases the GL context from the calling thread; the next Render (on any thread) takes it.
@@ -91,8 +94,9 @@ class CameraRenderer {
   // adds its counts to stats. truth_pass: the fixed pipeline's Truth pass (surface-id textures,
   // unlit); record_agents: keeps the agents drawn, for the Truth's instances.
   void Prepare(const Eigen::Isometry3d& T_world_cam, msgs::TimeNs t_ns, const CameraConfig& config,
-               const msgs::CameraIntrinsics& k, int row0, int row1, const std::vector<AgentSet>* agents,
-               bool truth_pass, bool record_agents, Bands bands, CameraFrame* stats);
+               const msgs::CameraIntrinsics& k, int row0, int row1,
+               const std::vector<AgentSet>* agents, bool truth_pass, bool record_agents,
+               Bands bands, CameraFrame* stats);
   // The GL program of a pass of the scene, writing the surface ids too or not (compiled on first
   // use; see camera.cpp).
   unsigned Program(const struct mjvScene_& scn, bool ids);
@@ -100,8 +104,10 @@ class CameraRenderer {
   // A colour pass's picture from its read-back `rgba`, in OpenGL's row order: the colour where
   // something was drawn (alpha not 0), else the sky; `row_pose` is the camera pose of each image
   // row (top first), `k` the intrinsics rendered.
-  static void PaintSky(const std::vector<unsigned char>& rgba, const std::vector<Eigen::Isometry3d>& row_pose,
-                       const msgs::CameraIntrinsics& k, Bands bands, std::vector<unsigned char>* rgb);
+  static void PaintSky(const std::vector<unsigned char>& rgba,
+                       const std::vector<Eigen::Isometry3d>& row_pose,
+                       const msgs::CameraIntrinsics& k, Bands bands,
+                       std::vector<unsigned char>* rgb);
   const World& world_;
   Shading shading_;
   EglContext egl_;

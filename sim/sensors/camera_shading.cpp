@@ -36,24 +36,30 @@ void main() {
       s += "  l = normalize(" + L + ".position.xyz);\n  attenuation = 1.0;\n";
     } else {
       s += "  l = " + L + ".position.xyz - eye.xyz;\n  d = length(l);\n  l /= d;\n";
-      s += "  attenuation = 1.0 / (" + L + ".constantAttenuation + d * (" + L + ".linearAttenuation + d * " + L + ".quadraticAttenuation));\n";
+      s += "  attenuation = 1.0 / (" + L + ".constantAttenuation + d * (" + L +
+           ".linearAttenuation + d * " + L + ".quadraticAttenuation));\n";
       s += "  spot = dot(-l, normalize(" + L + ".spotDirection));\n";
-      s += "  if (" + L + ".spotCutoff < 180.0) attenuation *= spot >= " + L + ".spotCosCutoff ? pow(spot, " + L + ".spotExponent) : 0.0;\n";
+      s += "  if (" + L + ".spotCutoff < 180.0) attenuation *= spot >= " + L +
+           ".spotCosCutoff ? pow(spot, " + L + ".spotExponent) : 0.0;\n";
     }
     s += "  nl = max(dot(n, l), 0.0);\n";
     s += "  c += attenuation * (" + L + ".ambient * gl_Color + nl * " + L + ".diffuse * gl_Color";
-    s += " + (nl > 0.0 ? Specular(n, l, v) : 0.0) * " + L + ".specular * gl_FrontMaterial.specular);\n";
+    s += " + (nl > 0.0 ? Specular(n, l, v) : 0.0) * " + L +
+         ".specular * gl_FrontMaterial.specular);\n";
   }
   s += R"(  c.a = gl_Color.a;
   colour = clamp(c, 0.0, 1.0) * textureLod(surface, gl_MultiTexCoord0.xy, 0.0);
 )";
-  if (ids) s += "  id = textureSize(surface, 0).x == 1 ? agent_id : textureLod(surface_id, gl_MultiTexCoord0.xy, 0.0);\n";
+  if (ids)
+    s += "  id = textureSize(surface, 0).x == 1 ? agent_id : textureLod(surface_id, "
+         "gl_MultiTexCoord0.xy, 0.0);\n";
   return s + "}\n";
 }
 
 }  // namespace
 
-unsigned CompileCameraProgram(bool ids, const std::vector<bool>& directional, const std::array<float, 4>& agent_id) {
+unsigned CompileCameraProgram(bool ids, const std::vector<bool>& directional,
+                              const std::array<float, 4>& agent_id) {
   const auto stage = [](GLenum type, const std::string& source) {
     const GLuint shader = glCreateShader(type);
     const char* text = source.c_str();
@@ -69,7 +75,9 @@ unsigned CompileCameraProgram(bool ids, const std::vector<bool>& directional, co
     }
     return shader;
   };
-  const std::string fragment = std::string("#version 130\nin vec4 colour;\nflat in vec4 id;\nvoid main() {\n  gl_FragData[0] = colour;\n") +
+  const std::string fragment = std::string(
+                                   "#version 130\nin vec4 colour;\nflat in vec4 id;\nvoid main() "
+                                   "{\n  gl_FragData[0] = colour;\n") +
                                (ids ? "  gl_FragData[1] = id;\n" : "") + "}\n";
   const GLuint vs = stage(GL_VERTEX_SHADER, VertexShader(ids, directional));
   GLuint fs = 0;

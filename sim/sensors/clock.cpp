@@ -9,7 +9,8 @@ std::string ClockConfig::Validate() const {
   if (!(std::abs(drift_ppm) <= 1000)) return "drift_ppm: must be within +-1000 ppm";
   if (!(jitter_s >= 0 && jitter_s <= 1)) return "jitter_s: must be in [0, 1] s";
   for (const auto& [t, jump] : steps) {
-    if (!(t >= 0 && std::abs(jump) <= 3600)) return "steps: each is [true time >= 0, jump within +-3600 s]";
+    if (!(t >= 0 && std::abs(jump) <= 3600))
+      return "steps: each is [true time >= 0, jump within +-3600 s]";
   }
   return {};
 }

@@ -15,11 +15,11 @@
 namespace sylva::sim {
 
 struct ClockConfig {
-  double offset_s = 0;                            // at true time 0
-  double drift_ppm = 0;                           // rate error
-  double jitter_s = 0;                            // per stamp, 1 sigma
-  std::vector<std::pair<double, double>> steps;   // (true time s, jump s), applied from then on
-  std::string Validate() const;                   // empty when valid
+  double offset_s = 0;                           // at true time 0
+  double drift_ppm = 0;                          // rate error
+  double jitter_s = 0;                           // per stamp, 1 sigma
+  std::vector<std::pair<double, double>> steps;  // (true time s, jump s), applied from then on
+  std::string Validate() const;                  // empty when valid
 };
 
 class DeviceClock {

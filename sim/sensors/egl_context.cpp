@@ -21,15 +21,33 @@ std::string Hex(EGLint e) {
 
 // A context on `d`, current on the calling thread; its GL_RENDERER string in *renderer.
 EGLContext CreateContext(EGLDisplay d, std::string* renderer) {
-  const EGLint attributes[] = {EGL_RED_SIZE, 8, EGL_GREEN_SIZE, 8, EGL_BLUE_SIZE, 8, EGL_ALPHA_SIZE, 8, EGL_DEPTH_SIZE, 24,
-                               EGL_STENCIL_SIZE, 8, EGL_COLOR_BUFFER_TYPE, EGL_RGB_BUFFER, EGL_SURFACE_TYPE, EGL_PBUFFER_BIT,
-                               EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
+  const EGLint attributes[] = {EGL_RED_SIZE,
+                               8,
+                               EGL_GREEN_SIZE,
+                               8,
+                               EGL_BLUE_SIZE,
+                               8,
+                               EGL_ALPHA_SIZE,
+                               8,
+                               EGL_DEPTH_SIZE,
+                               24,
+                               EGL_STENCIL_SIZE,
+                               8,
+                               EGL_COLOR_BUFFER_TYPE,
+                               EGL_RGB_BUFFER,
+                               EGL_SURFACE_TYPE,
+                               EGL_PBUFFER_BIT,
+                               EGL_RENDERABLE_TYPE,
+                               EGL_OPENGL_BIT,
+                               EGL_NONE};
   EGLConfig config;
   EGLint n = 0;
-  if (!eglChooseConfig(d, attributes, &config, 1, &n) || n < 1) throw std::runtime_error("EGL: no RGBA8 + depth24 config");
+  if (!eglChooseConfig(d, attributes, &config, 1, &n) || n < 1)
+    throw std::runtime_error("EGL: no RGBA8 + depth24 config");
   if (!eglBindAPI(EGL_OPENGL_API)) throw std::runtime_error("EGL: cannot bind the OpenGL API");
   EGLContext c = eglCreateContext(d, config, EGL_NO_CONTEXT, nullptr);
-  if (c == EGL_NO_CONTEXT) throw std::runtime_error("EGL: cannot create a context (" + Hex(eglGetError()) + ")");
+  if (c == EGL_NO_CONTEXT)
+    throw std::runtime_error("EGL: cannot create a context (" + Hex(eglGetError()) + ")");
   if (!eglMakeCurrent(d, EGL_NO_SURFACE, EGL_NO_SURFACE, c)) {
     eglDestroyContext(d, c);
     throw std::runtime_error("EGL: cannot make the context current (" + Hex(eglGetError()) + ")");
@@ -58,7 +76,8 @@ class Displays {
         c.state = kFailed;
         EGLDisplay d = get_platform_display_(c.platform, c.native, nullptr);
         if (d == EGL_NO_DISPLAY) continue;
-        if (raster_threads >= 0 && !user_threads_) setenv("LP_NUM_THREADS", std::to_string(raster_threads).c_str(), 1);
+        if (raster_threads >= 0 && !user_threads_)
+          setenv("LP_NUM_THREADS", std::to_string(raster_threads).c_str(), 1);
         EGLint major = 0, minor = 0;
         if (!eglInitialize(d, &major, &minor)) continue;
         c.display = d;
@@ -66,7 +85,8 @@ class Displays {
       }
       if (c.state == kOpen) return c.display;
     }
-    throw std::runtime_error("EGL: no surfaceless Mesa display and no EGL device (" + Hex(eglGetError()) + ")");
+    throw std::runtime_error("EGL: no surfaceless Mesa display and no EGL device (" +
+                             Hex(eglGetError()) + ")");
   }
 
   // The GL renderer of an open display (a probe context, once per display; afterwards the
@@ -95,14 +115,19 @@ class Displays {
     std::string renderer;  // GL_RENDERER, once probed
   };
   Displays() : user_threads_(std::getenv("LP_NUM_THREADS") != nullptr) {
-    get_platform_display_ = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
-    if (!get_platform_display_) throw std::runtime_error("EGL: eglGetPlatformDisplayEXT is missing");
-    candidates_.push_back({EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, kUnopened, EGL_NO_DISPLAY, {}});
-    auto query_devices = reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
+    get_platform_display_ = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(
+        eglGetProcAddress("eglGetPlatformDisplayEXT"));
+    if (!get_platform_display_)
+      throw std::runtime_error("EGL: eglGetPlatformDisplayEXT is missing");
+    candidates_.push_back(
+        {EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, kUnopened, EGL_NO_DISPLAY, {}});
+    auto query_devices =
+        reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
     EGLDeviceEXT devices[8];
     EGLint n = 0;
     if (query_devices && query_devices(8, devices, &n)) {
-      for (EGLint i = 0; i < n; ++i) candidates_.push_back({EGL_PLATFORM_DEVICE_EXT, devices[i], kUnopened, EGL_NO_DISPLAY, {}});
+      for (EGLint i = 0; i < n; ++i)
+        candidates_.push_back({EGL_PLATFORM_DEVICE_EXT, devices[i], kUnopened, EGL_NO_DISPLAY, {}});
     }
   }
   PFNEGLGETPLATFORMDISPLAYEXTPROC get_platform_display_ = nullptr;
@@ -131,7 +156,9 @@ EglContext::~EglContext() {
   }
 }
 
-void EglContext::Release() const { eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT); }
+void EglContext::Release() const {
+  eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+}
 
 void EglContext::MakeCurrent() const {
   if (!eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_))

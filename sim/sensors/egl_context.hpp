@@ -25,7 +25,9 @@ class EglContext {
   void MakeCurrent() const;
   // Leaves the calling thread without a current context (so another thread may take this one).
   void Release() const;
-  const std::string& renderer() const { return renderer_; }  // e.g. "llvmpipe (LLVM 15.0.6, 256 bits)"
+  const std::string& renderer() const {
+    return renderer_;
+  }  // e.g. "llvmpipe (LLVM 15.0.6, 256 bits)"
 
  private:
   void* display_ = nullptr;

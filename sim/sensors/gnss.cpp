@@ -1,9 +1,8 @@
 #include "sim/sensors/gnss.hpp"
 
+#include <Eigen/Dense>
 #include <GeographicLib/Geocentric.hpp>
 #include <GeographicLib/LocalCartesian.hpp>
-
-#include <Eigen/Dense>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -14,8 +13,8 @@ namespace sylva::sim {
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
-constexpr double kGpsOrbitRadius_m = 26'559'700;       // semi-major axis
-constexpr double kGpsPeriod_s = 43'082;                 // half a sidereal day
+constexpr double kGpsOrbitRadius_m = 26'559'700;  // semi-major axis
+constexpr double kGpsPeriod_s = 43'082;           // half a sidereal day
 constexpr double kEarthRate_radps = 7.2921151467e-5;
 
 // One first-order Gauss-Markov process per axis: x' = -x / tau + w.
@@ -23,7 +22,8 @@ struct GaussMarkov {
   Eigen::Vector3d x = Eigen::Vector3d::Zero();
   void Step(const Eigen::Vector3d& sigma, double tau, double dt, random::Rng* rng) {
     const double phi = std::exp(-dt / tau);
-    for (int i = 0; i < 3; ++i) x[i] = phi * x[i] + std::sqrt(1 - phi * phi) * rng->Normal(0, sigma[i]);
+    for (int i = 0; i < 3; ++i)
+      x[i] = phi * x[i] + std::sqrt(1 - phi * phi) * rng->Normal(0, sigma[i]);
   }
 };
 
@@ -34,9 +34,12 @@ std::string GnssConfig::Validate() const {
   if (!(std::abs(origin_lat_deg) < 85)) return "origin_lat_deg: must be in (-85, 85)";
   if (!(std::abs(origin_lon_deg) <= 180)) return "origin_lon_deg: must be in [-180, 180]";
   if (!(satellites >= 4 && satellites <= 32)) return "satellites: must be in [4, 32]";
-  if (!(elevation_mask_deg >= 0 && elevation_mask_deg < 60)) return "elevation_mask_deg: must be in [0, 60)";
-  if (!(uere_m > 0 && foliage_uere_factor >= 1)) return "uere_m: must be > 0 (and foliage_uere_factor >= 1)";
-  if (!(error_time_constant_s > 0 && multipath_time_constant_s > 0)) return "error_time_constant_s: time constants must be > 0";
+  if (!(elevation_mask_deg >= 0 && elevation_mask_deg < 60))
+    return "elevation_mask_deg: must be in [0, 60)";
+  if (!(uere_m > 0 && foliage_uere_factor >= 1))
+    return "uere_m: must be > 0 (and foliage_uere_factor >= 1)";
+  if (!(error_time_constant_s > 0 && multipath_time_constant_s > 0))
+    return "error_time_constant_s: time constants must be > 0";
   if (!(multipath_bias_m >= 0 && pps_jitter_s >= 0)) return "multipath_bias_m: must be >= 0";
   return {};
 }
@@ -48,23 +51,27 @@ std::vector<std::pair<int, Eigen::Vector3d>> SatelliteDirections(const GnssConfi
   const Eigen::Vector3d origin(ox, oy, oz);
   const double lat = c.origin_lat_deg * kDeg, lon = c.origin_lon_deg * kDeg;
   const Eigen::Vector3d east(-std::sin(lon), std::cos(lon), 0);
-  const Eigen::Vector3d north(-std::sin(lat) * std::cos(lon), -std::sin(lat) * std::sin(lon), std::cos(lat));
-  const Eigen::Vector3d up(std::cos(lat) * std::cos(lon), std::cos(lat) * std::sin(lon), std::sin(lat));
+  const Eigen::Vector3d north(-std::sin(lat) * std::cos(lon), -std::sin(lat) * std::sin(lon),
+                              std::cos(lat));
+  const Eigen::Vector3d up(std::cos(lat) * std::cos(lon), std::cos(lat) * std::sin(lon),
+                           std::sin(lat));
   // Start time shifts the constellation: seconds of the UTC day (fixed epoch otherwise).
-  const double t = t_s + c.start_utc.hour * 3600.0 + c.start_utc.minute * 60.0 + c.start_utc.second +
-                   86400.0 * (c.start_utc.day + 31 * c.start_utc.month);
+  const double t = t_s + c.start_utc.hour * 3600.0 + c.start_utc.minute * 60.0 +
+                   c.start_utc.second + 86400.0 * (c.start_utc.day + 31 * c.start_utc.month);
   std::vector<std::pair<int, Eigen::Vector3d>> out;
   const int planes = 6;
   for (int k = 0; k < c.satellites; ++k) {
     const int plane = k % planes, slot = k / planes;
     const double raan = plane * 2 * M_PI / planes;
-    const double u = 2 * M_PI * (t / kGpsPeriod_s) + slot * 2 * M_PI / std::ceil(c.satellites / double(planes)) + plane * 0.4;
+    const double u = 2 * M_PI * (t / kGpsPeriod_s) +
+                     slot * 2 * M_PI / std::ceil(c.satellites / double(planes)) + plane * 0.4;
     const double inc = 55 * kDeg;
     // Orbit in inertial axes, then into Earth-fixed axes by the Earth's rotation.
     const Eigen::Vector3d r_orbit(std::cos(u), std::sin(u), 0);
-    const Eigen::Matrix3d R = (Eigen::AngleAxisd(raan - kEarthRate_radps * t, Eigen::Vector3d::UnitZ()) *
-                               Eigen::AngleAxisd(inc, Eigen::Vector3d::UnitX()))
-                                  .toRotationMatrix();
+    const Eigen::Matrix3d R =
+        (Eigen::AngleAxisd(raan - kEarthRate_radps * t, Eigen::Vector3d::UnitZ()) *
+         Eigen::AngleAxisd(inc, Eigen::Vector3d::UnitX()))
+            .toRotationMatrix();
     const Eigen::Vector3d sat = kGpsOrbitRadius_m * (R * r_orbit);
     const Eigen::Vector3d los = (sat - origin).normalized();
     const Eigen::Vector3d enu(los.dot(east), los.dot(north), los.dot(up));
@@ -85,8 +92,8 @@ Eigen::Vector3d Dop(const std::vector<Eigen::Vector3d>& los) {
   return {std::sqrt(Q(0, 0) + Q(1, 1)), std::sqrt(Q(2, 2)), std::sqrt(Q(0, 0) + Q(1, 1) + Q(2, 2))};
 }
 
-GnssRecord SimulateGnss(const World& world, const Trajectory& truth, const GnssConfig& c, std::uint64_t seed,
-                        const GnssConditionsAt& conditions) {
+GnssRecord SimulateGnss(const World& world, const Trajectory& truth, const GnssConfig& c,
+                        std::uint64_t seed, const GnssConditionsAt& conditions) {
   if (std::string e = c.Validate(); !e.empty()) throw std::invalid_argument("gnss." + e);
   GnssRecord rec;
   if (truth.empty()) return rec;
@@ -130,7 +137,9 @@ GnssRecord SimulateGnss(const World& world, const Trajectory& truth, const GnssC
         if (++crowns > 2) blocked = true;
         from = h.distance + 1.0;  // past this clump (clumps are a metre or more across)
       }
-      v.sky = blocked ? SatelliteView::Sky::kBlocked : crowns > 0 ? SatelliteView::Sky::kFoliage : SatelliteView::Sky::kClear;
+      v.sky = blocked      ? SatelliteView::Sky::kBlocked
+              : crowns > 0 ? SatelliteView::Sky::kFoliage
+                           : SatelliteView::Sky::kClear;
       ++(blocked ? tr.blocked : crowns > 0 ? tr.foliage : tr.clear);
       if (v.sky != SatelliteView::Sky::kBlocked) {
         used.push_back(dir);
@@ -142,11 +151,14 @@ GnssRecord SimulateGnss(const World& world, const Trajectory& truth, const GnssC
     const Eigen::Vector3d dop = Dop(used);
     const bool fix = used.size() >= 4 && std::isfinite(dop.x()) && !now.denied;
     const double foliage_share = used.empty() ? 1.0 : weight / used.size();
-    const double uere = c.uere_m * (1.0 + (c.foliage_uere_factor - 1.0) * foliage_share) * now.noise_scale;
-    const Eigen::Vector3d sigma(uere * dop.x() / std::sqrt(2.0), uere * dop.x() / std::sqrt(2.0), uere * dop.y());
+    const double uere =
+        c.uere_m * (1.0 + (c.foliage_uere_factor - 1.0) * foliage_share) * now.noise_scale;
+    const Eigen::Vector3d sigma(uere * dop.x() / std::sqrt(2.0), uere * dop.x() / std::sqrt(2.0),
+                                uere * dop.y());
     if (fix) {
       error.Step(sigma, c.error_time_constant_s, dt, &noise);
-      multipath.Step(Eigen::Vector3d::Constant(c.multipath_bias_m * foliage_share), c.multipath_time_constant_s, dt, &noise);
+      multipath.Step(Eigen::Vector3d::Constant(c.multipath_bias_m * foliage_share),
+                     c.multipath_time_constant_s, dt, &noise);
     }
     tr.error_enu = fix ? Eigen::Vector3d(error.x + multipath.x) : Eigen::Vector3d::Zero();
     const Eigen::Vector3d measured = tr.antenna_world + tr.error_enu;
@@ -169,10 +181,12 @@ GnssRecord SimulateGnss(const World& world, const Trajectory& truth, const GnssC
       f.altitude_m = h;
       n.altitude_msl_m = h - c.geoid_separation_m;
       n.geoid_separation_m = c.geoid_separation_m;
-      const Eigen::Vector3d v = k > 0 ? Eigen::Vector3d((measured - last_pos) / dt) : Eigen::Vector3d::Zero();
+      const Eigen::Vector3d v =
+          k > 0 ? Eigen::Vector3d((measured - last_pos) / dt) : Eigen::Vector3d::Zero();
       n.speed_mps = v.head<2>().norm();
       n.course_deg = std::fmod(std::atan2(v.x(), v.y()) / kDeg + 360.0, 360.0);
-      n.sigma_lat_m = sigma.y(), n.sigma_lon_m = sigma.x(), n.sigma_alt_m = sigma.z(), n.sigma_range_rms_m = uere;
+      n.sigma_lat_m = sigma.y(), n.sigma_lon_m = sigma.x(), n.sigma_alt_m = sigma.z(),
+      n.sigma_range_rms_m = uere;
       f.sigma_enu_m = sigma;
     } else {
       ++rec.no_fix;
@@ -187,7 +201,9 @@ GnssRecord SimulateGnss(const World& world, const Trajectory& truth, const GnssC
   }
   // PPS: the rising edge at every whole second of true time, with jitter.
   for (long second = 0; t0 + second * msgs::kNsPerSecond <= t_end; ++second) {
-    rec.pps.push_back({t0 + second * msgs::kNsPerSecond + msgs::SecondsToNs(pps_rng.Normal(0, c.pps_jitter_s)), "gnss"});
+    rec.pps.push_back(
+        {t0 + second * msgs::kNsPerSecond + msgs::SecondsToNs(pps_rng.Normal(0, c.pps_jitter_s)),
+         "gnss"});
   }
   return rec;
 }

@@ -21,19 +21,19 @@ namespace sylva::sim {
 
 struct GnssConfig {
   double rate_hz = 5;
-  double origin_lat_deg = 41.216917;     // Porto site (thesis: 41 13' 00.9" N, 8 31' 38.6" W)
+  double origin_lat_deg = 41.216917;  // Porto site (thesis: 41 13' 00.9" N, 8 31' 38.6" W)
   double origin_lon_deg = -8.527389;
-  double origin_alt_m = 120;             // ellipsoidal height of the world origin
-  double geoid_separation_m = 55;        // geoid above ellipsoid there (EGM96 ~55 m)
-  UtcTime start_utc;                     // UTC at t = 0
-  int satellites = 31;                   // GPS constellation size (6 planes, 55 deg inclination)
+  double origin_alt_m = 120;       // ellipsoidal height of the world origin
+  double geoid_separation_m = 55;  // geoid above ellipsoid there (EGM96 ~55 m)
+  UtcTime start_utc;               // UTC at t = 0
+  int satellites = 31;             // GPS constellation size (6 planes, 55 deg inclination)
   double elevation_mask_deg = 10;
-  double uere_m = 0.8;                   // user equivalent range error, open sky (1 sigma)
-  double foliage_uere_factor = 3.0;      // signals through foliage: noisier
-  double error_time_constant_s = 30;     // Gauss-Markov correlation of the position error
-  double multipath_bias_m = 2.0;         // bias scale when every signal comes through foliage
+  double uere_m = 0.8;                // user equivalent range error, open sky (1 sigma)
+  double foliage_uere_factor = 3.0;   // signals through foliage: noisier
+  double error_time_constant_s = 30;  // Gauss-Markov correlation of the position error
+  double multipath_bias_m = 2.0;      // bias scale when every signal comes through foliage
   double multipath_time_constant_s = 60;
-  double pps_jitter_s = 20e-9;           // PPS edge jitter (1 sigma)
+  double pps_jitter_s = 20e-9;                                    // PPS edge jitter (1 sigma)
   Eigen::Vector3d antenna_in_body = Eigen::Vector3d(0, 0, 0.25);  // antenna on top
   std::string Validate() const;
 };
@@ -46,9 +46,9 @@ struct SatelliteView {
 
 struct GnssTruth {
   msgs::TimeNs t_ns = 0;
-  Eigen::Vector3d antenna_world = Eigen::Vector3d::Zero();   // true antenna position (ENU, m)
-  Eigen::Vector3d error_enu = Eigen::Vector3d::Zero();       // fix minus truth (m)
-  std::vector<SatelliteView> sky;                            // every satellite above the mask
+  Eigen::Vector3d antenna_world = Eigen::Vector3d::Zero();  // true antenna position (ENU, m)
+  Eigen::Vector3d error_enu = Eigen::Vector3d::Zero();      // fix minus truth (m)
+  std::vector<SatelliteView> sky;                           // every satellite above the mask
   int clear = 0, foliage = 0, blocked = 0;
 };
 
@@ -56,12 +56,13 @@ struct GnssRecord {
   std::vector<msgs::GnssFix> fixes;
   std::vector<GnssTruth> truth;
   std::vector<msgs::PpsEdge> pps;
-  long no_fix = 0;                       // epochs without a fix (fewer than four satellites, denial)
-  long silent = 0;                       // epochs dropped by a dropout perturbation
+  long no_fix = 0;  // epochs without a fix (fewer than four satellites, denial)
+  long silent = 0;  // epochs dropped by a dropout perturbation
 };
 
 // Satellite directions (east, north, up unit vectors) above the horizon at time t for the origin.
-std::vector<std::pair<int, Eigen::Vector3d>> SatelliteDirections(const GnssConfig& config, double t_s);
+std::vector<std::pair<int, Eigen::Vector3d>> SatelliteDirections(const GnssConfig& config,
+                                                                 double t_s);
 
 // Dilution of precision from unit line-of-sight vectors (ENU): (HDOP, VDOP, PDOP); infinite
 // when fewer than four satellites or a degenerate geometry.
@@ -77,7 +78,7 @@ struct GnssConditions {
 using GnssConditionsAt = std::function<GnssConditions(msgs::TimeNs t_ns)>;
 
 // `conditions` (optional): the receiver's conditions at each epoch; none, nominal throughout.
-GnssRecord SimulateGnss(const World& world, const Trajectory& truth, const GnssConfig& config, std::uint64_t seed,
-                        const GnssConditionsAt& conditions = {});
+GnssRecord SimulateGnss(const World& world, const Trajectory& truth, const GnssConfig& config,
+                        std::uint64_t seed, const GnssConditionsAt& conditions = {});
 
 }  // namespace sylva::sim

@@ -10,12 +10,16 @@ namespace sylva::sim {
 namespace {
 
 std::string ValidateAxis(const char* name, const ImuAxisNoise& a) {
-  auto bad = [&](const char* field, const char* rule) { return std::string(name) + "." + field + ": " + rule; };
+  auto bad = [&](const char* field, const char* rule) {
+    return std::string(name) + "." + field + ": " + rule;
+  };
   if (!(a.noise_density >= 0)) return bad("noise_density", "must be >= 0");
   if (!(a.random_walk >= 0)) return bad("random_walk", "must be >= 0");
   if (!(a.turn_on_sigma >= 0)) return bad("turn_on_sigma", "must be >= 0");
-  if (!(a.scale_sigma_ppm >= 0 && a.scale_sigma_ppm <= 1e5)) return bad("scale_sigma_ppm", "must be in [0, 1e5]");
-  if (!(a.misalignment_sigma_rad >= 0 && a.misalignment_sigma_rad <= 0.1)) return bad("misalignment_sigma_rad", "must be in [0, 0.1]");
+  if (!(a.scale_sigma_ppm >= 0 && a.scale_sigma_ppm <= 1e5))
+    return bad("scale_sigma_ppm", "must be in [0, 1e5]");
+  if (!(a.misalignment_sigma_rad >= 0 && a.misalignment_sigma_rad <= 0.1))
+    return bad("misalignment_sigma_rad", "must be in [0, 0.1]");
   if (!(a.saturation > 0)) return bad("saturation", "must be > 0");
   return {};
 }
@@ -48,13 +52,16 @@ int Clip(Eigen::Vector3d* v, double limit) {
 }  // namespace
 
 std::string ImuConfig::Validate() const {
-  if (!(rate_hz >= 10 && rate_hz <= 1000)) return "rate_hz: must be in [10, 1000] (the truth is 1 kHz)";
+  if (!(rate_hz >= 10 && rate_hz <= 1000))
+    return "rate_hz: must be in [10, 1000] (the truth is 1 kHz)";
   if (std::string e = ValidateAxis("accel", accel); !e.empty()) return e;
   if (std::string e = ValidateAxis("gyro", gyro); !e.empty()) return e;
   for (double f : vibration_hz) {
-    if (!(f > 0 && f < rate_hz / 2)) return "vibration_hz: each frequency must be in (0, rate_hz / 2)";
+    if (!(f > 0 && f < rate_hz / 2))
+      return "vibration_hz: each frequency must be in (0, rate_hz / 2)";
   }
-  if (!(vibration_accel_mps2 >= 0 && vibration_gyro_radps >= 0)) return "vibration_accel_mps2: amplitudes must be >= 0";
+  if (!(vibration_accel_mps2 >= 0 && vibration_gyro_radps >= 0))
+    return "vibration_accel_mps2: amplitudes must be >= 0";
   return {};
 }
 
@@ -72,8 +79,8 @@ ImuSimulator::ImuSimulator(const ImuConfig& c, std::uint64_t seed)
   Ma_ = Imperfection(c.accel, &turn_on);
   Mg_ = Imperfection(c.gyro, &turn_on);
   for (double f : c.vibration_hz) {
-    tones_.push_back({2 * M_PI * f, vib.Uniform(0, 2 * M_PI), vib.Uniform(0, 2 * M_PI), Gaussian3(&vib, 1).normalized(),
-                      Gaussian3(&vib, 1).normalized()});
+    tones_.push_back({2 * M_PI * f, vib.Uniform(0, 2 * M_PI), vib.Uniform(0, 2 * M_PI),
+                      Gaussian3(&vib, 1).normalized(), Gaussian3(&vib, 1).normalized()});
   }
   const double dt = 1.0 / c.rate_hz;
   wa_ = c.accel.noise_density / std::sqrt(dt), wg_ = c.gyro.noise_density / std::sqrt(dt);

@@ -16,12 +16,12 @@
 namespace sylva::sim {
 
 struct ImuAxisNoise {
-  double noise_density = 0;       // white noise, units/sqrt(Hz)
-  double random_walk = 0;         // bias random walk, units/s/sqrt(Hz)
-  double turn_on_sigma = 0;       // bias at power-on (1 sigma), units
-  double scale_sigma_ppm = 0;     // scale factor error (1 sigma), ppm
+  double noise_density = 0;           // white noise, units/sqrt(Hz)
+  double random_walk = 0;             // bias random walk, units/s/sqrt(Hz)
+  double turn_on_sigma = 0;           // bias at power-on (1 sigma), units
+  double scale_sigma_ppm = 0;         // scale factor error (1 sigma), ppm
   double misalignment_sigma_rad = 0;  // axis misalignment (1 sigma), rad
-  double saturation = 0;          // measurement range +-, units
+  double saturation = 0;              // measurement range +-, units
 };
 
 struct ImuConfig {

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <array>
-#include <optional>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 #include "random/rng.hpp"
@@ -37,7 +37,8 @@ constexpr int kSubBeams = 5;
 constexpr double kSubWeight[kSubBeams] = {0.4, 0.15, 0.15, 0.15, 0.15};
 
 // The firings of sequences [k0, k1), in firing order, each from the sensor pose at its own time.
-void MakeFirings(const Trajectory& truth, const LidarConfig& config, long k0, long k1, std::vector<Firing>* firings) {
+void MakeFirings(const Trajectory& truth, const LidarConfig& config, long k0, long k1,
+                 std::vector<Firing>* firings) {
   const msgs::TimeNs origin_ns = truth.empty() ? 0 : truth.front().t_ns;
   const auto& beams = Vlp32cBeams();
   firings->resize(static_cast<std::size_t>(k1 - k0) * kVlp32cLasers);
@@ -45,15 +46,18 @@ void MakeFirings(const Trajectory& truth, const LidarConfig& config, long k0, lo
   // per laser, so one sincos per sequence serves all 32 (angle sum).
   std::array<double, kVlp32cLasers> cos_el, sin_el, cos_off, sin_off;
   for (int c = 0; c < kVlp32cLasers; ++c) {
-    const double off = (beams[c].azimuth_offset_deg + 360.0 * config.rotation_hz * (c / 2) * kPairS) * kDeg;
-    cos_el[c] = std::cos(beams[c].elevation_deg * kDeg), sin_el[c] = std::sin(beams[c].elevation_deg * kDeg);
+    const double off =
+        (beams[c].azimuth_offset_deg + 360.0 * config.rotation_hz * (c / 2) * kPairS) * kDeg;
+    cos_el[c] = std::cos(beams[c].elevation_deg * kDeg),
+    sin_el[c] = std::sin(beams[c].elevation_deg * kDeg);
     cos_off[c] = std::cos(off), sin_off[c] = std::sin(off);
   }
   // The sensor's pose (rotation, origin) at a sequence's start.
   const auto sensor_pose = [&](long k) {
     const BodyState b = Interpolate(truth, origin_ns + msgs::SecondsToNs(k * kSequenceS));
     const Eigen::Matrix3d R = b.q_world_body.toRotationMatrix();
-    return std::make_pair(Eigen::Matrix3d(R * config.T_body_lidar.linear()), Eigen::Vector3d(b.p_world_body + R * config.T_body_lidar.translation()));
+    return std::make_pair(Eigen::Matrix3d(R * config.T_body_lidar.linear()),
+                          Eigen::Vector3d(b.p_world_body + R * config.T_body_lidar.translation()));
   };
   auto next = sensor_pose(k0);
   for (long k = k0; k < k1; ++k) {
@@ -70,7 +74,8 @@ void MakeFirings(const Trajectory& truth, const LidarConfig& config, long k0, lo
       const Eigen::Vector3d o = a.second + w * (next.second - a.second);
       const double t = k * kSequenceS + pair * kPairS;
       for (int laser = 2 * pair; laser < 2 * pair + 2; ++laser) {
-        const double ca = ch * cos_off[laser] - sh * sin_off[laser], sa = sh * cos_off[laser] + ch * sin_off[laser];
+        const double ca = ch * cos_off[laser] - sh * sin_off[laser],
+                     sa = sh * cos_off[laser] + ch * sin_off[laser];
         const Eigen::Vector3d d(cos_el[laser] * ca, -cos_el[laser] * sa, sin_el[laser]);
         (*firings)[(k - k0) * kVlp32cLasers + laser] = {o, R_world_lidar * d, d, t, laser};
       }
@@ -81,8 +86,8 @@ void MakeFirings(const Trajectory& truth, const LidarConfig& config, long k0, lo
 // Casts the rays of `seqs` consecutive sequences (their 32 x seqs firings from `firings`) laser by
 // laser: 16 rays 0.2 deg apart from almost the same point make coherent packets. Sub-beam j of the
 // firing of sequence s and laser c is ray j * n + c * seqs + s (n = 32 seqs).
-void CastBlock(const RayCaster& rays, const LidarConfig& config, const Firing* firings, std::size_t seqs, int sub,
-               ScanScratch* scratch) {
+void CastBlock(const RayCaster& rays, const LidarConfig& config, const Firing* firings,
+               std::size_t seqs, int sub, ScanScratch* scratch) {
   const std::size_t n = seqs * kVlp32cLasers;
   const double spread = 0.7 * 0.5 * config.divergence_mrad * 1e-3;
   scratch->origins.resize(n * sub);
@@ -96,7 +101,10 @@ void CastBlock(const RayCaster& rays, const LidarConfig& config, const Firing* f
           // Sub-beams across the beam: horizontal (about the spin axis) and its perpendicular.
           const Eigen::Vector3d u = f.dir_world.cross(Eigen::Vector3d::UnitZ()).normalized();
           const Eigen::Vector3d v = u.cross(f.dir_world).normalized();
-          const Eigen::Vector3d off = j == 1 ? u : j == 2 ? Eigen::Vector3d(-u) : j == 3 ? v : Eigen::Vector3d(-v);
+          const Eigen::Vector3d off = j == 1   ? u
+                                      : j == 2 ? Eigen::Vector3d(-u)
+                                      : j == 3 ? v
+                                               : Eigen::Vector3d(-v);
           d = (f.dir_world + spread * off).normalized();
         }
         const std::size_t ray = j * n + c * seqs + k;
@@ -105,7 +113,8 @@ void CastBlock(const RayCaster& rays, const LidarConfig& config, const Firing* f
       }
     }
   }
-  rays.CastBatch(scratch->origins, scratch->dirs, config.max_range_m, &scratch->cast_hits, /*coherent=*/true);
+  rays.CastBatch(scratch->origins, scratch->dirs, config.max_range_m, &scratch->cast_hits,
+                 /*coherent=*/true);
 }
 
 }  // namespace
@@ -115,13 +124,16 @@ double RangeNoiseSigma(double sigma_m, double range_noise_pct, double range_m) {
 }
 
 std::string LidarConfig::Validate() const {
-  if (!(rotation_hz >= 5 && rotation_hz <= 20)) return "rotation_hz: must be in [5, 20] (VLP-32C: 300-1200 rpm)";
+  if (!(rotation_hz >= 5 && rotation_hz <= 20))
+    return "rotation_hz: must be in [5, 20] (VLP-32C: 300-1200 rpm)";
   if (!(max_range_m > 1 && max_range_m <= 300)) return "max_range_m: must be in (1, 300]";
-  if (!(min_range_m >= 0 && min_range_m < max_range_m)) return "min_range_m: must be in [0, max_range_m)";
+  if (!(min_range_m >= 0 && min_range_m < max_range_m))
+    return "min_range_m: must be in [0, max_range_m)";
   if (!(range_sigma_m >= 0 && range_sigma_m <= 1)) return "range_sigma_m: must be in [0, 1]";
   if (!(intensity_half_range_m > 0)) return "intensity_half_range_m: must be > 0";
   if (!(dropout_strength_scale > 0)) return "dropout_strength_scale: must be > 0";
-  if (!(divergence_mrad >= 0 && divergence_mrad <= 20)) return "divergence_mrad: must be in [0, 20]";
+  if (!(divergence_mrad >= 0 && divergence_mrad <= 20))
+    return "divergence_mrad: must be in [0, 20]";
   return {};
 }
 
@@ -132,7 +144,8 @@ Eigen::Vector3d LidarSimulator::BeamDirection(double elevation_deg, double azimu
 
 LidarSimulator::LidarSimulator(const World& world, const LidarConfig& config, std::uint64_t seed)
     : world_(world), config_(config), seed_(seed) {
-  if (std::string err = config_.Validate(); !err.empty()) throw std::invalid_argument("lidar." + err);
+  if (std::string err = config_.Validate(); !err.empty())
+    throw std::invalid_argument("lidar." + err);
   const auto& f = world_.forest();
   for (const auto& o : f.objects) {
     for (const auto& p : o.parts) {
@@ -149,15 +162,16 @@ int LidarSimulator::ScanCount(const Trajectory& truth) const {
   return static_cast<int>(std::floor(duration * config_.rotation_hz + 1e-9));
 }
 
-void LidarSimulator::Emit(const Return& r, double measured, const Eigen::Vector3d& dir, int laser, double t_off,
-                          std::uint8_t kind, LidarFrame* frame) const {
+void LidarSimulator::Emit(const Return& r, double measured, const Eigen::Vector3d& dir, int laser,
+                          double t_off, std::uint8_t kind, LidarFrame* frame) const {
   const double falloff = 1.0 / (1.0 + std::pow(r.range / config_.intensity_half_range_m, 2));
   msgs::LidarPoint p;
   const Eigen::Vector3d xyz = measured * dir;
   p.x = static_cast<float>(xyz.x());
   p.y = static_cast<float>(xyz.y());
   p.z = static_cast<float>(xyz.z());
-  p.intensity = static_cast<float>(std::clamp(std::round(255.0 * r.strength * falloff), 0.0, 255.0));
+  p.intensity =
+      static_cast<float>(std::clamp(std::round(255.0 * r.strength * falloff), 0.0, 255.0));
   p.ring = static_cast<std::uint16_t>(laser);
   p.time_offset_s = static_cast<float>(t_off);
   frame->scan.points.push_back(p);
@@ -168,7 +182,8 @@ void LidarSimulator::Emit(const Return& r, double measured, const Eigen::Vector3
 // Dual return: echoes within 0.5 m merge into one return (the pulse is ~3 ns long), which keeps
 // the energy-weighted range and the object that reflected most. `returns` is sorted by range.
 void LidarSimulator::MergeEchoes(std::vector<Return>* returns, std::vector<Return>* merged) {
-  std::sort(returns->begin(), returns->end(), [](const Return& a, const Return& b) { return a.range < b.range; });
+  std::sort(returns->begin(), returns->end(),
+            [](const Return& a, const Return& b) { return a.range < b.range; });
   merged->clear();
   for (const Return& r : *returns) {
     if (!merged->empty() && r.range - merged->back().range < 0.5) {
@@ -184,7 +199,8 @@ void LidarSimulator::MergeEchoes(std::vector<Return>* returns, std::vector<Retur
   returns->swap(*merged);
 }
 
-LidarFrame LidarSimulator::Scan(const Trajectory& truth, int index, const std::vector<AgentSet>* agents) const {
+LidarFrame LidarSimulator::Scan(const Trajectory& truth, int index,
+                                const std::vector<AgentSet>* agents) const {
   const double period = 1.0 / config_.rotation_hz;
   const long k0 = static_cast<long>(std::ceil(index * period / kSequenceS - 1e-9));
   const long k1 = static_cast<long>(std::ceil((index + 1) * period / kSequenceS - 1e-9));
@@ -223,7 +239,8 @@ LidarFrame LidarSimulator::Scan(const Trajectory& truth, int index, const std::v
       // Ray slot of the firing in its block: laser by laser, then sequence by sequence.
       const std::size_t slot = i % kVlp32cLasers * seqs + i / kVlp32cLasers;
       returns.clear();
-      const msgs::TimeNs t_fire = walkers.empty() ? 0 : origin_ns + msgs::SecondsToNs(f.t_s);  // for agents only
+      const msgs::TimeNs t_fire =
+          walkers.empty() ? 0 : origin_ns + msgs::SecondsToNs(f.t_s);  // for agents only
       for (int j = 0; j < sub; ++j) {
         const RayHit& h = scratch.cast_hits[j * n + slot];
         const Eigen::Vector3d& ray_dir = scratch.dirs[j * n + slot];
@@ -231,30 +248,37 @@ LidarFrame LidarSimulator::Scan(const Trajectory& truth, int index, const std::v
         std::optional<AgentHit> agent;
         double agent_rho = 0;
         for (const AgentSet& set : walkers) {
-          const double reach = agent ? agent->distance : h.hit ? std::min(h.distance, config_.max_range_m) : config_.max_range_m;
-          if (auto a = set.Intersect(f.origin_world, ray_dir, reach, t_fire)) agent = a, agent_rho = set.reflectivity();
+          const double reach = agent   ? agent->distance
+                               : h.hit ? std::min(h.distance, config_.max_range_m)
+                                       : config_.max_range_m;
+          if (auto a = set.Intersect(f.origin_world, ray_dir, reach, t_fire))
+            agent = a, agent_rho = set.reflectivity();
         }
         if (agent) {
           const double cos_inc = std::abs(agent->normal.dot(ray_dir));
-          returns.push_back({agent->distance, (sub > 1 ? kSubWeight[j] : 1.0) * agent_rho * cos_inc, agent->id,
-                             scenes::SemanticClass::kOther});
+          returns.push_back({agent->distance, (sub > 1 ? kSubWeight[j] : 1.0) * agent_rho * cos_inc,
+                             agent->id, scenes::SemanticClass::kOther});
           continue;
         }
         if (!h.hit || h.distance > config_.max_range_m) continue;
         const double rho = h.part < 0 ? terrain_reflectivity_ : part_reflectivity_[h.part];
         const double cos_inc = std::abs(h.normal.dot(ray_dir));
-        const scenes::SemanticClass cls = h.part < 0 ? scenes::SemanticClass::kGround : part_class_[h.part];
-        returns.push_back({h.distance, (sub > 1 ? kSubWeight[j] : 1.0) * rho * cos_inc, h.object_id, cls});
+        const scenes::SemanticClass cls =
+            h.part < 0 ? scenes::SemanticClass::kGround : part_class_[h.part];
+        returns.push_back(
+            {h.distance, (sub > 1 ? kSubWeight[j] : 1.0) * rho * cos_inc, h.object_id, cls});
       }
       if (returns.empty()) {
         ++frame.stats.out_of_range;
         continue;
       }
       if (sub > 1) MergeEchoes(&returns, &merged);
-      // Strongest return; in dual mode also the last (or, when they coincide, the second strongest).
+      // Strongest return; in dual mode also the last (or, when they coincide, the second
+      // strongest).
       emit.clear();
-      const Return* strongest = &*std::max_element(returns.begin(), returns.end(),
-                                                   [](const Return& a, const Return& b) { return a.strength < b.strength; });
+      const Return* strongest = &*std::max_element(
+          returns.begin(), returns.end(),
+          [](const Return& a, const Return& b) { return a.strength < b.strength; });
       emit.push_back({strongest, config_.dual_return ? 1 : 0});
       if (config_.dual_return && returns.size() > 1) {
         const Return* last = &returns.back();

@@ -16,24 +16,25 @@
 #include <vector>
 
 #include "scenes/forest.hpp"
-#include "sim/world/agents.hpp"
 #include "sim/flight/ground_truth.hpp"
+#include "sim/world/agents.hpp"
 #include "sim/world/world.hpp"
 #include "system/msgs/messages.hpp"
 
 namespace sylva::sim {
 
 struct LidarConfig {
-  double rotation_hz = 10;                // 5..20 Hz (300..1200 rpm)
+  double rotation_hz = 10;  // 5..20 Hz (300..1200 rpm)
   double min_range_m = 1.0;
-  double max_range_m = 200;               // VLP-32C: 200 m
-  double range_sigma_m = 0.015;           // +-3 cm accuracy read as 2 sigma
-  double intensity_half_range_m = 100;    // intensity falls to half at this range
-  double dropout_strength_scale = 0.02;   // P(detect) = 1 - exp(-s / scale), s = rho cos(i) (100 m / r)^2
-  bool dual_return = false;               // strongest + last (VLP-32C return mode 0x39)
-  double divergence_mrad = 3.0;           // beam divergence (full angle) for dual returns
+  double max_range_m = 200;             // VLP-32C: 200 m
+  double range_sigma_m = 0.015;         // +-3 cm accuracy read as 2 sigma
+  double intensity_half_range_m = 100;  // intensity falls to half at this range
+  double dropout_strength_scale =
+      0.02;                      // P(detect) = 1 - exp(-s / scale), s = rho cos(i) (100 m / r)^2
+  bool dual_return = false;      // strongest + last (VLP-32C return mode 0x39)
+  double divergence_mrad = 3.0;  // beam divergence (full angle) for dual returns
   Eigen::Isometry3d T_body_lidar = Eigen::Isometry3d::Identity();
-  std::string Validate() const;           // empty when valid
+  std::string Validate() const;  // empty when valid
 };
 
 // The sigma of a range measured at `range_m`: the ranging sigma and white noise of
@@ -42,23 +43,23 @@ struct LidarConfig {
 double RangeNoiseSigma(double sigma_m, double range_noise_pct, double range_m);
 
 struct LidarPointTruth {
-  std::uint32_t object_id = 0;            // 0 = terrain
+  std::uint32_t object_id = 0;  // 0 = terrain
   scenes::SemanticClass cls = scenes::SemanticClass::kGround;
   float true_range_m = 0;
-  std::uint8_t return_kind = 0;           // 0 strongest (single), 1 strongest, 2 last (dual)
+  std::uint8_t return_kind = 0;  // 0 strongest (single), 1 strongest, 2 last (dual)
 };
 
 struct LidarStats {
   long rays = 0, returns = 0;
-  long out_of_range = 0;                  // no surface within max range, or closer than min range
-  long dropped = 0;                       // too weak a return (dropout model)
+  long out_of_range = 0;  // no surface within max range, or closer than min range
+  long dropped = 0;       // too weak a return (dropout model)
 };
 
 struct LidarFrame {
-  msgs::LidarScan scan;                   // what the sensor sends
-  std::vector<LidarPointTruth> truth;     // one per point, same order (Truth channel)
+  msgs::LidarScan scan;                // what the sensor sends
+  std::vector<LidarPointTruth> truth;  // one per point, same order (Truth channel)
   LidarStats stats;
-  msgs::TimeNs true_stamp_ns = 0;         // true time of the first firing
+  msgs::TimeNs true_stamp_ns = 0;  // true time of the first firing
 };
 
 class LidarSimulator {
@@ -70,7 +71,8 @@ class LidarSimulator {
   // runs continuously from t = 0 (the first firing of the flight). Thread-safe; each scan has its
   // own random stream, so scans can be made in any order or in parallel with identical results.
   // `agents` (optional): people or animals walking through the scene (dynamic_agents).
-  LidarFrame Scan(const Trajectory& truth, int index, const std::vector<AgentSet>* agents = nullptr) const;
+  LidarFrame Scan(const Trajectory& truth, int index,
+                  const std::vector<AgentSet>* agents = nullptr) const;
 
   // Number of whole scans that fit in a trajectory.
   int ScanCount(const Trajectory& truth) const;
@@ -83,7 +85,7 @@ class LidarSimulator {
  private:
   struct Return {
     double range;
-    double strength;                      // rho cos(i) falloff, for intensity and dropout
+    double strength;  // rho cos(i) falloff, for intensity and dropout
     std::uint32_t object;
     scenes::SemanticClass cls;
   };
@@ -94,7 +96,7 @@ class LidarSimulator {
   const World& world_;
   LidarConfig config_;
   std::uint64_t seed_;
-  std::vector<double> part_reflectivity_;   // per global part index
+  std::vector<double> part_reflectivity_;  // per global part index
   std::vector<scenes::SemanticClass> part_class_;
   double terrain_reflectivity_ = 0;
 };

@@ -24,7 +24,9 @@ std::string Angle(double deg, int degree_digits, char pos, char neg) {
   return fmt::format("{:0{}d}{:08.5f},{}", d, degree_digits, minutes, hemi);
 }
 
-std::string Time(const UtcTime& t) { return fmt::format("{:02d}{:02d}{:05.2f}", t.hour, t.minute, std::floor(t.second * 100) / 100); }
+std::string Time(const UtcTime& t) {
+  return fmt::format("{:02d}{:02d}{:05.2f}", t.hour, t.minute, std::floor(t.second * 100) / 100);
+}
 
 }  // namespace
 
@@ -51,38 +53,46 @@ std::string NmeaChecksum(const std::string& body) {
   return fmt::format("{:02X}", x);
 }
 
-std::string NmeaSentence(const std::string& body) { return "$" + body + "*" + NmeaChecksum(body) + "\r\n"; }
+std::string NmeaSentence(const std::string& body) {
+  return "$" + body + "*" + NmeaChecksum(body) + "\r\n";
+}
 
 std::string Gga(const NmeaFix& f, const std::string& talker) {
   const bool valid = f.quality > 0;
-  return NmeaSentence(fmt::format("{}GGA,{},{},{},{},{:02d},{:.1f},{:.1f},M,{:.1f},M,,", talker, Time(f.utc),
-                                  valid ? Angle(f.latitude_deg, 2, 'N', 'S') : ",", valid ? Angle(f.longitude_deg, 3, 'E', 'W') : ",",
-                                  f.quality, f.satellites, f.hdop, f.altitude_msl_m, f.geoid_separation_m));
+  return NmeaSentence(fmt::format("{}GGA,{},{},{},{},{:02d},{:.1f},{:.1f},M,{:.1f},M,,", talker,
+                                  Time(f.utc), valid ? Angle(f.latitude_deg, 2, 'N', 'S') : ",",
+                                  valid ? Angle(f.longitude_deg, 3, 'E', 'W') : ",", f.quality,
+                                  f.satellites, f.hdop, f.altitude_msl_m, f.geoid_separation_m));
 }
 
 std::string Rmc(const NmeaFix& f, const std::string& talker) {
   const bool valid = f.quality > 0;
-  return NmeaSentence(fmt::format("{}RMC,{},{},{},{},{:.2f},{:.1f},{:02d}{:02d}{:02d},,,{}", talker, Time(f.utc), valid ? 'A' : 'V',
-                                  valid ? Angle(f.latitude_deg, 2, 'N', 'S') : ",", valid ? Angle(f.longitude_deg, 3, 'E', 'W') : ",",
-                                  f.speed_mps / 0.514444, f.course_deg, f.utc.day, f.utc.month, f.utc.year % 100,
-                                  valid ? 'A' : 'N'));
+  return NmeaSentence(
+      fmt::format("{}RMC,{},{},{},{},{:.2f},{:.1f},{:02d}{:02d}{:02d},,,{}", talker, Time(f.utc),
+                  valid ? 'A' : 'V', valid ? Angle(f.latitude_deg, 2, 'N', 'S') : ",",
+                  valid ? Angle(f.longitude_deg, 3, 'E', 'W') : ",", f.speed_mps / 0.514444,
+                  f.course_deg, f.utc.day, f.utc.month, f.utc.year % 100, valid ? 'A' : 'N'));
 }
 
 std::string Gsa(const NmeaFix& f, const std::string& talker) {
   std::string prns;
-  for (int i = 0; i < 12; ++i) prns += i < static_cast<int>(f.prns.size()) ? fmt::format("{:02d},", f.prns[i]) : ",";
+  for (int i = 0; i < 12; ++i)
+    prns += i < static_cast<int>(f.prns.size()) ? fmt::format("{:02d},", f.prns[i]) : ",";
   const int mode = f.quality == 0 ? 1 : (f.satellites >= 4 ? 3 : 2);
-  return NmeaSentence(fmt::format("{}GSA,A,{},{}{:.1f},{:.1f},{:.1f}", talker, mode, prns, f.pdop, f.hdop, f.vdop));
+  return NmeaSentence(
+      fmt::format("{}GSA,A,{},{}{:.1f},{:.1f},{:.1f}", talker, mode, prns, f.pdop, f.hdop, f.vdop));
 }
 
 std::string Gst(const NmeaFix& f, const std::string& talker) {
-  return NmeaSentence(fmt::format("{}GST,{},{:.1f},{:.1f},{:.1f},0.0,{:.1f},{:.1f},{:.1f}", talker, Time(f.utc), f.sigma_range_rms_m,
-                                  std::max(f.sigma_lat_m, f.sigma_lon_m), std::min(f.sigma_lat_m, f.sigma_lon_m), f.sigma_lat_m,
-                                  f.sigma_lon_m, f.sigma_alt_m));
+  return NmeaSentence(fmt::format(
+      "{}GST,{},{:.1f},{:.1f},{:.1f},0.0,{:.1f},{:.1f},{:.1f}", talker, Time(f.utc),
+      f.sigma_range_rms_m, std::max(f.sigma_lat_m, f.sigma_lon_m),
+      std::min(f.sigma_lat_m, f.sigma_lon_m), f.sigma_lat_m, f.sigma_lon_m, f.sigma_alt_m));
 }
 
 std::string Zda(const NmeaFix& f, const std::string& talker) {
-  return NmeaSentence(fmt::format("{}ZDA,{},{:02d},{:02d},{:04d},00,00", talker, Time(f.utc), f.utc.day, f.utc.month, f.utc.year));
+  return NmeaSentence(fmt::format("{}ZDA,{},{:02d},{:02d},{:04d},00,00", talker, Time(f.utc),
+                                  f.utc.day, f.utc.month, f.utc.year));
 }
 
 bool NmeaValid(const std::string& line) {

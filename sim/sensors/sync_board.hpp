@@ -13,15 +13,15 @@
 namespace sylva::sim {
 
 struct SyncBoardConfig {
-  double nmea_delay_s = 0.1;   // from the PPS edge to the first byte of the sentence
-  int baud = 9600;             // 8N1: 10 bits a byte
+  double nmea_delay_s = 0.1;  // from the PPS edge to the first byte of the sentence
+  int baud = 9600;            // 8N1: 10 bits a byte
   std::string Validate() const;
 };
 
 struct SyncMessage {
-  msgs::TimeNs pps_true_ns = 0;   // the edge it labels (true time)
-  msgs::TimeNs received_ns = 0;   // true time of the line's last byte at the listeners
-  std::string sentence;           // the RMC line, CR LF included
+  msgs::TimeNs pps_true_ns = 0;  // the edge it labels (true time)
+  msgs::TimeNs received_ns = 0;  // true time of the line's last byte at the listeners
+  std::string sentence;          // the RMC line, CR LF included
 };
 
 // One message per PPS edge whose second has a receiver epoch (none while the receiver is silent).

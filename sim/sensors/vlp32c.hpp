@@ -8,8 +8,8 @@
 namespace sylva::sim {
 
 struct LaserBeam {
-  double elevation_deg;        // above the sensor's xy plane
-  double azimuth_offset_deg;   // the laser points at block azimuth + offset (manual convention)
+  double elevation_deg;       // above the sensor's xy plane
+  double azimuth_offset_deg;  // the laser points at block azimuth + offset (manual convention)
 };
 
 constexpr int kVlp32cLasers = 32;

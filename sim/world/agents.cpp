@@ -16,9 +16,11 @@ double Bounce(double x0, double v, double t, double half) {
 }
 
 // Ray against a vertical capsule (segment a..b of radius r): the nearest t in [0, t_max].
-std::optional<std::pair<double, Eigen::Vector3d>> RayCapsule(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
-                                                             const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                                                             double r, double t_max) {
+std::optional<std::pair<double, Eigen::Vector3d>> RayCapsule(const Eigen::Vector3d& o,
+                                                             const Eigen::Vector3d& d,
+                                                             const Eigen::Vector3d& a,
+                                                             const Eigen::Vector3d& b, double r,
+                                                             double t_max) {
   // Closest approach of the ray to the segment's axis, then a sphere test around that point.
   const Eigen::Vector3d ab = b - a, ao = o - a;
   const double len = ab.norm();
@@ -54,10 +56,18 @@ std::optional<std::pair<double, Eigen::Vector3d>> RayCapsule(const Eigen::Vector
 
 }  // namespace
 
-AgentSet::AgentSet(const scenes::Forest& forest, int count, double speed, double start_s, double end_s, std::uint64_t seed,
-                   double radius, double height, std::uint32_t first_id)
-    : terrain_(forest.terrain), half_x_(forest.size_x / 2 - 1), half_y_(forest.size_y / 2 - 1), speed_(speed),
-      start_s_(start_s), end_s_(end_s), radius_(radius), height_(height), first_id_(first_id) {
+AgentSet::AgentSet(const scenes::Forest& forest, int count, double speed, double start_s,
+                   double end_s, std::uint64_t seed, double radius, double height,
+                   std::uint32_t first_id)
+    : terrain_(forest.terrain),
+      half_x_(forest.size_x / 2 - 1),
+      half_y_(forest.size_y / 2 - 1),
+      speed_(speed),
+      start_s_(start_s),
+      end_s_(end_s),
+      radius_(radius),
+      height_(height),
+      first_id_(first_id) {
   random::Rng rng(seed, "sim.agents");
   for (int k = 0; k < count; ++k) {
     start_.push_back({rng.Uniform(-half_x_, half_x_), rng.Uniform(-half_y_, half_y_)});
@@ -78,19 +88,24 @@ Eigen::Vector3d AgentSet::Position(int k, msgs::TimeNs t_ns) const {
   return {x, y, terrain_.Height(x, y)};
 }
 
-std::optional<AgentHit> AgentSet::Intersect(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_max,
-                                            msgs::TimeNs t_ns) const {
+std::optional<AgentHit> AgentSet::Intersect(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                                            double t_max, msgs::TimeNs t_ns) const {
   if (!Present(t_ns)) return std::nullopt;
   std::optional<AgentHit> best;
   for (int k = 0; k < size(); ++k) {
     const Eigen::Vector3d foot = Position(k, t_ns);
-    const Eigen::Vector3d a = foot + Eigen::Vector3d(0, 0, radius_), b = foot + Eigen::Vector3d(0, 0, height_ - radius_);
+    const Eigen::Vector3d a = foot + Eigen::Vector3d(0, 0, radius_),
+                          b = foot + Eigen::Vector3d(0, 0, height_ - radius_);
     // Cheap reject: the ray's distance to the agent's centre.
     const Eigen::Vector3d mid = 0.5 * (a + b), om = mid - o;
     const double along = om.dot(d);
-    if (along < -height_ || along > t_max + height_ || (om - along * d).norm() > 0.5 * height_ + radius_) continue;
-    if (auto h = RayCapsule(o, d, a, b, radius_, t_max); h && (!best || h->first < best->distance)) {
-      best = AgentHit{h->first, h->second.dot(d) > 0 ? Eigen::Vector3d(-h->second) : h->second, id(k)};
+    if (along < -height_ || along > t_max + height_ ||
+        (om - along * d).norm() > 0.5 * height_ + radius_)
+      continue;
+    if (auto h = RayCapsule(o, d, a, b, radius_, t_max);
+        h && (!best || h->first < best->distance)) {
+      best =
+          AgentHit{h->first, h->second.dot(d) > 0 ? Eigen::Vector3d(-h->second) : h->second, id(k)};
     }
   }
   return best;

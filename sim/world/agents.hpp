@@ -26,15 +26,16 @@ class AgentSet {
  public:
   // `count` agents of `radius_m` and `height_m` walking at `speed_mps`, present in [start, end),
   // with instance ids first_id, first_id + 1, ...
-  AgentSet(const scenes::Forest& forest, int count, double speed_mps, double start_s, double end_s, std::uint64_t seed,
-           double radius_m = 0.25, double height_m = 1.7, std::uint32_t first_id = kAgentIdBase);
+  AgentSet(const scenes::Forest& forest, int count, double speed_mps, double start_s, double end_s,
+           std::uint64_t seed, double radius_m = 0.25, double height_m = 1.7,
+           std::uint32_t first_id = kAgentIdBase);
 
   // Ground position of agent k at true time t (metres, world frame).
   Eigen::Vector3d Position(int k, msgs::TimeNs t_ns) const;
   bool Present(msgs::TimeNs t_ns) const;
   // The nearest agent hit along a unit ray within t_max, at time t.
-  std::optional<AgentHit> Intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double t_max,
-                                    msgs::TimeNs t_ns) const;
+  std::optional<AgentHit> Intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir,
+                                    double t_max, msgs::TimeNs t_ns) const;
   int size() const { return static_cast<int>(start_.size()); }
   std::uint32_t id(int k) const { return first_id_ + static_cast<std::uint32_t>(k); }  // of agent k
   double reflectivity() const { return 0.5; }  // clothing / fur at 903 nm

@@ -1,7 +1,6 @@
 #include "sim/world/mujoco_support.hpp"
 
 #include <spdlog/spdlog.h>
-
 #include <stdlib.h>  // mkdtemp
 
 #include <atomic>
@@ -53,7 +52,8 @@ MjModelPtr LoadMjcfString(const std::string& xml, const std::string& what,
   // meshes: the model and its files go to a private temporary folder instead, removed once MuJoCo
   // has compiled them (the model holds its own copy of everything).
   std::string pattern = (std::filesystem::temp_directory_path() / "sylva_mjcf_XXXXXX").string();
-  if (!mkdtemp(pattern.data())) throw MujocoError(what + ": cannot make a temporary folder: " + std::strerror(errno));
+  if (!mkdtemp(pattern.data()))
+    throw MujocoError(what + ": cannot make a temporary folder: " + std::strerror(errno));
   const std::filesystem::path dir(pattern);
   struct Remove {
     std::filesystem::path dir;

@@ -51,7 +51,8 @@ Span SphereSpan(const Vector3d& o, const Vector3d& d, const Vector3d& centre, do
 
 // The span of the solid in the part's frame (an ellipsoid's: the unit sphere's), and for the
 // cylinder, whether the entry and the exit are on its side (else on a cap).
-Span LocalSpan(const Primitive& p, const Vector3d& o, const Vector3d& d, bool* side_in, bool* side_out) {
+Span LocalSpan(const Primitive& p, const Vector3d& o, const Vector3d& d, bool* side_in,
+               bool* side_out) {
   const double r = p.radius, h = p.half_length;
   switch (p.shape) {
     case Shape::kEllipsoid:
@@ -221,7 +222,9 @@ Vector3d LocalNormal(const Primitive& p, const Vector3d& q, bool side) {
     case Shape::kCylinder:
       return side ? Vector3d(q.x(), q.y(), 0) : Vector3d(0, 0, q.z());
     case Shape::kCapsule:
-      return q - Vector3d(0, 0, std::clamp(q.z(), -static_cast<double>(p.half_length), static_cast<double>(p.half_length)));
+      return q - Vector3d(0, 0,
+                          std::clamp(q.z(), -static_cast<double>(p.half_length),
+                                     static_cast<double>(p.half_length)));
   }
   return q;
 }
@@ -306,7 +309,8 @@ struct LaneFrame {
 // so that the compiler vectorises a fixed count (sqrt without errno: see CMakeLists.txt); inlined
 // into each instruction set's build of the entry points below.
 template <int kLanes>
-[[gnu::always_inline]] inline void EllipsoidLanes(const Primitive& p, const RayPacket& rays, int* hit, float* t) {
+[[gnu::always_inline]] inline void EllipsoidLanes(const Primitive& p, const RayPacket& rays,
+                                                  int* hit, float* t) {
   const LaneFrame f(p);
   const int lanes = kLanes > 0 ? kLanes : rays.n;
   for (int i = 0; i < lanes; ++i) {
@@ -335,7 +339,8 @@ template <int kLanes>
 // The same for a cylinder: its side (a 2-D quadratic, the discriminant again by Lagrange's
 // identity) against the slab of its caps; IEEE infinities give rays along or across the axis.
 template <int kLanes>
-[[gnu::always_inline]] inline void CylinderLanes(const Primitive& p, const RayPacket& rays, int* hit, float* t) {
+[[gnu::always_inline]] inline void CylinderLanes(const Primitive& p, const RayPacket& rays,
+                                                 int* hit, float* t) {
   const LaneFrame f(p);
   const float r = p.radius, h = p.half_length, inf = std::numeric_limits<float>::infinity();
   const int lanes = kLanes > 0 ? kLanes : rays.n;
@@ -361,7 +366,8 @@ template <int kLanes>
     side_out = a > 0 ? side_out : along_out;
     // The slab |z| <= h (across the axis, ldz = 0: both ends at -inf or +inf, or around the line).
     const float z0 = (-h - loz) / ldz, z1 = (h - loz) / ldz;
-    const float t_in = std::max(side_in, std::min(z0, z1)), t_out = std::min(side_out, std::max(z0, z1));
+    const float t_in = std::max(side_in, std::min(z0, z1)),
+                t_out = std::min(side_out, std::max(z0, z1));
     const float t_min = rays.t_min[i], t_max = rays.t_max[i];
     const float ti = t_in > t_min ? t_in : t_out;
     t[i] = ti;
@@ -371,23 +377,31 @@ template <int kLanes>
 
 // One build per instruction set, picked when the library loads; each vectorises Embree's three
 // packet widths.
-__attribute__((target_clones("avx512f", "avx2", "default")))
-void IntersectEllipsoidPacket(const Primitive& p, const RayPacket& rays, int* hit, float* t) {
+__attribute__((target_clones("avx512f", "avx2", "default"))) void IntersectEllipsoidPacket(
+    const Primitive& p, const RayPacket& rays, int* hit, float* t) {
   switch (rays.n) {
-    case 16: return EllipsoidLanes<16>(p, rays, hit, t);
-    case 8: return EllipsoidLanes<8>(p, rays, hit, t);
-    case 4: return EllipsoidLanes<4>(p, rays, hit, t);
-    default: return EllipsoidLanes<0>(p, rays, hit, t);
+    case 16:
+      return EllipsoidLanes<16>(p, rays, hit, t);
+    case 8:
+      return EllipsoidLanes<8>(p, rays, hit, t);
+    case 4:
+      return EllipsoidLanes<4>(p, rays, hit, t);
+    default:
+      return EllipsoidLanes<0>(p, rays, hit, t);
   }
 }
 
-__attribute__((target_clones("avx512f", "avx2", "default")))
-void IntersectCylinderPacket(const Primitive& p, const RayPacket& rays, int* hit, float* t) {
+__attribute__((target_clones("avx512f", "avx2", "default"))) void IntersectCylinderPacket(
+    const Primitive& p, const RayPacket& rays, int* hit, float* t) {
   switch (rays.n) {
-    case 16: return CylinderLanes<16>(p, rays, hit, t);
-    case 8: return CylinderLanes<8>(p, rays, hit, t);
-    case 4: return CylinderLanes<4>(p, rays, hit, t);
-    default: return CylinderLanes<0>(p, rays, hit, t);
+    case 16:
+      return CylinderLanes<16>(p, rays, hit, t);
+    case 8:
+      return CylinderLanes<8>(p, rays, hit, t);
+    case 4:
+      return CylinderLanes<4>(p, rays, hit, t);
+    default:
+      return CylinderLanes<0>(p, rays, hit, t);
   }
 }
 
@@ -395,7 +409,8 @@ Vector3d SurfaceNormal(const Primitive& p, const Vector3d& point) {
   const Eigen::Matrix3d M = p.to_local.cast<double>();
   const Vector3d q = M * (point - p.centre.cast<double>());
   // A cylinder's side or cap: whichever the point lies nearer to.
-  const bool side = std::abs(std::hypot(q.x(), q.y()) - p.radius) < std::abs(std::abs(q.z()) - p.half_length);
+  const bool side =
+      std::abs(std::hypot(q.x(), q.y()) - p.radius) < std::abs(std::abs(q.z()) - p.half_length);
   return M.transpose() * LocalNormal(p, q, side);
 }
 

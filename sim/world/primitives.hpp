@@ -15,7 +15,8 @@ namespace sylva::sim {
 struct alignas(64) Primitive {
   // World -> the part's frame (see scenes::Part). An ellipsoid's rows are divided by its semi-axes,
   // so that it maps the ellipsoid onto the unit sphere.
-  Eigen::Matrix<float, 3, 3, Eigen::RowMajor> to_local = Eigen::Matrix<float, 3, 3, Eigen::RowMajor>::Identity();
+  Eigen::Matrix<float, 3, 3, Eigen::RowMajor> to_local =
+      Eigen::Matrix<float, 3, 3, Eigen::RowMajor>::Identity();
   Eigen::Vector3f centre = Eigen::Vector3f::Zero();  // world (m)
   float radius = 0, half_length = 0;                 // cylinder and capsule (m)
   scenes::Shape shape = scenes::Shape::kCylinder;

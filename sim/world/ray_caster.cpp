@@ -35,7 +35,8 @@ Eigen::Vector3f ClosestOnTriangle(const Eigen::Vector3f& p, const Eigen::Vector3
   const float vb = d5 * d2 - d1 * d6;
   if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + ac * (d2 / (d2 - d6));
   const float va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
+    return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
   const float denom = 1.0f / (va + vb + vc);
   return a + ab * (vb * denom) + ac * (vc * denom);
 }
@@ -55,8 +56,11 @@ bool PointQueryCallback(RTCPointQueryFunctionArguments* args) {
   if (args->geomID == kTerrainGeom) {
     const TriangleMesh& m = *s->terrain;
     const std::uint32_t* idx = &m.indices[3 * args->primID];
-    auto vtx = [&](std::uint32_t i) { return Eigen::Vector3f(m.vertices[3 * i], m.vertices[3 * i + 1], m.vertices[3 * i + 2]); };
-    q = ClosestOnTriangle(s->point.cast<float>(), vtx(idx[0]), vtx(idx[1]), vtx(idx[2])).cast<double>();
+    auto vtx = [&](std::uint32_t i) {
+      return Eigen::Vector3f(m.vertices[3 * i], m.vertices[3 * i + 1], m.vertices[3 * i + 2]);
+    };
+    q = ClosestOnTriangle(s->point.cast<float>(), vtx(idx[0]), vtx(idx[1]), vtx(idx[2]))
+            .cast<double>();
   } else {
     q = ClosestSurfacePoint((*s->parts)[args->primID], s->point);
   }
@@ -90,13 +94,16 @@ void PartBounds(const RTCBoundsFunctionArguments* args) {
 
 // The part's hit of lane i of a ray packet, if it is nearer than the lane's current one.
 bool LaneHit(const Primitive& p, RTCRayN* ray, unsigned n, unsigned i, PrimitiveHit* hit) {
-  const Eigen::Vector3d o(RTCRayN_org_x(ray, n, i), RTCRayN_org_y(ray, n, i), RTCRayN_org_z(ray, n, i));
-  const Eigen::Vector3d d(RTCRayN_dir_x(ray, n, i), RTCRayN_dir_y(ray, n, i), RTCRayN_dir_z(ray, n, i));
+  const Eigen::Vector3d o(RTCRayN_org_x(ray, n, i), RTCRayN_org_y(ray, n, i),
+                          RTCRayN_org_z(ray, n, i));
+  const Eigen::Vector3d d(RTCRayN_dir_x(ray, n, i), RTCRayN_dir_y(ray, n, i),
+                          RTCRayN_dir_z(ray, n, i));
   return Intersect(p, o, d, RTCRayN_tnear(ray, n, i), RTCRayN_tfar(ray, n, i), hit);
 }
 
 // Writes a hit into lane i, if it is nearer than the lane's current one (float t).
-void WriteHit(const RTCIntersectFunctionNArguments* args, unsigned i, float t, const Eigen::Vector3d& normal) {
+void WriteHit(const RTCIntersectFunctionNArguments* args, unsigned i, float t,
+              const Eigen::Vector3d& normal) {
   const unsigned n = args->N;
   RTCRayN* ray = RTCRayHitN_RayN(args->rayhit, n);
   RTCHitN* hit = RTCRayHitN_HitN(args->rayhit, n);
@@ -113,16 +120,18 @@ void WriteHit(const RTCIntersectFunctionNArguments* args, unsigned i, float t, c
 }
 
 void PartIntersect(const RTCIntersectFunctionNArguments* args) {
-  const Primitive& p = (*static_cast<const std::vector<Primitive>*>(args->geometryUserPtr))[args->primID];
+  const Primitive& p =
+      (*static_cast<const std::vector<Primitive>*>(args->geometryUserPtr))[args->primID];
   RTCRayN* ray = RTCRayHitN_RayN(args->rayhit, args->N);
   const unsigned n = args->N;
   if (p.shape != scenes::Shape::kCapsule && n >= 4 && n <= 16) {
     // Nine in ten lane tests are of ellipsoids (the crowns' leaf clusters, two in three) and
     // cylinders (trunks): a packet at once (Embree splits CastBatch's 16-ray packets to its own
     // width: 8 with AVX2).
-    const RayPacket lanes{static_cast<int>(n), args->valid,
-                          &RTCRayN_org_x(ray, n, 0), &RTCRayN_org_y(ray, n, 0), &RTCRayN_org_z(ray, n, 0),
-                          &RTCRayN_dir_x(ray, n, 0), &RTCRayN_dir_y(ray, n, 0), &RTCRayN_dir_z(ray, n, 0),
+    const RayPacket lanes{static_cast<int>(n),       args->valid,
+                          &RTCRayN_org_x(ray, n, 0), &RTCRayN_org_y(ray, n, 0),
+                          &RTCRayN_org_z(ray, n, 0), &RTCRayN_dir_x(ray, n, 0),
+                          &RTCRayN_dir_y(ray, n, 0), &RTCRayN_dir_z(ray, n, 0),
                           &RTCRayN_tnear(ray, n, 0), &RTCRayN_tfar(ray, n, 0)};
     int hit[16];
     float t[16];
@@ -141,12 +150,14 @@ void PartIntersect(const RTCIntersectFunctionNArguments* args) {
   }
   for (unsigned i = 0; i < n; ++i) {
     PrimitiveHit h;
-    if (args->valid[i] && LaneHit(p, ray, n, i, &h)) WriteHit(args, i, static_cast<float>(h.t), h.normal);
+    if (args->valid[i] && LaneHit(p, ray, n, i, &h))
+      WriteHit(args, i, static_cast<float>(h.t), h.normal);
   }
 }
 
 void PartOccluded(const RTCOccludedFunctionNArguments* args) {
-  const Primitive& p = (*static_cast<const std::vector<Primitive>*>(args->geometryUserPtr))[args->primID];
+  const Primitive& p =
+      (*static_cast<const std::vector<Primitive>*>(args->geometryUserPtr))[args->primID];
   RTCRayN* ray = args->ray;
   for (unsigned i = 0; i < args->N; ++i) {
     PrimitiveHit h;
@@ -156,7 +167,8 @@ void PartOccluded(const RTCOccludedFunctionNArguments* args) {
   }
 }
 
-void InitRay(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_min, double t_max, RTCRay* r) {
+void InitRay(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_min, double t_max,
+             RTCRay* r) {
   r->org_x = static_cast<float>(o.x());
   r->org_y = static_cast<float>(o.y());
   r->org_z = static_cast<float>(o.z());
@@ -164,7 +176,8 @@ void InitRay(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_min, d
   r->dir_y = static_cast<float>(d.y());
   r->dir_z = static_cast<float>(d.z());
   r->tnear = static_cast<float>(t_min);
-  r->tfar = t_max >= std::numeric_limits<float>::max() ? std::numeric_limits<float>::infinity() : static_cast<float>(t_max);
+  r->tfar = t_max >= std::numeric_limits<float>::max() ? std::numeric_limits<float>::infinity()
+                                                       : static_cast<float>(t_max);
   r->time = 0;
   r->mask = 0xFFFFFFFF;
   r->id = 0;
@@ -185,10 +198,12 @@ struct RayCaster::Impl {
   }
   void AttachTerrain() {
     RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
-    rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, terrain.vertices.data(), 0,
-                               3 * sizeof(float), terrain.num_vertices());
-    rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, terrain.indices.data(), 0,
-                               3 * sizeof(std::uint32_t), terrain.num_triangles());
+    rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                               terrain.vertices.data(), 0, 3 * sizeof(float),
+                               terrain.num_vertices());
+    rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                               terrain.indices.data(), 0, 3 * sizeof(std::uint32_t),
+                               terrain.num_triangles());
     rtcCommitGeometry(g);
     rtcAttachGeometryByID(scene, g, kTerrainGeom);
     rtcReleaseGeometry(g);
@@ -245,13 +260,14 @@ RayCaster::RayCaster(const scenes::Forest& forest) : impl_(std::make_unique<Impl
   rtcCommitScene(impl_->scene);
   stats_.terrain_triangles = impl_->terrain.num_triangles();
   stats_.primitives = impl_->parts.size();
-  stats_.build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  stats_.build_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 RayCaster::~RayCaster() = default;
 
-RayHit RayCaster::Cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double t_min,
-                       double t_max) const {
+RayHit RayCaster::Cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+                       double t_min, double t_max) const {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   RTCRayHit rh;
@@ -262,7 +278,8 @@ RayHit RayCaster::Cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir
   return impl_->ToHit(rh, part_object_);
 }
 
-bool RayCaster::Occluded(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double t_max) const {
+bool RayCaster::Occluded(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+                         double t_max) const {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   RTCRay ray;
@@ -273,20 +290,24 @@ bool RayCaster::Occluded(const Eigen::Vector3d& origin, const Eigen::Vector3d& d
 
 namespace {
 
-void IntersectPacket(const int* valid, RTCScene scene, RTCIntersectContext* ctx, RTCRayHit4* packet) {
+void IntersectPacket(const int* valid, RTCScene scene, RTCIntersectContext* ctx,
+                     RTCRayHit4* packet) {
   rtcIntersect4(valid, scene, ctx, packet);
 }
-void IntersectPacket(const int* valid, RTCScene scene, RTCIntersectContext* ctx, RTCRayHit8* packet) {
+void IntersectPacket(const int* valid, RTCScene scene, RTCIntersectContext* ctx,
+                     RTCRayHit8* packet) {
   rtcIntersect8(valid, scene, ctx, packet);
 }
-void IntersectPacket(const int* valid, RTCScene scene, RTCIntersectContext* ctx, RTCRayHit16* packet) {
+void IntersectPacket(const int* valid, RTCScene scene, RTCIntersectContext* ctx,
+                     RTCRayHit16* packet) {
   rtcIntersect16(valid, scene, ctx, packet);
 }
 
 // CastBatch in packets of kWidth rays; to_hit turns a lane's RTCRayHit into a RayHit.
 template <typename Packet, int kWidth, typename ToHit>
-void CastPackets(RTCScene scene, const std::vector<Eigen::Vector3d>& origins, const std::vector<Eigen::Vector3d>& directions,
-                 double t_max, RTCIntersectContext* ctx, const ToHit& to_hit, std::vector<RayHit>* hits) {
+void CastPackets(RTCScene scene, const std::vector<Eigen::Vector3d>& origins,
+                 const std::vector<Eigen::Vector3d>& directions, double t_max,
+                 RTCIntersectContext* ctx, const ToHit& to_hit, std::vector<RayHit>* hits) {
   const std::size_t n = origins.size();
   for (std::size_t base = 0; base < n; base += kWidth) {
     alignas(64) Packet packet;
@@ -336,12 +357,19 @@ void RayCaster::CastBatch(const std::vector<Eigen::Vector3d>& origins,
   hits->resize(origins.size());
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
-  ctx.flags = coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+  ctx.flags =
+      coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
   const auto to_hit = [this](const RTCRayHit& one) { return impl_->ToHit(one, part_object_); };
   switch (impl_->packet_width) {
-    case 16: return CastPackets<RTCRayHit16, 16>(impl_->scene, origins, directions, t_max, &ctx, to_hit, hits);
-    case 8: return CastPackets<RTCRayHit8, 8>(impl_->scene, origins, directions, t_max, &ctx, to_hit, hits);
-    default: return CastPackets<RTCRayHit4, 4>(impl_->scene, origins, directions, t_max, &ctx, to_hit, hits);
+    case 16:
+      return CastPackets<RTCRayHit16, 16>(impl_->scene, origins, directions, t_max, &ctx, to_hit,
+                                          hits);
+    case 8:
+      return CastPackets<RTCRayHit8, 8>(impl_->scene, origins, directions, t_max, &ctx, to_hit,
+                                        hits);
+    default:
+      return CastPackets<RTCRayHit4, 4>(impl_->scene, origins, directions, t_max, &ctx, to_hit,
+                                        hits);
   }
 }
 

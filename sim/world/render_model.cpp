@@ -7,10 +7,10 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <stdexcept>
-#include <iterator>
 
 #include "scenes/mjcf.hpp"
 
@@ -30,13 +30,16 @@ void AppendBytes(const T* data, std::size_t n, std::string* out) {
 // megabytes as text, and MuJoCo takes seconds to parse them. Without `normals` (per vertex,
 // unit), MuJoCo computes them, keeping edges sharper than its angle threshold sharp. Each
 // vertex's texture coordinates are its surface's texel centre (`texcoords`: per surface).
-void AddMeshAsset(const std::string& name, const TriangleMesh& mesh, const std::vector<std::uint32_t>& vertex_surface,
+void AddMeshAsset(const std::string& name, const TriangleMesh& mesh,
+                  const std::vector<std::uint32_t>& vertex_surface,
                   const std::vector<Texcoord>& texcoords, std::string* assets, RenderMjcf* r,
                   const std::vector<float>& normals = {}) {
-  const auto nv = static_cast<std::int32_t>(mesh.num_vertices()), nf = static_cast<std::int32_t>(mesh.num_triangles());
+  const auto nv = static_cast<std::int32_t>(mesh.num_vertices()),
+             nf = static_cast<std::int32_t>(mesh.num_triangles());
   const std::int32_t header[4] = {nv, normals.empty() ? 0 : nv, nv, nf};
   std::string bytes;
-  bytes.reserve(sizeof(header) + 4 * (8 * static_cast<std::size_t>(nv) + 3 * static_cast<std::size_t>(nf)));
+  bytes.reserve(sizeof(header) +
+                4 * (8 * static_cast<std::size_t>(nv) + 3 * static_cast<std::size_t>(nf)));
   AppendBytes(header, 4, &bytes);
   AppendBytes(mesh.vertices.data(), 3 * static_cast<std::size_t>(nv), &bytes);
   AppendBytes(normals.data(), normals.size(), &bytes);
@@ -64,8 +67,10 @@ void AppendMesh(const TriangleMesh& from, TriangleMesh* to) {
 
 // Whether level `l` leaves the part out (RenderModelConfig::detail_fraction). Never the finest,
 // which the camera also draws nearer than its error budget allows.
-bool TooThin(const scenes::Part& p, const std::vector<TessellationConfig>& levels, int l, double detail_fraction) {
-  const double diameter = 2 * (p.shape == scenes::Shape::kEllipsoid ? p.size.maxCoeff() : p.size[0]);
+bool TooThin(const scenes::Part& p, const std::vector<TessellationConfig>& levels, int l,
+             double detail_fraction) {
+  const double diameter =
+      2 * (p.shape == scenes::Shape::kEllipsoid ? p.size.maxCoeff() : p.size[0]);
   return l > 0 && diameter <= detail_fraction * levels[l].max_error_m;
 }
 
@@ -73,8 +78,10 @@ bool TooThin(const scenes::Part& p, const std::vector<TessellationConfig>& level
 // those with all three corners inside another part the level draws, by more than the level's
 // chord error (whose own inscribed facets then still cover them), and those wholly under the
 // terrain.
-void TessellateVisible(const std::vector<scenes::Part>& parts, std::size_t self, const scenes::Terrain& terrain,
-                       const std::vector<TessellationConfig>& levels, int l, double detail_fraction, TriangleMesh* out) {
+void TessellateVisible(const std::vector<scenes::Part>& parts, std::size_t self,
+                       const scenes::Terrain& terrain,
+                       const std::vector<TessellationConfig>& levels, int l, double detail_fraction,
+                       TriangleMesh* out) {
   const TessellationConfig& level = levels[l];
   TriangleMesh mesh;
   TessellatePart(parts[self], level, &mesh);
@@ -88,19 +95,22 @@ void TessellateVisible(const std::vector<scenes::Part>& parts, std::size_t self,
   for (std::size_t i = 0; i < parts.size(); ++i) {
     if (i == self || TooThin(parts[i], levels, l, detail_fraction)) continue;
     const auto [lo, hi] = scenes::PartBounds(parts[i]);
-    if ((lo.array() > shi.array()).any() || (hi.array() < slo.array()).any()) continue;  // cannot overlap
+    if ((lo.array() > shi.array()).any() || (hi.array() < slo.array()).any())
+      continue;  // cannot overlap
     others.push_back({0.5 * (lo + hi), 0.5 * (hi - lo).norm(), i});
   }
   const double margin = level.max_error_m;
   std::vector<char> hidden(mesh.num_vertices(), 0);  // 1: inside another part, 2: under the terrain
   for (std::size_t v = 0; v < mesh.num_vertices(); ++v) {
-    const Eigen::Vector3d p(mesh.vertices[3 * v], mesh.vertices[3 * v + 1], mesh.vertices[3 * v + 2]);
+    const Eigen::Vector3d p(mesh.vertices[3 * v], mesh.vertices[3 * v + 1],
+                            mesh.vertices[3 * v + 2]);
     if (p.z() < terrain.Height(p.x(), p.y()) - margin) {
       hidden[v] = 2;
       continue;
     }
     for (const Sphere& o : others) {
-      if ((p - o.centre).squaredNorm() < o.radius * o.radius && PartDistance(parts[o.part], p) < -margin) {
+      if ((p - o.centre).squaredNorm() < o.radius * o.radius &&
+          PartDistance(parts[o.part], p) < -margin) {
         hidden[v] = 1;
         break;
       }
@@ -131,8 +141,10 @@ double PartDistance(const scenes::Part& part, const Eigen::Vector3d& p) {
       return (q - Eigen::Vector3d(0, 0, z)).norm() - part.size[0];
     }
     case scenes::Shape::kCylinder: {
-      const double radial = std::hypot(q.x(), q.y()) - part.size[0], axial = std::abs(q.z()) - part.size[1];
-      return std::hypot(std::max(radial, 0.0), std::max(axial, 0.0)) + std::min(std::max(radial, axial), 0.0);
+      const double radial = std::hypot(q.x(), q.y()) - part.size[0],
+                   axial = std::abs(q.z()) - part.size[1];
+      return std::hypot(std::max(radial, 0.0), std::max(axial, 0.0)) +
+             std::min(std::max(radial, axial), 0.0);
     }
   }
   return 0;
@@ -145,10 +157,12 @@ double LodGroup::NearestDepthInView(const Eigen::Vector3d& eye, const Eigen::Mat
   // all lie on the box's faces clipped by the planes (the eye, the only other, is outside).
   Eigen::Vector3d corner[8];
   for (int i = 0; i < 8; ++i) {
-    const Eigen::Vector3d p(i & 1 ? hi.x() : lo.x(), i & 2 ? hi.y() : lo.y(), i & 4 ? hi.z() : lo.z());
+    const Eigen::Vector3d p(i & 1 ? hi.x() : lo.x(), i & 2 ? hi.y() : lo.y(),
+                            i & 4 ? hi.z() : lo.z());
     corner[i] = R_cam_world * (p - eye);
   }
-  static constexpr int kFaces[6][4] = {{0, 2, 6, 4}, {1, 3, 7, 5}, {0, 1, 5, 4}, {2, 3, 7, 6}, {0, 1, 3, 2}, {4, 5, 7, 6}};
+  static constexpr int kFaces[6][4] = {{0, 2, 6, 4}, {1, 3, 7, 5}, {0, 1, 5, 4},
+                                       {2, 3, 7, 6}, {0, 1, 3, 2}, {4, 5, 7, 6}};
   double best = std::numeric_limits<double>::infinity();
   for (const auto& face : kFaces) {
     // Sutherland-Hodgman: each plane adds at most one vertex to the quad.
@@ -175,50 +189,63 @@ double LodGroup::NearestDepthInView(const Eigen::Vector3d& eye, const Eigen::Mat
 
 std::array<std::uint8_t, 3> EncodeSurface(std::size_t index) {
   const std::size_t v = index + 1;
-  return {static_cast<std::uint8_t>(v % 255), static_cast<std::uint8_t>(v / 255 % 255), static_cast<std::uint8_t>(v / 65025 % 255)};
+  return {static_cast<std::uint8_t>(v % 255), static_cast<std::uint8_t>(v / 255 % 255),
+          static_cast<std::uint8_t>(v / 65025 % 255)};
 }
 
 std::int64_t DecodeSurface(const std::uint8_t* rgb) {
   if (rgb[0] == 255 || rgb[1] == 255 || rgb[2] == 255) return -1;
-  return static_cast<std::int64_t>(rgb[0]) + 255 * rgb[1] + 65025 * static_cast<std::int64_t>(rgb[2]) - 1;
+  return static_cast<std::int64_t>(rgb[0]) + 255 * rgb[1] +
+         65025 * static_cast<std::int64_t>(rgb[2]) - 1;
 }
 
 std::string RenderModelConfig::Validate() const {
   if (levels.empty() || levels.size() > 8) return "levels: 1 to 8 levels of detail";
   for (std::size_t i = 0; i < levels.size(); ++i) {
     const TessellationConfig& l = levels[i];
-    if (!(l.max_error_m > 0 && l.min_sides >= 3 && l.max_sides >= l.min_sides)) return "levels: chord error > 0 and 3 <= min_sides <= max_sides";
-    if (i > 0 && !(l.max_error_m > levels[i - 1].max_error_m)) return "levels: finest first, each coarser than the one before";
+    if (!(l.max_error_m > 0 && l.min_sides >= 3 && l.max_sides >= l.min_sides))
+      return "levels: chord error > 0 and 3 <= min_sides <= max_sides";
+    if (i > 0 && !(l.max_error_m > levels[i - 1].max_error_m))
+      return "levels: finest first, each coarser than the one before";
   }
   if (!(detail_fraction >= 0 && detail_fraction <= 1)) return "detail_fraction: must be in [0, 1]";
   if (!(tile_m >= 1 && tile_m <= 100)) return "tile_m: must be in [1, 100] m";
-  if (!(terrain_tile_m >= 1 && terrain_tile_m <= 1000)) return "terrain_tile_m: must be in [1, 1000] m";
+  if (!(terrain_tile_m >= 1 && terrain_tile_m <= 1000))
+    return "terrain_tile_m: must be in [1, 1000] m";
   return {};
 }
 
 namespace {
 
 // MuJoCo's custom texture file: int32 width and height, then RGB bytes, row by row.
-std::string TextureFile(int width, int height, const std::vector<std::array<std::uint8_t, 3>>& texels) {
+std::string TextureFile(int width, int height,
+                        const std::vector<std::array<std::uint8_t, 3>>& texels) {
   const std::int32_t header[2] = {width, height};
   std::string bytes(sizeof(header) + 3 * static_cast<std::size_t>(width) * height, '\0');
   std::memcpy(bytes.data(), header, sizeof(header));
-  for (std::size_t i = 0; i < texels.size(); ++i) std::memcpy(&bytes[sizeof(header) + 3 * i], texels[i].data(), 3);
+  for (std::size_t i = 0; i < texels.size(); ++i)
+    std::memcpy(&bytes[sizeof(header) + 3 * i], texels[i].data(), 3);
   return bytes;
 }
 
-std::uint8_t Unit8(double v) { return static_cast<std::uint8_t>(std::lround(255.0 * std::clamp(v, 0.0, 1.0))); }
+std::uint8_t Unit8(double v) {
+  return static_cast<std::uint8_t>(std::lround(255.0 * std::clamp(v, 0.0, 1.0)));
+}
 
 // The terrain as mesh geoms of `tile_m` squares (cells by their centre), drawn at every distance
 // (each a level-of-detail group of one level, for its box):
-// the grid's own vertices and its two triangles per cell as the LiDAR sees them (TessellateTerrain),
-// with the terrain's own normals (Terrain::Normal, so that shading runs on across tiles), on
-// the surface `ground`. Each tile is closed by walls down to a base 1 m under its lowest point and
-// a bottom, as MuJoCo's heightfield is: MuJoCo places a mesh by its volume, and a sheet has none.
-// The walls stand under the neighbouring tiles' ground, so only those at the terrain's edge show.
-void AppendTerrainTiles(const scenes::Terrain& t, double tile_m, std::uint32_t ground, const std::vector<Texcoord>& texcoords,
-                        std::string* assets, std::string* geoms, RenderMjcf* r) {
-  const auto height = [&](int ix, int iy) { return t.heights[static_cast<std::size_t>(iy) * t.nx + ix]; };
+// the grid's own vertices and its two triangles per cell as the LiDAR sees them
+// (TessellateTerrain), with the terrain's own normals (Terrain::Normal, so that shading runs on
+// across tiles), on the surface `ground`. Each tile is closed by walls down to a base 1 m under its
+// lowest point and a bottom, as MuJoCo's heightfield is: MuJoCo places a mesh by its volume, and a
+// sheet has none. The walls stand under the neighbouring tiles' ground, so only those at the
+// terrain's edge show.
+void AppendTerrainTiles(const scenes::Terrain& t, double tile_m, std::uint32_t ground,
+                        const std::vector<Texcoord>& texcoords, std::string* assets,
+                        std::string* geoms, RenderMjcf* r) {
+  const auto height = [&](int ix, int iy) {
+    return t.heights[static_cast<std::size_t>(iy) * t.nx + ix];
+  };
   const auto normal = [&](int ix, int iy) { return t.Normal(t.x0 + ix * t.dx, t.y0 + iy * t.dy); };
   // Each tile's cells, a rectangle of the grid: [lo, hi) cells in x and y.
   using Tile = std::pair<long, long>;
@@ -229,7 +256,8 @@ void AppendTerrainTiles(const scenes::Terrain& t, double tile_m, std::uint32_t g
   for (int iy = 0; iy + 1 < t.ny; ++iy) {
     for (int ix = 0; ix + 1 < t.nx; ++ix) {
       const double cx = t.x0 + (ix + 0.5) * t.dx, cy = t.y0 + (iy + 0.5) * t.dy;
-      Cells& c = tiles[{static_cast<long>(std::floor(cx / tile_m)), static_cast<long>(std::floor(cy / tile_m))}];
+      Cells& c = tiles[{static_cast<long>(std::floor(cx / tile_m)),
+                        static_cast<long>(std::floor(cy / tile_m))}];
       c.x_lo = std::min(c.x_lo, ix), c.x_hi = std::max(c.x_hi, ix + 1);
       c.y_lo = std::min(c.y_lo, iy), c.y_hi = std::max(c.y_hi, iy + 1);
     }
@@ -238,11 +266,16 @@ void AppendTerrainTiles(const scenes::Terrain& t, double tile_m, std::uint32_t g
     TriangleMesh mesh;
     std::vector<float> normals;
     const auto add = [&](const Eigen::Vector3d& p, const Eigen::Vector3d& n) {
-      mesh.vertices.insert(mesh.vertices.end(), {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())});
-      normals.insert(normals.end(), {static_cast<float>(n.x()), static_cast<float>(n.y()), static_cast<float>(n.z())});
+      mesh.vertices.insert(
+          mesh.vertices.end(),
+          {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())});
+      normals.insert(normals.end(), {static_cast<float>(n.x()), static_cast<float>(n.y()),
+                                     static_cast<float>(n.z())});
       return static_cast<std::uint32_t>(mesh.num_vertices() - 1);
     };
-    const auto point = [&](int ix, int iy, double z) { return Eigen::Vector3d(t.x0 + ix * t.dx, t.y0 + iy * t.dy, z); };
+    const auto point = [&](int ix, int iy, double z) {
+      return Eigen::Vector3d(t.x0 + ix * t.dx, t.y0 + iy * t.dy, z);
+    };
     const int w = c.x_hi - c.x_lo + 1;  // vertices per row
     double base = std::numeric_limits<double>::infinity();
     for (int iy = c.y_lo; iy <= c.y_hi; ++iy) {
@@ -254,14 +287,18 @@ void AppendTerrainTiles(const scenes::Terrain& t, double tile_m, std::uint32_t g
     base -= 1.0;
     for (int iy = c.y_lo; iy < c.y_hi; ++iy) {
       for (int ix = c.x_lo; ix < c.x_hi; ++ix) {
-        const auto a = static_cast<std::uint32_t>((iy - c.y_lo) * w + (ix - c.x_lo)), b = a + 1, cc = a + w, d = cc + 1;
+        const auto a = static_cast<std::uint32_t>((iy - c.y_lo) * w + (ix - c.x_lo)), b = a + 1,
+                   cc = a + w, d = cc + 1;
         mesh.indices.insert(mesh.indices.end(), {a, b, d, a, d, cc});
       }
     }
     // Walls, side by side counter-clockwise seen from above (each seen from outside: counter-
     // clockwise too), each a fan from its first bottom corner.
-    const std::array<std::pair<Eigen::Vector2i, Eigen::Vector2i>, 4> sides = {{{{c.x_lo, c.y_lo}, {1, 0}}, {{c.x_hi, c.y_lo}, {0, 1}},
-                                                                                {{c.x_hi, c.y_hi}, {-1, 0}}, {{c.x_lo, c.y_hi}, {0, -1}}}};
+    const std::array<std::pair<Eigen::Vector2i, Eigen::Vector2i>, 4> sides = {
+        {{{c.x_lo, c.y_lo}, {1, 0}},
+         {{c.x_hi, c.y_lo}, {0, 1}},
+         {{c.x_hi, c.y_hi}, {-1, 0}},
+         {{c.x_lo, c.y_hi}, {0, -1}}}};
     for (const auto& [from, step] : sides) {
       const int n = step.x() != 0 ? c.x_hi - c.x_lo : c.y_hi - c.y_lo;
       const Eigen::Vector3d out(step.y(), -step.x(), 0);  // outward: the step turned clockwise
@@ -271,22 +308,30 @@ void AppendTerrainTiles(const scenes::Terrain& t, double tile_m, std::uint32_t g
         top.push_back(add(point(g.x(), g.y(), height(g.x(), g.y())), out));
       }
       const Eigen::Vector2i end = from + n * step;
-      const std::uint32_t b0 = add(point(from.x(), from.y(), base), out), bn = add(point(end.x(), end.y(), base), out);
+      const std::uint32_t b0 = add(point(from.x(), from.y(), base), out),
+                          bn = add(point(end.x(), end.y(), base), out);
       mesh.indices.insert(mesh.indices.end(), {b0, bn, top[n]});
       for (int i = n; i > 0; --i) mesh.indices.insert(mesh.indices.end(), {b0, top[i], top[i - 1]});
     }
     const Eigen::Vector3d down(0, 0, -1);
-    const std::uint32_t b00 = add(point(c.x_lo, c.y_lo, base), down), b10 = add(point(c.x_hi, c.y_lo, base), down),
-                        b11 = add(point(c.x_hi, c.y_hi, base), down), b01 = add(point(c.x_lo, c.y_hi, base), down);
+    const std::uint32_t b00 = add(point(c.x_lo, c.y_lo, base), down),
+                        b10 = add(point(c.x_hi, c.y_lo, base), down),
+                        b11 = add(point(c.x_hi, c.y_hi, base), down),
+                        b01 = add(point(c.x_lo, c.y_hi, base), down);
     mesh.indices.insert(mesh.indices.end(), {b00, b11, b10, b00, b01, b11});
     const std::string name = fmt::format("ground{}_{}", tile.first, tile.second);
-    AddMeshAsset(name, mesh, std::vector<std::uint32_t>(mesh.num_vertices(), ground), texcoords, assets, r, normals);
+    AddMeshAsset(name, mesh, std::vector<std::uint32_t>(mesh.num_vertices(), ground), texcoords,
+                 assets, r, normals);
     fmt::format_to(std::back_inserter(*geoms),
-                   "    <geom type=\"mesh\" mesh=\"{}\" material=\"surfaces\" group=\"0\" contype=\"0\" conaffinity=\"0\"/>\n", name);
+                   "    <geom type=\"mesh\" mesh=\"{}\" material=\"surfaces\" group=\"0\" "
+                   "contype=\"0\" conaffinity=\"0\"/>\n",
+                   name);
     // Every distance; a group of its own, whose box culls the tile.
-    Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()),
+                    hi = -lo;
     for (std::size_t v = 0; v < mesh.num_vertices(); ++v) {
-      const Eigen::Vector3d p(mesh.vertices[3 * v], mesh.vertices[3 * v + 1], mesh.vertices[3 * v + 2]);
+      const Eigen::Vector3d p(mesh.vertices[3 * v], mesh.vertices[3 * v + 1],
+                              mesh.vertices[3 * v + 2]);
       lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
     }
     r->geoms.push_back({-1, static_cast<int>(r->groups.size())});
@@ -297,7 +342,8 @@ void AppendTerrainTiles(const scenes::Terrain& t, double tile_m, std::uint32_t g
 
 }  // namespace
 
-RenderMjcf BuildRenderMjcf(const scenes::Forest& f, const std::string& extra_worldbody, const RenderModelConfig& config) {
+RenderMjcf BuildRenderMjcf(const scenes::Forest& f, const std::string& extra_worldbody,
+                           const RenderModelConfig& config) {
   if (std::string e = config.Validate(); !e.empty()) throw std::invalid_argument("render." + e);
   RenderMjcf r;
   const std::vector<TessellationConfig>& levels = config.levels;
@@ -307,12 +353,13 @@ RenderMjcf BuildRenderMjcf(const scenes::Forest& f, const std::string& extra_wor
   using Tile = std::pair<long, long>;
   struct TileMesh {
     std::pair<Eigen::Vector3d, Eigen::Vector3d> bounds;
-    std::vector<TriangleMesh> mesh;                     // per level
-    std::vector<std::vector<std::uint32_t>> surface;    // per level, per vertex: its surface
+    std::vector<TriangleMesh> mesh;                   // per level
+    std::vector<std::vector<std::uint32_t>> surface;  // per level, per vertex: its surface
   };
   std::map<Tile, TileMesh> tiles;
   const auto tile_of = [&](const Eigen::Vector3d& p) {
-    return Tile{static_cast<long>(std::floor(p.x() / config.tile_m)), static_cast<long>(std::floor(p.y() / config.tile_m))};
+    return Tile{static_cast<long>(std::floor(p.x() / config.tile_m)),
+                static_cast<long>(std::floor(p.y() / config.tile_m))};
   };
   const auto tile = [&](const Tile& t, const scenes::Part& p) -> TileMesh& {
     const auto [lo, hi] = scenes::PartBounds(p);
@@ -335,7 +382,8 @@ RenderMjcf BuildRenderMjcf(const scenes::Forest& f, const std::string& extra_wor
   // The surface of (object, material), numbered in order of first appearance.
   std::map<std::pair<std::uint32_t, std::uint16_t>, std::uint32_t> surface_of;
   const auto surface = [&](std::uint32_t object, std::uint16_t material) {
-    auto [it, fresh] = surface_of.try_emplace({object, material}, static_cast<std::uint32_t>(r.surfaces.size()));
+    auto [it, fresh] =
+        surface_of.try_emplace({object, material}, static_cast<std::uint32_t>(r.surfaces.size()));
     if (fresh) r.surfaces.push_back({object, material});
     return it->second;
   };
@@ -360,7 +408,8 @@ RenderMjcf BuildRenderMjcf(const scenes::Forest& f, const std::string& extra_wor
     }
     // An object belongs to the tile of its bounds' centre (a tree's crown may reach beyond it),
     // without the triangles hidden inside its own other parts.
-    Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()),
+                    hi = -lo;
     for (const scenes::Part& p : o.parts) {
       const auto [plo, phi] = scenes::PartBounds(p);
       lo = lo.cwiseMin(plo);
@@ -391,7 +440,8 @@ RenderMjcf BuildRenderMjcf(const scenes::Forest& f, const std::string& extra_wor
   }
   r.albedo_scale = std::clamp(brightest, 1.0 / 64, 1.0);
   const std::size_t texels = static_cast<std::size_t>(r.texture_width) * height;
-  std::vector<std::array<std::uint8_t, 3>> rgb(texels, {0, 0, 0}), rgn(texels, {0, 0, 0}), id(texels, {0, 0, 0});
+  std::vector<std::array<std::uint8_t, 3>> rgb(texels, {0, 0, 0}), rgn(texels, {0, 0, 0}),
+      id(texels, {0, 0, 0});
   std::vector<Texcoord> texcoords(r.surfaces.size());
   for (std::size_t i = 0; i < r.surfaces.size(); ++i) {
     const scenes::Material& mat = f.materials.at(r.surfaces[i].material);
@@ -399,24 +449,34 @@ RenderMjcf BuildRenderMjcf(const scenes::Forest& f, const std::string& extra_wor
     rgb[i] = {Unit8(k * mat.rgb[0]), Unit8(k * mat.rgb[1]), Unit8(k * mat.rgb[2])};
     rgn[i] = {Unit8(k * mat.rgb[0]), Unit8(k * mat.rgb[1]), Unit8(k * mat.nir)};
     id[i] = EncodeSurface(i);
-    const int col = static_cast<int>(i % r.texture_width), row = static_cast<int>(i / r.texture_width);
-    texcoords[i] = {static_cast<float>((col + 0.5) / r.texture_width), static_cast<float>((row + 0.5) / height)};
+    const int col = static_cast<int>(i % r.texture_width),
+              row = static_cast<int>(i / r.texture_width);
+    texcoords[i] = {static_cast<float>((col + 0.5) / r.texture_width),
+                    static_cast<float>((row + 0.5) / height)};
   }
   scenes::MjcfOptions opt;
   opt.include_parts = false;
   opt.include_terrain = false;
-  const std::string grey = fmt::format("{:.9g} {:.9g} {:.9g} 1", r.albedo_scale, r.albedo_scale, r.albedo_scale);
+  const std::string grey =
+      fmt::format("{:.9g} {:.9g} {:.9g} 1", r.albedo_scale, r.albedo_scale, r.albedo_scale);
   for (const char* name : {kColourTexture, kRgnTexture, kTruthTexture}) {
-    fmt::format_to(std::back_inserter(opt.extra_assets), "    <texture name=\"{}\" type=\"2d\" file=\"{}.tex\"/>\n", name, name);
+    fmt::format_to(std::back_inserter(opt.extra_assets),
+                   "    <texture name=\"{}\" type=\"2d\" file=\"{}.tex\"/>\n", name, name);
   }
   // Matte as the terrain's material; its rgba, not the geom's, sets the tiles' colour.
   fmt::format_to(std::back_inserter(opt.extra_assets),
-                 "    <material name=\"surfaces\" texture=\"{}\" rgba=\"{}\" specular=\"0.05\" shininess=\"0.1\"/>\n",
+                 "    <material name=\"surfaces\" texture=\"{}\" rgba=\"{}\" specular=\"0.05\" "
+                 "shininess=\"0.1\"/>\n",
                  kColourTexture, grey);
-  r.files.emplace_back(std::string(kColourTexture) + ".tex", TextureFile(r.texture_width, height, rgb));
-  r.files.emplace_back(std::string(kRgnTexture) + ".tex", TextureFile(r.texture_width, height, rgn));
-  r.files.emplace_back(std::string(kTruthTexture) + ".tex", TextureFile(r.texture_width, height, id));
-  fmt::format_to(std::back_inserter(opt.extra_assets), "    <texture name=\"{}\" type=\"2d\" file=\"{}.tex\"/>\n", kPlainTexture, kPlainTexture);
+  r.files.emplace_back(std::string(kColourTexture) + ".tex",
+                       TextureFile(r.texture_width, height, rgb));
+  r.files.emplace_back(std::string(kRgnTexture) + ".tex",
+                       TextureFile(r.texture_width, height, rgn));
+  r.files.emplace_back(std::string(kTruthTexture) + ".tex",
+                       TextureFile(r.texture_width, height, id));
+  fmt::format_to(std::back_inserter(opt.extra_assets),
+                 "    <texture name=\"{}\" type=\"2d\" file=\"{}.tex\"/>\n", kPlainTexture,
+                 kPlainTexture);
   r.files.emplace_back(std::string(kPlainTexture) + ".tex", TextureFile(1, 1, {{255, 255, 255}}));
 
   std::string geoms;
@@ -425,17 +485,20 @@ RenderMjcf BuildRenderMjcf(const scenes::Forest& f, const std::string& extra_wor
     r.groups.push_back({m.bounds.first, m.bounds.second});
     for (int level = 0; level < n_levels; ++level) {
       const TriangleMesh& mesh = m.mesh[level];
-      if (mesh.num_triangles() == 0) continue;  // wholly hidden (buried): nothing to draw, and MuJoCo wants faces
+      if (mesh.num_triangles() == 0)
+        continue;  // wholly hidden (buried): nothing to draw, and MuJoCo wants faces
       r.triangles += mesh.num_triangles();
       const std::string name = fmt::format("t{}_{}l{}", t.first, t.second, level);
       AddMeshAsset(name, mesh, m.surface[level], texcoords, &opt.extra_assets, &r);
       fmt::format_to(std::back_inserter(geoms),
-                     "    <geom type=\"mesh\" mesh=\"{}\" material=\"surfaces\" group=\"0\" contype=\"0\" conaffinity=\"0\"/>\n",
+                     "    <geom type=\"mesh\" mesh=\"{}\" material=\"surfaces\" group=\"0\" "
+                     "contype=\"0\" conaffinity=\"0\"/>\n",
                      name);
       r.geoms.push_back({level, group});
     }
   }
-  AppendTerrainTiles(f.terrain, config.terrain_tile_m, ground, texcoords, &opt.extra_assets, &geoms, &r);
+  AppendTerrainTiles(f.terrain, config.terrain_tile_m, ground, texcoords, &opt.extra_assets, &geoms,
+                     &r);
   opt.extra_worldbody = geoms + extra_worldbody;
   r.xml = scenes::ForestToMjcf(f, opt);
   return r;

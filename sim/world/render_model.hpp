@@ -36,7 +36,8 @@ struct RenderModelConfig {
   // Levels of detail, finest first (close up: trunks beside an under-canopy flight). Each surface
   // is tessellated at every level; the camera draws the coarsest whose chord error projects to at
   // most CameraConfig::lod_pixel_error pixels.
-  std::vector<TessellationConfig> levels{{0.05, 6, 16}, {0.08, 5, 14}, {0.13, 5, 12}, {0.2, 4, 8}, {0.32, 3, 6}};
+  std::vector<TessellationConfig> levels{
+      {0.05, 6, 16}, {0.08, 5, 14}, {0.13, 5, 12}, {0.2, 4, 8}, {0.32, 3, 6}};
   // Parts thinner than this fraction of a level's chord error are left out of that level: a
   // cylinder or capsule of diameter, or an ellipsoid of largest diameter, at most
   // detail_fraction x max_error_m. Where the camera draws the level, such a part would be a
@@ -44,9 +45,9 @@ struct RenderModelConfig {
   // level's error of its axis); the branches of a crown seen from tens of metres. The finest level
   // keeps every part (the camera draws it nearer, too, than its budget allows). 0: none.
   double detail_fraction = 0.5;
-  double tile_m = 5;                       // tiles: one geom per level, and the level-of-detail groups
-  double terrain_tile_m = 20;              // the terrain's mesh tiles (culled, drawn at every distance)
-  std::string Validate() const;            // empty when valid
+  double tile_m = 5;             // tiles: one geom per level, and the level-of-detail groups
+  double terrain_tile_m = 20;    // the terrain's mesh tiles (culled, drawn at every distance)
+  std::string Validate() const;  // empty when valid
 };
 
 // Approximate signed distance from `p` to a part's surface (negative inside).
@@ -93,16 +94,18 @@ struct LodGroup {
 
 struct RenderMjcf {
   std::string xml;
-  std::vector<std::pair<std::string, std::string>> files;  // files the XML names: textures, meshes (MSH)
-  std::vector<RenderGeom> geoms;          // render geom id -> what it is
+  std::vector<std::pair<std::string, std::string>>
+      files;                      // files the XML names: textures, meshes (MSH)
+  std::vector<RenderGeom> geoms;  // render geom id -> what it is
   std::vector<LodGroup> groups;
-  std::vector<RenderSurface> surfaces;    // texel index -> surface
-  int texture_width = 2;                  // texels per row (at least 2): surface i at column i % width, row i / width
+  std::vector<RenderSurface> surfaces;  // texel index -> surface
+  int texture_width =
+      2;  // texels per row (at least 2): surface i at column i % width, row i / width
   // The tile geoms' rgba (grey) and the albedo textures' scale: a texel holds albedo / scale and
   // the geom's colour is scale, so that the lit colour (clamped to 1 before the texture
   // multiplies it) keeps the headroom an untextured geom of that albedo would have had.
   double albedo_scale = 1;
-  std::size_t triangles = 0;              // over all meshes and levels
+  std::size_t triangles = 0;  // over all meshes and levels
 };
 
 // The render model of a forest; `extra_worldbody` is appended inside <worldbody> (the UAV), whose

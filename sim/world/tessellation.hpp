@@ -13,17 +13,17 @@
 namespace sylva::sim {
 
 struct TessellationConfig {
-  double max_error_m = 0.03;   // chord error bound (m)
-  int min_sides = 6;           // facets around the smallest primitives
-  int max_sides = 32;          // facets around the largest
+  double max_error_m = 0.03;  // chord error bound (m)
+  int min_sides = 6;          // facets around the smallest primitives
+  int max_sides = 32;         // facets around the largest
 };
 
 // Facets around a circle of radius r so that the chord error is at most config.max_error_m.
 int SidesFor(double radius_m, const TessellationConfig& config);
 
 struct TriangleMesh {
-  std::vector<float> vertices;          // x y z per vertex (nv x 3), plus one float of padding
-  std::vector<std::uint32_t> indices;   // three per triangle, counter-clockwise seen from outside
+  std::vector<float> vertices;         // x y z per vertex (nv x 3), plus one float of padding
+  std::vector<std::uint32_t> indices;  // three per triangle, counter-clockwise seen from outside
 
   std::size_t num_vertices() const { return vertices.size() / 3; }
   std::size_t num_triangles() const { return indices.size() / 3; }

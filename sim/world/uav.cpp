@@ -15,7 +15,8 @@ std::string UavConfig::Validate() const {
   if (!(max_tilt_deg >= 5 && max_tilt_deg <= 60)) return "max_tilt_deg: must be in [5, 60]";
   if (!(max_speed_mps > 0 && max_speed_mps <= 40)) return "max_speed_mps: must be in (0, 40]";
   if (!(drag_linear >= 0 && drag_linear <= 100)) return "drag_linear: must be in [0, 100] N s/m";
-  if (!(drag_quadratic >= 0 && drag_quadratic <= 100)) return "drag_quadratic: must be in [0, 100] N s^2/m^2";
+  if (!(drag_quadratic >= 0 && drag_quadratic <= 100))
+    return "drag_quadratic: must be in [0, 100] N s^2/m^2";
   if (!(thrust_time_constant_s >= 0 && thrust_time_constant_s <= 0.5))
     return "thrust_time_constant_s: must be in [0, 0.5]";
   if (!(max_torque_nm > 0 && max_torque_nm <= 1000)) return "max_torque_nm: must be in (0, 1000]";
@@ -37,8 +38,8 @@ std::string UavPhysicsMjcf(const UavConfig& u, double dt_s) {
   </worldbody>
 </mujoco>
 )",
-                     dt_s, -kGravity, u.mass_kg, u.inertia_kgm2.x(), u.inertia_kgm2.y(), u.inertia_kgm2.z(),
-                     u.radius_m);
+                     dt_s, -kGravity, u.mass_kg, u.inertia_kgm2.x(), u.inertia_kgm2.y(),
+                     u.inertia_kgm2.z(), u.radius_m);
 }
 
 std::string UavVisualMjcf(const UavConfig& u, double payload_pitch_deg) {
@@ -47,8 +48,10 @@ std::string UavVisualMjcf(const UavConfig& u, double payload_pitch_deg) {
   for (int k = 0; k < 6; ++k) {
     const double a = k * M_PI / 3 + M_PI / 6;
     arms += fmt::format(
-        "      <geom type=\"capsule\" fromto=\"0 0 0 {0:.4g} {1:.4g} 0\" size=\"0.02\" rgba=\"0.1 0.1 0.1 1\" group=\"3\" contype=\"0\" conaffinity=\"0\"/>\n"
-        "      <geom type=\"cylinder\" pos=\"{0:.4g} {1:.4g} 0.05\" size=\"{2:.4g} 0.005\" rgba=\"0.3 0.3 0.3 0.5\" group=\"3\" contype=\"0\" conaffinity=\"0\"/>\n",
+        "      <geom type=\"capsule\" fromto=\"0 0 0 {0:.4g} {1:.4g} 0\" size=\"0.02\" rgba=\"0.1 "
+        "0.1 0.1 1\" group=\"3\" contype=\"0\" conaffinity=\"0\"/>\n"
+        "      <geom type=\"cylinder\" pos=\"{0:.4g} {1:.4g} 0.05\" size=\"{2:.4g} 0.005\" "
+        "rgba=\"0.3 0.3 0.3 0.5\" group=\"3\" contype=\"0\" conaffinity=\"0\"/>\n",
         arm * std::cos(a), arm * std::sin(a), 0.25 * u.radius_m);
   }
   const double pitch = payload_pitch_deg * M_PI / 180.0;
@@ -64,7 +67,8 @@ std::string UavVisualMjcf(const UavConfig& u, double payload_pitch_deg) {
 
 Eigen::Isometry3d PayloadMount(double pitch_deg) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = Eigen::AngleAxisd(pitch_deg * M_PI / 180.0, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  T.linear() =
+      Eigen::AngleAxisd(pitch_deg * M_PI / 180.0, Eigen::Vector3d::UnitY()).toRotationMatrix();
   T.translation() = Eigen::Vector3d(0.15, 0, -0.12);
   return T;
 }

@@ -13,17 +13,17 @@ namespace sylva::sim {
 constexpr double kGravity = 9.80665;
 
 struct UavConfig {
-  double mass_kg = 12.5;                 // M600 Pro 9.5 kg + ~3 kg payload (thesis, table 3.1)
+  double mass_kg = 12.5;  // M600 Pro 9.5 kg + ~3 kg payload (thesis, table 3.1)
   Eigen::Vector3d inertia_kgm2{0.9, 0.9, 1.6};  // principal moments about the body axes
-  double max_thrust_to_weight = 1.6;     // M600 Pro: 15.5 kg max take-off weight / 9.5 kg
-  double max_tilt_deg = 25;              // attitude limit of the flight controller
+  double max_thrust_to_weight = 1.6;            // M600 Pro: 15.5 kg max take-off weight / 9.5 kg
+  double max_tilt_deg = 25;                     // attitude limit of the flight controller
   double max_speed_mps = 15;
   double drag_linear = 0.4;              // N per m/s
   double drag_quadratic = 0.35;          // N per (m/s)^2 (0.5 rho Cd A)
   double thrust_time_constant_s = 0.04;  // rotor spin-up lag (first order)
   double max_torque_nm = 12;             // per axis
-  double radius_m = 0.9;                 // collision sphere: rotor tips to centre (M600: 1.1 m span)
-  std::string Validate() const;          // empty when valid
+  double radius_m = 0.9;         // collision sphere: rotor tips to centre (M600: 1.1 m span)
+  std::string Validate() const;  // empty when valid
 };
 
 // A physics-only MuJoCo model: one free body "uav" with the configured mass and inertia,

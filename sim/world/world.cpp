@@ -16,7 +16,8 @@ double SecondsSince(std::chrono::steady_clock::time_point t0) {
 
 World::World(scenes::Forest forest, const WorldConfig& config)
     : forest_(std::move(forest)), config_(config) {
-  if (std::string err = config_.uav.Validate(); !err.empty()) throw std::invalid_argument("uav." + err);
+  if (std::string err = config_.uav.Validate(); !err.empty())
+    throw std::invalid_argument("uav." + err);
   InstallMujocoHandlers();
 
   auto t0 = std::chrono::steady_clock::now();
@@ -27,7 +28,8 @@ World::World(scenes::Forest forest, const WorldConfig& config)
 
   if (config_.build_render_model) {
     t0 = std::chrono::steady_clock::now();
-    RenderMjcf mjcf = BuildRenderMjcf(forest_, UavVisualMjcf(config_.uav, config_.payload_pitch_deg), config_.render);
+    RenderMjcf mjcf = BuildRenderMjcf(
+        forest_, UavVisualMjcf(config_.uav, config_.payload_pitch_deg), config_.render);
     render_model_ = LoadMjcfString(mjcf.xml, "render model", mjcf.files);
     render_geoms_ = std::move(mjcf.geoms);
     render_groups_ = std::move(mjcf.groups);
@@ -37,12 +39,14 @@ World::World(scenes::Forest forest, const WorldConfig& config)
     stats_.render_triangles = mjcf.triangles;
   }
   t0 = std::chrono::steady_clock::now();
-  physics_model_ = LoadMjcfString(UavPhysicsMjcf(config_.uav, config_.physics_dt_s), "physics model");
+  physics_model_ =
+      LoadMjcfString(UavPhysicsMjcf(config_.uav, config_.physics_dt_s), "physics model");
   stats_.physics_model_seconds = SecondsSince(t0);
 }
 
 const RenderGeom* World::RenderGeomInfo(int geom) const {
-  return geom >= 0 && geom < static_cast<int>(render_geoms_.size()) ? &render_geoms_[geom] : nullptr;
+  return geom >= 0 && geom < static_cast<int>(render_geoms_.size()) ? &render_geoms_[geom]
+                                                                    : nullptr;
 }
 
 }  // namespace sylva::sim

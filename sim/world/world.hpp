@@ -15,9 +15,9 @@ namespace sylva::sim {
 
 struct WorldConfig {
   UavConfig uav;
-  double physics_dt_s = 0.001;      // 1 kHz physics and ground truth
-  double payload_pitch_deg = 30;    // SPEC.md: payload pitched 30 degrees for all flights
-  bool build_render_model = true;   // the MuJoCo forest model (needed by cameras)
+  double physics_dt_s = 0.001;     // 1 kHz physics and ground truth
+  double payload_pitch_deg = 30;   // SPEC.md: payload pitched 30 degrees for all flights
+  bool build_render_model = true;  // the MuJoCo forest model (needed by cameras)
   RenderModelConfig render;
 };
 
@@ -39,7 +39,7 @@ class World {
   const scenes::Forest& forest() const { return forest_; }
   const std::vector<scenes::Material>& materials() const { return forest_.materials; }
   const RayCaster& rays() const { return *rays_; }
-  const mjModel* render_model() const { return render_model_.get(); }   // may be null
+  const mjModel* render_model() const { return render_model_.get(); }  // may be null
   const mjModel* physics_model() const { return physics_model_.get(); }
   const WorldConfig& config() const { return config_; }
   const WorldBuildStats& build_stats() const { return stats_; }
@@ -58,7 +58,7 @@ class World {
   std::unique_ptr<RayCaster> rays_;
   MjModelPtr render_model_;
   MjModelPtr physics_model_;
-  std::vector<RenderGeom> render_geoms_;    // render geom id -> what it is
+  std::vector<RenderGeom> render_geoms_;  // render geom id -> what it is
   std::vector<LodGroup> render_groups_;
   std::vector<RenderSurface> render_surfaces_;
   WorldBuildStats stats_;

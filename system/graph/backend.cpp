@@ -1,12 +1,11 @@
 #include "system/graph/backend.hpp"
 
 #include <GeographicLib/LocalCartesian.hpp>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <initializer_list>
 #include <deque>
+#include <initializer_list>
 #include <optional>
 
 #include "system/graph/factors.hpp"
@@ -37,7 +36,8 @@ struct Node {
     return T;
   }
   void SetPose(const Eigen::Isometry3d& T) {
-    const Eigen::Quaterniond Q = Eigen::Quaterniond(T.linear()).normalized();  // unit, as the manifold assumes
+    const Eigen::Quaterniond Q =
+        Eigen::Quaterniond(T.linear()).normalized();  // unit, as the manifold assumes
     q[0] = Q.x(), q[1] = Q.y(), q[2] = Q.z(), q[3] = Q.w();
     for (int k = 0; k < 3; ++k) p[k] = T.translation()[k];
   }
@@ -50,15 +50,19 @@ struct Factor {
   FactorKind kind;
   std::unique_ptr<ceres::CostFunction> cost;
   std::unique_ptr<ceres::LossFunction> loss;
-  std::vector<int> nodes;                 // keyframe indices it touches
-  std::vector<std::pair<int, int>> blocks;  // (node, block) per parameter; node -1: the GPS alignment
+  std::vector<int> nodes;  // keyframe indices it touches
+  std::vector<std::pair<int, int>>
+      blocks;  // (node, block) per parameter; node -1: the GPS alignment
 };
 
 ceres::LossFunction* MakeLoss(Kernel kernel, double scale) {
   switch (kernel) {
-    case Kernel::kHuber: return new ceres::HuberLoss(scale);
-    case Kernel::kCauchy: return new ceres::CauchyLoss(scale);
-    case Kernel::kNone: break;
+    case Kernel::kHuber:
+      return new ceres::HuberLoss(scale);
+    case Kernel::kCauchy:
+      return new ceres::CauchyLoss(scale);
+    case Kernel::kNone:
+      break;
   }
   return nullptr;
 }
@@ -71,18 +75,25 @@ struct GnssPoint {
 }  // namespace
 
 bool ParseKernel(const std::string& name, Kernel* kind) {
-  if (name == "none") *kind = Kernel::kNone;
-  else if (name == "huber") *kind = Kernel::kHuber;
-  else if (name == "cauchy") *kind = Kernel::kCauchy;
-  else return false;
+  if (name == "none")
+    *kind = Kernel::kNone;
+  else if (name == "huber")
+    *kind = Kernel::kHuber;
+  else if (name == "cauchy")
+    *kind = Kernel::kCauchy;
+  else
+    return false;
   return true;
 }
 
 const char* KernelName(Kernel kind) {
   switch (kind) {
-    case Kernel::kHuber: return "huber";
-    case Kernel::kCauchy: return "cauchy";
-    case Kernel::kNone: break;
+    case Kernel::kHuber:
+      return "huber";
+    case Kernel::kCauchy:
+      return "cauchy";
+    case Kernel::kNone:
+      break;
   }
   return "none";
 }
@@ -91,7 +102,8 @@ namespace {
 
 // "key: must be a positive number" unless v is finite and > 0.
 std::string Positive(const char* key, double v) {
-  return v > 0 && std::isfinite(v) ? std::string() : std::string(key) + ": must be a positive number";
+  return v > 0 && std::isfinite(v) ? std::string()
+                                   : std::string(key) + ": must be a positive number";
 }
 
 // The first non-empty message, each prefixed with `section.`.
@@ -116,25 +128,31 @@ std::string ImuFactorConfig::Validate() const {
 }
 
 std::string GpsConfig::Validate() const {
-  return First("", {Positive("max_sigma_m", max_sigma_m), Positive("min_sigma_m", min_sigma_m),
-                    Positive("align_spread_m", align_spread_m), Positive("kernel_scale", kernel_scale),
-                    global_every >= 1 ? "" : "global_every: must be at least 1",
-                    antenna_in_body.allFinite() ? "" : "antenna_in_body: must be finite"});
+  return First("",
+               {Positive("max_sigma_m", max_sigma_m), Positive("min_sigma_m", min_sigma_m),
+                Positive("align_spread_m", align_spread_m), Positive("kernel_scale", kernel_scale),
+                global_every >= 1 ? "" : "global_every: must be at least 1",
+                antenna_in_body.allFinite() ? "" : "antenna_in_body: must be finite"});
 }
 
 std::string LoopClosureConfig::Validate() const {
-  return First("", {Positive("search_radius_m", search_radius_m), min_age_s >= 0 ? "" : "min_age_s: must be >= 0",
-                    neighbours >= 0 ? "" : "neighbours: must be >= 0", Positive("fitness_m2", fitness_m2),
-                    interval_s >= 0 ? "" : "interval_s: must be >= 0", Positive("max_correction_m", max_correction_m),
-                    Positive("sigma_m", sigma_m), Positive("sigma_rad", sigma_rad), Positive("kernel_scale", kernel_scale)});
+  return First(
+      "", {Positive("search_radius_m", search_radius_m),
+           min_age_s >= 0 ? "" : "min_age_s: must be >= 0",
+           neighbours >= 0 ? "" : "neighbours: must be >= 0", Positive("fitness_m2", fitness_m2),
+           interval_s >= 0 ? "" : "interval_s: must be >= 0",
+           Positive("max_correction_m", max_correction_m), Positive("sigma_m", sigma_m),
+           Positive("sigma_rad", sigma_rad), Positive("kernel_scale", kernel_scale)});
 }
 
 std::string BackendConfig::Validate() const {
-  return First("", {First("back_end", {window_keyframes >= 2 ? "" : "window_keyframes: must be at least 2",
-                                       window_iterations >= 1 ? "" : "window_iterations: must be at least 1",
-                                       global_iterations >= 1 ? "" : "global_iterations: must be at least 1"}),
-                    First("odometry_factors", {odometry_factors.Validate()}), First("imu_factors", {imu_factors.Validate()}),
-                    First("gps", {gps.Validate()}), First("loop_closure", {loop_closure.Validate()})});
+  return First("", {First("back_end",
+                          {window_keyframes >= 2 ? "" : "window_keyframes: must be at least 2",
+                           window_iterations >= 1 ? "" : "window_iterations: must be at least 1",
+                           global_iterations >= 1 ? "" : "global_iterations: must be at least 1"}),
+                    First("odometry_factors", {odometry_factors.Validate()}),
+                    First("imu_factors", {imu_factors.Validate()}), First("gps", {gps.Validate()}),
+                    First("loop_closure", {loop_closure.Validate()})});
 }
 
 struct Backend::Impl {
@@ -151,11 +169,11 @@ struct Backend::Impl {
   std::optional<GeographicLib::LocalCartesian> enu_origin;
   std::deque<GnssPoint> gnss;
   std::vector<std::pair<int, GnssPoint>> gps_pairs;  // keyframe and its interpolated fix
-  double align[4] = {0, 0, 0, 0};          // yaw, tx, ty, tz
-  double position_variance = 0;             // along the chain since the last GPS factor
+  double align[4] = {0, 0, 0, 0};                    // yaw, tx, ty, tz
+  double position_variance = 0;                      // along the chain since the last GPS factor
   double heading_variance = 0;
   int gps_since_global = 0;
-  int next_gps_node = 0;                    // the first keyframe not yet paired with the fixes
+  int next_gps_node = 0;  // the first keyframe not yet paired with the fixes
   msgs::TimeNs last_loop_attempt = 0;
   bool attempted_loop = false;
 
@@ -167,14 +185,17 @@ struct Backend::Impl {
     f->loss.reset(loss);
     f->blocks = std::move(blocks);
     for (const auto& [n, b] : f->blocks) {
-      if (n >= 0 && std::find(f->nodes.begin(), f->nodes.end(), n) == f->nodes.end()) f->nodes.push_back(n);
+      if (n >= 0 && std::find(f->nodes.begin(), f->nodes.end(), n) == f->nodes.end())
+        f->nodes.push_back(n);
     }
     const int id = static_cast<int>(factors.size());
     for (int n : f->nodes) factors_of_node[n].push_back(id);
     factors.push_back(std::move(f));
   }
 
-  double* BlockPtr(const std::pair<int, int>& nb) { return nb.first < 0 ? align : nodes[nb.first]->Block(nb.second); }
+  double* BlockPtr(const std::pair<int, int>& nb) {
+    return nb.first < 0 ? align : nodes[nb.first]->Block(nb.second);
+  }
 
   // Optimises nodes [first, end) with every factor that touches one of them (others held fixed).
   bool Solve(int first, int iterations, bool align_free) {
@@ -195,12 +216,15 @@ struct Backend::Impl {
         for (const auto& nb : f.blocks) blocks.push_back(BlockPtr(nb));
         problem.AddResidualBlock(f.cost.get(), f.loss.get(), blocks);
         for (const auto& nb : f.blocks) {
-          if (nb.first >= 0 && nb.second == 0) problem.SetManifold(BlockPtr(nb), &quaternion_manifold);
+          if (nb.first >= 0 && nb.second == 0)
+            problem.SetManifold(BlockPtr(nb), &quaternion_manifold);
           // Older states are held fixed, except the velocity of the state just before the window:
           // fixed, a velocity estimated from too little data would hold the window to it through
           // the IMU factor (the smoother has no marginal prior to say how uncertain it is).
-          const bool boundary_velocity = f.kind == FactorKind::kImu && nb.first == first - 1 && nb.second == 2;
-          if ((nb.first >= 0 && nb.first < first && !boundary_velocity) || (nb.first < 0 && !align_free))
+          const bool boundary_velocity =
+              f.kind == FactorKind::kImu && nb.first == first - 1 && nb.second == 2;
+          if ((nb.first >= 0 && nb.first < first && !boundary_velocity) ||
+              (nb.first < 0 && !align_free))
             constant.push_back(BlockPtr(nb));
         }
       }
@@ -249,7 +273,8 @@ struct Backend::Impl {
         const GnssPoint& b = gnss[i];
         if (!(a.stamp <= nd.stamp && nd.stamp <= b.stamp)) continue;
         if (msgs::NsToSeconds(b.stamp - a.stamp) > cfg.gps.max_gap_s) break;
-        const double w = b.stamp > a.stamp ? static_cast<double>(nd.stamp - a.stamp) / (b.stamp - a.stamp) : 0;
+        const double w =
+            b.stamp > a.stamp ? static_cast<double>(nd.stamp - a.stamp) / (b.stamp - a.stamp) : 0;
         GnssPoint g;
         g.stamp = nd.stamp;
         g.enu = (1 - w) * a.enu + w * b.enu;
@@ -267,7 +292,8 @@ struct Backend::Impl {
     if (gps_pairs.size() < 5) return false;
     // Spread: the diagonal of the fixes' horizontal bounding box.
     Eigen::Vector2d lo = gps_pairs.front().second.enu.head<2>(), hi = lo;
-    for (const auto& [k, g] : gps_pairs) lo = lo.cwiseMin(g.enu.head<2>()), hi = hi.cwiseMax(g.enu.head<2>());
+    for (const auto& [k, g] : gps_pairs)
+      lo = lo.cwiseMin(g.enu.head<2>()), hi = hi.cwiseMax(g.enu.head<2>());
     if ((hi - lo).norm() < cfg.gps.align_spread_m) return false;
     Eigen::Vector3d mw = Eigen::Vector3d::Zero(), me = Eigen::Vector3d::Zero();
     for (const auto& [k, g] : gps_pairs) mw += Antenna(k), me += g.enu;
@@ -294,8 +320,8 @@ struct Backend::Impl {
       const auto& [k, g] = gps_pairs[i];
       const double fix_variance = g.sigma.head<2>().squaredNorm() / 2;
       if (!cfg.gps.always && !all && position_variance < fix_variance) continue;
-      AddFactor(FactorKind::kGps, GpsFactor::Create(g.enu, g.sigma, cfg.gps.antenna_in_body), MakeLoss(cfg.gps.kernel, cfg.gps.kernel_scale),
-                {{k, 0}, {k, 1}, {-1, 0}});
+      AddFactor(FactorKind::kGps, GpsFactor::Create(g.enu, g.sigma, cfg.gps.antenna_in_body),
+                MakeLoss(cfg.gps.kernel, cfg.gps.kernel_scale), {{k, 0}, {k, 1}, {-1, 0}});
       const double shrink = fix_variance / (position_variance + fix_variance);
       position_variance *= shrink;
       heading_variance *= shrink;
@@ -308,12 +334,15 @@ struct Backend::Impl {
   bool TryLoop(int k, KeyframeUpdate* up) {
     const Node& cur = *nodes[k];
     if (!cur.features) return false;
-    if (attempted_loop && msgs::NsToSeconds(cur.stamp - last_loop_attempt) < cfg.loop_closure.interval_s) return false;
+    if (attempted_loop &&
+        msgs::NsToSeconds(cur.stamp - last_loop_attempt) < cfg.loop_closure.interval_s)
+      return false;
     const Eigen::Vector3d pk = cur.Pose().translation();
     int best = -1;
     double best_d = cfg.loop_closure.search_radius_m;
     for (int c = 0; c < k; ++c) {
-      if (msgs::NsToSeconds(cur.stamp - nodes[c]->stamp) < cfg.loop_closure.min_age_s) break;  // in time order
+      if (msgs::NsToSeconds(cur.stamp - nodes[c]->stamp) < cfg.loop_closure.min_age_s)
+        break;  // in time order
       const double d = (nodes[c]->Pose().translation() - pk).norm();
       if (d < best_d) best_d = d, best = c;
     }
@@ -324,9 +353,12 @@ struct Backend::Impl {
     const auto t0 = std::chrono::steady_clock::now();
     // The candidate's neighbourhood as a submap, in the world frame of the current estimates.
     std::vector<Eigen::Vector3f> edges, planes;
-    const int lo = std::max(0, best - cfg.loop_closure.neighbours), hi = std::min(k - 1, best + cfg.loop_closure.neighbours);
+    const int lo = std::max(0, best - cfg.loop_closure.neighbours),
+              hi = std::min(k - 1, best + cfg.loop_closure.neighbours);
     for (int c = lo; c <= hi; ++c) {
-      if (!nodes[c]->features || msgs::NsToSeconds(cur.stamp - nodes[c]->stamp) < cfg.loop_closure.min_age_s) continue;
+      if (!nodes[c]->features ||
+          msgs::NsToSeconds(cur.stamp - nodes[c]->stamp) < cfg.loop_closure.min_age_s)
+        continue;
       const Eigen::Isometry3f T = (nodes[c]->Pose() * T_body_lidar).cast<float>();
       for (const auto& p : nodes[c]->features->edges) edges.push_back(T * p);
       for (const auto& p : nodes[c]->features->planes) planes.push_back(T * p);
@@ -337,8 +369,8 @@ struct Backend::Impl {
     lio::MatcherConfig mc;
     mc.max_iterations = 40;
     const Eigen::Isometry3d initial = cur.Pose() * T_body_lidar;
-    const lio::MatchResult m =
-        lio::MatchScanToMap(cur.features->edges, cur.features->planes, edge_map, plane_map, initial, mc);
+    const lio::MatchResult m = lio::MatchScanToMap(cur.features->edges, cur.features->planes,
+                                                   edge_map, plane_map, initial, mc);
     // Fitness: mean squared distance of the registered planar points to their nearest submap point.
     double sum2 = 0;
     int hits = 0;
@@ -351,19 +383,24 @@ struct Backend::Impl {
     }
     up->loop_ms = MsSince(t0);
     const double fitness = hits > 0 ? sum2 / hits : 1e9;
-    const double coverage = cur.features->planes.empty() ? 0 : static_cast<double>(hits) / cur.features->planes.size();
+    const double coverage =
+        cur.features->planes.empty() ? 0 : static_cast<double>(hits) / cur.features->planes.size();
     const Eigen::Isometry3d T_body = m.T_map_sensor * T_body_lidar.inverse();
     const double correction = (T_body.translation() - pk).norm();
-    if (!m.T_map_sensor.matrix().allFinite() || m.degenerate || m.edge_matches + m.plane_matches < 50 ||
-        coverage < 0.3 || fitness > cfg.loop_closure.fitness_m2 || correction > cfg.loop_closure.max_correction_m) {
+    if (!m.T_map_sensor.matrix().allFinite() || m.degenerate ||
+        m.edge_matches + m.plane_matches < 50 || coverage < 0.3 ||
+        fitness > cfg.loop_closure.fitness_m2 || correction > cfg.loop_closure.max_correction_m) {
       ++stats.loop_rejected;
       return false;
     }
     // The factor: candidate -> current as registered.
     const Eigen::Isometry3d T_c_k = nodes[best]->Pose().inverse() * T_body;
     Vector6d sigma;
-    sigma << Eigen::Vector3d::Constant(cfg.loop_closure.sigma_rad), Eigen::Vector3d::Constant(cfg.loop_closure.sigma_m);
-    AddFactor(FactorKind::kLoop, BetweenFactor::Create(T_c_k, sigma), MakeLoss(cfg.loop_closure.kernel, cfg.loop_closure.kernel_scale), {{best, 0}, {best, 1}, {k, 0}, {k, 1}});
+    sigma << Eigen::Vector3d::Constant(cfg.loop_closure.sigma_rad),
+        Eigen::Vector3d::Constant(cfg.loop_closure.sigma_m);
+    AddFactor(FactorKind::kLoop, BetweenFactor::Create(T_c_k, sigma),
+              MakeLoss(cfg.loop_closure.kernel, cfg.loop_closure.kernel_scale),
+              {{best, 0}, {best, 1}, {k, 0}, {k, 1}});
     ++stats.loop_closures;
     up->loop_closed = true;
     return true;
@@ -376,7 +413,8 @@ Backend::~Backend() = default;
 
 void Backend::AddImu(const msgs::ImuSample& s) {
   auto& imu = impl_->imu;
-  if (!s.accel_mps2.allFinite() || !s.gyro_radps.allFinite() || (!imu.empty() && s.stamp_ns <= imu.back().stamp_ns)) {
+  if (!s.accel_mps2.allFinite() || !s.gyro_radps.allFinite() ||
+      (!imu.empty() && s.stamp_ns <= imu.back().stamp_ns)) {
     ++impl_->stats.imu_rejected;
     return;
   }
@@ -386,9 +424,11 @@ void Backend::AddImu(const msgs::ImuSample& s) {
 void Backend::AddGnss(const msgs::GnssFix& f) {
   Impl& m = *impl_;
   ++m.stats.gnss_fixes;
-  const bool valid = f.quality > 0 && f.satellites >= 4 && std::isfinite(f.latitude_deg) && std::isfinite(f.longitude_deg) &&
-                     std::isfinite(f.altitude_m) && f.sigma_enu_m.allFinite() && std::abs(f.latitude_deg) <= 90 &&
-                     std::abs(f.longitude_deg) <= 180 && f.sigma_enu_m.head<2>().maxCoeff() <= m.cfg.gps.max_sigma_m &&
+  const bool valid = f.quality > 0 && f.satellites >= 4 && std::isfinite(f.latitude_deg) &&
+                     std::isfinite(f.longitude_deg) && std::isfinite(f.altitude_m) &&
+                     f.sigma_enu_m.allFinite() && std::abs(f.latitude_deg) <= 90 &&
+                     std::abs(f.longitude_deg) <= 180 &&
+                     f.sigma_enu_m.head<2>().maxCoeff() <= m.cfg.gps.max_sigma_m &&
                      (m.gnss.empty() || f.stamp_ns > m.gnss.back().stamp);
   if (!m.cfg.gps.enabled || !valid) {
     ++m.stats.gnss_rejected;
@@ -397,10 +437,12 @@ void Backend::AddGnss(const msgs::GnssFix& f) {
   if (!m.enu_origin) m.enu_origin.emplace(f.latitude_deg, f.longitude_deg, f.altitude_m);
   GnssPoint g;
   g.stamp = f.stamp_ns;
-  m.enu_origin->Forward(f.latitude_deg, f.longitude_deg, f.altitude_m, g.enu.x(), g.enu.y(), g.enu.z());
+  m.enu_origin->Forward(f.latitude_deg, f.longitude_deg, f.altitude_m, g.enu.x(), g.enu.y(),
+                        g.enu.z());
   g.sigma = f.sigma_enu_m.cwiseMax(m.cfg.gps.min_sigma_m);
   m.gnss.push_back(g);
-  while (m.gnss.size() > 2 && msgs::NsToSeconds(m.gnss.back().stamp - m.gnss.front().stamp) > 60) m.gnss.pop_front();
+  while (m.gnss.size() > 2 && msgs::NsToSeconds(m.gnss.back().stamp - m.gnss.front().stamp) > 60)
+    m.gnss.pop_front();
 }
 
 KeyframeUpdate Backend::AddKeyframe(const KeyframeInput& in) {
@@ -427,15 +469,19 @@ KeyframeUpdate Backend::AddKeyframe(const KeyframeInput& in) {
     prior.sigma_v = m.cfg.imu_factors.prior_sigma_v;
     prior.sigma_bg = m.cfg.imu_factors.prior_sigma_bg;
     prior.sigma_ba = m.cfg.imu_factors.prior_sigma_ba;
-    m.AddFactor(FactorKind::kPrior, PriorFactor::Create(prior), nullptr, {{0, 0}, {0, 1}, {0, 2}, {0, 3}, {0, 4}});
+    m.AddFactor(FactorKind::kPrior, PriorFactor::Create(prior), nullptr,
+                {{0, 0}, {0, 1}, {0, 2}, {0, 3}, {0, 4}});
   } else {
     Node& prev = *m.nodes.back();
-    const Eigen::Isometry3d& T_i = in.has_previous && in.T_previous.matrix().allFinite() ? in.T_previous : prev.T_frontend;
+    const Eigen::Isometry3d& T_i =
+        in.has_previous && in.T_previous.matrix().allFinite() ? in.T_previous : prev.T_frontend;
     const Eigen::Isometry3d T_i_j = T_i.inverse() * in.T_world_body;  // T-Eq. 4.28
     node->SetPose(prev.Pose() * T_i_j);
     const Eigen::Vector3d bg(prev.bg), ba(prev.ba);
-    const lio::ImuPreintegration pre = lio::PreintegrateHeld(m.imu, prev.stamp, in.stamp_ns, bg, ba, m.cfg.imu_factors.noise);
-    // Velocity: the IMU's prediction from the previous state where there is IMU, else the front end's.
+    const lio::ImuPreintegration pre =
+        lio::PreintegrateHeld(m.imu, prev.stamp, in.stamp_ns, bg, ba, m.cfg.imu_factors.noise);
+    // Velocity: the IMU's prediction from the previous state where there is IMU, else the front
+    // end's.
     Eigen::Vector3d v = in.v_world;
     if (m.cfg.imu_factors.enabled && pre.samples() > 0) {
       lio::NavState si;
@@ -448,25 +494,44 @@ KeyframeUpdate Backend::AddKeyframe(const KeyframeInput& in) {
     m.factors_of_node.emplace_back();
     const double s = in.degenerate ? m.cfg.odometry_factors.degenerate_scale : 1.0;
     Vector6d sigma;
-    sigma << Eigen::Vector3d::Constant(m.cfg.odometry_factors.sigma_rad * s), Eigen::Vector3d::Constant(m.cfg.odometry_factors.sigma_m * s);
+    sigma << Eigen::Vector3d::Constant(m.cfg.odometry_factors.sigma_rad * s),
+        Eigen::Vector3d::Constant(m.cfg.odometry_factors.sigma_m * s);
     ceres::CostFunction* odometry = nullptr;
-    if (m.cfg.odometry_factors.from_registration && in.registration_hessian.allFinite() && !in.registration_hessian.isZero()) {
+    if (m.cfg.odometry_factors.from_registration && in.registration_hessian.allFinite() &&
+        !in.registration_hessian.isZero()) {
       Vector6d floor;
-      floor << Eigen::Vector3d::Constant(m.cfg.odometry_factors.sigma_rad), Eigen::Vector3d::Constant(m.cfg.odometry_factors.sigma_m);
-      odometry = BetweenFactor::Create(T_i_j, RegistrationSqrtInformation(in.registration_hessian, m.cfg.odometry_factors.residual_sigma_m,
-                                                                         in.T_world_body.linear(), floor));
+      floor << Eigen::Vector3d::Constant(m.cfg.odometry_factors.sigma_rad),
+          Eigen::Vector3d::Constant(m.cfg.odometry_factors.sigma_m);
+      odometry = BetweenFactor::Create(
+          T_i_j, RegistrationSqrtInformation(in.registration_hessian,
+                                             m.cfg.odometry_factors.residual_sigma_m,
+                                             in.T_world_body.linear(), floor));
     } else {
       odometry = BetweenFactor::Create(T_i_j, sigma);
     }
-    m.AddFactor(FactorKind::kOdometry, odometry, MakeLoss(m.cfg.odometry_factors.kernel, m.cfg.odometry_factors.kernel_scale), {{k - 1, 0}, {k - 1, 1}, {k, 0}, {k, 1}});
+    m.AddFactor(FactorKind::kOdometry, odometry,
+                MakeLoss(m.cfg.odometry_factors.kernel, m.cfg.odometry_factors.kernel_scale),
+                {{k - 1, 0}, {k - 1, 1}, {k, 0}, {k, 1}});
     ++m.stats.odometry_factors;
     // Chain propagation: heading error accumulates, and moves later steps sideways.
     m.heading_variance += std::pow(m.cfg.odometry_factors.sigma_rad * s, 2);
-    m.position_variance += std::pow(m.cfg.odometry_factors.sigma_m * s, 2) + m.heading_variance * T_i_j.translation().squaredNorm();
+    m.position_variance += std::pow(m.cfg.odometry_factors.sigma_m * s, 2) +
+                           m.heading_variance * T_i_j.translation().squaredNorm();
     if (m.cfg.imu_factors.enabled && pre.samples() > 0 && pre.dt() > 1e-3) {
-      m.AddFactor(FactorKind::kImu, ImuFactor::Create(pre, m.cfg.imu_factors.min_sigma_rad, m.cfg.imu_factors.min_sigma_v, m.cfg.imu_factors.min_sigma_m),
+      m.AddFactor(FactorKind::kImu,
+                  ImuFactor::Create(pre, m.cfg.imu_factors.min_sigma_rad,
+                                    m.cfg.imu_factors.min_sigma_v, m.cfg.imu_factors.min_sigma_m),
                   nullptr,
-                  {{k - 1, 0}, {k - 1, 1}, {k - 1, 2}, {k - 1, 3}, {k - 1, 4}, {k, 0}, {k, 1}, {k, 2}, {k, 3}, {k, 4}});
+                  {{k - 1, 0},
+                   {k - 1, 1},
+                   {k - 1, 2},
+                   {k - 1, 3},
+                   {k - 1, 4},
+                   {k, 0},
+                   {k, 1},
+                   {k, 2},
+                   {k, 3},
+                   {k, 4}});
       ++m.stats.imu_factors;
     } else {
       // No IMU between them: the biases and velocity would float; tie them weakly.
@@ -474,8 +539,10 @@ KeyframeUpdate Backend::AddKeyframe(const KeyframeInput& in) {
       tie.q0 = Eigen::Quaterniond(m.nodes[k]->Pose().linear());
       tie.p0 = m.nodes[k]->Pose().translation();
       tie.v0 = v, tie.bg0 = bg, tie.ba0 = ba;
-      tie.sigma_rad = 1e3, tie.sigma_m = 1e3, tie.sigma_v = 1.0, tie.sigma_bg = 1e-3, tie.sigma_ba = 1e-2;
-      m.AddFactor(FactorKind::kPrior, PriorFactor::Create(tie), nullptr, {{k, 0}, {k, 1}, {k, 2}, {k, 3}, {k, 4}});
+      tie.sigma_rad = 1e3, tie.sigma_m = 1e3, tie.sigma_v = 1.0, tie.sigma_bg = 1e-3,
+      tie.sigma_ba = 1e-2;
+      m.AddFactor(FactorKind::kPrior, PriorFactor::Create(tie), nullptr,
+                  {{k, 0}, {k, 1}, {k, 2}, {k, 3}, {k, 4}});
     }
   }
   ++m.stats.keyframes;

@@ -15,8 +15,8 @@
 //   frame has an arbitrary yaw, so the world -> ENU alignment (yaw and translation) is estimated
 //   too, first in closed form once the fixes span `gps.align_spread_m`.
 // - Loop closure: the nearest older keyframe within `loop_closure.search_radius_m` (and at least
-//   `loop_closure.min_age_s` older), the new keyframe's features registered against the features of the
-//   candidate's neighbouring keyframes [c - u, c + u] (the scan matcher, point-to-line and
+//   `loop_closure.min_age_s` older), the new keyframe's features registered against the features of
+//   the candidate's neighbouring keyframes [c - u, c + u] (the scan matcher, point-to-line and
 //   point-to-plane), accepted when the mean squared distance of its planar points to the submap
 //   (PCL's fitness score) is under `loop_closure.fitness_m2`.
 // Robust kernels (Huber / Cauchy) are configurable per factor kind. No non-finite estimate ever
@@ -40,7 +40,7 @@ const char* KernelName(Kernel kind);
 
 struct OdometryFactorConfig {
   double sigma_rad = 2e-3, sigma_m = 2e-2;  // per keyframe step
-  double degenerate_scale = 10;             // sigmas times this where the registration was degenerate
+  double degenerate_scale = 10;  // sigmas times this where the registration was degenerate
   // Weight each step by its registration's information (the matcher's Hessian over residuals of
   // this sigma) on top of the sigmas above as a floor, where the front end passes the Hessian;
   // degenerate_scale then does not apply. Off by default: over the canopy it changed ATE little
@@ -56,8 +56,8 @@ struct OdometryFactorConfig {
 struct ImuFactorConfig {
   bool enabled = true;
   lio::ImuNoise noise;
-  double prior_sigma_v = 0.5;               // first keyframe's velocity (m/s)
-  double prior_sigma_bg = 5e-3;             // turn-on bias priors (rad/s, m/s^2)
+  double prior_sigma_v = 0.5;    // first keyframe's velocity (m/s)
+  double prior_sigma_bg = 5e-3;  // turn-on bias priors (rad/s, m/s^2)
   double prior_sigma_ba = 0.1;
   // Floors on each factor's increment sigmas (rad, m/s, m; ImuFactor's). Over the canopy the
   // LiDAR's rotation is the better one, and the over-canopy scenario sets a 2 mrad floor: it
@@ -70,12 +70,12 @@ struct ImuFactorConfig {
 
 struct GpsConfig {
   bool enabled = true;
-  bool always = false;                      // true: a factor at every keyframe with a fix, no covariance gate
-  double max_sigma_m = 5;                   // fixes with a larger horizontal GST sigma are not used
-  double min_sigma_m = 0.5;                 // floor on the fix's sigma
-  double max_gap_s = 0.5;                   // fixes bracketing a keyframe no farther apart than this
-  double align_spread_m = 20;               // fixes spanning this far (horizontally) fix the alignment's yaw
-  int global_every = 3;                     // global optimisation after this many new GPS factors
+  bool always = false;         // true: a factor at every keyframe with a fix, no covariance gate
+  double max_sigma_m = 5;      // fixes with a larger horizontal GST sigma are not used
+  double min_sigma_m = 0.5;    // floor on the fix's sigma
+  double max_gap_s = 0.5;      // fixes bracketing a keyframe no farther apart than this
+  double align_spread_m = 20;  // fixes spanning this far (horizontally) fix the alignment's yaw
+  int global_every = 3;        // global optimisation after this many new GPS factors
   Eigen::Vector3d antenna_in_body = Eigen::Vector3d(0, 0, 0.25);
   Kernel kernel = Kernel::kHuber;
   double kernel_scale = 2.0;
@@ -84,13 +84,13 @@ struct GpsConfig {
 
 struct LoopClosureConfig {
   bool enabled = true;
-  double search_radius_m = 15;              // LIO-SAM's history keyframe search radius
-  double min_age_s = 30;                    // and time difference
-  int neighbours = 12;                      // submap: keyframes [c - u, c + u] of the candidate
-  double fitness_m2 = 0.3;                  // accept below this mean squared distance (LIO-SAM's 0.3)
-  double interval_s = 1.0;                  // at most one attempt per interval
-  double max_correction_m = 5;              // a registration that moves the keyframe farther is refused
-  double sigma_m = 0.05, sigma_rad = 0.005; // the loop factor's
+  double search_radius_m = 15;  // LIO-SAM's history keyframe search radius
+  double min_age_s = 30;        // and time difference
+  int neighbours = 12;          // submap: keyframes [c - u, c + u] of the candidate
+  double fitness_m2 = 0.3;      // accept below this mean squared distance (LIO-SAM's 0.3)
+  double interval_s = 1.0;      // at most one attempt per interval
+  double max_correction_m = 5;  // a registration that moves the keyframe farther is refused
+  double sigma_m = 0.05, sigma_rad = 0.005;  // the loop factor's
   // Huber: a true loop starts many sigmas off (the drift it corrects); Cauchy would mute it.
   Kernel kernel = Kernel::kHuber;
   double kernel_scale = 3.0;
@@ -98,7 +98,7 @@ struct LoopClosureConfig {
 };
 
 struct BackendConfig {
-  bool enabled = true;                      // false: the front end's keyframes are the output
+  bool enabled = true;  // false: the front end's keyframes are the output
   int window_keyframes = 10;
   int window_iterations = 6, global_iterations = 20;
   // The factors' settings, each its own YAML section beside back_end (system.odometry_factors,
@@ -136,10 +136,10 @@ struct BackendStats {
 };
 
 struct KeyframeUpdate {
-  bool changed = false;        // the estimates moved (the front end should follow)
+  bool changed = false;  // the estimates moved (the front end should follow)
   bool loop_closed = false;
-  bool global = false;         // a global optimisation ran
-  double loop_ms = 0;           // the loop-closure attempt's share of the time
+  bool global = false;  // a global optimisation ran
+  double loop_ms = 0;   // the loop-closure attempt's share of the time
 };
 
 class Backend {
@@ -149,8 +149,8 @@ class Backend {
   Backend(const Backend&) = delete;
   Backend& operator=(const Backend&) = delete;
 
-  void AddImu(const msgs::ImuSample& sample);   // time order, the keyframes' clock
-  void AddGnss(const msgs::GnssFix& fix);       // time order
+  void AddImu(const msgs::ImuSample& sample);  // time order, the keyframes' clock
+  void AddGnss(const msgs::GnssFix& fix);      // time order
   // A new keyframe (after its IMU): adds its factors, optimises, looks for a loop.
   KeyframeUpdate AddKeyframe(const KeyframeInput& keyframe);
 

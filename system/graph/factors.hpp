@@ -22,12 +22,13 @@ class ImuFactor {
   // Floors added to the increments' standard deviations (rad, m/s, m): what the white-noise
   // model leaves out (scale factor, misalignment, vibration, a gravity slightly off) at keyframe
   // intervals of about a second. Their defaults are ImuFactorConfig's (backend.hpp).
-  ImuFactor(const lio::ImuPreintegration& pre, double min_sigma_rad, double min_sigma_v, double min_sigma_p);
-  bool operator()(const double* qi, const double* pi, const double* vi, const double* bgi, const double* bai,
-                  const double* qj, const double* pj, const double* vj, const double* bgj, const double* baj,
-                  double* residual) const;
-  static ceres::CostFunction* Create(const lio::ImuPreintegration& pre, double min_sigma_rad, double min_sigma_v,
-                                     double min_sigma_p);
+  ImuFactor(const lio::ImuPreintegration& pre, double min_sigma_rad, double min_sigma_v,
+            double min_sigma_p);
+  bool operator()(const double* qi, const double* pi, const double* vi, const double* bgi,
+                  const double* bai, const double* qj, const double* pj, const double* vj,
+                  const double* bgj, const double* baj, double* residual) const;
+  static ceres::CostFunction* Create(const lio::ImuPreintegration& pre, double min_sigma_rad,
+                                     double min_sigma_v, double min_sigma_p);
 
  private:
   lio::ImuPreintegration pre_;
@@ -36,12 +37,13 @@ class ImuFactor {
 };
 
 // Relative pose between keyframes i and j (T-Eq. 4.28: the LiDAR odometry's T_i^-1 T_j, or a loop
-// closure's registration): r = (Log(dR^T R_i^T R_j) / sigma_rad, (R_i^T (p_j - p_i) - dp) / sigma_m).
-// Blocks: q_i p_i q_j p_j.
+// closure's registration): r = (Log(dR^T R_i^T R_j) / sigma_rad, (R_i^T (p_j - p_i) - dp) /
+// sigma_m). Blocks: q_i p_i q_j p_j.
 struct BetweenFactor {
   BetweenFactor(const Eigen::Isometry3d& T_i_j, const Eigen::Matrix<double, 6, 1>& sigma);
   // With a full square-root information L (residual L [rotation error; translation error]).
-  BetweenFactor(const Eigen::Isometry3d& T_i_j, const Eigen::Matrix<double, 6, 6>& sqrt_information);
+  BetweenFactor(const Eigen::Isometry3d& T_i_j,
+                const Eigen::Matrix<double, 6, 6>& sqrt_information);
   template <typename T>
   bool operator()(const T* qi, const T* pi, const T* qj, const T* pj, T* residual) const {
     const Eigen::Map<const Eigen::Quaternion<T>> Qi(qi), Qj(qj);
@@ -56,8 +58,10 @@ struct BetweenFactor {
     out = L.cast<T>() * r;
     return true;
   }
-  static ceres::CostFunction* Create(const Eigen::Isometry3d& T_i_j, const Eigen::Matrix<double, 6, 1>& sigma);
-  static ceres::CostFunction* Create(const Eigen::Isometry3d& T_i_j, const Eigen::Matrix<double, 6, 6>& sqrt_information);
+  static ceres::CostFunction* Create(const Eigen::Isometry3d& T_i_j,
+                                     const Eigen::Matrix<double, 6, 1>& sigma);
+  static ceres::CostFunction* Create(const Eigen::Isometry3d& T_i_j,
+                                     const Eigen::Matrix<double, 6, 6>& sqrt_information);
   Eigen::Quaterniond dq;
   Eigen::Vector3d dp;
   Eigen::Matrix<double, 6, 6> L;  // square-root information on (rotation (rad), translation (m))
@@ -68,7 +72,8 @@ struct BetweenFactor {
 // residual sigma `residual_sigma_m`) of keyframe j, whose body-to-world rotation is `R_j`,
 // with the step's own floor `sigma` added as covariance: directions the registration
 // constrained weakly get little weight, none gets more than the floor allows.
-Eigen::Matrix<double, 6, 6> RegistrationSqrtInformation(const Eigen::Matrix<double, 6, 6>& H, double residual_sigma_m,
+Eigen::Matrix<double, 6, 6> RegistrationSqrtInformation(const Eigen::Matrix<double, 6, 6>& H,
+                                                        double residual_sigma_m,
                                                         const Eigen::Matrix3d& R_j,
                                                         const Eigen::Matrix<double, 6, 1>& sigma);
 
@@ -101,7 +106,8 @@ struct PriorFactor {
 // alignment as a 4-vector block (yaw, tx, ty, tz): r = (Rz(yaw) (p + R a) + t - enu) / sigma,
 // with `a` the antenna's position in the body frame. Blocks: q p alignment.
 struct GpsFactor {
-  GpsFactor(const Eigen::Vector3d& enu, const Eigen::Vector3d& sigma, const Eigen::Vector3d& antenna_in_body)
+  GpsFactor(const Eigen::Vector3d& enu, const Eigen::Vector3d& sigma,
+            const Eigen::Vector3d& antenna_in_body)
       : enu(enu), sigma(sigma), antenna(antenna_in_body) {}
   template <typename T>
   bool operator()(const T* q, const T* p, const T* align, T* residual) const {

@@ -21,7 +21,9 @@ StackConfig Resolved(StackConfig c) {
 }  // namespace
 
 LioSam::LioSam(const Eigen::Isometry3d& T_body_lidar, const StackConfig& config)
-    : config_(Resolved(config)), front_(T_body_lidar, config_.front_end), back_(T_body_lidar, config_.back_end) {}
+    : config_(Resolved(config)),
+      front_(T_body_lidar, config_.front_end),
+      back_(T_body_lidar, config_.back_end) {}
 
 void LioSam::AddImu(const msgs::ImuSample& sample) {
   front_.AddImu(sample);
@@ -52,9 +54,11 @@ StackScan LioSam::AddScan(const msgs::LidarScan& scan) {
     out.back = back_.AddKeyframe(in);
     if (out.back.changed) {
       front_.CorrectKeyframes(back_.Poses());
-      if (config_.back_end.imu_factors.enabled) front_.SetImuState(back_.LastVelocity(), back_.LastBiasGyro(), back_.LastBiasAccel());
+      if (config_.back_end.imu_factors.enabled)
+        front_.SetImuState(back_.LastVelocity(), back_.LastBiasGyro(), back_.LastBiasAccel());
     }
-    out.back_end_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    out.back_end_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   }
   out.total_ms = out.front.timing.total_ms + out.back_end_ms;
   return out;

@@ -29,10 +29,10 @@ struct StackConfig {
 };
 
 struct StackScan {
-  lio::ScanEstimate front;   // the front end's estimate of this scan (before the back end ran)
-  KeyframeUpdate back;       // what the back end did (keyframes only)
-  double back_end_ms = 0;    // back end and front-end correction
-  double total_ms = 0;       // front end + back end
+  lio::ScanEstimate front;  // the front end's estimate of this scan (before the back end ran)
+  KeyframeUpdate back;      // what the back end did (keyframes only)
+  double back_end_ms = 0;   // back end and front-end correction
+  double total_ms = 0;      // front end + back end
 };
 
 class LioSam {

@@ -9,20 +9,25 @@
 
 namespace sylva::lio {
 
-ScanMotion::ScanMotion(const std::vector<msgs::ImuSample>& imu, msgs::TimeNs stamp, double duration_s,
-                       const Eigen::Vector3d& gyro_bias, const Eigen::Vector3d& velocity_body,
-                       const Eigen::Isometry3d& T_body_lidar)
+ScanMotion::ScanMotion(const std::vector<msgs::ImuSample>& imu, msgs::TimeNs stamp,
+                       double duration_s, const Eigen::Vector3d& gyro_bias,
+                       const Eigen::Vector3d& velocity_body, const Eigen::Isometry3d& T_body_lidar)
     : v_body_(velocity_body), T_body_lidar_(T_body_lidar) {
   t_.push_back(0.0);
   q_.push_back(Eigen::Quaterniond::Identity());
   // The sample in force at the stamp, then each later one until the scan's end.
-  covered_ = !imu.empty() && imu.front().stamp_ns <= stamp && imu.back().stamp_ns >= stamp + msgs::SecondsToNs(duration_s);
-  auto it = std::upper_bound(imu.begin(), imu.end(), stamp, [](msgs::TimeNs t, const msgs::ImuSample& s) { return t < s.stamp_ns; });
+  covered_ = !imu.empty() && imu.front().stamp_ns <= stamp &&
+             imu.back().stamp_ns >= stamp + msgs::SecondsToNs(duration_s);
+  auto it =
+      std::upper_bound(imu.begin(), imu.end(), stamp,
+                       [](msgs::TimeNs t, const msgs::ImuSample& s) { return t < s.stamp_ns; });
   if (it != imu.begin()) --it;
   double t = 0;
   Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
   for (; it != imu.end() && t < duration_s; ++it) {
-    const double next = std::next(it) == imu.end() ? duration_s : msgs::NsToSeconds(std::next(it)->stamp_ns - stamp);
+    const double next = std::next(it) == imu.end()
+                            ? duration_s
+                            : msgs::NsToSeconds(std::next(it)->stamp_ns - stamp);
     if (next <= t) continue;
     const double until = std::min(next, duration_s);
     const Eigen::Vector3d w = it->gyro_radps - gyro_bias;
@@ -61,11 +66,13 @@ msgs::LidarScan Deskew(const msgs::LidarScan& scan, const ScanMotion& motion, De
   float cached_t = std::numeric_limits<float>::quiet_NaN();
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   for (const msgs::LidarPoint& p : scan.points) {
-    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z) || !std::isfinite(p.time_offset_s)) {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z) ||
+        !std::isfinite(p.time_offset_s)) {
       ++s.dropped;
       continue;
     }
-    if (p.time_offset_s != cached_t) T = motion.LidarAt(p.time_offset_s), cached_t = p.time_offset_s;
+    if (p.time_offset_s != cached_t)
+      T = motion.LidarAt(p.time_offset_s), cached_t = p.time_offset_s;
     const Eigen::Vector3d q = T * Eigen::Vector3d(p.x, p.y, p.z);
     msgs::LidarPoint d = p;
     d.x = static_cast<float>(q.x());

@@ -18,15 +18,18 @@ class ScanMotion {
   // `velocity_body`: the body velocity at the scan stamp in the body frame (constant over the
   // scan). Beyond the IMU's samples the rotation is held (see covered()).
   ScanMotion(const std::vector<msgs::ImuSample>& imu, msgs::TimeNs scan_stamp_ns, double duration_s,
-             const Eigen::Vector3d& gyro_bias, const Eigen::Vector3d& velocity_body, const Eigen::Isometry3d& T_body_lidar);
+             const Eigen::Vector3d& gyro_bias, const Eigen::Vector3d& velocity_body,
+             const Eigen::Isometry3d& T_body_lidar);
 
   // T_lidar(stamp) <- lidar(stamp + t): maps a point measured at offset t into the stamp's frame.
   Eigen::Isometry3d LidarAt(double t_offset_s) const;
-  bool covered() const { return covered_; }  // IMU samples from before the stamp to past the scan's end
+  bool covered() const {
+    return covered_;
+  }  // IMU samples from before the stamp to past the scan's end
 
  private:
-  std::vector<double> t_;                    // knot times, offsets from the stamp (s)
-  std::vector<Eigen::Quaterniond> q_;        // body(stamp) <- body(t)
+  std::vector<double> t_;              // knot times, offsets from the stamp (s)
+  std::vector<Eigen::Quaterniond> q_;  // body(stamp) <- body(t)
   Eigen::Vector3d v_body_;
   Eigen::Isometry3d T_body_lidar_;
   bool covered_ = false;
@@ -38,6 +41,7 @@ struct DeskewStats {
 };
 
 // The scan with every point in the LiDAR frame at the scan stamp (time offsets kept).
-msgs::LidarScan Deskew(const msgs::LidarScan& scan, const ScanMotion& motion, DeskewStats* stats = nullptr);
+msgs::LidarScan Deskew(const msgs::LidarScan& scan, const ScanMotion& motion,
+                       DeskewStats* stats = nullptr);
 
 }  // namespace sylva::lio

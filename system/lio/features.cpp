@@ -7,10 +7,14 @@
 namespace sylva::lio {
 
 std::string FeatureConfig::Validate() const {
-  if (!(edge_threshold > 0 && std::isfinite(edge_threshold))) return "edge_threshold: must be a positive number";
-  if (!(plane_threshold > 0 && std::isfinite(plane_threshold))) return "plane_threshold: must be a positive number";
-  if (max_edges_per_subregion < 0 || max_edges_per_subregion > 1000) return "max_edges_per_subregion: must be in [0, 1000]";
-  if (max_planes_per_subregion < 1 || max_planes_per_subregion > 1000) return "max_planes_per_subregion: must be in [1, 1000]";
+  if (!(edge_threshold > 0 && std::isfinite(edge_threshold)))
+    return "edge_threshold: must be a positive number";
+  if (!(plane_threshold > 0 && std::isfinite(plane_threshold)))
+    return "plane_threshold: must be a positive number";
+  if (max_edges_per_subregion < 0 || max_edges_per_subregion > 1000)
+    return "max_edges_per_subregion: must be in [0, 1000]";
+  if (max_planes_per_subregion < 1 || max_planes_per_subregion > 1000)
+    return "max_planes_per_subregion: must be in [1, 1000]";
   return {};
 }
 namespace {
@@ -18,8 +22,8 @@ namespace {
 struct RingPoint {
   Eigen::Vector3f p;
   float range = 0, azimuth_deg = 0;
-  double c = -1;           // smoothness; < 0: not computable
-  bool excluded = false;   // unreliable, or suppressed by a neighbouring feature
+  double c = -1;          // smoothness; < 0: not computable
+  bool excluded = false;  // unreliable, or suppressed by a neighbouring feature
 };
 
 }  // namespace
@@ -31,7 +35,8 @@ ScanFeatures ExtractFeatures(const msgs::LidarScan& scan, const FeatureConfig& c
     const Eigen::Vector3f p(q.x, q.y, q.z);
     const float r = p.norm();
     if (!std::isfinite(r) || r < cfg.min_range_m) continue;
-    rings[q.ring].push_back({p, r, static_cast<float>(std::atan2(q.y, q.x) * 180.0 / M_PI), -1, false});
+    rings[q.ring].push_back(
+        {p, r, static_cast<float>(std::atan2(q.y, q.x) * 180.0 / M_PI), -1, false});
   }
   const int h = cfg.half_window;
   for (auto& [ring, pts] : rings) {
@@ -43,7 +48,8 @@ ScanFeatures ExtractFeatures(const msgs::LidarScan& scan, const FeatureConfig& c
     // Smoothness (T-Eq. 4.21) where all neighbours are present without a gap.
     for (int i = h; i + h < n; ++i) {
       bool contiguous = true;
-      for (int k = i - h; k < i + h && contiguous; ++k) contiguous = gap(k, k + 1) <= cfg.max_gap_deg;
+      for (int k = i - h; k < i + h && contiguous; ++k)
+        contiguous = gap(k, k + 1) <= cfg.max_gap_deg;
       if (!contiguous) continue;
       Eigen::Vector3f sum = Eigen::Vector3f::Zero();
       for (int j = i - h; j <= i + h; ++j) sum += pts[i].p - pts[j].p;

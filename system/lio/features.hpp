@@ -17,19 +17,19 @@
 namespace sylva::lio {
 
 struct FeatureConfig {
-  int half_window = 5;               // |S| = 2 x half_window neighbours
-  int subregions = 6;                // per ring
+  int half_window = 5;  // |S| = 2 x half_window neighbours
+  int subregions = 6;   // per ring
   int max_edges_per_subregion = 20;
-  int max_planes_per_subregion = 40; // the smoothest, where all_plane_points is off
+  int max_planes_per_subregion = 40;  // the smoothest, where all_plane_points is off
   // On T-Eq. 4.21's normalised c, which does not depend on range: a right-angled corner seen at
   // the VLP-32C's 0.2 deg steps gives ~0.007, a flat wall ~1e-4. (LIO-SAM's 1.0 and 0.1 are on
   // squared sums of range differences: another scale.)
   double edge_threshold = 0.004;
   double plane_threshold = 0.001;
   double min_range_m = 1.0;
-  double occlusion_jump_m = 0.3;     // a range step this large between neighbours is a boundary
-  double parallel_ratio = 0.02;      // both neighbours' ranges differ by more than this x range
-  double max_gap_deg = 1.0;          // an azimuth gap this wide breaks a ring (dropouts)
+  double occlusion_jump_m = 0.3;  // a range step this large between neighbours is a boundary
+  double parallel_ratio = 0.02;   // both neighbours' ranges differ by more than this x range
+  double max_gap_deg = 1.0;       // an azimuth gap this wide breaks a ring (dropouts)
   // Planar features: every point not taken as an edge, not unreliable and not sharp (c at most
   // edge_threshold), as LIO-SAM keeps them (the scan and the map are then voxel-filtered);
   // false: the max_planes_per_subregion smoothest of each subregion. Picking the smoothest skews

@@ -8,11 +8,12 @@
 
 namespace sylva::lio {
 
-ImuPreintegration::ImuPreintegration(const Eigen::Vector3d& bias_gyro, const Eigen::Vector3d& bias_accel,
-                                     const ImuNoise& noise)
+ImuPreintegration::ImuPreintegration(const Eigen::Vector3d& bias_gyro,
+                                     const Eigen::Vector3d& bias_accel, const ImuNoise& noise)
     : bg_(bias_gyro), ba_(bias_accel), noise_(noise) {}
 
-bool ImuPreintegration::Integrate(const Eigen::Vector3d& accel, const Eigen::Vector3d& gyro, double dt) {
+bool ImuPreintegration::Integrate(const Eigen::Vector3d& accel, const Eigen::Vector3d& gyro,
+                                  double dt) {
   if (!(dt > 0) || !accel.allFinite() || !gyro.allFinite()) return false;
   const Eigen::Vector3d w = gyro - bg_, a = accel - ba_;
   const Eigen::Matrix3d dR_step = Exp(w * dt), Jr = RightJacobian(w * dt), a_skew = Skew(a);
@@ -24,7 +25,8 @@ bool ImuPreintegration::Integrate(const Eigen::Vector3d& accel, const Eigen::Vec
   A.block<3, 3>(3, 0) = -dR_ * a_skew * dt;
   A.block<3, 3>(6, 0) = -0.5 * dR_ * a_skew * dt2;
   A.block<3, 3>(6, 3) = Eigen::Matrix3d::Identity() * dt;
-  Eigen::Matrix<double, 9, 3> Bg = Eigen::Matrix<double, 9, 3>::Zero(), Ba = Eigen::Matrix<double, 9, 3>::Zero();
+  Eigen::Matrix<double, 9, 3> Bg = Eigen::Matrix<double, 9, 3>::Zero(),
+                              Ba = Eigen::Matrix<double, 9, 3>::Zero();
   Bg.block<3, 3>(0, 0) = Jr * dt;
   Ba.block<3, 3>(3, 0) = dR_ * dt;
   Ba.block<3, 3>(6, 0) = 0.5 * dR_ * dt2;
@@ -51,7 +53,9 @@ bool ImuPreintegration::Integrate(const Eigen::Vector3d& accel, const Eigen::Vec
   return true;
 }
 
-double ImuPreintegration::gyro_bias_variance() const { return noise_.gyro_random_walk * noise_.gyro_random_walk * dt_; }
+double ImuPreintegration::gyro_bias_variance() const {
+  return noise_.gyro_random_walk * noise_.gyro_random_walk * dt_;
+}
 double ImuPreintegration::accel_bias_variance() const {
   return noise_.accel_random_walk * noise_.accel_random_walk * dt_;
 }
@@ -60,16 +64,18 @@ Eigen::Matrix3d ImuPreintegration::CorrectedDeltaR(const Eigen::Vector3d& bg) co
   return dR_ * Exp(dR_dbg_ * (bg - bg_));
 }
 
-Eigen::Vector3d ImuPreintegration::CorrectedDeltaV(const Eigen::Vector3d& bg, const Eigen::Vector3d& ba) const {
+Eigen::Vector3d ImuPreintegration::CorrectedDeltaV(const Eigen::Vector3d& bg,
+                                                   const Eigen::Vector3d& ba) const {
   return dv_ + dv_dbg_ * (bg - bg_) + dv_dba_ * (ba - ba_);
 }
 
-Eigen::Vector3d ImuPreintegration::CorrectedDeltaP(const Eigen::Vector3d& bg, const Eigen::Vector3d& ba) const {
+Eigen::Vector3d ImuPreintegration::CorrectedDeltaP(const Eigen::Vector3d& bg,
+                                                   const Eigen::Vector3d& ba) const {
   return dp_ + dp_dbg_ * (bg - bg_) + dp_dba_ * (ba - ba_);
 }
 
-NavState ImuPreintegration::Predict(const NavState& i, const Eigen::Vector3d& bg, const Eigen::Vector3d& ba,
-                                    const Eigen::Vector3d& g) const {
+NavState ImuPreintegration::Predict(const NavState& i, const Eigen::Vector3d& bg,
+                                    const Eigen::Vector3d& ba, const Eigen::Vector3d& g) const {
   NavState j;
   j.R = i.R * CorrectedDeltaR(bg);
   j.v = i.v + g * dt_ + i.R * CorrectedDeltaV(bg, ba);
@@ -77,17 +83,20 @@ NavState ImuPreintegration::Predict(const NavState& i, const Eigen::Vector3d& bg
   return j;
 }
 
-Vector9d ImuPreintegration::Residual(const NavState& i, const NavState& j, const Eigen::Vector3d& bg,
-                                     const Eigen::Vector3d& ba, const Eigen::Vector3d& g) const {
+Vector9d ImuPreintegration::Residual(const NavState& i, const NavState& j,
+                                     const Eigen::Vector3d& bg, const Eigen::Vector3d& ba,
+                                     const Eigen::Vector3d& g) const {
   Vector9d r;
   r.segment<3>(0) = Log(CorrectedDeltaR(bg).transpose() * i.R.transpose() * j.R);
   r.segment<3>(3) = i.R.transpose() * (j.v - i.v - g * dt_) - CorrectedDeltaV(bg, ba);
-  r.segment<3>(6) = i.R.transpose() * (j.p - i.p - i.v * dt_ - 0.5 * g * dt_ * dt_) - CorrectedDeltaP(bg, ba);
+  r.segment<3>(6) =
+      i.R.transpose() * (j.p - i.p - i.v * dt_ - 0.5 * g * dt_ * dt_) - CorrectedDeltaP(bg, ba);
   return r;
 }
 
-ImuPreintegration PreintegrateHeld(const std::deque<msgs::ImuSample>& imu, msgs::TimeNs from, msgs::TimeNs to,
-                                   const Eigen::Vector3d& bias_gyro, const Eigen::Vector3d& bias_accel, const ImuNoise& noise) {
+ImuPreintegration PreintegrateHeld(const std::deque<msgs::ImuSample>& imu, msgs::TimeNs from,
+                                   msgs::TimeNs to, const Eigen::Vector3d& bias_gyro,
+                                   const Eigen::Vector3d& bias_accel, const ImuNoise& noise) {
   ImuPreintegration pre(bias_gyro, bias_accel, noise);
   for (std::size_t k = 0; k < imu.size(); ++k) {
     const msgs::TimeNs start = std::max(imu[k].stamp_ns, from);

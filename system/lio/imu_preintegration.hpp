@@ -34,7 +34,8 @@ using Matrix9d = Eigen::Matrix<double, 9, 9>;
 class ImuPreintegration {
  public:
   // Integrates with these biases (the linearisation point of the bias Jacobians).
-  ImuPreintegration(const Eigen::Vector3d& bias_gyro, const Eigen::Vector3d& bias_accel, const ImuNoise& noise = {});
+  ImuPreintegration(const Eigen::Vector3d& bias_gyro, const Eigen::Vector3d& bias_accel,
+                    const ImuNoise& noise = {});
 
   // One IMU sample held for dt seconds (dt > 0; non-finite samples are refused: returns false).
   bool Integrate(const Eigen::Vector3d& accel, const Eigen::Vector3d& gyro, double dt);
@@ -68,8 +69,8 @@ class ImuPreintegration {
                    const Eigen::Vector3d& gravity) const;
 
   // T-Eq. 4.17-4.19: (r_R, r_v, r_p) between states i and j with biases bg, ba.
-  Vector9d Residual(const NavState& i, const NavState& j, const Eigen::Vector3d& bg, const Eigen::Vector3d& ba,
-                    const Eigen::Vector3d& gravity) const;
+  Vector9d Residual(const NavState& i, const NavState& j, const Eigen::Vector3d& bg,
+                    const Eigen::Vector3d& ba, const Eigen::Vector3d& gravity) const;
 
  private:
   Eigen::Vector3d bg_, ba_;
@@ -78,15 +79,17 @@ class ImuPreintegration {
   int samples_ = 0;
   Eigen::Matrix3d dR_ = Eigen::Matrix3d::Identity();
   Eigen::Vector3d dv_ = Eigen::Vector3d::Zero(), dp_ = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d dR_dbg_ = Eigen::Matrix3d::Zero(), dv_dbg_ = Eigen::Matrix3d::Zero(), dv_dba_ = Eigen::Matrix3d::Zero();
+  Eigen::Matrix3d dR_dbg_ = Eigen::Matrix3d::Zero(), dv_dbg_ = Eigen::Matrix3d::Zero(),
+                  dv_dba_ = Eigen::Matrix3d::Zero();
   Eigen::Matrix3d dp_dbg_ = Eigen::Matrix3d::Zero(), dp_dba_ = Eigen::Matrix3d::Zero();
   Matrix9d cov_ = Matrix9d::Zero();
 };
 
 // Preintegrates time-ordered samples over [from, to] with the given biases, each sample held
 // until the next (the one in force at `from` starts the interval).
-ImuPreintegration PreintegrateHeld(const std::deque<msgs::ImuSample>& imu, msgs::TimeNs from, msgs::TimeNs to,
-                                   const Eigen::Vector3d& bias_gyro, const Eigen::Vector3d& bias_accel, const ImuNoise& noise);
+ImuPreintegration PreintegrateHeld(const std::deque<msgs::ImuSample>& imu, msgs::TimeNs from,
+                                   msgs::TimeNs to, const Eigen::Vector3d& bias_gyro,
+                                   const Eigen::Vector3d& bias_accel, const ImuNoise& noise);
 
 constexpr double kGravity = 9.80665;
 inline Eigen::Vector3d GravityVector() { return {0, 0, -kGravity}; }

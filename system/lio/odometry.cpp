@@ -13,8 +13,10 @@
 namespace sylva::lio {
 
 std::string OdometryConfig::Validate() const {
-  const std::pair<const char*, double> positive[] = {
-      {"keyframe_m", keyframe_m}, {"keyframe_rad", keyframe_rad}, {"edge_leaf_m", edge_leaf_m}, {"plane_leaf_m", plane_leaf_m}};
+  const std::pair<const char*, double> positive[] = {{"keyframe_m", keyframe_m},
+                                                     {"keyframe_rad", keyframe_rad},
+                                                     {"edge_leaf_m", edge_leaf_m},
+                                                     {"plane_leaf_m", plane_leaf_m}};
   for (const auto& [key, v] : positive) {
     if (!(v > 0 && std::isfinite(v))) return std::string(key) + ": must be a positive number";
   }
@@ -37,11 +39,13 @@ Eigen::Isometry3d Pose(const NavState& s) {
 
 }  // namespace
 
-LidarInertialOdometry::LidarInertialOdometry(const Eigen::Isometry3d& T_body_lidar, const OdometryConfig& config)
+LidarInertialOdometry::LidarInertialOdometry(const Eigen::Isometry3d& T_body_lidar,
+                                             const OdometryConfig& config)
     : T_body_lidar_(T_body_lidar), config_(config), edge_map_(1.0), plane_map_(1.0) {}
 
 void LidarInertialOdometry::AddImu(const msgs::ImuSample& s) {
-  if (!s.accel_mps2.allFinite() || !s.gyro_radps.allFinite() || (!imu_.empty() && s.stamp_ns <= imu_.back().stamp_ns)) {
+  if (!s.accel_mps2.allFinite() || !s.gyro_radps.allFinite() ||
+      (!imu_.empty() && s.stamp_ns <= imu_.back().stamp_ns)) {
     ++imu_rejected_;
     return;
   }
@@ -67,16 +71,19 @@ void LidarInertialOdometry::Initialise(msgs::TimeNs stamp) {
   state_ = NavState{};
   if (n > 0 && f.norm() > 1e-6) {
     // R maps body to world with R (f / |f|) = z (specific force points up at rest).
-    state_.R = Eigen::Quaterniond::FromTwoVectors(f.normalized(), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    state_.R = Eigen::Quaterniond::FromTwoVectors(f.normalized(), Eigen::Vector3d::UnitZ())
+                   .toRotationMatrix();
   }
   state_stamp_ = stamp;
   initialised_ = true;
 }
 
 NavState LidarInertialOdometry::Predict(msgs::TimeNs to) const {
-  const ImuPreintegration pre = PreintegrateHeld(imu_, state_stamp_, to, bias_gyro_, bias_accel_, config_.imu_noise);
+  const ImuPreintegration pre =
+      PreintegrateHeld(imu_, state_stamp_, to, bias_gyro_, bias_accel_, config_.imu_noise);
   if (pre.samples() == 0) return state_;
-  if (config_.use_accelerometer) return pre.Predict(state_, bias_gyro_, bias_accel_, GravityVector());
+  if (config_.use_accelerometer)
+    return pre.Predict(state_, bias_gyro_, bias_accel_, GravityVector());
   // Rotation from the gyro; translation at the registered velocity (constant-velocity model).
   NavState next = state_;
   next.R = state_.R * pre.CorrectedDeltaR(bias_gyro_);
@@ -106,8 +113,9 @@ ScanEstimate LidarInertialOdometry::AddScan(const msgs::LidarScan& scan) {
   // Predict to the scan stamp, then deskew with the IMU's rotation over the scan.
   const NavState predicted = Predict(scan.stamp_ns);
   auto t = std::chrono::steady_clock::now();
-  const ScanMotion motion(std::vector<msgs::ImuSample>(imu_.begin(), imu_.end()), scan.stamp_ns, config_.scan_duration_s,
-                          bias_gyro_, predicted.R.transpose() * predicted.v, T_body_lidar_);
+  const ScanMotion motion(std::vector<msgs::ImuSample>(imu_.begin(), imu_.end()), scan.stamp_ns,
+                          config_.scan_duration_s, bias_gyro_,
+                          predicted.R.transpose() * predicted.v, T_body_lidar_);
   const msgs::LidarScan deskewed = Deskew(scan, motion);
   e.timing.deskew_ms = MsSince(t);
   t = std::chrono::steady_clock::now();
@@ -128,8 +136,10 @@ ScanEstimate LidarInertialOdometry::AddScan(const msgs::LidarScan& scan) {
   }
   t = std::chrono::steady_clock::now();
   if (!local_map_.empty()) {
-    e.match = MatchScanToMap(f.edges, f.planes, edge_map_, plane_map_, T_world_body * T_body_lidar_, config_);
-    if (e.match.edge_matches + e.match.plane_matches >= 10 && e.match.T_map_sensor.matrix().allFinite()) {
+    e.match = MatchScanToMap(f.edges, f.planes, edge_map_, plane_map_, T_world_body * T_body_lidar_,
+                             config_);
+    if (e.match.edge_matches + e.match.plane_matches >= 10 &&
+        e.match.T_map_sensor.matrix().allFinite()) {
       T_world_body = e.match.T_map_sensor * T_body_lidar_.inverse();
       e.registered = true;
       e.degenerate = e.match.degenerate;
@@ -151,7 +161,8 @@ ScanEstimate LidarInertialOdometry::AddScan(const msgs::LidarScan& scan) {
       // (nothing in directions the registration left to the prediction).
       next.v = predicted.v + (1 - config_.velocity_smoothing) * ((next.p - predicted.p) / dt);
     } else {
-      next.v = (1 - config_.velocity_smoothing) * ((next.p - state_.p) / dt) + config_.velocity_smoothing * state_.v;
+      next.v = (1 - config_.velocity_smoothing) * ((next.p - state_.p) / dt) +
+               config_.velocity_smoothing * state_.v;
     }
   }
   if (!next.R.allFinite() || !next.p.allFinite() || !next.v.allFinite()) next = predicted;
@@ -165,7 +176,8 @@ ScanEstimate LidarInertialOdometry::AddScan(const msgs::LidarScan& scan) {
   bool keyframe = keyframes_.empty();
   if (!keyframe) {
     const Eigen::Isometry3d d = keyframes_.back().T_world_body.inverse() * e.T_world_body;
-    keyframe = d.translation().norm() >= config_.keyframe_m || Log(d.linear()).norm() >= config_.keyframe_rad;
+    keyframe = d.translation().norm() >= config_.keyframe_m ||
+               Log(d.linear()).norm() >= config_.keyframe_rad;
   }
   if (keyframe) {
     e.keyframe = true;
@@ -175,7 +187,8 @@ ScanEstimate LidarInertialOdometry::AddScan(const msgs::LidarScan& scan) {
     e.features = std::move(kf);
     keyframes_.push_back(e);
     local_map_.push_back(keyframes_.size() - 1);
-    while (static_cast<int>(local_map_.size()) > config_.local_map_keyframes) local_map_.pop_front();
+    while (static_cast<int>(local_map_.size()) > config_.local_map_keyframes)
+      local_map_.pop_front();
     map_dirty_ = true;  // rebuilt before the next registration (after any back-end correction)
   }
   e.timing.map_ms += MsSince(t);
@@ -209,7 +222,8 @@ void LidarInertialOdometry::CorrectKeyframes(const std::vector<Eigen::Isometry3d
   if (next.R.allFinite() && next.p.allFinite() && next.v.allFinite()) state_ = next;
 }
 
-void LidarInertialOdometry::SetImuState(const Eigen::Vector3d& v, const Eigen::Vector3d& bg, const Eigen::Vector3d& ba) {
+void LidarInertialOdometry::SetImuState(const Eigen::Vector3d& v, const Eigen::Vector3d& bg,
+                                        const Eigen::Vector3d& ba) {
   if (!v.allFinite() || !bg.allFinite() || !ba.allFinite()) return;
   state_.v = v;
   bias_gyro_ = bg;

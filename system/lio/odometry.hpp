@@ -27,16 +27,16 @@ namespace sylva::lio {
 struct OdometryConfig : FeatureConfig, MatcherConfig {
   ImuNoise imu_noise;
   double keyframe_m = 1.0, keyframe_rad = 0.2;  // LIO-SAM's defaults
-  int local_map_keyframes = 20;                 // the sliding window of sub-keyframes (T-Eq. 4.22-4.24)
+  int local_map_keyframes = 20;  // the sliding window of sub-keyframes (T-Eq. 4.22-4.24)
   // Voxel-grid leaves for the scan's features and the local map (LIO-SAM's mapping leaves).
   double edge_leaf_m = 0.2, plane_leaf_m = 0.4;
-  double scan_duration_s = 0.1;                 // one revolution at 10 Hz
+  double scan_duration_s = 0.1;  // one revolution at 10 Hz
   // Translation prediction: false (default) at the velocity of the registered poses; true from
   // the accelerometer, which needs its bias estimated (the back end's job: uncorrected, a
   // 0.05 m/s^2 bias is 2.5 cm of error a second and the registration follows it).
   bool use_accelerometer = false;
-  double velocity_smoothing = 0.5;              // weight of the previous velocity
-  std::string Validate() const;                 // "key: rule" for the first bad setting; empty when valid
+  double velocity_smoothing = 0.5;  // weight of the previous velocity
+  std::string Validate() const;     // "key: rule" for the first bad setting; empty when valid
 };
 
 struct ScanTiming {
@@ -55,8 +55,8 @@ struct ScanEstimate {
   Eigen::Vector3d v_world = Eigen::Vector3d::Zero();
   bool keyframe = false;
   bool degenerate = false;
-  bool registered = false;       // false: the pose is the IMU's prediction alone
-  int edges = 0, planes = 0;     // features of the scan
+  bool registered = false;    // false: the pose is the IMU's prediction alone
+  int edges = 0, planes = 0;  // features of the scan
   MatchResult match;
   ScanTiming timing;
   std::shared_ptr<const KeyframeFeatures> features;  // keyframes only
@@ -79,7 +79,8 @@ class LidarInertialOdometry {
   // the last keyframe. Non-finite poses are ignored.
   void CorrectKeyframes(const std::vector<Eigen::Isometry3d>& T_world_body);
   // The back end's velocity at the last keyframe (world) and IMU biases, used from the next scan.
-  void SetImuState(const Eigen::Vector3d& v_world, const Eigen::Vector3d& bias_gyro, const Eigen::Vector3d& bias_accel);
+  void SetImuState(const Eigen::Vector3d& v_world, const Eigen::Vector3d& bias_gyro,
+                   const Eigen::Vector3d& bias_accel);
 
  private:
   void Initialise(msgs::TimeNs stamp);

@@ -9,13 +9,15 @@
 namespace sylva::lio {
 
 std::string MatcherConfig::Validate() const {
-  if (!(degenerate_eigenvalue > 0 && std::isfinite(degenerate_eigenvalue))) return "degenerate_eigenvalue: must be a positive number";
+  if (!(degenerate_eigenvalue > 0 && std::isfinite(degenerate_eigenvalue)))
+    return "degenerate_eigenvalue: must be a positive number";
   if (max_iterations < 1) return "max_iterations: must be at least 1";
   return {};
 }
 
 std::int64_t PointMap::Key(int x, int y, int z) const {
-  return (static_cast<std::int64_t>(x) & 0x1FFFFF) | ((static_cast<std::int64_t>(y) & 0x1FFFFF) << 21) |
+  return (static_cast<std::int64_t>(x) & 0x1FFFFF) |
+         ((static_cast<std::int64_t>(y) & 0x1FFFFF) << 21) |
          ((static_cast<std::int64_t>(z) & 0x1FFFFF) << 42);
 }
 
@@ -51,7 +53,8 @@ std::vector<Eigen::Vector3i> CellOffsets(int reach) {
 
 }  // namespace
 
-std::vector<Eigen::Vector3f> PointMap::Nearest(const Eigen::Vector3f& q, int k, double max_m) const {
+std::vector<Eigen::Vector3f> PointMap::Nearest(const Eigen::Vector3f& q, int k,
+                                               double max_m) const {
   Eigen::Vector3f found[kMaxNearest];
   const int n = Nearest(q, k, max_m, found);
   return std::vector<Eigen::Vector3f>(found, found + n);
@@ -69,7 +72,8 @@ int PointMap::Nearest(const Eigen::Vector3f& q, int k, double max_m, Eigen::Vect
   const Eigen::Vector3d f = qd - c.cast<double>();  // position inside the own cell, 0..1
   const int reach = static_cast<int>(std::ceil(max_m / cell_));
   static const std::vector<Eigen::Vector3i> kReach1 = CellOffsets(1);  // the usual case
-  const std::vector<Eigen::Vector3i> other = reach == 1 ? std::vector<Eigen::Vector3i>() : CellOffsets(reach);
+  const std::vector<Eigen::Vector3i> other =
+      reach == 1 ? std::vector<Eigen::Vector3i>() : CellOffsets(reach);
   float worst = static_cast<float>(max_m * max_m);
   // Distance from q to a neighbouring cell's box along one axis, in cells.
   const auto gap = [](int d, double t) { return d == 0 ? 0.0 : d > 0 ? d - t : -d - 1 + t; };
@@ -91,7 +95,8 @@ int PointMap::Nearest(const Eigen::Vector3f& q, int k, double max_m, Eigen::Vect
   return n;
 }
 
-std::vector<Eigen::Vector3f> VoxelDownsample(const std::vector<Eigen::Vector3f>& points, double leaf_m) {
+std::vector<Eigen::Vector3f> VoxelDownsample(const std::vector<Eigen::Vector3f>& points,
+                                             double leaf_m) {
   if (!(leaf_m > 0)) return points;
   std::unordered_map<std::int64_t, std::size_t> slot;  // voxel -> index in sums
   std::vector<Eigen::Vector3d> sums;
@@ -99,7 +104,8 @@ std::vector<Eigen::Vector3f> VoxelDownsample(const std::vector<Eigen::Vector3f>&
   for (const auto& p : points) {
     if (!p.allFinite()) continue;
     const auto c = (p.cast<double>() / leaf_m).array().floor().cast<std::int64_t>();
-    const std::int64_t key = (c.x() & 0x1FFFFF) | ((c.y() & 0x1FFFFF) << 21) | ((c.z() & 0x1FFFFF) << 42);
+    const std::int64_t key =
+        (c.x() & 0x1FFFFF) | ((c.y() & 0x1FFFFF) << 21) | ((c.z() & 0x1FFFFF) << 42);
     const auto [it, fresh] = slot.emplace(key, sums.size());
     if (fresh) {
       sums.emplace_back(Eigen::Vector3d::Zero());
@@ -120,7 +126,7 @@ using Matrix6d = Eigen::Matrix<double, 6, 6>;
 
 struct Neighbourhood {
   Eigen::Vector3d mean;
-  Eigen::Matrix3d vectors;   // eigenvectors, ascending eigenvalues
+  Eigen::Matrix3d vectors;  // eigenvectors, ascending eigenvalues
   Eigen::Vector3d values;
 };
 
@@ -143,8 +149,9 @@ Neighbourhood Fit(const Eigen::Vector3f* pts, int count) {
 
 }  // namespace
 
-MatchResult MatchScanToMap(const std::vector<Eigen::Vector3f>& edges, const std::vector<Eigen::Vector3f>& planes,
-                           const PointMap& edge_map, const PointMap& plane_map, const Eigen::Isometry3d& initial,
+MatchResult MatchScanToMap(const std::vector<Eigen::Vector3f>& edges,
+                           const std::vector<Eigen::Vector3f>& planes, const PointMap& edge_map,
+                           const PointMap& plane_map, const Eigen::Isometry3d& initial,
                            const MatcherConfig& cfg) {
   MatchResult r;
   r.T_map_sensor = initial;
@@ -160,7 +167,8 @@ MatchResult MatchScanToMap(const std::vector<Eigen::Vector3f>& edges, const std:
     // Residual rows: dr/d(delta) for a rotation about the sensor's position, R <- Exp(dphi) R,
     // t <- t + dt: dp = -[p - t]x dphi + dt. (About the world origin, far from it, the rotation
     // columns would grow with that distance and the eigenvalues mix radians with metres.)
-    const auto add = [&](const Eigen::RowVector3d& direction, const Eigen::Vector3d& p, double residual) {
+    const auto add = [&](const Eigen::RowVector3d& direction, const Eigen::Vector3d& p,
+                         double residual) {
       Eigen::Matrix<double, 1, 6> J;
       J.head<3>() = -direction * Skew(p - t);
       J.tail<3>() = direction;
@@ -181,7 +189,8 @@ MatchResult MatchScanToMap(const std::vector<Eigen::Vector3f>& edges, const std:
       if (!(f.values[2] > 3 * f.values[1])) continue;  // not a line
       const Eigen::Vector3d u = f.vectors.col(2);
       // T-Eq. 4.25: distance to the line; its gradient direction is the perpendicular foot.
-      const Eigen::Vector3d off = (Eigen::Matrix3d::Identity() - u * u.transpose()) * (p - anchor(f));
+      const Eigen::Vector3d off =
+          (Eigen::Matrix3d::Identity() - u * u.transpose()) * (p - anchor(f));
       const double d = off.norm();
       if (d < 1e-9) continue;
       add((off / d).transpose(), p, d);
@@ -193,7 +202,8 @@ MatchResult MatchScanToMap(const std::vector<Eigen::Vector3f>& edges, const std:
       const Neighbourhood f = Fit(nn, 5);
       const Eigen::Vector3d n = f.vectors.col(0);
       bool flat = true;
-      for (const auto& m : nn) flat = flat && std::abs(n.dot(m.cast<double>() - f.mean)) < cfg.plane_fit_m;
+      for (const auto& m : nn)
+        flat = flat && std::abs(n.dot(m.cast<double>() - f.mean)) < cfg.plane_fit_m;
       if (!flat) continue;
       // T-Eq. 4.26: signed distance to the plane.
       add(n.transpose(), p, n.dot(p - anchor(f)));

@@ -10,8 +10,8 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <cstdint>
-#include <unordered_map>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 namespace sylva::lio {
@@ -33,12 +33,14 @@ class PointMap {
   std::int64_t Key(int x, int y, int z) const;
   double cell_;
   std::size_t size_ = 0;
-  std::unordered_map<std::int64_t, std::vector<Eigen::Vector3f>> cells_;  // points by cell, stored in place
+  std::unordered_map<std::int64_t, std::vector<Eigen::Vector3f>>
+      cells_;  // points by cell, stored in place
 };
 
 // One point per occupied voxel of `leaf_m` (the centroid of the points in it), in order of each
 // voxel's first point: a deterministic voxel-grid filter.
-std::vector<Eigen::Vector3f> VoxelDownsample(const std::vector<Eigen::Vector3f>& points, double leaf_m);
+std::vector<Eigen::Vector3f> VoxelDownsample(const std::vector<Eigen::Vector3f>& points,
+                                             double leaf_m);
 
 // Where a point's distance to its fitted line or plane is measured from.
 // - kNearest (default): the line or plane through the nearest of the five neighbours, with the
@@ -55,11 +57,12 @@ enum class ResidualAnchor { kNearest, kCentroid };
 struct MatcherConfig {
   int max_iterations = 30;
   ResidualAnchor residual_anchor = ResidualAnchor::kNearest;
-  double max_neighbour_m = 1.0;       // the 5 neighbours must be this close
-  double plane_fit_m = 0.2;           // and within this of their fitted plane
+  double max_neighbour_m = 1.0;  // the 5 neighbours must be this close
+  double plane_fit_m = 0.2;      // and within this of their fitted plane
   // Steps this small end the iterations (correspondences switching keep steps at the mm level).
   double converged_rad = 0.05 * M_PI / 180, converged_m = 5e-3;
-  double converged_rms_change = 2e-3;  // or, from the fourth iteration, when the RMS residual changes less than this share
+  double converged_rms_change =
+      2e-3;  // or, from the fourth iteration, when the RMS residual changes less than this share
   // On the Hessian (J^T J, rotation about the sensor), LIO-SAM's 100. Over the canopy every scan
   // is then degenerate (eigenvalues 3-12 along the spin axis, 40-90 next) and 10 halves the ATE
   // there; but on a flat clearing 10 lets ground-ring artefacts hold the sensor in place, so the
@@ -72,17 +75,19 @@ struct MatchResult {
   Eigen::Isometry3d T_map_sensor = Eigen::Isometry3d::Identity();
   int iterations = 0;
   bool converged = false;
-  bool degenerate = false;            // at the last iteration
-  double min_eigenvalue = 0;          // of the last Hessian
+  bool degenerate = false;    // at the last iteration
+  double min_eigenvalue = 0;  // of the last Hessian
   int edge_matches = 0, plane_matches = 0;
-  double rms_m = 0;                   // of the last residuals
-  Eigen::Matrix<double, 6, 6> hessian = Eigen::Matrix<double, 6, 6>::Zero();  // rotation, translation
+  double rms_m = 0;  // of the last residuals
+  Eigen::Matrix<double, 6, 6> hessian =
+      Eigen::Matrix<double, 6, 6>::Zero();  // rotation, translation
 };
 
 // Registers sensor-frame features to the maps, starting from `initial`. Never returns a
 // non-finite pose: a failed step keeps the last good one.
-MatchResult MatchScanToMap(const std::vector<Eigen::Vector3f>& edges, const std::vector<Eigen::Vector3f>& planes,
-                           const PointMap& edge_map, const PointMap& plane_map, const Eigen::Isometry3d& initial,
+MatchResult MatchScanToMap(const std::vector<Eigen::Vector3f>& edges,
+                           const std::vector<Eigen::Vector3f>& planes, const PointMap& edge_map,
+                           const PointMap& plane_map, const Eigen::Isometry3d& initial,
                            const MatcherConfig& config = {});
 
 }  // namespace sylva::lio

@@ -28,14 +28,16 @@ Eigen::Matrix3d RightJacobian(const Eigen::Vector3d& phi) {
   const double a = phi.norm();
   const Eigen::Matrix3d S = Skew(phi);
   if (a < 1e-6) return Eigen::Matrix3d::Identity() - 0.5 * S + S * S / 6.0;
-  return Eigen::Matrix3d::Identity() - (1 - std::cos(a)) / (a * a) * S + (a - std::sin(a)) / (a * a * a) * S * S;
+  return Eigen::Matrix3d::Identity() - (1 - std::cos(a)) / (a * a) * S +
+         (a - std::sin(a)) / (a * a * a) * S * S;
 }
 
 Eigen::Matrix3d RightJacobianInverse(const Eigen::Vector3d& phi) {
   const double a = phi.norm();
   const Eigen::Matrix3d S = Skew(phi);
   if (a < 1e-6) return Eigen::Matrix3d::Identity() + 0.5 * S + S * S / 12.0;
-  return Eigen::Matrix3d::Identity() + 0.5 * S + (1 / (a * a) - (1 + std::cos(a)) / (2 * a * std::sin(a))) * S * S;
+  return Eigen::Matrix3d::Identity() + 0.5 * S +
+         (1 / (a * a) - (1 + std::cos(a)) / (2 * a * std::sin(a))) * S * S;
 }
 
 }  // namespace sylva::lio

@@ -7,8 +7,8 @@
 namespace sylva::lio {
 
 Eigen::Matrix3d Skew(const Eigen::Vector3d& w);
-Eigen::Matrix3d Exp(const Eigen::Vector3d& phi);        // rotation vector -> rotation matrix
-Eigen::Vector3d Log(const Eigen::Matrix3d& R);          // rotation matrix -> rotation vector (|.| <= pi)
+Eigen::Matrix3d Exp(const Eigen::Vector3d& phi);  // rotation vector -> rotation matrix
+Eigen::Vector3d Log(const Eigen::Matrix3d& R);    // rotation matrix -> rotation vector (|.| <= pi)
 Eigen::Matrix3d RightJacobian(const Eigen::Vector3d& phi);
 Eigen::Matrix3d RightJacobianInverse(const Eigen::Vector3d& phi);
 

@@ -201,7 +201,8 @@ TEST(SceneFileTest, SchemaErrorsNameTheProblem) {
       {"\"tree\": -1", "\"tree\": 5", "'tree' index out of range"},
       {"\"trunk_id\": 1", "\"trunk_id\": 7", "trunk_id 7 is no object"},
       {"\"size_m\": [10, 12]", "\"size_m\": [10, 20]", "does not span"},
-      {"\"parts\": [[\"ellipsoid\", 0, 1, 2, 0.5, 1, 0, 0, 0, 0.5, 0.4, 0.3]]", "\"parts\": []", "at least one part"},
+      {"\"parts\": [[\"ellipsoid\", 0, 1, 2, 0.5, 1, 0, 0, 0, 0.5, 0.4, 0.3]]", "\"parts\": []",
+       "at least one part"},
   };
   for (const Case& c : cases) {
     const std::string msg = LoadError(Replace(kMinimalScene, c.from, c.to));

@@ -31,7 +31,8 @@ inline scenes::Forest FlatForest(double size = 40.0) {
 }
 
 // Appends a one-part object; returns its instance id.
-inline std::uint32_t AddObject(scenes::Forest* f, scenes::SemanticClass cls, const char* kind, const scenes::Part& part) {
+inline std::uint32_t AddObject(scenes::Forest* f, scenes::SemanticClass cls, const char* kind,
+                               const scenes::Part& part) {
   scenes::Object o;
   o.id = f->objects.empty() ? 1 : f->objects.back().id + 1;
   o.cls = cls;
@@ -43,12 +44,15 @@ inline std::uint32_t AddObject(scenes::Forest* f, scenes::SemanticClass cls, con
 
 // A vertical cylinder (a trunk) of `radius` from z = 0 to `height` at (x, y).
 inline std::uint32_t AddTrunk(scenes::Forest* f, double x, double y, double radius, double height) {
-  return AddObject(f, scenes::SemanticClass::kTrunk, "trunk",
-                   scenes::SegmentPart(scenes::Shape::kCylinder, {x, y, 0}, {x, y, height}, radius, 0));
+  return AddObject(
+      f, scenes::SemanticClass::kTrunk, "trunk",
+      scenes::SegmentPart(scenes::Shape::kCylinder, {x, y, 0}, {x, y, height}, radius, 0));
 }
 
-inline std::uint32_t AddEllipsoid(scenes::Forest* f, const Eigen::Vector3d& c, const Eigen::Vector3d& radii) {
-  return AddObject(f, scenes::SemanticClass::kCanopy, "crown", scenes::EllipsoidPart(c, radii, 0, 0));
+inline std::uint32_t AddEllipsoid(scenes::Forest* f, const Eigen::Vector3d& c,
+                                  const Eigen::Vector3d& radii) {
+  return AddObject(f, scenes::SemanticClass::kCanopy, "crown",
+                   scenes::EllipsoidPart(c, radii, 0, 0));
 }
 
 // A level body moving at constant velocity `v` from `p0`, sampled at 1 kHz for `seconds`.

@@ -25,7 +25,8 @@ std::vector<std::string> ForbiddenIncludes(const fs::path& root) {
     std::ifstream in(entry.path());
     std::string line;
     for (int n = 1; std::getline(in, line); ++n) {
-      if (std::regex_search(line, include)) bad.push_back(entry.path().string() + ":" + std::to_string(n));
+      if (std::regex_search(line, include))
+        bad.push_back(entry.path().string() + ":" + std::to_string(n));
     }
   }
   return bad;
@@ -42,8 +43,9 @@ TEST(Firewall, TheCheckCatchesAForbiddenInclude) {
   // The scanner itself must find a violation when there is one.
   const fs::path tmp = fs::temp_directory_path() / "sylva_firewall_probe";
   fs::create_directories(tmp / "system");
-  std::ofstream(tmp / "system" / "bad.cpp") << "#include \"sim/world.hpp\"\n#include \"../../eval/run.hpp\"\n"
-                                              << "#include \"system/msgs/time.hpp\"\n";
+  std::ofstream(tmp / "system" / "bad.cpp")
+      << "#include \"sim/world.hpp\"\n#include \"../../eval/run.hpp\"\n"
+      << "#include \"system/msgs/time.hpp\"\n";
   EXPECT_EQ(ForbiddenIncludes(tmp).size(), 2u);
   fs::remove_all(tmp);
 }
@@ -53,7 +55,8 @@ TEST(Firewall, SystemLibrariesLinkNothingOfOursButTheMessages) {
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   const std::regex ours(R"re(sylva(::|_)(\w+))re");
   int links = 0;
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), ours); it != std::sregex_iterator(); ++it) {
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), ours); it != std::sregex_iterator();
+       ++it) {
     if ((*it)[1] == "_") continue;  // sylva_library(...), the function that makes a library
     EXPECT_EQ((*it)[2], "msgs") << "system/ must not link " << it->str();
     ++links;

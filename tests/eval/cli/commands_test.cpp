@@ -21,7 +21,8 @@ TEST(SceneCommand, WritesTheSceneFileMjcfAndPicture) {
   a.seed = "7";
   a.out = dir.string();
   ASSERT_EQ(Scene(a), 0);
-  for (const char* f : {"scene.json", "scene.xml", "terrain.hfield", "topdown.png"}) EXPECT_TRUE(fs::exists(dir / f)) << f;
+  for (const char* f : {"scene.json", "scene.xml", "terrain.hfield", "topdown.png"})
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
   const scenes::Forest f = scenes::LoadScene((dir / "scene.json").string());
   EXPECT_EQ(f.stand, "pine_plantation");
   EXPECT_EQ(f.size_x, 60);
@@ -47,7 +48,8 @@ TEST(RunCommand, RunsAScenarioFromASceneFile) {
   RunArgs r;
   r.out = (dir / "run").string();
   r.quiet = true;
-  r.overrides = {"scene.file=" + (dir / "scene" / "scene.json").string(), "flight.lawnmower.margin_m=5", "duration_s=15"};
+  r.overrides = {"scene.file=" + (dir / "scene" / "scene.json").string(),
+                 "flight.lawnmower.margin_m=5", "duration_s=15"};
   ASSERT_EQ(cli::Run(r), 0);
   EXPECT_TRUE(fs::exists(dir / "run" / "gt.tum"));
   fs::remove_all(dir);

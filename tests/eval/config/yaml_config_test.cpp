@@ -55,7 +55,8 @@ TEST(YamlConfig, LocatesKeysByLineAndOverrides) {
 
 TEST(YamlConfig, OverridesReachListItemsByTypeOrIndex) {
   ConfigSource src("t.yaml");
-  YAML::Node root = YAML::Load("perturb:\n  - {type: noise, scale: 2}\n  - {type: outliers, ratio: 0.1}\n");
+  YAML::Node root =
+      YAML::Load("perturb:\n  - {type: noise, scale: 2}\n  - {type: outliers, ratio: 0.1}\n");
   ApplyOverride("perturb.outliers.ratio=0.3", &root, &src, {"perturb"});
   EXPECT_DOUBLE_EQ(root["perturb"][1]["ratio"].as<double>(), 0.3);
   ApplyOverride("perturb.0.scale=4", &root, &src, {"perturb"});
@@ -81,8 +82,10 @@ TEST(YamlConfig, WrongTypesAndUnknownKeysAreErrors) {
     Read("speed: 1\nsped: 2\n", &src);
     FAIL();
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("toy.yaml:2: sped: unknown key (known here: count, name, on, points, speed)"),
-              std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(
+                  "toy.yaml:2: sped: unknown key (known here: count, name, on, points, speed)"),
+              std::string::npos)
+        << e.what();
   }
 }
 

@@ -2,10 +2,9 @@
 
 #include <gtest/gtest.h>
 
-#include <cstring>
-
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -15,7 +14,6 @@
 #include "eval/drive/run.hpp"
 #include "sim/sensors/camera.hpp"
 #include "sim/sensors/nmea.hpp"
-
 #include "tests/file_helpers.hpp"
 
 namespace sylva::eval {
@@ -23,11 +21,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-using sylva::testing::Slurp;
 using sylva::testing::Lines;
+using sylva::testing::Slurp;
 
 Scenario Small() {
-  return DefaultScenario({"scene.size_m=[60, 60]", "flight.plan=waypoints", "flight.waypoints.points=[[-15, 0, 30], [15, 0, 30]]",
+  return DefaultScenario({"scene.size_m=[60, 60]", "flight.plan=waypoints",
+                          "flight.waypoints.points=[[-15, 0, 30], [15, 0, 30]]",
                           "flight.hover_s=0.5", "duration_s=3"});
 }
 
@@ -44,7 +43,8 @@ TEST(Export, WritesEverySensorStreamInItsFormat) {
     points += static_cast<long>(fs::file_size(e.path()) / 16);
     const std::string stem = e.path().stem().string();
     // Labels: 9 bytes per point, same points.
-    EXPECT_EQ(fs::file_size(dir / "lidar_labels" / (stem + ".bin")), fs::file_size(e.path()) / 16 * 9);
+    EXPECT_EQ(fs::file_size(dir / "lidar_labels" / (stem + ".bin")),
+              fs::file_size(e.path()) / 16 * 9);
   }
   EXPECT_EQ(bins, s.scans);
   EXPECT_EQ(points, s.points);
@@ -60,7 +60,8 @@ TEST(Export, WritesEverySensorStreamInItsFormat) {
 
   // IMU at 400 Hz, GNSS at 5 Hz with valid NMEA, PPS at 1 Hz, ground truth at 100 Hz.
   EXPECT_EQ(Lines(dir / "imu.csv").size(), 1u + 3 * 400 + 1);
-  for (const auto& line : Lines(dir / "gnss.nmea")) EXPECT_TRUE(sim::NmeaValid(line + "\n")) << line;
+  for (const auto& line : Lines(dir / "gnss.nmea"))
+    EXPECT_TRUE(sim::NmeaValid(line + "\n")) << line;
   EXPECT_EQ(Lines(dir / "gnss.nmea").size(), 5u * (3 * 5 + 1));  // GGA RMC GSA GST ZDA per epoch
   EXPECT_EQ(Lines(dir / "pps.csv").size(), 1u + 4);
   EXPECT_EQ(Lines(dir / "gt.tum").size(), 3u * 100 + 1);
@@ -77,7 +78,9 @@ TEST(Export, WritesEverySensorStreamInItsFormat) {
   ASSERT_EQ(sync.size(), 1u + 4);
   long long edge = 0, arrived = 0, nuc_rx = 0, jetson_rx = 0;
   char sentence[200] = {0};
-  ASSERT_EQ(std::sscanf(sync[2].c_str(), "%lld,%lld,%lld,%lld,\"%199[^\"]\"", &edge, &arrived, &nuc_rx, &jetson_rx, sentence), 5);
+  ASSERT_EQ(std::sscanf(sync[2].c_str(), "%lld,%lld,%lld,%lld,\"%199[^\"]\"", &edge, &arrived,
+                        &nuc_rx, &jetson_rx, sentence),
+            5);
   EXPECT_EQ(edge, t);  // the same edge as pps.csv's
   EXPECT_NEAR((arrived - edge) * 1e-9, 0.1 + 10.0 * (std::strlen(sentence) + 2) / 9600, 1e-6);
   EXPECT_NEAR((nuc_rx - arrived) * 1e-9, 0.004, 1e-4);
@@ -96,7 +99,8 @@ TEST(Export, StampsEachStreamInItsDeviceClock) {
   EXPECT_NEAR(std::stod(times[3]), std::ceil(0.3 / 55.296e-6) * 55.296e-6 + 0.5, 1e-8);
   const auto imu = Lines(dir / "imu.csv");
   // Sample 400 is at true 1.0 s: -0.25 s + 100 ppm x 1 s.
-  EXPECT_EQ(std::stoll(imu[401].substr(0, imu[401].find(','))), 1'000'000'000LL - 250'000'000LL + 100'000LL);
+  EXPECT_EQ(std::stoll(imu[401].substr(0, imu[401].find(','))),
+            1'000'000'000LL - 250'000'000LL + 100'000LL);
   fs::remove_all(dir);
 }
 
@@ -110,7 +114,8 @@ perturb:
   - {type: dropout, sensors: [lidar], start_s: 1.0, end_s: 1.5}
   - {type: gnss_denial, start_s: 2.0, end_s: 2.6}
   - {type: dynamic_agents, count: 3, start_s: 0.5, end_s: 2.5}
-)", "perturbed.yaml");
+)",
+                                   "perturbed.yaml");
   const ExportSummary r = ExportDataset(s, dir.string(), nullptr);
   // instances.csv lists the walkers after the forest's objects.
   const std::vector<std::string> instances = Lines(dir / "instances.csv");
@@ -124,8 +129,10 @@ perturb:
     long long t = 0;
     double lat, lon, alt;
     int quality = -1;
-    ASSERT_EQ(std::sscanf(fixes[i].c_str(), "%lld,%lf,%lf,%lf,%d", &t, &lat, &lon, &alt, &quality), 5);
-    const bool in = t >= 2'000'000'000LL && t < 2'600'000'000LL;  // the receiver clock has no offset by default
+    ASSERT_EQ(std::sscanf(fixes[i].c_str(), "%lld,%lf,%lf,%lf,%d", &t, &lat, &lon, &alt, &quality),
+              5);
+    const bool in =
+        t >= 2'000'000'000LL && t < 2'600'000'000LL;  // the receiver clock has no offset by default
     EXPECT_EQ(quality == 0, in) << fixes[i];
     denied += quality == 0;
   }
@@ -163,7 +170,8 @@ TEST(Export, RendersStereoAndMultispectralImagesWhenAskedTo) {
     class_of[static_cast<std::uint32_t>(std::stoul(id))] = std::stoi(cls);
   }
   // Per-pixel classes: the class of each pixel's instance, 255 for the sky.
-  const std::string instances = Slurp(dir / "image_2_instances" / "000000.bin"), classes = Slurp(dir / "image_2_classes" / "000000.bin");
+  const std::string instances = Slurp(dir / "image_2_instances" / "000000.bin"),
+                    classes = Slurp(dir / "image_2_classes" / "000000.bin");
   ASSERT_EQ(instances.size(), 640u * 480 * 4);
   ASSERT_EQ(classes.size(), 640u * 480);
   std::set<int> seen;
@@ -180,22 +188,26 @@ TEST(Export, RendersStereoAndMultispectralImagesWhenAskedTo) {
     }
   }
   EXPECT_TRUE(seen.count(0)) << "no ground in view";
-  EXPECT_TRUE(seen.count(1) || seen.count(2) || seen.count(3) || seen.count(4)) << "no tree, fuel or rock in view";
+  EXPECT_TRUE(seen.count(1) || seen.count(2) || seen.count(3) || seen.count(4))
+      << "no tree, fuel or rock in view";
   EXPECT_EQ(Lines(dir / "times_cam.txt").size(), 4u);
   EXPECT_EQ(Lines(dir / "times_nir.txt").size(), 5u);
   EXPECT_NE(Slurp(dir / "calib.txt").find("P3: "), std::string::npos);
   const std::string calib = Slurp(dir / "calib.yaml");
-  for (const char* key : {"cameras:", "  left:", "  right:", "  multispectral:", "T_body_camera:", "intrinsics:", "distortion: [0, 0, 0, 0, 0]"}) {
+  for (const char* key : {"cameras:", "  left:", "  right:", "  multispectral:", "T_body_camera:",
+                          "intrinsics:", "distortion: [0, 0, 0, 0, 0]"}) {
     EXPECT_NE(calib.find(key), std::string::npos) << key;
   }
   fs::remove_all(dir);
 }
 
 TEST(Export, IsBitIdenticalWhateverTheThreadCount) {
-  const fs::path a = fs::temp_directory_path() / "sylva_export_a", b = fs::temp_directory_path() / "sylva_export_b";
+  const fs::path a = fs::temp_directory_path() / "sylva_export_a",
+                 b = fs::temp_directory_path() / "sylva_export_b";
   ExportDataset(Small(), a.string(), nullptr, 1);
   ExportDataset(Small(), b.string(), nullptr, 3);
-  for (const char* f : {"velodyne/000012.bin", "velodyne_pcd/000029.pcd", "imu.csv", "gnss.nmea", "gt.tum"}) {
+  for (const char* f :
+       {"velodyne/000012.bin", "velodyne_pcd/000029.pcd", "imu.csv", "gnss.nmea", "gt.tum"}) {
     EXPECT_EQ(Slurp(a / f), Slurp(b / f)) << f;
   }
   fs::remove_all(a);
@@ -203,14 +215,16 @@ TEST(Export, IsBitIdenticalWhateverTheThreadCount) {
 }
 
 TEST(Export, CameraImagesAreBitIdenticalWhateverTheRendererCount) {
-  const fs::path a = fs::temp_directory_path() / "sylva_export_cam_a", b = fs::temp_directory_path() / "sylva_export_cam_b";
+  const fs::path a = fs::temp_directory_path() / "sylva_export_cam_a",
+                 b = fs::temp_directory_path() / "sylva_export_cam_b";
   Scenario s = Small();
   s.duration_s = 0.2;
   s.sensors.cameras.enabled = true;
   ExportDataset(s, a.string(), nullptr, 1);
   ExportDataset(s, b.string(), nullptr, 2);  // two EGL contexts rendering at once
-  for (const char* f : {"image_2/000001.png", "image_3/000002.png", "image_2_depth/000002.bin", "image_2_instances/000000.bin",
-                        "image_2_classes/000001.bin", "nir/000003.png", "times_cam.txt", "times_nir.txt"}) {
+  for (const char* f : {"image_2/000001.png", "image_3/000002.png", "image_2_depth/000002.bin",
+                        "image_2_instances/000000.bin", "image_2_classes/000001.bin",
+                        "nir/000003.png", "times_cam.txt", "times_nir.txt"}) {
     const std::string one = Slurp(a / f);
     EXPECT_FALSE(one.empty()) << f;
     EXPECT_EQ(one, Slurp(b / f)) << f;

@@ -8,7 +8,6 @@
 
 #include "eval/metrics/tum.hpp"
 #include "sim/flight/flight_plan.hpp"
-
 #include "tests/file_helpers.hpp"
 
 namespace sylva::eval {
@@ -19,7 +18,8 @@ namespace fs = std::filesystem;
 using sylva::testing::Slurp;
 // A 40 m forest and a 20 s waypoint flight: the whole pipeline in about a second.
 Scenario Small(std::uint64_t seed) {
-  return DefaultScenario({"scene.size_m=[40, 40]", "flight.plan=waypoints", "flight.waypoints.points=[[-10, -10, 35], [10, 10, 35]]",
+  return DefaultScenario({"scene.size_m=[40, 40]", "flight.plan=waypoints",
+                          "flight.waypoints.points=[[-10, -10, 35], [10, 10, 35]]",
                           "seed=" + std::to_string(seed)});
 }
 
@@ -47,7 +47,8 @@ TEST(Run, RunsTheStackInLockstepAndScoresIt) {
   fs::remove_all(dir);
   const RunSummary r = RunScenario(Small(2), dir.string(), nullptr);
   ASSERT_TRUE(r.stack_ran);
-  for (const char* f : {"est_scans.tum", "est_keyframes.tum", "timing.csv", "metrics.json"}) EXPECT_TRUE(fs::exists(dir / f)) << f;
+  for (const char* f : {"est_scans.tum", "est_keyframes.tum", "timing.csv", "metrics.json"})
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
   EXPECT_EQ(r.slam.scans, static_cast<int>(ReadTum((dir / "est_scans.tum").string()).size()));
   EXPECT_NEAR(r.slam.scans, r.flight.sim_seconds * 10, 2);  // every scan of the flight, 10 Hz
   EXPECT_TRUE(r.slam.scored);
@@ -63,7 +64,8 @@ TEST(Run, RunsTheStackInLockstepAndScoresIt) {
 }
 
 TEST(Run, SameScenarioAndSeedGiveIdenticalFiles) {
-  const fs::path a = fs::temp_directory_path() / "sylva_run_a", b = fs::temp_directory_path() / "sylva_run_b";
+  const fs::path a = fs::temp_directory_path() / "sylva_run_a",
+                 b = fs::temp_directory_path() / "sylva_run_b";
   RunScenario(Small(5), a.string(), nullptr);
   RunScenario(Small(5), b.string(), nullptr);
   EXPECT_EQ(Slurp(a / "gt.tum"), Slurp(b / "gt.tum"));

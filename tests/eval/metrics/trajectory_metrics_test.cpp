@@ -27,8 +27,8 @@ std::vector<TumPose> Truth(double seconds = 120) {
 }
 
 // The same poses seen in another frame: est = T * truth (scale s).
-std::vector<TumPose> Transformed(const std::vector<TumPose>& truth, const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
-                                 double s = 1) {
+std::vector<TumPose> Transformed(const std::vector<TumPose>& truth, const Eigen::Matrix3d& R,
+                                 const Eigen::Vector3d& t, double s = 1) {
   std::vector<TumPose> out = truth;
   for (TumPose& p : out) {
     p.p = s * R * p.p + t;
@@ -84,7 +84,9 @@ TEST(TrajectoryMetrics, HandComputedAbsoluteErrorWithoutAlignment) {
 
 TEST(TrajectoryMetrics, Se3AlignmentRemovesARigidMotionAndNoneDoesNot) {
   const std::vector<TumPose> gt = Truth();
-  const Eigen::Matrix3d R = (Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitX())).toRotationMatrix();
+  const Eigen::Matrix3d R = (Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()) *
+                             Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitX()))
+                                .toRotationMatrix();
   const std::vector<TumPose> est = Transformed(gt, R, {5, -3, 2});
   const TrajectoryScore aligned = ScoreTrajectory(gt, est, With(Alignment::kSe3));
   EXPECT_LT(aligned.ate_trans_m.rmse, 1e-6);
@@ -118,7 +120,8 @@ TEST(TrajectoryMetrics, ScaleDriftShowsInTheRelativeErrorAndTheDrift) {
   // A straight flight with positions 1 % too long: over a 10 m segment the relative error is
   // 0.1 m, the drift 1 %.
   std::vector<TumPose> gt(1201);
-  for (int i = 0; i <= 1200; ++i) gt[i].t_s = i / 10.0, gt[i].p = Eigen::Vector3d(0.2 * i, 0.1 * i, 20);
+  for (int i = 0; i <= 1200; ++i)
+    gt[i].t_s = i / 10.0, gt[i].p = Eigen::Vector3d(0.2 * i, 0.1 * i, 20);
   std::vector<TumPose> est = gt;
   for (TumPose& p : est) p.p *= 1.01;
   const TrajectoryScore s = ScoreTrajectory(gt, est, With(Alignment::kNone));
@@ -151,9 +154,11 @@ TEST(TrajectoryMetrics, AssociatesByNearestTimeWithinTheTolerance) {
 
 TEST(TrajectoryMetrics, NoisyEstimateGivesItsNoiseBack) {
   const std::vector<TumPose> gt = Truth();
-  std::vector<TumPose> est = Transformed(gt, Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()).toRotationMatrix(), {10, 0, 0});
+  std::vector<TumPose> est = Transformed(
+      gt, Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()).toRotationMatrix(), {10, 0, 0});
   random::Rng rng(4, "metrics_test");
-  for (TumPose& p : est) p.p += Eigen::Vector3d(rng.Normal(0, 0.05), rng.Normal(0, 0.05), rng.Normal(0, 0.05));
+  for (TumPose& p : est)
+    p.p += Eigen::Vector3d(rng.Normal(0, 0.05), rng.Normal(0, 0.05), rng.Normal(0, 0.05));
   const TrajectoryScore s = ScoreTrajectory(gt, est);
   EXPECT_NEAR(s.ate_trans_m.rmse, 0.05 * std::sqrt(3.0), 0.005);  // 3-D noise of 5 cm per axis
   const nlohmann::json j = nlohmann::json::parse(ScoreJson(s));

@@ -27,7 +27,8 @@ TEST(Tum, WritesTheTumLineFormatAndReadsItBack) {
   std::ofstream(path) << "1 2 3\n";
   EXPECT_THROW(ReadTum(path), ConfigError);
   // Non-finite values and timestamps that do not increase are refused, naming the line.
-  for (const char* bad : {"0 0 0 0 0 0 0 1\n1 nan 0 0 0 0 0 1\n", "0 0 0 0 0 0 0 1\n0 1 0 0 0 0 0 1\n"}) {
+  for (const char* bad :
+       {"0 0 0 0 0 0 0 1\n1 nan 0 0 0 0 0 1\n", "0 0 0 0 0 0 0 1\n0 1 0 0 0 0 0 1\n"}) {
     std::ofstream(path) << bad;
     try {
       ReadTum(path);

@@ -13,9 +13,9 @@
 #include <fstream>
 #include <regex>
 
-#include "eval/study/results_db.hpp"
 #include "eval/drive/run.hpp"
 #include "eval/scenario/scenario.hpp"
+#include "eval/study/results_db.hpp"
 #include "tests/file_helpers.hpp"
 
 namespace sylva::eval {
@@ -23,14 +23,15 @@ namespace {
 
 namespace fs = std::filesystem;
 
-
 // Chromium's DOM after load: the page's script puts the loaded and total image counts on <body>.
 std::pair<int, int> RenderedImages(const fs::path& html) {
-  const std::string cmd = "chromium --headless --no-sandbox --disable-gpu --dump-dom 'file://" + html.string() + "' 2>/dev/null";
+  const std::string cmd = "chromium --headless --no-sandbox --disable-gpu --dump-dom 'file://" +
+                          html.string() + "' 2>/dev/null";
   std::FILE* p = popen(cmd.c_str(), "r");
   std::string dom;
   std::array<char, 4096> buf;
-  for (std::size_t n; (n = std::fread(buf.data(), 1, buf.size(), p)) > 0;) dom.append(buf.data(), n);
+  for (std::size_t n; (n = std::fread(buf.data(), 1, buf.size(), p)) > 0;)
+    dom.append(buf.data(), n);
   pclose(p);
   std::smatch loaded, total;
   const bool a = std::regex_search(dom, loaded, std::regex("data-images-loaded=\"(\\d+)\""));
@@ -74,10 +75,11 @@ TEST(Report, SweepReportRendersCurvesFromTheDatabase) {
         db.Record(r);
       }
     }
-    db.ReplaceCurves({{"ate_rmse_m", "noise", "all", "0", 0, 2, 0.1, 0.05, 0.15},
-                      {"ate_rmse_m", "noise", "all", "10", 10, 2, 0.2, 0.15, 0.25},
-                      {"ate_rmse_m", "noise", "all", "20", 20, 1, 0.3, 0.3, 0.3}},
-                     {{"noise", "all", "auc_success", 0.875}, {"noise", "all", "first_failure", 20.0}});
+    db.ReplaceCurves(
+        {{"ate_rmse_m", "noise", "all", "0", 0, 2, 0.1, 0.05, 0.15},
+         {"ate_rmse_m", "noise", "all", "10", 10, 2, 0.2, 0.15, 0.25},
+         {"ate_rmse_m", "noise", "all", "20", 20, 1, 0.3, 0.3, 0.3}},
+        {{"noise", "all", "auc_success", 0.875}, {"noise", "all", "first_failure", 20.0}});
   }
   ASSERT_EQ(WriteReport(ReportKind::kSweep, dir.string()), "");
   const fs::path html = dir / "report" / "index.html";

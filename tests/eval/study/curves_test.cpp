@@ -56,7 +56,8 @@ TEST(Curves, PointsPerVariantAndLevel) {
   const Curves c = ComputeCurves(s, HandRecords(s));
   EXPECT_NEAR(FindPoint(c, "ate_rmse_m", "noise", "stack=full", 0).value(), 0.11, 1e-12);
   EXPECT_NEAR(FindPoint(c, "ate_rmse_m", "noise", "stack=full", 10).value(), 0.21, 1e-12);
-  EXPECT_NEAR(FindPoint(c, "ate_rmse_m", "noise", "stack=full", 20).value(), 0.30, 1e-12);  // the failed seed has no ATE
+  EXPECT_NEAR(FindPoint(c, "ate_rmse_m", "noise", "stack=full", 20).value(), 0.30,
+              1e-12);  // the failed seed has no ATE
   EXPECT_NEAR(FindPoint(c, "ate_rmse_m", "noise", "stack=nn", 20).value(), 0.62, 1e-12);
   EXPECT_NEAR(FindPoint(c, "success", "noise", "stack=full", 20).value(), 0.5, 1e-12);
   EXPECT_FALSE(FindPoint(c, "ate_rmse_m", "noise", "stack=full", 5).has_value());
@@ -86,7 +87,8 @@ TEST(Curves, Summaries) {
   EXPECT_NEAR(FindSummary(c, "noise", "stack=full", "auc_success").value(), 0.875, 1e-12);
   EXPECT_NEAR(FindSummary(c, "noise", "stack=nn", "auc_success").value(), 1.0, 1e-12);
   EXPECT_NEAR(FindSummary(c, "noise", "stack=full", "first_failure").value(), 20.0, 1e-12);
-  EXPECT_TRUE(std::isinf(FindSummary(c, "noise", "stack=nn", "first_failure").value()));  // nothing failed
+  EXPECT_TRUE(
+      std::isinf(FindSummary(c, "noise", "stack=nn", "first_failure").value()));  // nothing failed
   // Corruption error against nn: (0.11 + 0.21 + 0.30) / (0.22 + 0.42 + 0.62).
   EXPECT_NEAR(FindSummary(c, "noise", "stack=full", "ce:ate_rmse_m").value(), 0.62 / 1.26, 1e-12);
   EXPECT_NEAR(FindSummary(c, "noise", "stack=nn", "ce:ate_rmse_m").value(), 1.0, 1e-12);
@@ -94,7 +96,8 @@ TEST(Curves, Summaries) {
   EXPECT_NEAR(FindSummary(c, "noise", "stack=nn", "rr:ate_rmse_m").value(), 0.22 / 0.52, 1e-12);
   // ETH3D: mean of (1 - ATE) over runs whose ATE is under the 1 m threshold.
   EXPECT_NEAR(FindSummary(c, "noise", "stack=nn", "eth3d_auc").value(), 1 - 0.42, 0.005);
-  EXPECT_LT(FindSummary(c, "noise", "stack=full", "eth3d_auc").value(), 1 - 0.21 * 5 / 6);  // the failed run scores 0
+  EXPECT_LT(FindSummary(c, "noise", "stack=full", "eth3d_auc").value(),
+            1 - 0.21 * 5 / 6);  // the failed run scores 0
 }
 
 TEST(Curves, ABaselineOnTheLevelAxisGivesNoCorruptionError) {
@@ -112,7 +115,8 @@ TEST(Curves, MissingRunsAreLeftOut) {
   const Curves c = ComputeCurves(s, recs);
   EXPECT_TRUE(FindPoint(c, "ate_rmse_m", "noise", "stack=full", 0).has_value());
   EXPECT_FALSE(FindPoint(c, "ate_rmse_m", "noise", "stack=full", 10).has_value());
-  EXPECT_NEAR(FindSummary(c, "noise", "stack=full", "auc_success").value(), 1.0, 1e-12);  // one level: its rate
+  EXPECT_NEAR(FindSummary(c, "noise", "stack=full", "auc_success").value(), 1.0,
+              1e-12);  // one level: its rate
 }
 
 }  // namespace

@@ -19,9 +19,10 @@ struct GateFiles {
   fs::path dir;
   GateFiles() {
     dir = testing::FreshTestFolder("sylva_gate");
-    std::ofstream(dir / "sweep.yaml") << "name: g\nbase: " << SYLVA_SOURCE_DIR << "/scenarios/under_canopy_loop.yaml\n"
-                                      << "axes:\n  - {key: perturb.noise.range_noise_pct, values: [0, 10], name: noise}\n"
-                                      << "seeds: 2\nmetrics: [ate_rmse_m]\n";
+    std::ofstream(dir / "sweep.yaml")
+        << "name: g\nbase: " << SYLVA_SOURCE_DIR << "/scenarios/under_canopy_loop.yaml\n"
+        << "axes:\n  - {key: perturb.noise.range_noise_pct, values: [0, 10], name: noise}\n"
+        << "seeds: 2\nmetrics: [ate_rmse_m]\n";
   }
   ~GateFiles() { fs::remove_all(dir); }
   std::string Gate(const std::string& criteria) const {
@@ -44,9 +45,10 @@ std::vector<RunRecord> Records(const Sweep& s, double ate0, double ate10) {
 
 TEST(Gate, PassAndFailWithJUnit) {
   GateFiles f;
-  const Gate g = LoadGate(f.Gate("  - {name: noise auc, summary: auc_success, min: 0.9}\n"
-                                 "  - {name: ATE at 10, metric: ate_rmse_m, level: 10, max: 0.3}\n"
-                                 "  - {name: mean ATE, metric: ate_rmse_m, max: 0.5}\n"));
+  const Gate g =
+      LoadGate(f.Gate("  - {name: noise auc, summary: auc_success, min: 0.9}\n"
+                      "  - {name: ATE at 10, metric: ate_rmse_m, level: 10, max: 0.3}\n"
+                      "  - {name: mean ATE, metric: ate_rmse_m, max: 0.5}\n"));
   ASSERT_EQ(g.criteria.size(), 3u);
   EXPECT_EQ(g.criteria[0].level_axis, "noise");  // the only numeric axis
 
@@ -65,9 +67,13 @@ TEST(Gate, PassAndFailWithJUnit) {
   EXPECT_FALSE(res[2].passed);
 
   const std::string xml = GateJUnit(g, res, 1.5);
-  EXPECT_NE(xml.find("<testsuite name=\"ci\" tests=\"3\" failures=\"3\""), std::string::npos) << xml;
+  EXPECT_NE(xml.find("<testsuite name=\"ci\" tests=\"3\" failures=\"3\""), std::string::npos)
+      << xml;
   EXPECT_NE(xml.find("<testcase classname=\"gate.ci\" name=\"ATE at 10\""), std::string::npos);
-  EXPECT_NE(xml.find("<failure message=\"ate_rmse_m at noise=10 (all, mean over seeds) = 2 &gt; max 0.3\""), std::string::npos);
+  EXPECT_NE(
+      xml.find(
+          "<failure message=\"ate_rmse_m at noise=10 (all, mean over seeds) = 2 &gt; max 0.3\""),
+      std::string::npos);
 }
 
 TEST(Gate, NoRunsMeansNoValueAndFailure) {
@@ -90,16 +96,27 @@ TEST(Gate, ErrorsNameFileLineAndKey) {
     }
     return std::string("(no error)");
   };
-  EXPECT_NE(error("  - {metric: ate_rmse_m}\n").find("gate.yaml:4: criteria[0]: give min, max"), std::string::npos);
-  EXPECT_NE(error("  - {metric: rpe_trans_pct, max: 1}\n").find("criteria[0].metric: the sweep does not collect"), std::string::npos);
-  EXPECT_NE(error("  - {summary: auc, min: 1}\n").find("criteria[0].summary: unknown summary 'auc'"), std::string::npos);
-  EXPECT_NE(error("  - {metric: ate_rmse_m, level: 5, max: 1}\n").find("criteria[0].level: axis noise has no level 5"),
+  EXPECT_NE(error("  - {metric: ate_rmse_m}\n").find("gate.yaml:4: criteria[0]: give min, max"),
             std::string::npos);
-  EXPECT_NE(error("  - {summary: auc_success, variant: stack=x, min: 1}\n").find("no variant 'stack=x' (there are: all)"),
+  EXPECT_NE(error("  - {metric: rpe_trans_pct, max: 1}\n")
+                .find("criteria[0].metric: the sweep does not collect"),
             std::string::npos);
-  EXPECT_NE(error("  - {metric: ate_rmse_m, max: 1, colour: red}\n").find("criteria[0].colour: unknown key"), std::string::npos);
-  EXPECT_NE(error("  - {summary: ce:ate_rmse_m, max: 1}\n").find("ce needs the sweep's baseline"), std::string::npos);
-  EXPECT_NE(error("  - {summary: auc_success, level: 10, min: 1}\n").find("criteria[0].level: a summary covers every level"),
+  EXPECT_NE(
+      error("  - {summary: auc, min: 1}\n").find("criteria[0].summary: unknown summary 'auc'"),
+      std::string::npos);
+  EXPECT_NE(error("  - {metric: ate_rmse_m, level: 5, max: 1}\n")
+                .find("criteria[0].level: axis noise has no level 5"),
+            std::string::npos);
+  EXPECT_NE(error("  - {summary: auc_success, variant: stack=x, min: 1}\n")
+                .find("no variant 'stack=x' (there are: all)"),
+            std::string::npos);
+  EXPECT_NE(error("  - {metric: ate_rmse_m, max: 1, colour: red}\n")
+                .find("criteria[0].colour: unknown key"),
+            std::string::npos);
+  EXPECT_NE(error("  - {summary: ce:ate_rmse_m, max: 1}\n").find("ce needs the sweep's baseline"),
+            std::string::npos);
+  EXPECT_NE(error("  - {summary: auc_success, level: 10, min: 1}\n")
+                .find("criteria[0].level: a summary covers every level"),
             std::string::npos);
 }
 

@@ -10,7 +10,8 @@ namespace sylva::eval {
 namespace {
 
 std::string TempDb(const std::string& name) {
-  const auto p = std::filesystem::temp_directory_path() / (name + "_" + std::to_string(getpid()) + ".sqlite");
+  const auto p =
+      std::filesystem::temp_directory_path() / (name + "_" + std::to_string(getpid()) + ".sqlite");
   std::filesystem::remove(p);
   return p.string();
 }
@@ -24,7 +25,8 @@ RunRecord Known() {
   r.wall_s = 12.5;
   r.finished_utc = "2026-12-15T10:00:00Z";
   r.folder = "runs/r0123456789abcdef";
-  r.metrics_json = R"({"ate_rmse_m": 0.25, "diverged": false, "est_scans": {"ate_trans_m": {"rmse": 0.5}}, "stack": "x", "l": [1]})";
+  r.metrics_json =
+      R"({"ate_rmse_m": 0.25, "diverged": false, "est_scans": {"ate_trans_m": {"rmse": 0.5}}, "stack": "x", "l": [1]})";
   r.metrics = FlattenMetrics(r.metrics_json);
   r.params = {{"noise", "10"}, {"stack", "full"}};
   return r;
@@ -64,11 +66,13 @@ TEST(ResultsDb, KnownRecordRoundTripsThroughTheSchema) {
   sqlite3* raw = nullptr;
   ASSERT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
   sqlite3_stmt* st = nullptr;
-  ASSERT_EQ(sqlite3_prepare_v2(raw,
-                               "SELECT r.status, p.value, m.value FROM runs r JOIN params p ON p.run_id = r.id "
-                               "JOIN metrics m ON m.run_id = r.id WHERE p.axis = 'stack' AND m.name = 'ate_rmse_m'",
-                               -1, &st, nullptr),
-            SQLITE_OK);
+  ASSERT_EQ(
+      sqlite3_prepare_v2(
+          raw,
+          "SELECT r.status, p.value, m.value FROM runs r JOIN params p ON p.run_id = r.id "
+          "JOIN metrics m ON m.run_id = r.id WHERE p.axis = 'stack' AND m.name = 'ate_rmse_m'",
+          -1, &st, nullptr),
+      SQLITE_OK);
   ASSERT_EQ(sqlite3_step(st), SQLITE_ROW);
   EXPECT_STREQ(reinterpret_cast<const char*>(sqlite3_column_text(st, 0)), "ok");
   EXPECT_STREQ(reinterpret_cast<const char*>(sqlite3_column_text(st, 1)), "full");
@@ -99,12 +103,16 @@ TEST(ResultsDb, RecordingARunAgainReplacesIt) {
 TEST(ResultsDb, CurvesTablesAreReplacedWhole) {
   const std::string path = TempDb("sylva_db_curves");
   ResultsDb db(path);
-  db.ReplaceCurves({{"ate_rmse_m", "noise", "all", "10", 10, 3, 0.2, 0.1, 0.3}}, {{"noise", "all", "first_failure", std::nullopt}});
+  db.ReplaceCurves({{"ate_rmse_m", "noise", "all", "10", 10, 3, 0.2, 0.1, 0.3}},
+                   {{"noise", "all", "first_failure", std::nullopt}});
   db.ReplaceCurves({{"ate_rmse_m", "noise", "all", "20", 20, 3, 0.4, 0.3, 0.5}}, {});
   sqlite3* raw = nullptr;
   ASSERT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
   sqlite3_stmt* st = nullptr;
-  ASSERT_EQ(sqlite3_prepare_v2(raw, "SELECT level, mean, (SELECT COUNT(*) FROM summaries) FROM curves", -1, &st, nullptr), SQLITE_OK);
+  ASSERT_EQ(
+      sqlite3_prepare_v2(raw, "SELECT level, mean, (SELECT COUNT(*) FROM summaries) FROM curves",
+                         -1, &st, nullptr),
+      SQLITE_OK);
   ASSERT_EQ(sqlite3_step(st), SQLITE_ROW);
   EXPECT_STREQ(reinterpret_cast<const char*>(sqlite3_column_text(st, 0)), "20");
   EXPECT_DOUBLE_EQ(sqlite3_column_double(st, 1), 0.4);

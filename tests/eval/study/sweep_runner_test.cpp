@@ -76,7 +76,8 @@ pid_t StartRunner(const Sweep& sweep, const SweepOptions& opt) {
 
 TEST(SweepRunner, KilledSweepResumesWithoutLossOrDuplicates) {
   Folder f;
-  const Sweep sweep = f.Load("axes:\n  - {key: sim.lidar.range_sigma_m, values: [0.01, 0.02, 0.03]}\nseeds: 2\n");
+  const Sweep sweep =
+      f.Load("axes:\n  - {key: sim.lidar.range_sigma_m, values: [0.01, 0.02, 0.03]}\nseeds: 2\n");
   const SweepOptions opt = f.Options(2);
   const std::string db_path = opt.out + "/results.sqlite";
 
@@ -89,7 +90,8 @@ TEST(SweepRunner, KilledSweepResumesWithoutLossOrDuplicates) {
   while (!mid_way && std::chrono::steady_clock::now() < deadline) {
     if (fs::exists(db_path)) {
       before = ResultsDb(db_path).Records();
-      mid_way = !before.empty() && before.size() < 5u && ProcessesMentioning(opt.out + "/runs/") > 0;
+      mid_way =
+          !before.empty() && before.size() < 5u && ProcessesMentioning(opt.out + "/runs/") > 0;
     }
     if (!mid_way) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
@@ -120,7 +122,8 @@ TEST(SweepRunner, KilledSweepResumesWithoutLossOrDuplicates) {
   EXPECT_EQ(ids.size(), 6u);
   // What was finished before the kill is untouched.
   for (const auto& b : before) {
-    const auto it = std::find_if(after.begin(), after.end(), [&](const RunRecord& a) { return a.id == b.id; });
+    const auto it =
+        std::find_if(after.begin(), after.end(), [&](const RunRecord& a) { return a.id == b.id; });
     ASSERT_NE(it, after.end());
     EXPECT_EQ(it->finished_utc, b.finished_utc);
     EXPECT_EQ(it->metrics, b.metrics);
@@ -139,7 +142,8 @@ TEST(SweepRunner, FailedRunIsRecordedWithItsReasonAndTheSweepGoesOn) {
       "  - name: plan\n"
       "    zip:\n"
       "      flight.plan: [lawnmower, waypoints, lawnmower]\n"
-      "      flight.waypoints.points: ['[[0,0,10],[10,0,10]]', '[[0,0,0.5],[10,0,0.5]]', '[[0,0,10],[10,0,10]]']\n"
+      "      flight.waypoints.points: ['[[0,0,10],[10,0,10]]', '[[0,0,0.5],[10,0,0.5]]', "
+      "'[[0,0,10],[10,0,10]]']\n"
       "      system.enabled: [true, true, false]\n"
       "    labels: [good, refused, no_stack]\n");
   const SweepOutcome o = RunSweep(sweep, f.Options(1));
@@ -174,13 +178,15 @@ TEST(SweepRunner, RefusesAFolderOfAnotherSweep) {
 
 TEST(SweepRunner, RefusesAFolderAnotherRunnerHolds) {
   Folder f;
-  const Sweep sweep = f.Load("axes:\n  - {key: sim.lidar.range_sigma_m, values: [0.01, 0.02, 0.03, 0.04]}\n");
+  const Sweep sweep =
+      f.Load("axes:\n  - {key: sim.lidar.range_sigma_m, values: [0.01, 0.02, 0.03, 0.04]}\n");
   const SweepOptions opt = f.Options(1);
   const pid_t runner = StartRunner(sweep, opt);
   ASSERT_GE(runner, 0);
   // Once the first runner has started a run, a second one on the folder is refused.
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-  while (ProcessesMentioning(opt.out + "/runs/") == 0 && std::chrono::steady_clock::now() < deadline)
+  while (ProcessesMentioning(opt.out + "/runs/") == 0 &&
+         std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   EXPECT_THROW(RunSweep(sweep, opt), ConfigError);
   int status = 0;
@@ -189,14 +195,15 @@ TEST(SweepRunner, RefusesAFolderAnotherRunnerHolds) {
 }
 
 // The runs' metrics by id, without the wall times (which differ between runs of the same run).
-std::map<std::string, std::map<std::string, double>> MetricsById(const std::vector<RunRecord>& recs) {
+std::map<std::string, std::map<std::string, double>> MetricsById(
+    const std::vector<RunRecord>& recs) {
   std::map<std::string, std::map<std::string, double>> out;
   for (const auto& r : recs) {
     auto m = r.metrics;
     for (auto it = m.begin(); it != m.end();) {
       const bool timing = it->first == "wall_s" || it->first.find("latency") != std::string::npos ||
-                          it->first.find("realtime") != std::string::npos || it->first == "peak_rss_mb" ||
-                          it->first == "throughput";
+                          it->first.find("realtime") != std::string::npos ||
+                          it->first == "peak_rss_mb" || it->first == "throughput";
       it = timing ? m.erase(it) : std::next(it);
     }
     out[r.id] = m;
@@ -211,10 +218,13 @@ int Shell(const std::string& cmd) {
 
 // Runs the sweep's Slurm array script with `submit` (each task, or sbatch), merges, and compares
 // with the same sweep run locally.
-void CheckSlurmAgainstLocal(const Folder& f, const std::function<void(const std::string& script, int tasks)>& submit) {
-  const Sweep sweep = f.Load("axes:\n  - {key: sim.lidar.range_sigma_m, values: [0.01, 0.03]}\nseeds: 2\n");
+void CheckSlurmAgainstLocal(
+    const Folder& f, const std::function<void(const std::string& script, int tasks)>& submit) {
+  const Sweep sweep =
+      f.Load("axes:\n  - {key: sim.lidar.range_sigma_m, values: [0.01, 0.03]}\nseeds: 2\n");
   const std::string slurm_out = (f.dir / "slurm_out").string();
-  const std::string script = WriteSlurmScript(sweep, (f.dir / "sweep.yaml").string(), slurm_out, SYLVA_CLI, SlurmOptions{});
+  const std::string script = WriteSlurmScript(sweep, (f.dir / "sweep.yaml").string(), slurm_out,
+                                              SYLVA_CLI, SlurmOptions{});
   std::ifstream in(script);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("#SBATCH --array=0-1\n"), std::string::npos) << text;
@@ -233,7 +243,8 @@ void CheckSlurmAgainstLocal(const Folder& f, const std::function<void(const std:
   MergeRecords(slurm_out);
   EXPECT_EQ(ResultsDb(slurm_out + "/results.sqlite").Records().size(), 4u);
   // Records of this sweep are not taken for another one's (another set).
-  EXPECT_THROW(RunSlurmTask(f.Load("set: {duration_s: 2}\naxes:\n  - {key: sim.lidar.range_sigma_m, values: [0.01, 0.03]}\nseeds: 2\n"),
+  EXPECT_THROW(RunSlurmTask(f.Load("set: {duration_s: 2}\naxes:\n  - {key: "
+                                   "sim.lidar.range_sigma_m, values: [0.01, 0.03]}\nseeds: 2\n"),
                             slurm_out, 0, SYLVA_CLI),
                ConfigError);
 }
@@ -242,7 +253,10 @@ TEST(SweepRunner, SlurmArrayTasksAndMergeMatchALocalRun) {
   Folder f;
   // The array script as Slurm would run it, task by task (SLURM_ARRAY_TASK_ID set).
   CheckSlurmAgainstLocal(f, [](const std::string& script, int tasks) {
-    for (int t = 0; t < tasks; ++t) ASSERT_EQ(Shell("SLURM_ARRAY_TASK_ID=" + std::to_string(t) + " bash '" + script + "' 2>/dev/null"), 0);
+    for (int t = 0; t < tasks; ++t)
+      ASSERT_EQ(
+          Shell("SLURM_ARRAY_TASK_ID=" + std::to_string(t) + " bash '" + script + "' 2>/dev/null"),
+          0);
   });
 }
 
@@ -250,7 +264,8 @@ TEST(SweepRunner, SlurmArrayTasksAndMergeMatchALocalRun) {
 // SYLVA_SLURM_TEST=1).
 TEST(SweepRunner, SlurmArrayOnARealLocalSlurm) {
   const char* opt_in = std::getenv("SYLVA_SLURM_TEST");
-  if (!opt_in || std::string(opt_in) != "1") GTEST_SKIP() << "set SYLVA_SLURM_TEST=1 with a running Slurm (scripts/slurm_local.sh)";
+  if (!opt_in || std::string(opt_in) != "1")
+    GTEST_SKIP() << "set SYLVA_SLURM_TEST=1 with a running Slurm (scripts/slurm_local.sh)";
   Folder f;
   CheckSlurmAgainstLocal(f, [](const std::string& script, int) {
     ASSERT_EQ(Shell("sbatch --wait --quiet '" + script + "'"), 0);

@@ -100,7 +100,8 @@ TEST(FlightPlan, ValidationNamesTheField) {
 }
 
 TEST(FlightPlan, TheDefaultLoopIsRoutedClearOfEverything) {
-  const World w(scenes::GenerateForest(scenes::StandPreset("mixed_broadleaf"), 60, 60, 5), testing::NoRender());
+  const World w(scenes::GenerateForest(scenes::StandPreset("mixed_broadleaf"), 60, 60, 5),
+                testing::NoRender());
   FlightPlanConfig c;
   c.plan = "loop";
   const ReferenceTrajectory r = PlanFlight(w, c);
@@ -109,7 +110,8 @@ TEST(FlightPlan, TheDefaultLoopIsRoutedClearOfEverything) {
   EXPECT_LT((r.Sample(0).p - r.Sample(r.duration_s()).p).norm(), 1e-6);  // closed
   EXPECT_GT(r.length_m(), 0.8 * c.loop.length_m);  // about the asked length, or longer around stems
   for (const auto& s : r.samples()) {
-    EXPECT_NEAR(s.p.z() - w.GroundHeight(s.p.x(), s.p.y()), c.loop.height_m, 0.5);  // terrain following
+    EXPECT_NEAR(s.p.z() - w.GroundHeight(s.p.x(), s.p.y()), c.loop.height_m,
+                0.5);  // terrain following
   }
 }
 

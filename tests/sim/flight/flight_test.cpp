@@ -13,7 +13,8 @@ class FlightTest : public ::testing::Test {
   static void SetUpTestSuite() {
     WorldConfig c;
     c.build_render_model = false;
-    world_ = new World(scenes::GenerateForest(scenes::StandPreset("mixed_broadleaf"), 100, 100, 2), c);
+    world_ =
+        new World(scenes::GenerateForest(scenes::StandPreset("mixed_broadleaf"), 100, 100, 2), c);
   }
   static void TearDownTestSuite() { delete world_; }
   static World* world_;
@@ -69,10 +70,12 @@ TEST_F(FlightTest, GroundTruthIsPhysicallyConsistent) {
     // Semi-implicit Euler: v[k+1] = v[k] + dt a[k], p[k+1] = p[k] + dt v[k+1].
     EXPECT_LT((t[i + 1].v_world - t[i].v_world - 1e-3 * t[i].a_world).norm(), 1e-9);
     EXPECT_LT((t[i + 1].p_world_body - t[i].p_world_body - 1e-3 * t[i + 1].v_world).norm(), 1e-9);
-    const double tilt = std::acos(std::clamp((t[i].q_world_body * Eigen::Vector3d::UnitZ()).z(), -1.0, 1.0));
+    const double tilt =
+        std::acos(std::clamp((t[i].q_world_body * Eigen::Vector3d::UnitZ()).z(), -1.0, 1.0));
     max_tilt = std::max(max_tilt, tilt);
   }
-  EXPECT_LE(max_tilt, world_->config().uav.max_tilt_deg * M_PI / 180 + 0.02);  // attitude loop overshoot
+  EXPECT_LE(max_tilt,
+            world_->config().uav.max_tilt_deg * M_PI / 180 + 0.02);  // attitude loop overshoot
   EXPECT_GT(max_tilt, 0.01);  // it does tilt to accelerate: not teleported
 }
 
@@ -86,7 +89,8 @@ TEST_F(FlightTest, TruthIsTheIMUFrameOnThePitchedPayload) {
     const BodyState& f = r.airframe[i];
     // Pitched 30 deg on the airframe, at the mount's lever arm.
     EXPECT_NEAR(f.q_world_body.angularDistance(b.q_world_body), 30 * M_PI / 180, 1e-9);
-    EXPECT_NEAR((b.p_world_body - (f.p_world_body + f.q_world_body * mount.translation())).norm(), 0, 1e-12);
+    EXPECT_NEAR((b.p_world_body - (f.p_world_body + f.q_world_body * mount.translation())).norm(),
+                0, 1e-12);
     // The body's velocity is what its positions do (rigid-body kinematics, to O(dt)).
     const Eigen::Vector3d fd = (r.truth[i + 1].p_world_body - b.p_world_body) / 1e-3;
     EXPECT_LT((fd - r.truth[i + 1].v_world).norm(), 2e-3) << i;

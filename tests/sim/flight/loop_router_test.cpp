@@ -13,11 +13,13 @@ TEST(LoopRouter, GoesAroundStemsStandingOnTheCircle) {
   LoopConfig c;
   c.length_m = 2 * M_PI * 10;  // a 10 m circle
   // Stems right on the circle at 0, 90, 180 and 270 degrees.
-  for (int k = 0; k < 4; ++k) testing::AddTrunk(&f, 10 * std::cos(k * M_PI / 2), 10 * std::sin(k * M_PI / 2), 0.4, 15);
+  for (int k = 0; k < 4; ++k)
+    testing::AddTrunk(&f, 10 * std::cos(k * M_PI / 2), 10 * std::sin(k * M_PI / 2), 0.4, 15);
   const World w(f, testing::NoRender());
   const double required = 1.4;
   const auto loop = RouteLoop(w, c, required);
-  ASSERT_GE(loop.size(), 4u) << "route: " << ::testing::PrintToString(loop.size()) << " first " << loop.front().transpose() << " last " << loop.back().transpose();
+  ASSERT_GE(loop.size(), 4u) << "route: " << ::testing::PrintToString(loop.size()) << " first "
+                             << loop.front().transpose() << " last " << loop.back().transpose();
   // Every vertex and every edge keeps the clearance from the stems (radius 0.4).
   for (std::size_t i = 0; i < loop.size(); ++i) {
     const Eigen::Vector2d a = loop[i], b = loop[(i + 1) % loop.size()];

@@ -66,8 +66,10 @@ TEST(ReferenceTrajectory, YawFollowsTheDirectionOfTravel) {
 }
 
 TEST(ReferenceTrajectory, RejectsADegeneratePath) {
-  EXPECT_THROW(ReferenceTrajectory(Path{{{1, 1, 1}}, false}, ProfileConfig{}), std::invalid_argument);
-  EXPECT_THROW(ReferenceTrajectory(Path{{{1, 1, 1}, {1, 1, 1}}, false}, ProfileConfig{}), std::invalid_argument);
+  EXPECT_THROW(ReferenceTrajectory(Path{{{1, 1, 1}}, false}, ProfileConfig{}),
+               std::invalid_argument);
+  EXPECT_THROW(ReferenceTrajectory(Path{{{1, 1, 1}, {1, 1, 1}}, false}, ProfileConfig{}),
+               std::invalid_argument);
 }
 
 }  // namespace

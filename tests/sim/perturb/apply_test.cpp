@@ -84,7 +84,8 @@ TEST_F(PerturbationTest, OcclusionMasksItsSectorInItsWindow) {
 }
 
 TEST_F(PerturbationTest, AnOccludingBodyReturnsTheBeamsOfItsSector) {
-  Perturbation p = Window(perturb::Occlusion{{80, 120}, 1.5}, 0.0, 0.25);  // a branch against the sensor's side
+  Perturbation p =
+      Window(perturb::Occlusion{{80, 120}, 1.5}, 0.0, 0.25);  // a branch against the sensor's side
   LidarFrame f = Scan(1);
   const std::size_t before = f.scan.points.size();
   const std::vector<msgs::LidarPoint> original = f.scan.points;
@@ -167,8 +168,10 @@ TEST_F(PerturbationTest, ImuNoiseScalesInsideTheWindow) {
   for (std::size_t i = 0; i < noisy.samples.size(); ++i) {
     const double d = noisy.samples[i].accel_mps2.x() - clean.samples[i].accel_mps2.x();
     const double t = msgs::NsToSeconds(noisy.truth[i].t_ns);
-    if (t >= 1.0 && t < 3.0) in2 += d * d, ++n_in;
-    else out2 += d * d, ++n_out;
+    if (t >= 1.0 && t < 3.0)
+      in2 += d * d, ++n_in;
+    else
+      out2 += d * d, ++n_out;
   }
   EXPECT_EQ(out2, 0.0);
   // The added noise has sqrt(3^2 - 1) times the white-noise sigma: total sigma 3x.
@@ -191,11 +194,13 @@ TEST(Perturbation, BlurActsOnItsCamerasInItsWindow) {
   Perturbation dark = Window(perturb::LowLight{0.2}, 1.0, 2.0);
   Perturbation blur = Window(perturb::Blur{5}, 1.0, 2.0);
   blur.sensors = {"stereo"};
-  const std::vector<Perturbation> ps = {dark, blur};  // low light leaves the pixels to the camera model
+  const std::vector<Perturbation> ps = {dark,
+                                        blur};  // low light leaves the pixels to the camera model
   // A one-pixel-wide white line spreads over 5 pixels at a fifth of its value.
   const int w = 21, h = 3;
   std::vector<std::uint8_t> img(3 * w * h, 0);
-  for (int y = 0; y < h; ++y) for (int ch = 0; ch < 3; ++ch) img[3 * (y * w + 10) + ch] = 250;
+  for (int y = 0; y < h; ++y)
+    for (int ch = 0; ch < 3; ++ch) img[3 * (y * w + 10) + ch] = 250;
   std::vector<std::uint8_t> outside = img;
   BlurImage(ps, "stereo", 1'200'000'000, w, h, &img);
   EXPECT_EQ(img[3 * (1 * w + 10)], 50);
@@ -205,12 +210,14 @@ TEST(Perturbation, BlurActsOnItsCamerasInItsWindow) {
   EXPECT_EQ(outside[3 * (1 * w + 10)], 250);
   std::vector<std::uint8_t> ms_img(3 * w * h, 0);
   ms_img[3 * (w + 10)] = 250;
-  BlurImage(ps, "multispectral", 1'200'000'000, w, h, &ms_img);  // blur targets the stereo pair only
+  BlurImage(ps, "multispectral", 1'200'000'000, w, h,
+            &ms_img);  // blur targets the stereo pair only
   EXPECT_EQ(ms_img[3 * (w + 10)], 250);
 }
 
 TEST(Perturbation, OcclusionCoversItsSectorOfACameraImageInItsWindow) {
-  Perturbation body = Window(perturb::Occlusion{{10, 90}, 0.4}, 1.0, 2.0);  // the right part of the view
+  Perturbation body =
+      Window(perturb::Occlusion{{10, 90}, 0.4}, 1.0, 2.0);  // the right part of the view
   body.sensors = {"stereo"};
   CameraConfig c;
   c.width = 64, c.height = 48;
@@ -223,7 +230,8 @@ TEST(Perturbation, OcclusionCoversItsSectorOfACameraImageInItsWindow) {
   f.material.assign(64 * 48, 5);
   CameraFrame outside = f, other_camera = f;
   OccludeImage({body}, "stereo", 1'500'000'000, k, &f);
-  const int first = static_cast<int>(std::ceil(k.cx + k.fx * std::tan(10 * M_PI / 180) - 0.5));  // first covered column
+  const int first = static_cast<int>(
+      std::ceil(k.cx + k.fx * std::tan(10 * M_PI / 180) - 0.5));  // first covered column
   for (int x : {0, first - 1, first, 63}) {
     const std::size_t i = 20 * 64 + x;
     if (x >= first) {
@@ -267,7 +275,8 @@ TEST(DynamicAgents, WalkersAreSeenByTheLidarInTheirWindowOnly) {
   lidar_only.sensors = {"lidar"};
   EXPECT_TRUE(MakeAgents({lidar_only}, f, 3, "multispectral").empty());
   // Two perturbations' walkers never share an instance id, and keep theirs for every sensor.
-  const std::vector<AgentSet> both = MakeAgents({lidar_only, p}, f, 3), cameras = MakeAgents({lidar_only, p}, f, 3, "stereo");
+  const std::vector<AgentSet> both = MakeAgents({lidar_only, p}, f, 3),
+                              cameras = MakeAgents({lidar_only, p}, f, 3, "stereo");
   ASSERT_EQ(both.size(), 2u);
   ASSERT_EQ(cameras.size(), 1u);
   EXPECT_EQ(both[0].id(0), kAgentIdBase);
@@ -278,7 +287,8 @@ TEST(DynamicAgents, WalkersAreSeenByTheLidarInTheirWindowOnly) {
   EXPECT_EQ(ids.front(), kAgentIdBase);
   EXPECT_EQ(ids.back(), both[1].id(29));
   // They walk at their speed and stay on the ground inside the forest.
-  const Eigen::Vector3d a = agents[0].Position(0, 200'000'000), b = agents[0].Position(0, 300'000'000);
+  const Eigen::Vector3d a = agents[0].Position(0, 200'000'000),
+                        b = agents[0].Position(0, 300'000'000);
   EXPECT_NEAR((b - a).head<2>().norm(), 0.12, 1e-6);
   EXPECT_NEAR(a.z(), 0.0, 1e-12);
   const World w(f, testing::NoRender());

@@ -18,8 +18,9 @@ Perturbation Window(Kind kind, double start, double end) {
 }
 
 TEST(Perturbation, EveryKindIsMadeByItsNameAndSaysIt) {
-  const std::vector<std::string> expected = {"noise", "occlusion", "outliers", "dropout", "clock",
-                                             "gnss_denial", "low_light", "blur", "dynamic_agents"};
+  const std::vector<std::string> expected = {"noise",     "occlusion", "outliers",
+                                             "dropout",   "clock",     "gnss_denial",
+                                             "low_light", "blur",      "dynamic_agents"};
   EXPECT_EQ(PerturbationTypes(), expected);
   for (const std::string& type : expected) {
     Perturbation p;
@@ -42,7 +43,8 @@ TEST(Perturbation, TargetsOnlyTheSensorsItsKindActsOn) {
   EXPECT_FALSE(outliers.Targets("imu"));
   EXPECT_FALSE(outliers.Targets("radar"));
   Perturbation dropout = Window(perturb::Dropout{}, 0, 1);
-  for (const char* s : {"lidar", "imu", "gnss", "stereo", "multispectral"}) EXPECT_TRUE(dropout.Targets(s)) << s;
+  for (const char* s : {"lidar", "imu", "gnss", "stereo", "multispectral"})
+    EXPECT_TRUE(dropout.Targets(s)) << s;
   dropout.sensors = {"imu"};
   EXPECT_TRUE(dropout.Targets("imu"));
   EXPECT_FALSE(dropout.Targets("lidar"));
@@ -69,7 +71,8 @@ TEST(Perturbation, ValidationNamesTheField) {
   EXPECT_EQ(Window(perturb::Noise{0.5}, 0, 1).Validate().rfind("scale:", 0), 0u);
   EXPECT_EQ(Window(perturb::Noise{1, 101}, 0, 1).Validate().rfind("range_noise_pct:", 0), 0u);
   EXPECT_EQ(Window(perturb::LowLight{2}, 0, 1).Validate().rfind("scale:", 0), 0u);
-  EXPECT_EQ(Window(perturb::LowLight{0.2}, 0, 1).Validate(), "");  // darkening is what low light does
+  EXPECT_EQ(Window(perturb::LowLight{0.2}, 0, 1).Validate(),
+            "");  // darkening is what low light does
   EXPECT_EQ(Window(perturb::Occlusion{{0, 90}, 11}, 0, 1).Validate().rfind("body_m:", 0), 0u);
   EXPECT_EQ(Window(perturb::Outliers{1.5}, 0, 1).Validate().rfind("ratio:", 0), 0u);
   EXPECT_EQ(Window(perturb::Clock{4000}, 0, 1).Validate().rfind("offset_step_s:", 0), 0u);
@@ -79,7 +82,8 @@ TEST(Perturbation, ValidationNamesTheField) {
 }
 
 TEST(Perturbation, QueriesCombineTheActiveKindsOfTheirSensor) {
-  Perturbation noisy = Window(perturb::Noise{2}, 1.0, 3.0), noisier = Window(perturb::Noise{3}, 2.0, 4.0);
+  Perturbation noisy = Window(perturb::Noise{2}, 1.0, 3.0),
+               noisier = Window(perturb::Noise{3}, 2.0, 4.0);
   noisier.sensors = {"imu"};
   const Perturbation gone = Window(perturb::Dropout{}, 2.0, 2.5);
   const Perturbation dark = Window(perturb::LowLight{0.2}, 1.0, 2.0);
@@ -91,7 +95,8 @@ TEST(Perturbation, QueriesCombineTheActiveKindsOfTheirSensor) {
   EXPECT_TRUE(Silenced(ps, "gnss", 2'200'000'000));
   EXPECT_FALSE(Silenced(ps, "gnss", 2'500'000'000));
   EXPECT_DOUBLE_EQ(CameraExposure(ps, "stereo", 1'500'000'000, 1.0), 0.2);
-  EXPECT_DOUBLE_EQ(CameraExposure(ps, "multispectral", 1'500'000'000, 1.0), 0.2);  // no sensors: every camera
+  EXPECT_DOUBLE_EQ(CameraExposure(ps, "multispectral", 1'500'000'000, 1.0),
+                   0.2);  // no sensors: every camera
   EXPECT_DOUBLE_EQ(CameraExposure(ps, "stereo", 2'500'000'000, 1.0), 1.0);
 }
 

@@ -42,7 +42,8 @@ TEST(CameraImaging, NoiseAndExposureFollowTheModel) {
 
 TEST(CameraDistortion, UndistortInvertsDistort) {
   const std::array<double, 5> d = {-0.28, 0.07, 0.001, -0.0005, 0.0};
-  for (const Eigen::Vector2d& u : {Eigen::Vector2d(0, 0), Eigen::Vector2d(0.5, -0.3), Eigen::Vector2d(-0.8, 0.6)}) {
+  for (const Eigen::Vector2d& u :
+       {Eigen::Vector2d(0, 0), Eigen::Vector2d(0.5, -0.3), Eigen::Vector2d(-0.8, 0.6)}) {
     EXPECT_LT((Undistort(d, Distort(d, u)) - u).norm(), 1e-9) << u.transpose();
   }
   EXPECT_LT(Distort(d, {0.8, 0}).x(), 0.8);  // barrel: the edges pulled in

@@ -16,7 +16,8 @@ namespace {
 TEST(CameraShading, ProgramsForEveryKindOfLightCompileWithTheirUniformsSet) {
   const EglContext gl(0, 0);
   const std::array<float, 4> agent_id = {1.0f, 0.0f, 0.5f, 1.0f};
-  for (const std::vector<bool>& directional : std::vector<std::vector<bool>>{{}, {true}, {true, false}, {false, false, true, true, false, true, false, true}}) {
+  for (const std::vector<bool>& directional : std::vector<std::vector<bool>>{
+           {}, {true}, {true, false}, {false, false, true, true, false, true, false, true}}) {
     for (const bool ids : {false, true}) {
       const GLuint program = CompileCameraProgram(ids, directional, agent_id);
       ASSERT_NE(program, 0u);

@@ -25,12 +25,14 @@ Eigen::Isometry3d LookingEast() {
 class CameraTest : public ::testing::Test {
  protected:
   CameraTest() : forest_(testing::FlatForest(100)) {
-    wall_ = testing::AddObject(&forest_, scenes::SemanticClass::kOther, "wall",
-                               scenes::SegmentPart(scenes::Shape::kCylinder, {10, 0, 2}, {10.5, 0, 2}, 5, 0));
+    wall_ = testing::AddObject(
+        &forest_, scenes::SemanticClass::kOther, "wall",
+        scenes::SegmentPart(scenes::Shape::kCylinder, {10, 0, 2}, {10.5, 0, 2}, 5, 0));
     behind_ = testing::AddEllipsoid(&forest_, {-10, 0, 2}, {1, 1, 1});
     // Two rocks side by side in front of the wall, in one tile: merged into one geom.
-    rock_left_ = testing::AddObject(&forest_, scenes::SemanticClass::kRock, "rock",
-                                    scenes::EllipsoidPart({6, 2.6, 1.0}, {0.4, 0.4, 0.4}, 0, forest_.MaterialIndex("rock")));
+    rock_left_ = testing::AddObject(
+        &forest_, scenes::SemanticClass::kRock, "rock",
+        scenes::EllipsoidPart({6, 2.6, 1.0}, {0.4, 0.4, 0.4}, 0, forest_.MaterialIndex("rock")));
     rock_right_ = testing::AddObject(&forest_, scenes::SemanticClass::kRock, "rock",
                                      scenes::EllipsoidPart({6, 1.4, 1.0}, {0.4, 0.4, 0.4}, 0, 0));
     world_ = std::make_unique<World>(forest_, WorldConfig{});
@@ -67,19 +69,22 @@ TEST_F(CameraTest, DepthAndInstancesAreExactTruth) {
 TEST(CameraNir, FoliageIsBrightInNirAndDarkInRed) {
   scenes::Forest f = testing::FlatForest(100);
   const std::uint16_t leaf = f.MaterialIndex("foliage_broadleaf"), ash = f.MaterialIndex("ash");
-  const std::uint32_t crown = testing::AddObject(&f, scenes::SemanticClass::kCanopy, "crown",
-                                                 scenes::SegmentPart(scenes::Shape::kCylinder, {10, 2.5, 2}, {10.5, 2.5, 2}, 2.4, leaf));
-  testing::AddObject(&f, scenes::SemanticClass::kOther, "wall",
-                     scenes::SegmentPart(scenes::Shape::kCylinder, {10, -2.5, 2}, {10.5, -2.5, 2}, 2.4, ash));
+  const std::uint32_t crown = testing::AddObject(
+      &f, scenes::SemanticClass::kCanopy, "crown",
+      scenes::SegmentPart(scenes::Shape::kCylinder, {10, 2.5, 2}, {10.5, 2.5, 2}, 2.4, leaf));
+  testing::AddObject(
+      &f, scenes::SemanticClass::kOther, "wall",
+      scenes::SegmentPart(scenes::Shape::kCylinder, {10, -2.5, 2}, {10.5, -2.5, 2}, 2.4, ash));
   const World w(f, WorldConfig{});
   CameraRenderer r(w);
   const CameraFrame frame = r.Render(LookingEast(), CameraConfig{});
-  const std::vector<std::uint8_t> rgn = r.Render(LookingEast(), CameraConfig{}, false, nullptr, 0, Bands::kRgn).rgb;
+  const std::vector<std::uint8_t> rgn =
+      r.Render(LookingEast(), CameraConfig{}, false, nullptr, 0, Bands::kRgn).rgb;
   // Image left is world +y: the foliage disc; image right: the ash disc.
   const std::size_t leaf_px = 240 * 640 + 200, ash_px = 240 * 640 + 440, sky_px = 320;
   ASSERT_EQ(frame.instance[leaf_px], crown);
-  EXPECT_GT(rgn[3 * leaf_px + 2], 3 * rgn[3 * leaf_px]);   // NIR 0.50 against red 0.06
-  EXPECT_GT(rgn[3 * leaf_px + 2], 3 * rgn[3 * ash_px + 2]);  // ash is dark in NIR (0.06)
+  EXPECT_GT(rgn[3 * leaf_px + 2], 3 * rgn[3 * leaf_px]);        // NIR 0.50 against red 0.06
+  EXPECT_GT(rgn[3 * leaf_px + 2], 3 * rgn[3 * ash_px + 2]);     // ash is dark in NIR (0.06)
   EXPECT_EQ(rgn[3 * leaf_px + 1], frame.rgb[3 * leaf_px + 1]);  // R and G as rendered
   EXPECT_EQ(rgn[3 * ash_px], frame.rgb[3 * ash_px]);
   // The sky: R and G as in the visible, NIR their mean.
@@ -92,17 +97,20 @@ TEST(CameraSky, SkyIsAGradientFromTheHorizonToTheZenith) {
   const World w(testing::FlatForest(100), WorldConfig{});
   CameraRenderer r(w);
   const auto colour = [](double t, int ch) {
-    return std::lround(255 * (scenes::kSkyHorizonRgb[ch] + t * (scenes::kSkyZenithRgb[ch] - scenes::kSkyHorizonRgb[ch])));
+    return std::lround(255 * (scenes::kSkyHorizonRgb[ch] +
+                              t * (scenes::kSkyZenithRgb[ch] - scenes::kSkyHorizonRgb[ch])));
   };
   // Level, looking east from 2 m: the image centre row is the horizon (the flat forest is 100 m
   // wide and its far side beyond the far plane), the top row is 32 deg up.
   const CameraFrame level = r.Render(LookingEast(), CameraConfig{});
   const msgs::CameraIntrinsics k = Intrinsics(CameraConfig{});
   const double up = std::atan((k.cy - 0.5) / k.fy);
-  for (int ch = 0; ch < 3; ++ch) EXPECT_NEAR(level.rgb[3 * 320 + ch], colour(std::sin(up), ch), 1) << ch;
+  for (int ch = 0; ch < 3; ++ch)
+    EXPECT_NEAR(level.rgb[3 * 320 + ch], colour(std::sin(up), ch), 1) << ch;
   // Straight up: the zenith's colour in the middle of the image.
   Eigen::Isometry3d T = LookingEast();
-  T.linear() = Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix() * T.linear();
+  T.linear() =
+      Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix() * T.linear();
   const CameraFrame zenith = r.Render(T, CameraConfig{});
   const std::size_t centre = 240 * 640 + 320;
   EXPECT_EQ(zenith.instance[centre], kSkyId);
@@ -114,7 +122,8 @@ TEST_F(CameraTest, ObjectsMergedIntoATileKeepTheirOwnInstancesAndMaterials) {
   const msgs::CameraIntrinsics k = Intrinsics(CameraConfig{});
   // The rocks' near faces at 5.6 m depth, 2.6 m and 1.4 m to the left, 1 m below the camera.
   const auto pixel = [&](double y_world) {
-    const int u = static_cast<int>(k.cx + k.fx * (-y_world) / 5.6), v = static_cast<int>(k.cy + k.fy * 1.0 / 5.6);
+    const int u = static_cast<int>(k.cx + k.fx * (-y_world) / 5.6),
+              v = static_cast<int>(k.cy + k.fy * 1.0 / 5.6);
     return static_cast<std::size_t>(v) * f.width + u;
   };
   const auto at_row = [&](int v) { return static_cast<std::size_t>(v) * f.width + 320; };
@@ -128,7 +137,9 @@ TEST_F(CameraTest, ObjectsMergedIntoATileKeepTheirOwnInstancesAndMaterials) {
   EXPECT_EQ(f.material[at_row(479)], forest_.terrain.material);
   EXPECT_EQ(f.material[0], -1);  // sky
   // Every pixel's instance is one of the scene's, the terrain or the sky: no id is made up.
-  for (std::uint32_t id : f.instance) ASSERT_TRUE(id == wall_ || id == 0 || id == kSkyId || id == rock_left_ || id == rock_right_) << id;
+  for (std::uint32_t id : f.instance)
+    ASSERT_TRUE(id == wall_ || id == 0 || id == kSkyId || id == rock_left_ || id == rock_right_)
+        << id;
 }
 
 TEST_F(CameraTest, RightStereoImageNeedsNoTruthPass) {
@@ -143,10 +154,12 @@ TEST(CameraAgents, WalkersAreDrawnInsideTheirWindowWithTheirOwnInstances) {
   const scenes::Forest forest = testing::FlatForest(60);
   const World world(forest, WorldConfig{});
   CameraRenderer renderer(world);
-  const std::vector<AgentSet> agents = {AgentSet(forest, 1, 0.0, 1.0, 2.0, 5)};  // standing still, 1-2 s
+  const std::vector<AgentSet> agents = {
+      AgentSet(forest, 1, 0.0, 1.0, 2.0, 5)};  // standing still, 1-2 s
   const msgs::TimeNs inside = msgs::SecondsToNs(1.5), after = msgs::SecondsToNs(2.5);
   const Eigen::Vector3d foot = agents[0].Position(0, inside);
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();  // 5 m west of the agent, at its mid height, looking east
+  Eigen::Isometry3d T =
+      Eigen::Isometry3d::Identity();  // 5 m west of the agent, at its mid height, looking east
   T.linear().col(0) = Eigen::Vector3d(0, -1, 0);
   T.linear().col(1) = Eigen::Vector3d(0, 0, -1);
   T.linear().col(2) = Eigen::Vector3d(1, 0, 0);
@@ -156,7 +169,8 @@ TEST(CameraAgents, WalkersAreDrawnInsideTheirWindowWithTheirOwnInstances) {
   EXPECT_EQ(seen.instance[centre], kAgentIdBase);
   EXPECT_EQ(seen.material[centre], kAgentMaterial);
   EXPECT_NEAR(seen.depth_m[centre], 5 - agents[0].radius(), 0.02);
-  const std::vector<std::uint8_t> rgn = renderer.Render(T, CameraConfig{}, false, &agents, inside, Bands::kRgn).rgb;
+  const std::vector<std::uint8_t> rgn =
+      renderer.Render(T, CameraConfig{}, false, &agents, inside, Bands::kRgn).rgb;
   EXPECT_GT(rgn[3 * centre + 2], 20);  // the agent has an NIR of its own
   const CameraFrame gone = renderer.Render(T, CameraConfig{}, true, &agents, after);
   EXPECT_EQ(gone.instance[centre], kSkyId);  // nothing behind it but the sky at eye height
@@ -171,16 +185,20 @@ std::string Mismatches(const std::vector<T>& a, const std::vector<T>& b, int wid
     if (a[i] != b[i]) ++count, first = i;
   }
   if (count == 0) return "";
-  return std::to_string(count) + " pixels, the first at (" + std::to_string(first % width) + ", " + std::to_string(first / width) +
-         "): " + std::to_string(a[first]) + " against " + std::to_string(b[first]);
+  return std::to_string(count) + " pixels, the first at (" + std::to_string(first % width) + ", " +
+         std::to_string(first / width) + "): " + std::to_string(a[first]) + " against " +
+         std::to_string(b[first]);
 }
 
 // Every pass of a program-shaded renderer against the same passes of the fixed pipeline, seen from
 // pose_at(t) with camera `c`: pictures within 1 DN (the program lights each vertex as the fixed
 // pipeline does, in its own float arithmetic), and the same depths, instances and materials (the
 // same transform and texels, the program's in one pass). Returns the program's Truth frame.
-CameraFrame ExpectShadedAsTheFixedPipeline(const World& world, const CameraRenderer::PoseAt& pose_at, msgs::TimeNs t,
-                                           const CameraConfig& c, const std::vector<AgentSet>* agents, std::size_t lit_pixel) {
+CameraFrame ExpectShadedAsTheFixedPipeline(const World& world,
+                                           const CameraRenderer::PoseAt& pose_at, msgs::TimeNs t,
+                                           const CameraConfig& c,
+                                           const std::vector<AgentSet>* agents,
+                                           std::size_t lit_pixel) {
   CameraRenderer program(world), fixed(world, 0, 1, Shading::kFixedFunction);
   CameraFrame truth;
   for (const Bands bands : {Bands::kRgb, Bands::kRgn}) {
@@ -208,7 +226,8 @@ CameraFrame ExpectShadedAsTheFixedPipeline(const World& world, const CameraRende
 
 TEST_F(CameraTest, TheProgramShadesAsTheFixedPipeline) {
   const CameraConfig c;
-  const CameraFrame f = ExpectShadedAsTheFixedPipeline(*world_, [](msgs::TimeNs) { return LookingEast(); }, 0, c, nullptr, 240 * 640 + 320);
+  const CameraFrame f = ExpectShadedAsTheFixedPipeline(
+      *world_, [](msgs::TimeNs) { return LookingEast(); }, 0, c, nullptr, 240 * 640 + 320);
   EXPECT_EQ(f.instance[240 * 640 + 320], wall_);
 }
 
@@ -224,7 +243,8 @@ TEST_F(CameraTest, TheProgramShadesAsTheFixedPipelineWithMotionBlurAndARollingSh
     T.translation().y() += 20 * msgs::NsToSeconds(t);
     return T;
   };
-  const CameraFrame f = ExpectShadedAsTheFixedPipeline(*world_, moving, msgs::SecondsToNs(0.05), c, nullptr, 240 * 640 + 320);
+  const CameraFrame f = ExpectShadedAsTheFixedPipeline(*world_, moving, msgs::SecondsToNs(0.05), c,
+                                                       nullptr, 240 * 640 + 320);
   EXPECT_EQ(f.instance[240 * 640 + 320], wall_);
 }
 
@@ -237,7 +257,8 @@ TEST(CameraAgents, TheProgramShadesTheAgentsAsTheFixedPipeline) {
   T.translation() = agents[0].Position(0, t) + Eigen::Vector3d(-5, 0, 0.85);
   // The agent at the centre, textured white by the program as the fixed pipeline leaves it.
   const std::size_t centre = 240 * 640 + 320;
-  const CameraFrame f = ExpectShadedAsTheFixedPipeline(world, [&](msgs::TimeNs) { return T; }, t, CameraConfig{}, &agents, centre);
+  const CameraFrame f = ExpectShadedAsTheFixedPipeline(
+      world, [&](msgs::TimeNs) { return T; }, t, CameraConfig{}, &agents, centre);
   EXPECT_EQ(f.instance[centre], kAgentIdBase);
   EXPECT_EQ(f.material[centre], kAgentMaterial);
 }
@@ -254,8 +275,10 @@ TEST_F(CameraTest, DistortedImagesFollowTheLensModel) {
   // Ground pixels near the bottom corners: each sees the ground where the undistorted ray of
   // that pixel meets z = 0, 2 m below the camera (depth = 2 / y_undistorted).
   int checked = 0;
-  for (const auto& [x, y] : {std::pair{5, 470}, std::pair{630, 475}, std::pair{60, 440}, std::pair{320, 479}}) {
-    const Eigen::Vector2d u = Undistort(c.distortion, {(x + 0.5 - k.cx) / k.fx, (y + 0.5 - k.cy) / k.fy});
+  for (const auto& [x, y] :
+       {std::pair{5, 470}, std::pair{630, 475}, std::pair{60, 440}, std::pair{320, 479}}) {
+    const Eigen::Vector2d u =
+        Undistort(c.distortion, {(x + 0.5 - k.cx) / k.fx, (y + 0.5 - k.cy) / k.fy});
     const std::size_t i = static_cast<std::size_t>(y) * 640 + x;
     ASSERT_EQ(f.instance[i], 0u) << x << "," << y;
     EXPECT_NEAR(f.depth_m[i], 2.0 / u.y(), 0.03 * 2.0 / u.y()) << x << "," << y;
@@ -285,7 +308,8 @@ TEST_F(CameraTest, RollingShutterSkewsAMovingViewAndLeavesAStillOneAlone) {
   const CameraFrame global = renderer_->Render(LookingEast(), CameraConfig{});
   const CameraFrame still = renderer_->Render(LookingEast(), c);  // bands from the same pose
   int same = 0;
-  for (std::size_t i = 0; i < still.instance.size(); ++i) same += still.instance[i] == global.instance[i];
+  for (std::size_t i = 0; i < still.instance.size(); ++i)
+    same += still.instance[i] == global.instance[i];
   EXPECT_GT(same, 0.998 * still.instance.size());
   EXPECT_NEAR(WallMiddle(still, wall_, 60), WallMiddle(still, wall_, 230), 0.5);
   // Sideways at 20 m/s (world +y is image left): later rows see the scene shifted right by
@@ -298,7 +322,8 @@ TEST_F(CameraTest, RollingShutterSkewsAMovingViewAndLeavesAStillOneAlone) {
   };
   const CameraFrame skewed = renderer_->Render(moving, 0, c);
   const double dt = c.rolling_shutter_s * (225 - 75) / 480.0, fx = Intrinsics(c).fx;
-  EXPECT_NEAR(WallMiddle(skewed, wall_, 230) - WallMiddle(skewed, wall_, 60), fx * v * dt / 10, 1.0);
+  EXPECT_NEAR(WallMiddle(skewed, wall_, 230) - WallMiddle(skewed, wall_, 60), fx * v * dt / 10,
+              1.0);
 }
 
 TEST_F(CameraTest, MotionBlurSmearsEdgesAlongTheMotion) {
@@ -327,8 +352,10 @@ TEST_F(CameraTest, MotionBlurSmearsEdgesAlongTheMotion) {
   EXPECT_LE(ramp(sharp), 3);
   EXPECT_GE(ramp(blurred), 8);
   // Truth stays sharp: the middle sub-exposure's (the 5th of 8, at 1.25 ms), ids and depths.
-  for (std::uint32_t id : blurred.instance) ASSERT_TRUE(id == wall_ || id == 0 || id == kSkyId || id == rock_left_ || id == rock_right_);
-  const CameraFrame middle = renderer_->Render(moving, msgs::SecondsToNs(0.02 * (4.5 / 8 - 0.5)), CameraConfig{});
+  for (std::uint32_t id : blurred.instance)
+    ASSERT_TRUE(id == wall_ || id == 0 || id == kSkyId || id == rock_left_ || id == rock_right_);
+  const CameraFrame middle =
+      renderer_->Render(moving, msgs::SecondsToNs(0.02 * (4.5 / 8 - 0.5)), CameraConfig{});
   EXPECT_EQ(blurred.instance, middle.instance);
   EXPECT_EQ(blurred.depth_m, middle.depth_m);
 }
@@ -337,7 +364,8 @@ TEST_F(CameraTest, CullsWhatIsOutOfViewOrFar) {
   CameraConfig c;
   const CameraFrame f = renderer_->Render(LookingEast(), c);
   EXPECT_GE(f.geoms_culled, 1);  // the ellipsoid behind the camera
-  c.max_distance_m = 2.5;  // the wall mesh's bounding sphere (MuJoCo's, around its box) starts 3.2 m away
+  c.max_distance_m =
+      2.5;  // the wall mesh's bounding sphere (MuJoCo's, around its box) starts 3.2 m away
   const CameraFrame near = renderer_->Render(LookingEast(), c);
   EXPECT_NE(near.instance[240 * 640 + 320], wall_);
   EXPECT_GT(near.geoms_culled, f.geoms_culled);
@@ -356,7 +384,8 @@ TEST(CameraCulling, AGeomAboveTheViewIsCulledThoughInsideTheCornersCone) {
     return r.Render(LookingEast(), CameraConfig{}, false).geoms_drawn;
   };
   const World bare(testing::FlatForest(100), WorldConfig{});
-  const int terrain_only = CameraRenderer(bare).Render(LookingEast(), CameraConfig{}, false).geoms_drawn;
+  const int terrain_only =
+      CameraRenderer(bare).Render(LookingEast(), CameraConfig{}, false).geoms_drawn;
   EXPECT_EQ(drawn(25), terrain_only + 1);
   EXPECT_EQ(drawn(40), terrain_only);
 }
@@ -367,14 +396,16 @@ TEST(CameraCulling, ATileWhoseBoxIsOutOfViewIsCulledThoughItsBoundingSphereReach
   // sphere (14 m round its middle, 34 m away) reaches 2 deg into the view.
   const auto drawn = [](double far_end_m) {
     scenes::Forest f = testing::FlatForest(100);
-    testing::AddObject(&f, scenes::SemanticClass::kOther, "log",
-                       scenes::SegmentPart(scenes::Shape::kCylinder, {2, 30, 0.3}, {far_end_m, 30, 0.3}, 0.3, 0));
+    testing::AddObject(
+        &f, scenes::SemanticClass::kOther, "log",
+        scenes::SegmentPart(scenes::Shape::kCylinder, {2, 30, 0.3}, {far_end_m, 30, 0.3}, 0.3, 0));
     const World w(f, WorldConfig{});
     CameraRenderer r(w);
     return r.Render(LookingEast(), CameraConfig{}, false).geoms_drawn;
   };
   const World bare(testing::FlatForest(100), WorldConfig{});
-  const int terrain_only = CameraRenderer(bare).Render(LookingEast(), CameraConfig{}, false).geoms_drawn;
+  const int terrain_only =
+      CameraRenderer(bare).Render(LookingEast(), CameraConfig{}, false).geoms_drawn;
   EXPECT_EQ(drawn(30), terrain_only);
   EXPECT_EQ(drawn(45), terrain_only + 1);  // its far end in view (beyond 36 m ahead)
 }
@@ -385,18 +416,21 @@ TEST(CameraLevels, ATileIsDrawnAtTheLevelOfItsPartInView) {
   // ahead (the bottom edge looks 3.9 deg down). The tile is drawn at the level for 30 m (20 cm
   // chord error: 2.6 px there), not the finest that 2.4 m would take.
   scenes::Forest f = testing::FlatForest(100);
-  testing::AddObject(&f, scenes::SemanticClass::kOther, "log",
-                     scenes::SegmentPart(scenes::Shape::kCylinder, {0.5, 0, 0.3}, {60, 0, 0.3}, 0.3, 0));
+  testing::AddObject(
+      &f, scenes::SemanticClass::kOther, "log",
+      scenes::SegmentPart(scenes::Shape::kCylinder, {0.5, 0, 0.3}, {60, 0, 0.3}, 0.3, 0));
   const World w(f, WorldConfig{});
   CameraRenderer r(w);
   Eigen::Isometry3d T = LookingEast();
   T.translation().z() = 3;
-  T.linear() = Eigen::AngleAxisd(-28 * M_PI / 180, Eigen::Vector3d::UnitY()).toRotationMatrix() * T.linear();
+  T.linear() =
+      Eigen::AngleAxisd(-28 * M_PI / 180, Eigen::Vector3d::UnitY()).toRotationMatrix() * T.linear();
   ASSERT_GT(T.linear().col(2).z(), 0.4);  // looking up
   const CameraFrame frame = r.Render(T, CameraConfig{}, false);
   // The terrain's tiles in view, as the same view of the bare terrain draws them.
   const World bare(testing::FlatForest(100), WorldConfig{});
-  const long terrain_triangles = CameraRenderer(bare).Render(T, CameraConfig{}, false).triangles_drawn;
+  const long terrain_triangles =
+      CameraRenderer(bare).Render(T, CameraConfig{}, false).triangles_drawn;
   // The log's geom at each level: the frame drew the 20 cm one's triangles.
   const mjModel* m = w.render_model();
   std::vector<long> level_triangles(w.config().render.levels.size(), 0);

@@ -1,8 +1,7 @@
 #include "sim/sensors/egl_context.hpp"
 
-#include <gtest/gtest.h>
-
 #include <GL/gl.h>
+#include <gtest/gtest.h>
 
 #include <thread>
 

@@ -22,7 +22,8 @@ Summary Survey(const World& w, const Eigen::Vector3d& p, std::uint64_t seed = 1)
   int n = 0;
   for (std::size_t i = 0; i < r.fixes.size(); ++i) {
     if (r.fixes[i].quality == 0) continue;
-    s.sats += r.fixes[i].satellites, s.hdop += r.fixes[i].hdop, s.error += r.truth[i].error_enu.head<2>().norm();
+    s.sats += r.fixes[i].satellites, s.hdop += r.fixes[i].hdop,
+        s.error += r.truth[i].error_enu.head<2>().norm();
     ++n;
   }
   if (n) s.sats /= n, s.hdop /= n, s.error /= n;
@@ -50,7 +51,8 @@ TEST(Gnss, TheConstellationShowsAPlausibleSky) {
 TEST(Gnss, DopOfAKnownGeometry) {
   // Four satellites: zenith and three at 0 deg elevation 120 deg apart: HDOP = 2/sqrt(3) * ...
   std::vector<Eigen::Vector3d> los = {{0, 0, 1}};
-  for (int k = 0; k < 3; ++k) los.push_back({std::cos(2 * M_PI * k / 3), std::sin(2 * M_PI * k / 3), 0});
+  for (int k = 0; k < 3; ++k)
+    los.push_back({std::cos(2 * M_PI * k / 3), std::sin(2 * M_PI * k / 3), 0});
   const Eigen::Vector3d dop = Dop(los);
   // G^T G is diag(1.5, 1.5, 1, ...) coupled in z and clock: HDOP = sqrt(2 / 1.5).
   EXPECT_NEAR(dop.x(), std::sqrt(2.0 / 1.5), 1e-9);
@@ -100,10 +102,12 @@ TEST(Gnss, FixesAreWgs84AroundTheOriginAtFiveHertzWithPps) {
   const Eigen::Vector3d truth = r.truth[10].antenna_world;
   EXPECT_NEAR((Eigen::Vector3d(x, y, z) - truth - r.truth[10].error_enu).norm(), 0, 1e-6);
   EXPECT_LT(r.truth[10].error_enu.head<2>().norm(), 5.0);  // open sky: metre-level
-  for (const auto& line : {r.fixes[10].nmea.substr(0, r.fixes[10].nmea.find('\n') + 1)}) EXPECT_TRUE(NmeaValid(line));
+  for (const auto& line : {r.fixes[10].nmea.substr(0, r.fixes[10].nmea.find('\n') + 1)})
+    EXPECT_TRUE(NmeaValid(line));
   ASSERT_EQ(r.pps.size(), 11u);
   for (std::size_t i = 0; i < r.pps.size(); ++i) {
-    EXPECT_NEAR(msgs::NsToSeconds(r.pps[i].stamp_ns), static_cast<double>(i), 1e-6);  // 20 ns jitter
+    EXPECT_NEAR(msgs::NsToSeconds(r.pps[i].stamp_ns), static_cast<double>(i),
+                1e-6);  // 20 ns jitter
   }
   EXPECT_NE(r.pps[3].stamp_ns % msgs::kNsPerSecond, 0);  // jittered, not exact
 }

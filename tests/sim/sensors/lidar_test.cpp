@@ -15,8 +15,9 @@ using testing::Straight;
 
 // A vertical wall facing -x at x = `x`, as a thin disc (its flat cap is exact in the mesh).
 std::uint32_t AddWall(scenes::Forest* f, double x, double radius, std::uint16_t material) {
-  return testing::AddObject(f, scenes::SemanticClass::kOther, "wall",
-                            scenes::SegmentPart(scenes::Shape::kCylinder, {x, 0, 10}, {x + 1, 0, 10}, radius, material));
+  return testing::AddObject(
+      f, scenes::SemanticClass::kOther, "wall",
+      scenes::SegmentPart(scenes::Shape::kCylinder, {x, 0, 10}, {x + 1, 0, 10}, radius, material));
 }
 
 LidarConfig Noiseless() {
@@ -32,7 +33,8 @@ TEST(Lidar, FiresEveryLaserOnScheduleFromInsideAClosedRoom) {
   const World w(f, testing::NoRender());
   const LidarSimulator lidar(w, Noiseless(), 1);
   const LidarFrame frame = lidar.Scan(Straight({0, 0, 10}, Eigen::Vector3d::Zero(), 1.0), 0);
-  const int sequences = static_cast<int>(std::ceil(0.1 / (kFiringSequenceUs * 1e-6)));  // 1809 at 10 Hz
+  const int sequences =
+      static_cast<int>(std::ceil(0.1 / (kFiringSequenceUs * 1e-6)));  // 1809 at 10 Hz
   ASSERT_EQ(frame.scan.points.size(), static_cast<std::size_t>(sequences * 32));
   for (std::size_t i = 0; i < frame.scan.points.size(); ++i) {
     const auto& p = frame.scan.points[i];
@@ -89,7 +91,8 @@ TEST(Lidar, IntensityFollowsReflectivityIncidenceAndRange) {
   scenes::Forest f = testing::FlatForest(300);
   const std::uint16_t bark = f.MaterialIndex("bark_birch");
   const std::uint32_t near = AddWall(&f, 15, 60, bark);
-  const std::uint32_t far = testing::AddObject(&f, scenes::SemanticClass::kOther, "wall",
+  const std::uint32_t far = testing::AddObject(
+      &f, scenes::SemanticClass::kOther, "wall",
       scenes::SegmentPart(scenes::Shape::kCylinder, {-90, 0, 10}, {-91, 0, 10}, 60, bark));
   const World w(f, testing::NoRender());
   const LidarConfig c = Noiseless();
@@ -103,9 +106,11 @@ TEST(Lidar, IntensityFollowsReflectivityIncidenceAndRange) {
     if (id != near && id != far) continue;
     // The walls face the sensor along x: cos(incidence) = |x| / range.
     const double r = std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z);
-    const double expected = 255 * rho * std::abs(p.x) / r / (1 + std::pow(r / c.intensity_half_range_m, 2));
+    const double expected =
+        255 * rho * std::abs(p.x) / r / (1 + std::pow(r / c.intensity_half_range_m, 2));
     EXPECT_NEAR(p.intensity, expected, 1.0) << "range " << r;  // quantised to integers
-    if (std::abs(p.x) / r > 0.98) mean[id].first += p.intensity, ++mean[id].second;  // near-normal only
+    if (std::abs(p.x) / r > 0.98)
+      mean[id].first += p.intensity, ++mean[id].second;  // near-normal only
   }
   ASSERT_GT(mean[near].second, 20);
   ASSERT_GT(mean[far].second, 20);
@@ -121,7 +126,8 @@ TEST(Lidar, RangeNoiseHasTheConfiguredSigma) {
     LidarConfig c;
     c.dropout_strength_scale = 1e-9;
     c.range_sigma_m = sigma;
-    const LidarFrame frame = LidarSimulator(w, c, 9).Scan(Straight({0, 0, 10}, Eigen::Vector3d::Zero(), 1.0), 0);
+    const LidarFrame frame =
+        LidarSimulator(w, c, 9).Scan(Straight({0, 0, 10}, Eigen::Vector3d::Zero(), 1.0), 0);
     double sum = 0, sum2 = 0, expected2 = 0;
     int n = 0;
     for (std::size_t i = 0; i < frame.scan.points.size(); ++i) {
@@ -133,7 +139,8 @@ TEST(Lidar, RangeNoiseHasTheConfiguredSigma) {
     }
     ASSERT_GT(n, 5000);
     // The sample sd of n >= 5000 normal draws is within 4 / sqrt(2n) < 4 % of sigma.
-    EXPECT_NEAR(std::sqrt(sum2 / n), std::sqrt(expected2 / n), 0.04 * std::sqrt(expected2 / n)) << sigma;
+    EXPECT_NEAR(std::sqrt(sum2 / n), std::sqrt(expected2 / n), 0.04 * std::sqrt(expected2 / n))
+        << sigma;
     EXPECT_NEAR(sum / n, 0.0, 4 * std::sqrt(expected2 / n) / std::sqrt(n));
   }
 }
@@ -151,23 +158,28 @@ TEST(Lidar, WeakReturnsDropOutAsTheModelSays) {
   const World w(f, testing::NoRender());
   LidarConfig c;
   c.range_sigma_m = 0;
-  const LidarFrame frame = LidarSimulator(w, c, 4).Scan(Straight({0, 0, 10}, Eigen::Vector3d::Zero(), 1.0), 0);
+  const LidarFrame frame =
+      LidarSimulator(w, c, 4).Scan(Straight({0, 0, 10}, Eigen::Vector3d::Zero(), 1.0), 0);
   // Expected detections: sum over firings that reach the wall of 1 - exp(-s / scale).
   double expected = 0;
   int seen = 0;
-  for (std::size_t i = 0; i < frame.scan.points.size(); ++i) seen += frame.truth[i].object_id == wall;
-  // Every firing towards the wall: within the disc's angular extent (|y|, |z - 10| small at x = 150).
+  for (std::size_t i = 0; i < frame.scan.points.size(); ++i)
+    seen += frame.truth[i].object_id == wall;
+  // Every firing towards the wall: within the disc's angular extent (|y|, |z - 10| small at x =
+  // 150).
   const double rho = f.materials[ash].lidar_903;
   const double period = 0.1;
   for (long k = 0; k * kFiringSequenceUs * 1e-6 < period; ++k) {
     for (int laser = 0; laser < 32; ++laser) {
       const double t = FiringTimeUs(static_cast<int>(k), laser) * 1e-6;
-      const Eigen::Vector3d d = LidarSimulator::BeamDirection(Vlp32cBeams()[laser].elevation_deg,
-                                                              360 * 10 * t + Vlp32cBeams()[laser].azimuth_offset_deg);
+      const Eigen::Vector3d d =
+          LidarSimulator::BeamDirection(Vlp32cBeams()[laser].elevation_deg,
+                                        360 * 10 * t + Vlp32cBeams()[laser].azimuth_offset_deg);
       if (d.x() <= 0) continue;
       const double r = 150 / d.x();
       const Eigen::Vector3d hit = r * d;
-      if (std::hypot(hit.y(), hit.z()) > 150 || hit.z() + 10 < 0 || r > c.max_range_m) continue;  // misses the disc
+      if (std::hypot(hit.y(), hit.z()) > 150 || hit.z() + 10 < 0 || r > c.max_range_m)
+        continue;  // misses the disc
       const double s = rho * d.x() * std::pow(100 / r, 2);
       expected += 1 - std::exp(-s / c.dropout_strength_scale);
     }
@@ -184,7 +196,8 @@ TEST(Lidar, DualReturnsSeeThroughTheEdgesOfFoliage) {
   LidarConfig c = Noiseless();
   c.dual_return = true;
   c.divergence_mrad = 20;
-  const LidarFrame dual = LidarSimulator(w, c, 2).Scan(Straight({0, 0, 10}, Eigen::Vector3d::Zero(), 1.0), 0);
+  const LidarFrame dual =
+      LidarSimulator(w, c, 2).Scan(Straight({0, 0, 10}, Eigen::Vector3d::Zero(), 1.0), 0);
   // Firings (same ring and time) with a strongest return on the clump and a last one on the wall.
   std::map<std::pair<int, float>, std::vector<std::size_t>> by_firing;
   for (std::size_t i = 0; i < dual.scan.points.size(); ++i) {
@@ -193,15 +206,19 @@ TEST(Lidar, DualReturnsSeeThroughTheEdgesOfFoliage) {
   int through = 0;
   for (const auto& [key, idx] : by_firing) {
     ASSERT_LE(idx.size(), 2u);
-    if (idx.size() == 2 && dual.truth[idx[0]].return_kind == 1 && dual.truth[idx[1]].return_kind == 2) {
+    if (idx.size() == 2 && dual.truth[idx[0]].return_kind == 1 &&
+        dual.truth[idx[1]].return_kind == 2) {
       const auto& a = dual.truth[idx[0]];
       const auto& b = dual.truth[idx[1]];
-      if ((a.object_id == clump && b.object_id == wall) || (a.object_id == wall && b.object_id == clump)) ++through;
+      if ((a.object_id == clump && b.object_id == wall) ||
+          (a.object_id == wall && b.object_id == clump))
+        ++through;
     }
   }
   EXPECT_GT(through, 5);
   c.dual_return = false;
-  const LidarFrame single = LidarSimulator(w, c, 2).Scan(Straight({0, 0, 10}, Eigen::Vector3d::Zero(), 1.0), 0);
+  const LidarFrame single =
+      LidarSimulator(w, c, 2).Scan(Straight({0, 0, 10}, Eigen::Vector3d::Zero(), 1.0), 0);
   EXPECT_LT(single.scan.points.size(), dual.scan.points.size());
   for (const auto& t : single.truth) EXPECT_EQ(t.return_kind, 0);
 }
@@ -212,7 +229,8 @@ TEST(Lidar, RangeLimitsAreRespected) {
   const World w(f, testing::NoRender());
   LidarConfig c = Noiseless();
   c.min_range_m = 12;  // the ground within 12 m is dropped (sensor 10 m up)
-  const LidarFrame frame = LidarSimulator(w, c, 1).Scan(Straight({0, 0, 10}, Eigen::Vector3d::Zero(), 1.0), 0);
+  const LidarFrame frame =
+      LidarSimulator(w, c, 1).Scan(Straight({0, 0, 10}, Eigen::Vector3d::Zero(), 1.0), 0);
   for (const auto& t : frame.truth) {
     EXPECT_GE(t.true_range_m, 12 - 1e-3);
     EXPECT_LE(t.true_range_m, 200 + 1e-3);
@@ -233,7 +251,15 @@ TEST(Lidar, ScansAreReproducibleInAnyOrder) {
   }
   EXPECT_NE(a.true_stamp_ns, b1.true_stamp_ns);
   EXPECT_EQ(lidar.ScanCount(t), 10);
-  EXPECT_THROW(LidarSimulator(w, [] { LidarConfig c; c.rotation_hz = 30; return c; }(), 1), std::invalid_argument);
+  EXPECT_THROW(LidarSimulator(
+                   w,
+                   [] {
+                     LidarConfig c;
+                     c.rotation_hz = 30;
+                     return c;
+                   }(),
+                   1),
+               std::invalid_argument);
 }
 
 }  // namespace

@@ -78,13 +78,13 @@ TEST(Nmea, GsaGstAndZdaFields) {
   const NmeaFix f = Porto();
   const auto gsa = Fields(Gsa(f));
   ASSERT_EQ(gsa.size(), 18u);
-  EXPECT_EQ(gsa[2], "3");     // 3D fix
+  EXPECT_EQ(gsa[2], "3");  // 3D fix
   EXPECT_EQ(gsa[3], "01");
   EXPECT_EQ(gsa[14], "");     // 9 of 12 slots used
   EXPECT_EQ(gsa[15], "1.7");  // PDOP HDOP VDOP
   const auto gst = Fields(Gst(f));
-  EXPECT_EQ(gst[6], "0.7");   // lat sigma
-  EXPECT_EQ(gst[8], "1.2");   // alt sigma
+  EXPECT_EQ(gst[6], "0.7");  // lat sigma
+  EXPECT_EQ(gst[8], "1.2");  // alt sigma
   const auto zda = Fields(Zda(f));
   EXPECT_EQ(zda[2], "01");
   EXPECT_EQ(zda[4], "2024");

@@ -31,10 +31,10 @@ TEST(Vlp32c, BeamTableMatchesTheManual) {
 
 TEST(Vlp32c, FiringScheduleMatchesTheManual) {
   EXPECT_DOUBLE_EQ(FiringTimeUs(0, 0), 0.0);
-  EXPECT_DOUBLE_EQ(FiringTimeUs(0, 1), 0.0);       // lasers fire in pairs
+  EXPECT_DOUBLE_EQ(FiringTimeUs(0, 1), 0.0);  // lasers fire in pairs
   EXPECT_DOUBLE_EQ(FiringTimeUs(0, 2), 2.304);
   EXPECT_DOUBLE_EQ(FiringTimeUs(0, 31), 15 * 2.304);
-  EXPECT_DOUBLE_EQ(FiringTimeUs(1, 0), 55.296);    // 16 firings + 18.432 us recharge
+  EXPECT_DOUBLE_EQ(FiringTimeUs(1, 0), 55.296);  // 16 firings + 18.432 us recharge
   EXPECT_DOUBLE_EQ(16 * kFiringPairUs + 18.432, kFiringSequenceUs);
   // 1507 packets/s of 12 blocks: 578,704 points/s in single return mode (SPEC.md).
   EXPECT_NEAR(32 / (kFiringSequenceUs * 1e-6), 578'704, 1);

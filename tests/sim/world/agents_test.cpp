@@ -17,8 +17,10 @@ TEST(DynamicAgents, ARayMeetsAWalkerWhereItStands) {
   EXPECT_NEAR(hit->distance, 10 - 0.25, 1e-9);  // the capsule's radius
   EXPECT_NEAR(hit->normal.x(), -1, 1e-9);
   EXPECT_EQ(hit->id, kAgentIdBase);
-  EXPECT_FALSE(still.Intersect(from + Eigen::Vector3d(0, 0, 2), Eigen::Vector3d::UnitX(), 100, 1'000'000'000));  // over its head
-  EXPECT_FALSE(still.Intersect(from, Eigen::Vector3d::UnitX(), 100, 20'000'000'000));  // after the window
+  EXPECT_FALSE(still.Intersect(from + Eigen::Vector3d(0, 0, 2), Eigen::Vector3d::UnitX(), 100,
+                               1'000'000'000));  // over its head
+  EXPECT_FALSE(
+      still.Intersect(from, Eigen::Vector3d::UnitX(), 100, 20'000'000'000));  // after the window
 }
 
 TEST(DynamicAgents, WalkersTurnBackAtTheForestEdge) {

@@ -1,7 +1,6 @@
 #include "sim/world/mujoco_support.hpp"
 
 #include <gtest/gtest.h>
-
 #include <unistd.h>
 
 #include <cstdint>
@@ -61,17 +60,21 @@ TEST(MujocoSupport, LoadsMoreFilesThanMujocosVirtualFileSystemHolds) {
   std::vector<std::pair<std::string, std::string>> files;
   for (int i = 0; i < n; ++i) {
     assets += "<mesh name=\"m" + std::to_string(i) + "\" file=\"m" + std::to_string(i) + ".msh\"/>";
-    geoms += "<geom type=\"mesh\" mesh=\"m" + std::to_string(i) + "\" contype=\"0\" conaffinity=\"0\"/>";
+    geoms +=
+        "<geom type=\"mesh\" mesh=\"m" + std::to_string(i) + "\" contype=\"0\" conaffinity=\"0\"/>";
     files.emplace_back("m" + std::to_string(i) + ".msh", msh);
   }
   // A temporary folder of this test's own (TMPDIR, which temp_directory_path reads), to see it
   // empty afterwards.
-  const std::filesystem::path tmp = std::filesystem::temp_directory_path() / ("sylva_vfs_test_" + std::to_string(::getpid()));
+  const std::filesystem::path tmp =
+      std::filesystem::temp_directory_path() / ("sylva_vfs_test_" + std::to_string(::getpid()));
   std::filesystem::create_directories(tmp);
   const char* old = std::getenv("TMPDIR");
   const std::string old_tmpdir = old ? old : "";
   ::setenv("TMPDIR", tmp.c_str(), 1);
-  const MjModelPtr m = LoadMjcfString("<mujoco><asset>" + assets + "</asset><worldbody>" + geoms + "</worldbody></mujoco>", "many", files);
+  const MjModelPtr m = LoadMjcfString(
+      "<mujoco><asset>" + assets + "</asset><worldbody>" + geoms + "</worldbody></mujoco>", "many",
+      files);
   if (old) {
     ::setenv("TMPDIR", old_tmpdir.c_str(), 1);
   } else {

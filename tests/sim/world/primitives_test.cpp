@@ -56,7 +56,8 @@ std::vector<Vector3d> SurfaceSamples(const scenes::Part& p, int n) {
       const Vector3d ring(std::cos(phi), std::sin(phi), 0);
       if (p.shape == Shape::kEllipsoid) {
         const double lat = M_PI * (u - 0.5);
-        local.push_back(Vector3d(std::cos(lat) * ring.x(), std::cos(lat) * ring.y(), std::sin(lat)).cwiseProduct(p.size));
+        local.push_back(Vector3d(std::cos(lat) * ring.x(), std::cos(lat) * ring.y(), std::sin(lat))
+                            .cwiseProduct(p.size));
         continue;
       }
       local.push_back(r * ring + Vector3d(0, 0, h * (2 * u - 1)));  // the side
@@ -80,7 +81,8 @@ TEST(Primitives, TheBoundsAreTheTightestBoxAroundTheSolid) {
     const Aabb b = Bounds(MakePrimitive(part));
     Vector3d lo = Vector3d::Constant(1e9), hi = Vector3d::Constant(-1e9);
     for (const Vector3d& s : SurfaceSamples(part, 400)) {
-      EXPECT_TRUE((s.array() >= b.lower.array() - 1e-6).all() && (s.array() <= b.upper.array() + 1e-6).all())
+      EXPECT_TRUE((s.array() >= b.lower.array() - 1e-6).all() &&
+                  (s.array() <= b.upper.array() + 1e-6).all())
           << scenes::ShapeName(part.shape);
       lo = lo.cwiseMin(s), hi = hi.cwiseMax(s);
     }
@@ -101,8 +103,11 @@ TEST(Primitives, ARayStopsWhereItFirstCrossesTheSurface) {
       // Origins around the part, one in four near its centre (inside each of these parts);
       // directions aimed near the centre, not unit length.
       const double spread = i % 4 == 0 ? 0.15 : 2.5;
-      const Vector3d o = part.pos + Vector3d(rng.Uniform(-spread, spread), rng.Uniform(-spread, spread), rng.Uniform(-spread, spread));
-      const Vector3d aim = part.pos + Vector3d(rng.Uniform(-1, 1), rng.Uniform(-1, 1), rng.Uniform(-1, 1));
+      const Vector3d o =
+          part.pos + Vector3d(rng.Uniform(-spread, spread), rng.Uniform(-spread, spread),
+                              rng.Uniform(-spread, spread));
+      const Vector3d aim =
+          part.pos + Vector3d(rng.Uniform(-1, 1), rng.Uniform(-1, 1), rng.Uniform(-1, 1));
       const Vector3d d = (aim - o) * rng.Uniform(0.5, 2.0);
       const double step = 0.001 / d.norm();
       const double t_max = 6.0 / d.norm();
@@ -130,7 +135,8 @@ TEST(Primitives, ARayStopsWhereItFirstCrossesTheSurface) {
       }
       // At a cylinder's rim the gradient is one-sided: compare away from edges only.
       if (grad.norm() > 0) {
-        EXPECT_GT(h.normal.normalized().dot(grad.normalized()), 0.999) << scenes::ShapeName(part.shape);
+        EXPECT_GT(h.normal.normalized().dot(grad.normalized()), 0.999)
+            << scenes::ShapeName(part.shape);
       }
       // Hits beyond t_max or before t_min do not count.
       EXPECT_FALSE(Intersect(prim, o, d, 0.0, h.t * 0.999, &h));
@@ -151,7 +157,8 @@ TEST(Primitives, FromInsideARayLeavesAndPastTMinItSeesOnlyTheFarSide) {
   ASSERT_TRUE(Intersect(prim, {0, 0, 0}, {1, 0, 0}, 9.0, 100.0, &h));
   EXPECT_NEAR(h.t, 12.0, 1e-12);
   EXPECT_NEAR(h.normal.normalized().x(), 1.0, 1e-12);
-  ASSERT_TRUE(Intersect(prim, {10, 0, 0}, {0, 0, -0.5}, 0.0, 100.0, &h));  // from the centre, half speed
+  ASSERT_TRUE(
+      Intersect(prim, {10, 0, 0}, {0, 0, -0.5}, 0.0, 100.0, &h));  // from the centre, half speed
   EXPECT_NEAR(h.t, 2.0, 1e-12);
   EXPECT_FALSE(Intersect(prim, {0, 0, 0}, {-1, 0, 0}, 0.0, 100.0, &h));
   EXPECT_FALSE(Intersect(prim, {0, 0, 0}, {1, 0, 0}, 0.0, 7.5, &h));
@@ -163,12 +170,22 @@ struct Packet {
   int valid[16] = {};
   void Add(const Vector3d& o, const Vector3d& d, double t_max, bool on) {
     valid[field[0].size()] = on ? -1 : 0;
-    for (int k = 0; k < 3; ++k) field[k].push_back(static_cast<float>(o[k])), field[3 + k].push_back(static_cast<float>(d[k]));
+    for (int k = 0; k < 3; ++k)
+      field[k].push_back(static_cast<float>(o[k])),
+          field[3 + k].push_back(static_cast<float>(d[k]));
     field[6].push_back(0.0f), field[7].push_back(static_cast<float>(t_max));
   }
   RayPacket Lanes() const {
-    return {static_cast<int>(field[0].size()), valid, field[0].data(), field[1].data(), field[2].data(),
-            field[3].data(), field[4].data(), field[5].data(), field[6].data(), field[7].data()};
+    return {static_cast<int>(field[0].size()),
+            valid,
+            field[0].data(),
+            field[1].data(),
+            field[2].data(),
+            field[3].data(),
+            field[4].data(),
+            field[5].data(),
+            field[6].data(),
+            field[7].data()};
   }
 };
 
@@ -191,12 +208,17 @@ TEST(Primitives, ThePacketKernelsAgreeWithIntersectTo0p2Millimetre) {
       for (int i = 0; i < width; ++i) {
         o[i] = part.pos + reach * Vector3d(rng.Normal(), rng.Normal(), rng.Normal()).normalized();
         if (i == 0) o[i] = part.pos + Vector3d(0.1, 0, 0);  // inside
-        const Vector3d aim = part.pos + Vector3d(rng.Uniform(-1.3, 1.3), rng.Uniform(-0.8, 0.8), rng.Uniform(-0.5, 0.5));
+        const Vector3d aim = part.pos + Vector3d(rng.Uniform(-1.3, 1.3), rng.Uniform(-0.8, 0.8),
+                                                 rng.Uniform(-0.5, 0.5));
         d[i] = (aim - o[i]).normalized();
-        if (i == 1) d[i] = axis, o[i] = part.pos - 5 * axis + 0.1 * axis.unitOrthogonal();  // along the axis
-        if (i == 2) d[i] = axis.unitOrthogonal(), o[i] = part.pos - 5 * d[i] + 0.2 * axis;  // across it
-        o[i] = o[i].cast<float>().cast<double>(), d[i] = d[i].cast<float>().cast<double>();  // what the packet holds
-        const double t_max = i % 5 == 4 ? 0.5 * (o[i] - part.pos).norm() : 1e30;  // ends short: no hit
+        if (i == 1)
+          d[i] = axis, o[i] = part.pos - 5 * axis + 0.1 * axis.unitOrthogonal();  // along the axis
+        if (i == 2)
+          d[i] = axis.unitOrthogonal(), o[i] = part.pos - 5 * d[i] + 0.2 * axis;  // across it
+        o[i] = o[i].cast<float>().cast<double>(),
+        d[i] = d[i].cast<float>().cast<double>();  // what the packet holds
+        const double t_max =
+            i % 5 == 4 ? 0.5 * (o[i] - part.pos).norm() : 1e30;  // ends short: no hit
         packet_rays.Add(o[i], d[i], t_max, i % 7 != 3);
       }
       const RayPacket lanes = packet_rays.Lanes();
@@ -214,13 +236,15 @@ TEST(Primitives, ThePacketKernelsAgreeWithIntersectTo0p2Millimetre) {
       for (int i = 0; i < width; ++i) {
         PrimitiveHit h;
         const bool want = valid[i] != 0 && Intersect(prim, o[i], d[i], 0.0, t_maxes[i], &h);
-        const std::string where = std::string(scenes::ShapeName(part.shape)) + " packet " + std::to_string(packet) + " lane " + std::to_string(i);
+        const std::string where = std::string(scenes::ShapeName(part.shape)) + " packet " +
+                                  std::to_string(packet) + " lane " + std::to_string(i);
         // A ray that only grazes the surface (or a cylinder's rim) may go either way in float.
         if (want != (hit[i] != 0)) {
           const Vector3d q = o[i] + (want ? h.t : t[i]) * d[i];
           const Vector3d n = want ? h.normal : SurfaceNormal(prim, q);
           const Vector3d l = Local(part, q);
-          const bool rim = part.shape == Shape::kCylinder && std::abs(std::abs(l.z()) - part.size[1]) < 1e-3;
+          const bool rim =
+              part.shape == Shape::kCylinder && std::abs(std::abs(l.z()) - part.size[1]) < 1e-3;
           EXPECT_TRUE(rim || std::abs(n.normalized().dot(d[i])) < 1e-2) << where;
           continue;
         }
@@ -230,7 +254,9 @@ TEST(Primitives, ThePacketKernelsAgreeWithIntersectTo0p2Millimetre) {
         }
         ++hits;
         EXPECT_NEAR(t[i], h.t, 2e-4) << where << " at " << h.t << " m";
-        EXPECT_GT(SurfaceNormal(prim, o[i] + h.t * d[i]).normalized().dot(h.normal.normalized()), 1 - 1e-6) << where;
+        EXPECT_GT(SurfaceNormal(prim, o[i] + h.t * d[i]).normalized().dot(h.normal.normalized()),
+                  1 - 1e-6)
+            << where;
       }
     }
     EXPECT_GT(hits, 2000) << scenes::ShapeName(part.shape);
@@ -245,13 +271,16 @@ TEST(Primitives, TheCylinderPacketTakesRaysAlongAndAcrossItsAxis) {
   stick.shape = Shape::kCylinder, stick.size = {0.5, 2, 0}, stick.pos = {0, 0, 0};
   const Primitive prim = MakePrimitive(stick);
   // Lane: origin, direction, expected t (0: none).
-  const struct { Vector3d o, d; double t; } cases[] = {
-      {{0.2, 0, -5}, {0, 0, 1}, 3.0},    // along the axis, through the bottom cap
-      {{0.7, 0, -5}, {0, 0, 1}, 0},      // along it, beside the cylinder
-      {{0.2, 0, 0}, {0, 0, 1}, 2.0},     // along it from inside: out of the top cap
-      {{-5, 0, 1}, {1, 0, 0}, 4.5},      // across it, through the side
-      {{-5, 0, 2.5}, {1, 0, 0}, 0},      // across it, above the top cap
-      {{0, 0, 1}, {0, 1, 0}, 0.5},       // across it from inside
+  const struct {
+    Vector3d o, d;
+    double t;
+  } cases[] = {
+      {{0.2, 0, -5}, {0, 0, 1}, 3.0},  // along the axis, through the bottom cap
+      {{0.7, 0, -5}, {0, 0, 1}, 0},    // along it, beside the cylinder
+      {{0.2, 0, 0}, {0, 0, 1}, 2.0},   // along it from inside: out of the top cap
+      {{-5, 0, 1}, {1, 0, 0}, 4.5},    // across it, through the side
+      {{-5, 0, 2.5}, {1, 0, 0}, 0},    // across it, above the top cap
+      {{0, 0, 1}, {0, 1, 0}, 0.5},     // across it from inside
   };
   Packet packet;
   for (int i = 0; i < 16; ++i) packet.Add(cases[i % 6].o, cases[i % 6].d, 100.0, true);
@@ -280,7 +309,9 @@ TEST(Primitives, TheClosestSurfacePointIsNoFartherThanAnySurfaceSample) {
     int inside = 0;
     for (int i = 0; i < 60; ++i) {
       const double spread = i % 3 == 0 ? 0.3 : 1.5;  // one in three near the centre
-      const Vector3d x = part.pos + Vector3d(rng.Uniform(-spread, spread), rng.Uniform(-spread, spread), rng.Uniform(-spread, spread));
+      const Vector3d x =
+          part.pos + Vector3d(rng.Uniform(-spread, spread), rng.Uniform(-spread, spread),
+                              rng.Uniform(-spread, spread));
       inside += Implicit(part, Local(part, x)) < 0;
       const Vector3d c = ClosestSurfacePoint(prim, x);
       EXPECT_NEAR(Implicit(part, Local(part, c)), 0.0, 1e-6) << scenes::ShapeName(part.shape);
@@ -288,7 +319,8 @@ TEST(Primitives, TheClosestSurfacePointIsNoFartherThanAnySurfaceSample) {
       for (const Vector3d& s : samples) best = std::min(best, (s - x).norm());
       const double d = (c - x).norm();
       EXPECT_LE(d, best + 1e-6) << scenes::ShapeName(part.shape) << " point " << i;
-      EXPECT_GE(d, best - 0.02) << scenes::ShapeName(part.shape) << " point " << i;  // the grid's spacing
+      EXPECT_GE(d, best - 0.02) << scenes::ShapeName(part.shape) << " point "
+                                << i;  // the grid's spacing
     }
     EXPECT_GT(inside, 10) << scenes::ShapeName(part.shape);
   }
@@ -303,9 +335,12 @@ TEST(Primitives, TheClosestPointOfASphereOrAnAxisPointIsExact) {
   scenes::Part stick;
   stick.shape = Shape::kCylinder, stick.size = {0.5, 2, 0};
   const Primitive cyl = MakePrimitive(stick);
-  EXPECT_NEAR((ClosestSurfacePoint(cyl, {0, 0, 1.8}) - Vector3d(0, 0, 2)).norm(), 0.0, 1e-12);  // the cap
-  EXPECT_NEAR((ClosestSurfacePoint(cyl, {0.2, 0, 0}) - Vector3d(0.5, 0, 0)).norm(), 0.0, 1e-12);  // the side
-  EXPECT_NEAR((ClosestSurfacePoint(cyl, {2, 0, 3}) - Vector3d(0.5, 0, 2)).norm(), 0.0, 1e-12);    // the rim
+  EXPECT_NEAR((ClosestSurfacePoint(cyl, {0, 0, 1.8}) - Vector3d(0, 0, 2)).norm(), 0.0,
+              1e-12);  // the cap
+  EXPECT_NEAR((ClosestSurfacePoint(cyl, {0.2, 0, 0}) - Vector3d(0.5, 0, 0)).norm(), 0.0,
+              1e-12);  // the side
+  EXPECT_NEAR((ClosestSurfacePoint(cyl, {2, 0, 3}) - Vector3d(0.5, 0, 2)).norm(), 0.0,
+              1e-12);  // the rim
 }
 
 }  // namespace

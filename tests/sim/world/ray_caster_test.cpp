@@ -60,7 +60,8 @@ TEST_F(RayCasterTest, SeesTheCrownAsItsExactEllipsoid) {
   // From 3 m before the centre along (1, 0, 1) / sqrt(2): it enters at (-5 - s, 0, 8 - s) with
   // (s / 2)^2 + s^2 = 1, s = 2 / sqrt(5), which is sqrt(2) s before the centre.
   const Eigen::Vector3d d = Eigen::Vector3d(1, 0, 1).normalized();
-  EXPECT_NEAR(caster_->Cast(Eigen::Vector3d(-5, 0, 8) - 3 * d, d).distance, 3 - 2 / std::sqrt(5.0) * std::sqrt(2.0), 1e-5);
+  EXPECT_NEAR(caster_->Cast(Eigen::Vector3d(-5, 0, 8) - 3 * d, d).distance,
+              3 - 2 / std::sqrt(5.0) * std::sqrt(2.0), 1e-5);
   EXPECT_TRUE(caster_->Occluded({-5, 0, 2}, {0, 0, 1}, 5.1));
   EXPECT_FALSE(caster_->Occluded({-5, 0, 2}, {0, 0, 1}, 4.9));
   EXPECT_FALSE(caster_->Occluded({-2.9, 0, 2}, {0, 0, 1}, 100));  // beside it
@@ -71,7 +72,8 @@ TEST_F(RayCasterTest, BatchAgreesWithSingleRays) {
   for (int i = 0; i < 37; ++i) {  // not a multiple of the packet width
     const double a = 2 * M_PI * i / 37;
     o.push_back({0, 0, 2});
-    d.push_back(Eigen::Vector3d(std::cos(a), std::sin(a), -0.1 + 0.4 * std::sin(3 * a)).normalized());
+    d.push_back(
+        Eigen::Vector3d(std::cos(a), std::sin(a), -0.1 + 0.4 * std::sin(3 * a)).normalized());
   }
   std::vector<RayHit> hits;
   caster_->CastBatch(o, d, 100.0, &hits);

@@ -19,7 +19,8 @@ namespace {
 // The surface index of a texel coordinate pair.
 std::size_t SurfaceAt(const RenderMjcf& r, const float* texcoord) {
   const std::size_t height = (r.surfaces.size() + r.texture_width - 1) / r.texture_width;
-  const auto col = static_cast<std::size_t>(texcoord[0] * r.texture_width), row = static_cast<std::size_t>(texcoord[1] * height);
+  const auto col = static_cast<std::size_t>(texcoord[0] * r.texture_width),
+             row = static_cast<std::size_t>(texcoord[1] * height);
   return row * r.texture_width + col;
 }
 
@@ -31,14 +32,16 @@ std::map<std::uint32_t, long> TrianglesPerObject(const mjModel* m, const RenderM
     const int mesh = m->geom_dataid[g];
     for (int f = 0; f < m->mesh_facenum[mesh]; ++f) {
       const int v = m->mesh_face[3 * (m->mesh_faceadr[mesh] + f)];
-      ++tris[r.surfaces.at(SurfaceAt(r, &m->mesh_texcoord[2 * (m->mesh_texcoordadr[mesh] + v)])).object];
+      ++tris[r.surfaces.at(SurfaceAt(r, &m->mesh_texcoord[2 * (m->mesh_texcoordadr[mesh] + v)]))
+                 .object];
     }
   }
   return tris;
 }
 
 TEST(RenderModel, EveryTileIsOneGeomPerLevelAndEverySurfaceATexel) {
-  const scenes::Forest f = scenes::GenerateForest(scenes::StandPreset("mixed_broadleaf"), 40, 40, 3);
+  const scenes::Forest f =
+      scenes::GenerateForest(scenes::StandPreset("mixed_broadleaf"), 40, 40, 3);
   const RenderModelConfig config;
   const int levels = static_cast<int>(config.levels.size());
   const RenderMjcf r = BuildRenderMjcf(f, "", config);
@@ -49,7 +52,8 @@ TEST(RenderModel, EveryTileIsOneGeomPerLevelAndEverySurfaceATexel) {
   for (std::size_t g = 0; g < r.geoms.size(); ++g) {
     ASSERT_GE(r.geoms[g].group, 0);
     ASSERT_LT(r.geoms[g].group, static_cast<int>(r.groups.size()));
-    EXPECT_TRUE(group_lod.insert({r.geoms[g].group, r.geoms[g].lod}).second) << "two geoms of one tile and level";
+    EXPECT_TRUE(group_lod.insert({r.geoms[g].group, r.geoms[g].lod}).second)
+        << "two geoms of one tile and level";
     if (r.geoms[g].lod < 0) {  // the terrain's tiles: every distance, each a group of its own
       ++terrain_geoms;
       terrain_groups.insert(r.geoms[g].group);
@@ -60,7 +64,8 @@ TEST(RenderModel, EveryTileIsOneGeomPerLevelAndEverySurfaceATexel) {
   EXPECT_EQ(terrain_geoms, 4);  // 40 m of terrain in 20 m tiles
   EXPECT_EQ(terrain_groups.size(), 4u);
   for (std::size_t g = 0; g < r.geoms.size(); ++g) {
-    EXPECT_TRUE(r.geoms[g].lod < 0 || !terrain_groups.count(r.geoms[g].group)) << "a forest tile in a terrain tile's group";
+    EXPECT_TRUE(r.geoms[g].lod < 0 || !terrain_groups.count(r.geoms[g].group))
+        << "a forest tile in a terrain tile's group";
   }
   // One surface for the terrain and for each object's parts of each material, and no other.
   std::set<std::pair<std::uint32_t, std::uint16_t>> expected = {{0, f.terrain.material}}, surfaces;
@@ -69,7 +74,8 @@ TEST(RenderModel, EveryTileIsOneGeomPerLevelAndEverySurfaceATexel) {
     objects += !o.parts.empty();
     for (const scenes::Part& p : o.parts) expected.insert({o.id, p.material});
   }
-  for (const RenderSurface& s : r.surfaces) EXPECT_TRUE(surfaces.insert({s.object, s.material}).second);
+  for (const RenderSurface& s : r.surfaces)
+    EXPECT_TRUE(surfaces.insert({s.object, s.material}).second);
   EXPECT_EQ(surfaces, expected);
   // The colour pass draws far fewer geoms than there are objects, per level.
   EXPECT_LT(r.geoms.size(), objects * levels / 4);
@@ -78,7 +84,8 @@ TEST(RenderModel, EveryTileIsOneGeomPerLevelAndEverySurfaceATexel) {
   // the scale), its R, G, NIR, and its own index encoded.
   const MjModelPtr m = LoadMjcfString(r.xml, "render model", r.files);
   ASSERT_EQ(m->ngeom, static_cast<int>(r.geoms.size()));
-  const int rgb = mj_name2id(m.get(), mjOBJ_TEXTURE, kColourTexture), rgn = mj_name2id(m.get(), mjOBJ_TEXTURE, kRgnTexture),
+  const int rgb = mj_name2id(m.get(), mjOBJ_TEXTURE, kColourTexture),
+            rgn = mj_name2id(m.get(), mjOBJ_TEXTURE, kRgnTexture),
             id = mj_name2id(m.get(), mjOBJ_TEXTURE, kTruthTexture);
   ASSERT_GE(rgb, 0);
   ASSERT_GE(rgn, 0);
@@ -89,7 +96,8 @@ TEST(RenderModel, EveryTileIsOneGeomPerLevelAndEverySurfaceATexel) {
     const scenes::Material& mat = f.materials[r.surfaces[i].material];
     const mjtByte* c = &m->tex_rgb[m->tex_adr[rgb] + 3 * i];
     const mjtByte* n = &m->tex_rgb[m->tex_adr[rgn] + 3 * i];
-    for (int ch = 0; ch < 3; ++ch) EXPECT_NEAR(c[ch] / 255.0 * r.albedo_scale, mat.rgb[ch], 0.5 / 255) << i;
+    for (int ch = 0; ch < 3; ++ch)
+      EXPECT_NEAR(c[ch] / 255.0 * r.albedo_scale, mat.rgb[ch], 0.5 / 255) << i;
     EXPECT_NEAR(n[2] / 255.0 * r.albedo_scale, mat.nir, 0.5 / 255) << i;
     EXPECT_EQ(DecodeSurface(&m->tex_rgb[m->tex_adr[id] + 3 * i]), static_cast<std::int64_t>(i));
   }
@@ -102,7 +110,8 @@ TEST(RenderModel, EveryTileIsOneGeomPerLevelAndEverySurfaceATexel) {
     std::size_t drawn = 0;
     for (const scenes::Object& o : f.objects) {
       drawn += std::any_of(o.parts.begin(), o.parts.end(), [&](const scenes::Part& p) {
-        const double diameter = 2 * (p.shape == scenes::Shape::kEllipsoid ? p.size.maxCoeff() : p.size[0]);
+        const double diameter =
+            2 * (p.shape == scenes::Shape::kEllipsoid ? p.size.maxCoeff() : p.size[0]);
         return lod == 0 || diameter > config.detail_fraction * config.levels[lod].max_error_m;
       });
     }
@@ -123,7 +132,8 @@ TEST(RenderModel, EveryTileIsOneGeomPerLevelAndEverySurfaceATexel) {
   }
   long all = 0;
   for (long n : tris) all += n;
-  for (int g = 0; g < m->ngeom; ++g) all += r.geoms[g].lod < 0 ? m->mesh_facenum[m->geom_dataid[g]] : 0;
+  for (int g = 0; g < m->ngeom; ++g)
+    all += r.geoms[g].lod < 0 ? m->mesh_facenum[m->geom_dataid[g]] : 0;
   EXPECT_EQ(static_cast<std::size_t>(all), r.triangles);
 }
 
@@ -133,10 +143,12 @@ TEST(RenderModel, PartsThinnerThanHalfALevelsErrorAreLeftOutOfIt) {
   // than half of levels 1 to 4. The finest level keeps them all, and so does every level without
   // detail culling.
   scenes::Forest f = testing::FlatForest(40);
-  const std::uint32_t branch = testing::AddObject(&f, scenes::SemanticClass::kCanopy, "branch",
-                                                  scenes::SegmentPart(scenes::Shape::kCapsule, {2, 2, 3}, {4, 2, 3}, 0.03, 0));
-  const std::uint32_t stem = testing::AddObject(&f, scenes::SemanticClass::kTrunk, "stem",
-                                                scenes::SegmentPart(scenes::Shape::kCylinder, {8, 8, 0}, {8, 8, 5}, 0.1, 0));
+  const std::uint32_t branch = testing::AddObject(
+      &f, scenes::SemanticClass::kCanopy, "branch",
+      scenes::SegmentPart(scenes::Shape::kCapsule, {2, 2, 3}, {4, 2, 3}, 0.03, 0));
+  const std::uint32_t stem = testing::AddObject(
+      &f, scenes::SemanticClass::kTrunk, "stem",
+      scenes::SegmentPart(scenes::Shape::kCylinder, {8, 8, 0}, {8, 8, 5}, 0.1, 0));
   const std::uint32_t ball = testing::AddEllipsoid(&f, {12, 2, 3}, {0.018, 0.018, 0.015});
   for (double fraction : {0.5, 0.0}) {
     RenderModelConfig config;
@@ -146,7 +158,8 @@ TEST(RenderModel, PartsThinnerThanHalfALevelsErrorAreLeftOutOfIt) {
     const MjModelPtr m = LoadMjcfString(r.xml, "render model", r.files);
     for (int lod = 0; lod < 5; ++lod) {
       const std::map<std::uint32_t, long> per_object = TrianglesPerObject(m.get(), r, lod);
-      const std::string where = "fraction " + std::to_string(fraction) + " lod " + std::to_string(lod);
+      const std::string where =
+          "fraction " + std::to_string(fraction) + " lod " + std::to_string(lod);
       EXPECT_EQ(per_object.count(branch), fraction == 0 || lod < 2 ? 1u : 0u) << where;
       EXPECT_EQ(per_object.count(stem), 1u) << where;
       EXPECT_EQ(per_object.count(ball), fraction == 0 || lod < 1 ? 1u : 0u) << where;
@@ -157,7 +170,8 @@ TEST(RenderModel, PartsThinnerThanHalfALevelsErrorAreLeftOutOfIt) {
 TEST(RenderModel, TheTerrainIsTheLiDARsTriangulationInClosedTiles) {
   // The camera's ground is the LiDAR's: every cell's two triangles, on the grid's own points.
   // Each tile is a closed mesh (MuJoCo places a mesh by its volume, and a flat sheet has none).
-  const scenes::Forest f = scenes::GenerateForest(scenes::StandPreset("mixed_broadleaf"), 40, 40, 3);
+  const scenes::Forest f =
+      scenes::GenerateForest(scenes::StandPreset("mixed_broadleaf"), 40, 40, 3);
   ASSERT_GT(f.terrain.MaxHeight() - f.terrain.MinHeight(), 0.1);  // relief to get right
   const RenderMjcf r = BuildRenderMjcf(f, "");
   const MjModelPtr m = LoadMjcfString(r.xml, "render model", r.files);
@@ -192,22 +206,29 @@ TEST(RenderModel, TheTerrainIsTheLiDARsTriangulationInClosedTiles) {
     ++tiles;
     EXPECT_GT(m->geom_rbound[g], 1.0) << g;
     const int mesh = m->geom_dataid[g];
-    const Eigen::Quaterniond q(m->geom_quat[4 * g], m->geom_quat[4 * g + 1], m->geom_quat[4 * g + 2], m->geom_quat[4 * g + 3]);
+    const Eigen::Quaterniond q(m->geom_quat[4 * g], m->geom_quat[4 * g + 1],
+                               m->geom_quat[4 * g + 2], m->geom_quat[4 * g + 3]);
     const Eigen::Vector3d pos(m->geom_pos[3 * g], m->geom_pos[3 * g + 1], m->geom_pos[3 * g + 2]);
     for (int face = 0; face < m->mesh_facenum[mesh]; ++face) {
       std::array<Eigen::Vector3d, 3> v;
       for (int i = 0; i < 3; ++i) {
-        const float* p = &m->mesh_vert[3 * (m->mesh_vertadr[mesh] + m->mesh_face[3 * (m->mesh_faceadr[mesh] + face) + i])];
+        const float* p = &m->mesh_vert[3 * (m->mesh_vertadr[mesh] +
+                                            m->mesh_face[3 * (m->mesh_faceadr[mesh] + face) + i])];
         v[i] = pos + q * Eigen::Vector3d(p[0], p[1], p[2]);
         // Inside its group's box, by which the camera culls it.
         const LodGroup& box = r.groups.at(r.geoms[g].group);
-        EXPECT_TRUE(((v[i].array() >= box.lo.array() - 1e-4) && (v[i].array() <= box.hi.array() + 1e-4)).all()) << g;
-        lo[g] = lo.count(g) ? lo[g].cwiseMin(v[i]) : v[i], hi[g] = hi.count(g) ? hi[g].cwiseMax(v[i]) : v[i];
+        EXPECT_TRUE(
+            ((v[i].array() >= box.lo.array() - 1e-4) && (v[i].array() <= box.hi.array() + 1e-4))
+                .all())
+            << g;
+        lo[g] = lo.count(g) ? lo[g].cwiseMin(v[i]) : v[i],
+        hi[g] = hi.count(g) ? hi[g].cwiseMax(v[i]) : v[i];
       }
-      if ((v[1] - v[0]).cross(v[2] - v[0]).normalized().z() > 0.1) drawn.insert(key(v));  // facing up: the ground, not a wall
+      if ((v[1] - v[0]).cross(v[2] - v[0]).normalized().z() > 0.1)
+        drawn.insert(key(v));  // facing up: the ground, not a wall
     }
   }
-  EXPECT_EQ(tiles, 4);  // 40 m in 20 m tiles
+  EXPECT_EQ(tiles, 4);             // 40 m in 20 m tiles
   for (const auto& [g, l] : lo) {  // the boxes are tight
     const LodGroup& box = r.groups.at(r.geoms[g].group);
     EXPECT_LT((l - box.lo).cwiseAbs().maxCoeff(), 1e-4) << g;
@@ -220,8 +241,9 @@ TEST(RenderModel, TheTerrainIsTheLiDARsTriangulationInClosedTiles) {
 }
 
 TEST(RenderModel, SurfaceIdsRoundTripAndNeverUseAFullChannel) {
-  for (std::size_t i : {std::size_t{0}, std::size_t{253}, std::size_t{254}, std::size_t{255}, std::size_t{65024},
-                        std::size_t{65025}, std::size_t{1234567}, std::size_t{16581373}}) {
+  for (std::size_t i :
+       {std::size_t{0}, std::size_t{253}, std::size_t{254}, std::size_t{255}, std::size_t{65024},
+        std::size_t{65025}, std::size_t{1234567}, std::size_t{16581373}}) {
     const std::array<std::uint8_t, 3> c = EncodeSurface(i);
     for (std::uint8_t v : c) EXPECT_LT(v, 255);
     EXPECT_EQ(DecodeSurface(c.data()), static_cast<std::int64_t>(i));
@@ -238,9 +260,11 @@ TEST(RenderModel, HiddenTrianglesAreLeftOut) {
   // under the ground loses its buried half.
   scenes::Forest f = testing::FlatForest(40);
   const std::uint16_t leaf = f.MaterialIndex("foliage_broadleaf");
-  testing::AddObject(&f, scenes::SemanticClass::kCanopy, "crown", scenes::EllipsoidPart({0, 0, 5}, {1, 1, 1}, 0, leaf));
+  testing::AddObject(&f, scenes::SemanticClass::kCanopy, "crown",
+                     scenes::EllipsoidPart({0, 0, 5}, {1, 1, 1}, 0, leaf));
   f.objects.back().parts.push_back(scenes::EllipsoidPart({0.5, 0, 5}, {1, 1, 1}, 0, leaf));
-  testing::AddObject(&f, scenes::SemanticClass::kCanopy, "sunk", scenes::EllipsoidPart({8, 8, 0}, {1, 1, 1}, 0, leaf));
+  testing::AddObject(&f, scenes::SemanticClass::kCanopy, "sunk",
+                     scenes::EllipsoidPart({8, 8, 0}, {1, 1, 1}, 0, leaf));
   RenderModelConfig config;
   config.levels = {{0.02, 6, 64}};
   const RenderMjcf r = BuildRenderMjcf(f, "", config);
@@ -249,28 +273,32 @@ TEST(RenderModel, HiddenTrianglesAreLeftOut) {
   const MjModelPtr m = LoadMjcfString(r.xml, "render model", r.files);
   const std::map<std::uint32_t, long> tris = TrianglesPerObject(m.get(), r, 0);
   const long sphere = static_cast<long>(alone.num_triangles());
-  ASSERT_EQ(tris.size(), 2u);  // a wholly buried object would have none
+  ASSERT_EQ(tris.size(), 2u);                              // a wholly buried object would have none
   EXPECT_LT(tris.begin()->second, 2 * sphere * 85 / 100);  // the overlap lens is gone from both
   EXPECT_GT(tris.begin()->second, sphere);                 // the outer shells stay
   EXPECT_LT(tris.rbegin()->second, sphere * 60 / 100);     // the buried half is gone
 
   // A wholly buried object, alone in its tile, gets no geom at all (MuJoCo refuses a mesh without
   // faces).
-  testing::AddObject(&f, scenes::SemanticClass::kCanopy, "buried", scenes::EllipsoidPart({-8, -8, -3}, {1, 1, 1}, 0, leaf));
+  testing::AddObject(&f, scenes::SemanticClass::kCanopy, "buried",
+                     scenes::EllipsoidPart({-8, -8, -3}, {1, 1, 1}, 0, leaf));
   const RenderMjcf buried = BuildRenderMjcf(f, "", config);
   EXPECT_EQ(buried.geoms.size(), r.geoms.size());
-  EXPECT_EQ(LoadMjcfString(buried.xml, "render model", buried.files)->ngeom, static_cast<int>(buried.geoms.size()));
+  EXPECT_EQ(LoadMjcfString(buried.xml, "render model", buried.files)->ngeom,
+            static_cast<int>(buried.geoms.size()));
 }
 
 TEST(RenderModel, PartDistanceIsExactOnSpheresCapsulesAndCylinders) {
   const scenes::Part sphere = scenes::EllipsoidPart({1, 2, 3}, {0.5, 0.5, 0.5}, 0.3, 0);
   EXPECT_NEAR(PartDistance(sphere, {1, 2, 4}), 0.5, 1e-12);
   EXPECT_NEAR(PartDistance(sphere, {1.25, 2, 3}), -0.25, 1e-12);
-  const scenes::Part capsule = scenes::SegmentPart(scenes::Shape::kCapsule, {0, 0, 0}, {0, 0, 2}, 0.1, 0);
+  const scenes::Part capsule =
+      scenes::SegmentPart(scenes::Shape::kCapsule, {0, 0, 0}, {0, 0, 2}, 0.1, 0);
   EXPECT_NEAR(PartDistance(capsule, {0.5, 0, 1}), 0.4, 1e-12);
   EXPECT_NEAR(PartDistance(capsule, {0, 0, 2.6}), 0.5, 1e-12);  // beyond the cap
-  const scenes::Part cylinder = scenes::SegmentPart(scenes::Shape::kCylinder, {0, 0, 0}, {0, 0, 2}, 0.1, 0);
-  EXPECT_NEAR(PartDistance(cylinder, {0, 0, 2.6}), 0.6, 1e-12);   // above the flat end
+  const scenes::Part cylinder =
+      scenes::SegmentPart(scenes::Shape::kCylinder, {0, 0, 0}, {0, 0, 2}, 0.1, 0);
+  EXPECT_NEAR(PartDistance(cylinder, {0, 0, 2.6}), 0.6, 1e-12);    // above the flat end
   EXPECT_NEAR(PartDistance(cylinder, {0.4, 0, 2.4}), 0.5, 1e-12);  // off the rim: 0.3-0.4-0.5
   EXPECT_NEAR(PartDistance(cylinder, {0.05, 0, 1}), -0.05, 1e-12);
   // An elongated ellipsoid: first-order distance, close to the truth near the surface.
@@ -283,8 +311,9 @@ TEST(RenderModel, PartDistanceIsExactOnSpheresCapsulesAndCylinders) {
 // whose view is narrow: 14 degrees either side of the axis, each way.
 struct NarrowView {
   Eigen::Matrix3d R_cam_world;
-  std::array<Eigen::Vector3d, 4> planes = {Eigen::Vector3d(1, 0, 0.25).normalized(), Eigen::Vector3d(-1, 0, 0.25).normalized(),
-                                           Eigen::Vector3d(0, 1, 0.25).normalized(), Eigen::Vector3d(0, -1, 0.25).normalized()};
+  std::array<Eigen::Vector3d, 4> planes = {
+      Eigen::Vector3d(1, 0, 0.25).normalized(), Eigen::Vector3d(-1, 0, 0.25).normalized(),
+      Eigen::Vector3d(0, 1, 0.25).normalized(), Eigen::Vector3d(0, -1, 0.25).normalized()};
   NarrowView() { R_cam_world << 0, -1, 0, 0, 0, -1, 1, 0, 0; }
   bool Sees(const Eigen::Vector3d& world) const {
     const Eigen::Vector3d p = R_cam_world * world;
@@ -303,9 +332,9 @@ TEST(LodGroup, NearestDepthInViewIsTheLeastDepthOfTheBoxPartSeen) {
     return LodGroup{lo, hi}.NearestDepthInView(eye, v.R_cam_world, v.planes);
   };
   EXPECT_NEAR(depth({10, -1, -1}, {12, 1, 1}), 10, 1e-12);  // ahead, across the axis
-  EXPECT_EQ(depth({-12, -1, -1}, {-10, 1, 1}), inf);         // behind
-  EXPECT_EQ(depth({1, 20, -1}, {3, 22, 1}), inf);            // beside the view
-  EXPECT_EQ(depth({-1, -1, -1}, {1, 1, 1}), 0);              // round the eye
+  EXPECT_EQ(depth({-12, -1, -1}, {-10, 1, 1}), inf);        // behind
+  EXPECT_EQ(depth({1, 20, -1}, {3, 22, 1}), inf);           // beside the view
+  EXPECT_EQ(depth({-1, -1, -1}, {1, 1, 1}), 0);             // round the eye
   // A box 3 m below the eye, along the view: its nearest point is 3 m away, but the view reaches
   // down to its top only 12 m ahead (tan 14 deg = 0.25).
   EXPECT_NEAR(depth({0.5, -1, -20}, {30, 1, -3}), 12, 1e-9);

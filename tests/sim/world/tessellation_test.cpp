@@ -46,7 +46,8 @@ TEST(Tessellation, SidesBoundTheChordError) {
 TEST(Tessellation, PrimitivesAreClosedAndTheirVerticesOnTheSurface) {
   const TessellationConfig c;
   for (Shape shape : {Shape::kCylinder, Shape::kCapsule, Shape::kEllipsoid}) {
-    const Part p = MakePart(shape, shape == Shape::kEllipsoid ? Eigen::Vector3d(1.2, 0.8, 0.5) : Eigen::Vector3d(0.3, 2.0, 0));
+    const Part p = MakePart(shape, shape == Shape::kEllipsoid ? Eigen::Vector3d(1.2, 0.8, 0.5)
+                                                              : Eigen::Vector3d(0.3, 2.0, 0));
     TriangleMesh m;
     TessellatePart(p, c, &m);
     FinishMesh(&m);

@@ -33,11 +33,12 @@ TEST(Uav, PayloadIsPitchedDownByTheMountAngle) {
   const Eigen::Vector3d forward = T.linear() * Eigen::Vector3d::UnitX();
   EXPECT_NEAR(forward.z(), -std::sin(30 * M_PI / 180), 1e-12);  // nose down
   EXPECT_NEAR(forward.x(), std::cos(30 * M_PI / 180), 1e-12);
-  const MjModelPtr m = LoadMjcfString("<mujoco><worldbody>" + UavVisualMjcf(UavConfig{}, 30) + "</worldbody></mujoco>", "visual");
+  const MjModelPtr m = LoadMjcfString(
+      "<mujoco><worldbody>" + UavVisualMjcf(UavConfig{}, 30) + "</worldbody></mujoco>", "visual");
   const int payload = mj_name2id(m.get(), mjOBJ_BODY, "payload");
   ASSERT_GE(payload, 0);
-  const Eigen::Quaterniond q(m->body_quat[4 * payload], m->body_quat[4 * payload + 1], m->body_quat[4 * payload + 2],
-                             m->body_quat[4 * payload + 3]);
+  const Eigen::Quaterniond q(m->body_quat[4 * payload], m->body_quat[4 * payload + 1],
+                             m->body_quat[4 * payload + 2], m->body_quat[4 * payload + 3]);
   EXPECT_NEAR(q.angularDistance(Eigen::Quaterniond(T.linear())), 0.0, 1e-9);
 }
 

@@ -4,9 +4,9 @@
 
 #include <filesystem>
 
+#include "random/rng.hpp"
 #include "scenes/generator.hpp"
 #include "scenes/mjcf.hpp"
-#include "random/rng.hpp"
 #include "sim/world/render_model.hpp"
 
 namespace sylva::sim {
@@ -24,11 +24,12 @@ TEST(World, BuildsEmbreeRenderAndPhysicsModelsFromOneForest) {
   ASSERT_NE(w.physics_model(), nullptr);
   const int uav_body = mj_name2id(w.render_model(), mjOBJ_BODY, "uav");
   ASSERT_GE(uav_body, 0);
-  // Render model: the forest's meshes and the terrain's (render_model_test checks how they are made) +
-  // the UAV's visual geoms (group 3).
+  // Render model: the forest's meshes and the terrain's (render_model_test checks how they are
+  // made) + the UAV's visual geoms (group 3).
   const RenderMjcf mjcf = BuildRenderMjcf(f, "");
   int forest_geoms = 0;
-  for (int g = 0; g < w.render_model()->ngeom; ++g) forest_geoms += w.render_model()->geom_group[g] != 3;
+  for (int g = 0; g < w.render_model()->ngeom; ++g)
+    forest_geoms += w.render_model()->geom_group[g] != 3;
   EXPECT_EQ(forest_geoms, static_cast<int>(mjcf.geoms.size()));
   EXPECT_EQ(w.build_stats().render_triangles, mjcf.triangles);
   EXPECT_EQ(w.RenderGeomInfo(forest_geoms - 1)->lod, -1);  // the terrain's tiles, last
@@ -70,8 +71,10 @@ TEST(World, TheWrittenMjcfLoadsInMujoco) {
 TEST(World, EmbreeAndMjRayAgreeOnRandomRays) {
   const scenes::Forest f = SmallForest();
   const World w(f, WorldConfig{});
-  // MuJoCo's model of the analytic primitives (what `sylva scene` writes): geom g >= 1 is part g - 1.
-  MjModelPtr model = LoadMjcfString(scenes::ForestToMjcf(f), "primitives", {{"terrain.hfield", scenes::TerrainHfield(f.terrain)}});
+  // MuJoCo's model of the analytic primitives (what `sylva scene` writes): geom g >= 1 is part g
+  // - 1.
+  MjModelPtr model = LoadMjcfString(scenes::ForestToMjcf(f), "primitives",
+                                    {{"terrain.hfield", scenes::TerrainHfield(f.terrain)}});
   const mjModel* m = model.get();
   std::vector<std::int64_t> geom_object{0};
   for (const auto& o : f.objects) geom_object.insert(geom_object.end(), o.parts.size(), o.id);
@@ -98,7 +101,9 @@ TEST(World, EmbreeAndMjRayAgreeOnRandomRays) {
     if (e.hit && md >= 0) {
       ++hits;
       const double cos_inc = std::max(std::abs(e.normal.dot(dir)), 0.2);
-      if (std::abs(e.distance - md) <= 1e-4 / cos_inc && geom >= 0 && geom_object.at(geom) == e.object_id) ++agree;
+      if (std::abs(e.distance - md) <= 1e-4 / cos_inc && geom >= 0 &&
+          geom_object.at(geom) == e.object_id)
+        ++agree;
     }
   }
   EXPECT_GE(agree, 0.998 * n) << "hits in both: " << hits;

@@ -5,13 +5,13 @@
 #include <GeographicLib/LocalCartesian.hpp>
 #include <cmath>
 
-#include "tests/sim/test_forests.hpp"
 #include "random/rng.hpp"
 #include "sim/sensors/imu.hpp"
 #include "sim/sensors/lidar.hpp"
 #include "system/lio/features.hpp"
 #include "system/lio/scan_matcher.hpp"
 #include "system/lio/so3.hpp"
+#include "tests/sim/test_forests.hpp"
 
 namespace sylva::graph {
 namespace {
@@ -26,7 +26,8 @@ sim::Trajectory Eight(double seconds) {
     b.t_ns = i * 1'000'000LL;
     b.p_world_body = Eigen::Vector3d(10 * std::sin(w * s), 5 * std::sin(2 * w * s), 3 + 0.02 * s);
     b.v_world = Eigen::Vector3d(10 * w * std::cos(w * s), 10 * w * std::cos(2 * w * s), 0.02);
-    b.a_world = Eigen::Vector3d(-10 * w * w * std::sin(w * s), -20 * w * w * std::sin(2 * w * s), 0);
+    b.a_world =
+        Eigen::Vector3d(-10 * w * w * std::sin(w * s), -20 * w * w * std::sin(2 * w * s), 0);
     const double yaw = 0.5 * std::sin(w * s), rate = 0.5 * w * std::cos(w * s);
     b.q_world_body = Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
     b.omega_body = Eigen::Vector3d(0, 0, rate);
@@ -50,15 +51,17 @@ struct Fed {
 };
 
 template <class Drift>
-Fed Feed(Backend* b, const sim::Trajectory& truth, const std::vector<msgs::ImuSample>& imu, double every_s, Drift drift,
-         const std::vector<msgs::GnssFix>& gnss = {}) {
+Fed Feed(Backend* b, const sim::Trajectory& truth, const std::vector<msgs::ImuSample>& imu,
+         double every_s, Drift drift, const std::vector<msgs::GnssFix>& gnss = {}) {
   Fed out;
   std::size_t next_imu = 0, next_gnss = 0;
   const int step = static_cast<int>(every_s * 1000);
   for (std::size_t i = 0; i < truth.size(); i += step) {
     const msgs::TimeNs t = truth[i].t_ns;
-    while (next_imu < imu.size() && imu[next_imu].stamp_ns <= t + 100'000'000) b->AddImu(imu[next_imu++]);
-    while (next_gnss < gnss.size() && gnss[next_gnss].stamp_ns <= t + 100'000'000) b->AddGnss(gnss[next_gnss++]);
+    while (next_imu < imu.size() && imu[next_imu].stamp_ns <= t + 100'000'000)
+      b->AddImu(imu[next_imu++]);
+    while (next_gnss < gnss.size() && gnss[next_gnss].stamp_ns <= t + 100'000'000)
+      b->AddGnss(gnss[next_gnss++]);
     KeyframeInput in;
     in.stamp_ns = t;
     in.T_world_body = drift(msgs::NsToSeconds(t)) * Pose(truth[i]);
@@ -81,7 +84,8 @@ double MaxError(const Fed& f) {
 // nor gravity pins in the stack's world frame).
 double AlignedRmse(const Fed& f) {
   Eigen::Vector3d ma = Eigen::Vector3d::Zero(), mb = Eigen::Vector3d::Zero();
-  for (std::size_t k = 0; k < f.truth.size(); ++k) ma += f.estimate[k].translation(), mb += f.truth[k].translation();
+  for (std::size_t k = 0; k < f.truth.size(); ++k)
+    ma += f.estimate[k].translation(), mb += f.truth[k].translation();
   ma /= f.truth.size(), mb /= f.truth.size();
   double sxx = 0, sxy = 0;
   for (std::size_t k = 0; k < f.truth.size(); ++k) {
@@ -89,7 +93,8 @@ double AlignedRmse(const Fed& f) {
     sxx += a.x() * b.x() + a.y() * b.y();
     sxy += a.x() * b.y() - a.y() * b.x();
   }
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(std::atan2(sxy, sxx), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Matrix3d R =
+      Eigen::AngleAxisd(std::atan2(sxy, sxx), Eigen::Vector3d::UnitZ()).toRotationMatrix();
   double sum = 0;
   for (std::size_t k = 0; k < f.truth.size(); ++k)
     sum += (R * (f.estimate[k].translation() - ma) + mb - f.truth[k].translation()).squaredNorm();
@@ -129,9 +134,11 @@ std::vector<msgs::GnssFix> Fixes(const sim::Trajectory& truth, double yaw) {
   random::Rng rng(3, "backend_test.gnss");
   std::vector<msgs::GnssFix> out;
   for (std::size_t i = 0; i < truth.size(); i += 200) {
-    const Eigen::Vector3d p = truth[i].p_world_body + truth[i].q_world_body * Eigen::Vector3d(0, 0, 0.25);
-    const Eigen::Vector3d enu = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * p + Eigen::Vector3d(30, -20, 5) +
-                                Eigen::Vector3d(rng.Normal(0, 0.3), rng.Normal(0, 0.3), rng.Normal(0, 0.3));
+    const Eigen::Vector3d p =
+        truth[i].p_world_body + truth[i].q_world_body * Eigen::Vector3d(0, 0, 0.25);
+    const Eigen::Vector3d enu =
+        Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * p + Eigen::Vector3d(30, -20, 5) +
+        Eigen::Vector3d(rng.Normal(0, 0.3), rng.Normal(0, 0.3), rng.Normal(0, 0.3));
     msgs::GnssFix f;
     f.stamp_ns = truth[i].t_ns;
     origin.Reverse(enu.x(), enu.y(), enu.z(), f.latitude_deg, f.longitude_deg, f.altitude_m);
@@ -151,7 +158,7 @@ TEST(Backend, GpsFactorsPullADriftedGraphBack) {
   BackendConfig cfg;
   cfg.loop_closure.enabled = false;
   cfg.gps.enabled = false;
-  cfg.gps.always = true;  // a factor at every keyframe (the gate has its own test)
+  cfg.gps.always = true;                // a factor at every keyframe (the gate has its own test)
   cfg.odometry_factors.sigma_m = 0.05;  // sigmas that own up to this much drift
   cfg.odometry_factors.sigma_rad = 0.004;
   Backend without(Eigen::Isometry3d::Identity(), cfg);
@@ -180,8 +187,10 @@ int GpsFactorsWith(bool degenerate) {
   std::size_t next_imu = 0, next_gnss = 0;
   for (std::size_t i = 0; i < truth.size(); i += 500) {
     const msgs::TimeNs t = truth[i].t_ns;
-    while (next_imu < imu.samples.size() && imu.samples[next_imu].stamp_ns <= t + 100'000'000) b.AddImu(imu.samples[next_imu++]);
-    while (next_gnss < gnss.size() && gnss[next_gnss].stamp_ns <= t + 100'000'000) b.AddGnss(gnss[next_gnss++]);
+    while (next_imu < imu.samples.size() && imu.samples[next_imu].stamp_ns <= t + 100'000'000)
+      b.AddImu(imu.samples[next_imu++]);
+    while (next_gnss < gnss.size() && gnss[next_gnss].stamp_ns <= t + 100'000'000)
+      b.AddGnss(gnss[next_gnss++]);
     KeyframeInput in;
     in.stamp_ns = t;
     in.T_world_body = Pose(truth[i]);
@@ -248,7 +257,8 @@ sim::Trajectory Circle(double seconds) {
     b.p_world_body = Eigen::Vector3d(R * std::cos(w * s), R * std::sin(w * s), 2);
     b.v_world = Eigen::Vector3d(-R * w * std::sin(w * s), R * w * std::cos(w * s), 0);
     b.a_world = -w * w * Eigen::Vector3d(b.p_world_body.x(), b.p_world_body.y(), 0);
-    b.q_world_body = Eigen::Quaterniond(Eigen::AngleAxisd(w * s + M_PI / 2, Eigen::Vector3d::UnitZ()));
+    b.q_world_body =
+        Eigen::Quaterniond(Eigen::AngleAxisd(w * s + M_PI / 2, Eigen::Vector3d::UnitZ()));
     b.omega_body = Eigen::Vector3d(0, 0, w);
     t.push_back(b);
   }

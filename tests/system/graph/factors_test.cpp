@@ -16,7 +16,9 @@ struct Motion {
   Eigen::Vector3d a = Eigen::Vector3d(0.4, -0.2, 0.1);
   Eigen::Vector3d v0 = Eigen::Vector3d(1.0, 0.5, 0.0);
   // A tilted start, then a constant body rate about z: R(t) = R0 Exp(w t z).
-  Eigen::Matrix3d R(double t) const { return lio::Exp(Eigen::Vector3d(0.1, -0.05, 0.2)) * lio::Exp(Eigen::Vector3d(0, 0, w * t)); }
+  Eigen::Matrix3d R(double t) const {
+    return lio::Exp(Eigen::Vector3d(0.1, -0.05, 0.2)) * lio::Exp(Eigen::Vector3d(0, 0, w * t));
+  }
   Eigen::Vector3d p(double t) const { return v0 * t + 0.5 * a * t * t; }
   Eigen::Vector3d v(double t) const { return v0 + a * t; }
 };
@@ -34,7 +36,8 @@ lio::ImuPreintegration Integrate(const Motion& m, double t0, double t1, double r
 }
 
 // The factor with the back end's default floors.
-ceres::CostFunction* DefaultImuFactor(const lio::ImuPreintegration& pre, double min_sigma_rad = ImuFactorConfig{}.min_sigma_rad) {
+ceres::CostFunction* DefaultImuFactor(const lio::ImuPreintegration& pre,
+                                      double min_sigma_rad = ImuFactorConfig{}.min_sigma_rad) {
   const ImuFactorConfig c;
   return ImuFactor::Create(pre, min_sigma_rad, c.min_sigma_v, c.min_sigma_m);
 }
@@ -95,7 +98,8 @@ TEST(ImuFactor, JacobiansAreFinite) {
   for (int sz : cost->parameter_block_sizes()) J.emplace_back(15 * sz);
   for (auto& j : J) Jp.push_back(j.data());
   ASSERT_TRUE(cost->Evaluate(params, r, Jp.data()));
-  for (const auto& j : J) for (double x : j) ASSERT_TRUE(std::isfinite(x));
+  for (const auto& j : J)
+    for (double x : j) ASSERT_TRUE(std::isfinite(x));
 }
 
 TEST(BetweenFactor, ZeroAtTheMeasuredMotionAndScaledBySigma) {
@@ -157,7 +161,8 @@ TEST(GpsFactor, AppliesTheYawAlignmentAndTheAntennaLeverArm) {
   const Eigen::Vector3d antenna(0, 0, 0.25);
   double q[4] = {0, 0, 0, 1}, p[3] = {10, 0, 5}, align[4] = {M_PI / 2, 100, 200, 3};
   // ENU of the antenna: Rz(90) (10, 0, 5.25) + (100, 200, 3) = (100, 210, 8.25).
-  std::unique_ptr<ceres::CostFunction> cost(GpsFactor::Create(Eigen::Vector3d(100, 210, 8.25), Eigen::Vector3d(1, 1, 2), antenna));
+  std::unique_ptr<ceres::CostFunction> cost(
+      GpsFactor::Create(Eigen::Vector3d(100, 210, 8.25), Eigen::Vector3d(1, 1, 2), antenna));
   const double* params[3] = {q, p, align};
   double r[3];
   ASSERT_TRUE(cost->Evaluate(params, r, nullptr));

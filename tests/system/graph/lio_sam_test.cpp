@@ -4,10 +4,10 @@
 
 #include <cmath>
 
-#include "tests/sim/test_forests.hpp"
 #include "random/rng.hpp"
 #include "sim/sensors/imu.hpp"
 #include "sim/sensors/lidar.hpp"
+#include "tests/sim/test_forests.hpp"
 
 namespace sylva::graph {
 namespace {
@@ -63,7 +63,9 @@ Result Fly(bool trees, double seconds, double gap_from, double gap_to, StackConf
   for (int k = 0; k < lidar.ScanCount(truth); ++k) {
     const sim::LidarFrame frame = lidar.Scan(truth, k);
     const double t = msgs::NsToSeconds(frame.true_stamp_ns);
-    while (next < imu.samples.size() && imu.samples[next].stamp_ns <= frame.scan.stamp_ns + 100'000'000) stack.AddImu(imu.samples[next++]);
+    while (next < imu.samples.size() &&
+           imu.samples[next].stamp_ns <= frame.scan.stamp_ns + 100'000'000)
+      stack.AddImu(imu.samples[next++]);
     if (t >= gap_from && t < gap_to) continue;
     const StackScan s = stack.AddScan(frame.scan);
     r.finite = r.finite && s.front.T_world_body.matrix().allFinite() && s.front.v_world.allFinite();
@@ -71,7 +73,8 @@ Result Fly(bool trees, double seconds, double gap_from, double gap_to, StackConf
     r.unregistered += !s.front.registered;
     ++r.scans;
     // The stack's world starts at the first body pose (level here, yaw zero).
-    const Eigen::Vector3d moved = sim::Interpolate(truth, frame.true_stamp_ns).p_world_body - truth[0].p_world_body;
+    const Eigen::Vector3d moved =
+        sim::Interpolate(truth, frame.true_stamp_ns).p_world_body - truth[0].p_world_body;
     r.last_error_m = (s.front.T_world_body.translation() - moved).norm();
   }
   for (const auto& [stamp, T] : stack.Keyframes()) r.finite = r.finite && T.matrix().allFinite();

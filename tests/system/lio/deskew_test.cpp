@@ -14,11 +14,12 @@ namespace {
 // yaws at `rate` and moves at `v` (world frame) while it spins: each point is measured in the
 // sensor frame of its own firing time.
 struct Spin {
-  double rate = 2.0;                       // body yaw rate (rad/s)
-  Eigen::Vector3d v{3, 1, 0};              // world velocity of the body (= body frame at t = 0)
+  double rate = 2.0;           // body yaw rate (rad/s)
+  Eigen::Vector3d v{3, 1, 0};  // world velocity of the body (= body frame at t = 0)
   Eigen::Isometry3d T_body_lidar = [] {
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-    T.linear() = Eigen::AngleAxisd(0.5236, Eigen::Vector3d::UnitY()).toRotationMatrix();  // pitched 30 deg
+    T.linear() =
+        Eigen::AngleAxisd(0.5236, Eigen::Vector3d::UnitY()).toRotationMatrix();  // pitched 30 deg
     T.translation() = Eigen::Vector3d(0.05, 0, 0.1);
     return T;
   }();
@@ -53,16 +54,18 @@ TEST(Deskew, ASpinningMovingScanLandsOnTheStaticRoom) {
     const double t = k * 0.1 / 1800, az = 2 * M_PI * k / 1800;
     const Eigen::Isometry3d world_lidar = spin.Body(t) * spin.T_body_lidar;
     for (double el : {-0.3, -0.1, 0.1, 0.25}) {
-      const Eigen::Vector3d d_lidar(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+      const Eigen::Vector3d d_lidar(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az),
+                                    std::sin(el));
       const Eigen::Vector3d o = world_lidar.translation(), d = world_lidar.linear() * d_lidar;
       const Eigen::Vector3d p_world = o + HitRoom(o, d) * d;
       const Eigen::Vector3d p = world_lidar.inverse() * p_world;
-      scan.points.push_back({static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()), 50, 0,
-                             static_cast<float>(t)});
+      scan.points.push_back({static_cast<float>(p.x()), static_cast<float>(p.y()),
+                             static_cast<float>(p.z()), 50, 0, static_cast<float>(t)});
       truth.push_back(world_lidar0.inverse() * p_world);
     }
   }
-  // The IMU at 400 Hz from before the scan to after it: the body rate (no bias here but a known one).
+  // The IMU at 400 Hz from before the scan to after it: the body rate (no bias here but a known
+  // one).
   const Eigen::Vector3d bias(0.01, -0.02, 0.03);
   std::vector<msgs::ImuSample> imu;
   for (int k = -4; k < 50; ++k) {
@@ -84,8 +87,8 @@ TEST(Deskew, ASpinningMovingScanLandsOnTheStaticRoom) {
     const auto& r = scan.points[i];
     raw_worst = std::max(raw_worst, (Eigen::Vector3d(r.x, r.y, r.z) - truth[i]).norm());
   }
-  EXPECT_LT(worst, 1e-4);      // float coordinates
-  EXPECT_GT(raw_worst, 1.0);   // 11 degrees of yaw over the scan, 10 m away: over a metre
+  EXPECT_LT(worst, 1e-4);     // float coordinates
+  EXPECT_GT(raw_worst, 1.0);  // 11 degrees of yaw over the scan, 10 m away: over a metre
 }
 
 TEST(Deskew, DropsNonFinitePointsAndSaysWhenTheImuDoesNotCoverTheScan) {
@@ -94,8 +97,10 @@ TEST(Deskew, DropsNonFinitePointsAndSaysWhenTheImuDoesNotCoverTheScan) {
   scan.points.push_back({1, 2, 3, 0, 0, 0.05f});
   scan.points.push_back({NAN, 2, 3, 0, 0, 0.05f});
   std::vector<msgs::ImuSample> imu(3);
-  for (int k = 0; k < 3; ++k) imu[k].stamp_ns = scan.stamp_ns + k * 2'500'000;  // only 5 ms of the 100
-  const ScanMotion motion(imu, scan.stamp_ns, 0.1, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Isometry3d::Identity());
+  for (int k = 0; k < 3; ++k)
+    imu[k].stamp_ns = scan.stamp_ns + k * 2'500'000;  // only 5 ms of the 100
+  const ScanMotion motion(imu, scan.stamp_ns, 0.1, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+                          Eigen::Isometry3d::Identity());
   EXPECT_FALSE(motion.covered());
   DeskewStats stats;
   const msgs::LidarScan d = Deskew(scan, motion, &stats);

@@ -28,7 +28,8 @@ std::optional<Hit> Cast(const Eigen::Vector3d& d) {
   }
   // Vertical cylinder: |(o + t d - c)_xy| = r.
   const Eigen::Vector2d c(5, 3), dxy = d.head<2>();
-  const double a = dxy.squaredNorm(), b = -2 * dxy.dot(c), k = c.squaredNorm() - 0.15 * 0.15, disc = b * b - 4 * a * k;
+  const double a = dxy.squaredNorm(), b = -2 * dxy.dot(c), k = c.squaredNorm() - 0.15 * 0.15,
+               disc = b * b - 4 * a * k;
   if (disc >= 0) consider((-b - std::sqrt(disc)) / (2 * a), 2);
   return best;
 }
@@ -44,12 +45,13 @@ Scene MakeScan() {
     const double el = (-6 + 1.5 * ring) * M_PI / 180;
     for (int k = 0; k < 1800; ++k) {
       const double az = -M_PI + 2 * M_PI * k / 1800;
-      const Eigen::Vector3d d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+      const Eigen::Vector3d d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az),
+                              std::sin(el));
       const auto h = Cast(d);
       if (!h) continue;
       const Eigen::Vector3d p = h->range * d;
-      s.scan.points.push_back({static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()), 50,
-                               static_cast<std::uint16_t>(ring), 0});
+      s.scan.points.push_back({static_cast<float>(p.x()), static_cast<float>(p.y()),
+                               static_cast<float>(p.z()), 50, static_cast<std::uint16_t>(ring), 0});
       s.surface.push_back(h->surface);
     }
   }
@@ -57,7 +59,8 @@ Scene MakeScan() {
 }
 
 double DistanceToSurface(const Eigen::Vector3f& p) {
-  const double wall_x = std::abs(p.x() - 10), wall_y = std::abs(p.y() - 8), graze = std::abs(p.y() + 2);
+  const double wall_x = std::abs(p.x() - 10), wall_y = std::abs(p.y() - 8),
+               graze = std::abs(p.y() + 2);
   const double pole = std::abs(std::hypot(p.x() - 5, p.y() - 3) - 0.15);
   return std::min({wall_x, wall_y, graze, pole});
 }
@@ -84,7 +87,8 @@ TEST(Features, OcclusionBoundariesAndGrazingSurfacesGiveNoFeatures) {
   EXPECT_GT(f.parallel, 0);
   // The wall y = 8 just beside the pole's shadow (within 0.4 deg of its silhouette) is the far
   // side of an occlusion boundary: never a feature.
-  const double pole_az = std::atan2(3.0, 5.0) * 180 / M_PI, half = std::asin(0.15 / std::hypot(5.0, 3.0)) * 180 / M_PI;
+  const double pole_az = std::atan2(3.0, 5.0) * 180 / M_PI,
+               half = std::asin(0.15 / std::hypot(5.0, 3.0)) * 180 / M_PI;
   const auto beside_shadow = [&](const Eigen::Vector3f& p) {
     if (std::abs(p.y() - 8) > 1e-3) return false;
     const double az = std::atan2(p.y(), p.x()) * 180 / M_PI, off = std::abs(az - pole_az);
@@ -93,7 +97,8 @@ TEST(Features, OcclusionBoundariesAndGrazingSurfacesGiveNoFeatures) {
   for (const auto& p : f.planes) EXPECT_FALSE(beside_shadow(p)) << p.transpose();
   for (const auto& p : f.edges) EXPECT_FALSE(beside_shadow(p)) << p.transpose();
   // The grazed wall beyond 15 m (a beam step moves the hit by over 2 % of the range): no features.
-  for (const auto& p : f.planes) EXPECT_FALSE(std::abs(p.y() + 2) < 1e-3 && p.norm() > 15) << p.transpose();
+  for (const auto& p : f.planes)
+    EXPECT_FALSE(std::abs(p.y() + 2) < 1e-3 && p.norm() > 15) << p.transpose();
 }
 
 TEST(Features, AllPlanePointsKeepsEveryReliableSmoothPoint) {
@@ -129,7 +134,8 @@ TEST(Features, GapsAndNonFinitePointsBreakTheNeighbourhood) {
   const ScanFeatures f = ExtractFeatures(holed);
   for (const auto& p : f.edges) {
     const double az = std::atan2(p.y(), p.x()) * 180 / M_PI;
-    EXPECT_FALSE(az > 9 && az < 14 && std::abs(p.x() - 10) < 1e-3) << "an edge made by the hole at " << p.transpose();
+    EXPECT_FALSE(az > 9 && az < 14 && std::abs(p.x() - 10) < 1e-3)
+        << "an edge made by the hole at " << p.transpose();
   }
   EXPECT_GT(f.planes.size(), 200u);
 }

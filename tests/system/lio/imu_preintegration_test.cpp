@@ -18,7 +18,8 @@ NavState TrueState(double t) {
   NavState s;
   s.p = Eigen::Vector3d(5 * std::sin(0.5 * t), 3 * std::cos(0.4 * t), 0.3 * t * t);
   s.v = Eigen::Vector3d(2.5 * std::cos(0.5 * t), -1.2 * std::sin(0.4 * t), 0.6 * t);
-  s.R = (Eigen::AngleAxisd(0.8 * t, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(0.2 * std::sin(t), Eigen::Vector3d::UnitY()) *
+  s.R = (Eigen::AngleAxisd(0.8 * t, Eigen::Vector3d::UnitZ()) *
+         Eigen::AngleAxisd(0.2 * std::sin(t), Eigen::Vector3d::UnitY()) *
          Eigen::AngleAxisd(0.1 * std::cos(2 * t), Eigen::Vector3d::UnitX()))
             .toRotationMatrix();
   return s;
@@ -32,18 +33,21 @@ struct Sample {
 };
 
 // What an ideal IMU reads over [t, t + dt]: the mean body rate, and the specific force at t.
-std::vector<Sample> IdealImu(double t0, double seconds, double dt, const Eigen::Vector3d& bg = Eigen::Vector3d::Zero(),
+std::vector<Sample> IdealImu(double t0, double seconds, double dt,
+                             const Eigen::Vector3d& bg = Eigen::Vector3d::Zero(),
                              const Eigen::Vector3d& ba = Eigen::Vector3d::Zero()) {
   std::vector<Sample> out;
   for (int k = 0; k < static_cast<int>(std::lround(seconds / dt)); ++k) {
     const double t = t0 + k * dt;
     const NavState a = TrueState(t), b = TrueState(t + dt);
-    out.push_back({a.R.transpose() * (TrueAcceleration(t) - GravityVector()) + ba, Log(a.R.transpose() * b.R) / dt + bg});
+    out.push_back({a.R.transpose() * (TrueAcceleration(t) - GravityVector()) + ba,
+                   Log(a.R.transpose() * b.R) / dt + bg});
   }
   return out;
 }
 
-ImuPreintegration Integrated(const std::vector<Sample>& samples, double dt, const Eigen::Vector3d& bg, const Eigen::Vector3d& ba) {
+ImuPreintegration Integrated(const std::vector<Sample>& samples, double dt,
+                             const Eigen::Vector3d& bg, const Eigen::Vector3d& ba) {
   ImuPreintegration pre(bg, ba);
   for (const Sample& s : samples) EXPECT_TRUE(pre.Integrate(s.accel, s.gyro, dt));
   return pre;
@@ -63,7 +67,8 @@ TEST(ImuPreintegration, PredictsTheStateOfAKnownTrajectory) {
   EXPECT_LT((predicted.p - j.p).norm(), 0.005);
   // Halving the step halves the error: it is the integration's, not the equations'.
   const ImuPreintegration fine = Integrated(IdealImu(t0, seconds, dt / 2, bg, ba), dt / 2, bg, ba);
-  const double e1 = (predicted.v - j.v).norm(), e2 = (fine.Predict(i, bg, ba, GravityVector()).v - j.v).norm();
+  const double e1 = (predicted.v - j.v).norm(),
+               e2 = (fine.Predict(i, bg, ba, GravityVector()).v - j.v).norm();
   EXPECT_NEAR(e2 / e1, 0.5, 0.05);
   // The residuals of T-Eq. 4.17-4.19 vanish at the truth (to the same order).
   const Vector9d r = pre.Residual(i, j, bg, ba, GravityVector());
@@ -93,9 +98,12 @@ TEST(ImuPreintegration, BiasJacobiansMatchFiniteDifferencesOfReintegration) {
   analytic.block<3, 3>(3, 3) = base.dv_dba();
   analytic.block<3, 3>(6, 0) = base.dp_dbg();
   analytic.block<3, 3>(6, 3) = base.dp_dba();
-  EXPECT_LT(testing::RelativeError(numeric, analytic), 1e-4) << "numeric\n" << numeric << "\nanalytic\n" << analytic;
+  EXPECT_LT(testing::RelativeError(numeric, analytic), 1e-4) << "numeric\n"
+                                                             << numeric << "\nanalytic\n"
+                                                             << analytic;
   // First-order correction for a small bias change agrees with integrating again.
-  const Eigen::Vector3d bg2 = bg + Eigen::Vector3d(1e-3, -2e-3, 1e-3), ba2 = ba + Eigen::Vector3d(0.02, 0.01, -0.03);
+  const Eigen::Vector3d bg2 = bg + Eigen::Vector3d(1e-3, -2e-3, 1e-3),
+                        ba2 = ba + Eigen::Vector3d(0.02, 0.01, -0.03);
   const ImuPreintegration again = Integrated(samples, dt, bg2, ba2);
   EXPECT_LT(Log(base.CorrectedDeltaR(bg2).transpose() * again.delta_R()).norm(), 1e-5);
   EXPECT_LT((base.CorrectedDeltaV(bg2, ba2) - again.delta_v()).norm(), 1e-4);
@@ -108,11 +116,13 @@ TEST(ImuPreintegration, CovarianceFollowsTheNoiseDensities) {
   ImuNoise noise;
   ImuPreintegration pre(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), noise);
   const double dt = 2.5e-3, T = 2.0;
-  for (int k = 0; k < static_cast<int>(T / dt); ++k) pre.Integrate(-GravityVector(), Eigen::Vector3d::Zero(), dt);
+  for (int k = 0; k < static_cast<int>(T / dt); ++k)
+    pre.Integrate(-GravityVector(), Eigen::Vector3d::Zero(), dt);
   const Matrix9d& P = pre.covariance();
   EXPECT_LT((P - P.transpose()).norm(), 1e-18);
   EXPECT_GT(Eigen::SelfAdjointEigenSolver<Matrix9d>(P).eigenvalues().minCoeff(), 0.0);
-  const double ng2 = noise.gyro_noise_density * noise.gyro_noise_density, na2 = noise.accel_noise_density * noise.accel_noise_density;
+  const double ng2 = noise.gyro_noise_density * noise.gyro_noise_density,
+               na2 = noise.accel_noise_density * noise.accel_noise_density;
   EXPECT_NEAR(P(2, 2), ng2 * T, 1e-3 * ng2 * T);  // yaw: gravity does not couple it
   EXPECT_GT(P(0, 0), ng2 * T * 0.999);
   // Horizontal velocity and position also gain the tilt error times gravity.

@@ -8,8 +8,9 @@
 
 namespace sylva::testing {
 
-inline Eigen::MatrixXd NumericJacobian(const std::function<Eigen::VectorXd(const Eigen::VectorXd&)>& f,
-                                       const Eigen::VectorXd& x, double h = 1e-6) {
+inline Eigen::MatrixXd NumericJacobian(
+    const std::function<Eigen::VectorXd(const Eigen::VectorXd&)>& f, const Eigen::VectorXd& x,
+    double h = 1e-6) {
   const Eigen::VectorXd f0 = f(x);
   Eigen::MatrixXd J(f0.size(), x.size());
   for (Eigen::Index k = 0; k < x.size(); ++k) {

@@ -2,11 +2,11 @@
 
 #include <gtest/gtest.h>
 
-#include "tests/sim/test_forests.hpp"
 #include "random/rng.hpp"
 #include "sim/sensors/imu.hpp"
 #include "sim/sensors/lidar.hpp"
 #include "system/lio/so3.hpp"
+#include "tests/sim/test_forests.hpp"
 
 namespace sylva::lio {
 namespace {
@@ -35,7 +35,8 @@ sim::Trajectory Flight(double seconds) {
     sim::BodyState b;
     b.t_ns = i * 1'000'000LL;
     const bool hover = i * 1e-3 < 1.0;
-    const double x = s < 2 ? 0.75 * s * s : 3 + 3 * (s - 2), vx = s < 2 ? 1.5 * s : 3, ax = !hover && s < 2 ? 1.5 : 0;
+    const double x = s < 2 ? 0.75 * s * s : 3 + 3 * (s - 2), vx = s < 2 ? 1.5 * s : 3,
+                 ax = !hover && s < 2 ? 1.5 : 0;
     b.p_world_body = Eigen::Vector3d(-40 + x, 0, 2);
     b.v_world = Eigen::Vector3d(vx, 0, 0);
     b.a_world = Eigen::Vector3d(ax, 0, 0);
@@ -65,7 +66,8 @@ TEST(Odometry, TracksASimulatedFlightThroughTheTrunks) {
   for (int k = 10; k < scans; ++k) {  // LiDAR from 1 s on: the hover's IMU aligns gravity
     const sim::LidarFrame frame = lidar.Scan(truth, k);
     const msgs::TimeNs scan_end = frame.scan.stamp_ns + 100'000'000;
-    while (next_imu < imu.samples.size() && imu.samples[next_imu].stamp_ns <= scan_end) lio.AddImu(imu.samples[next_imu++]);
+    while (next_imu < imu.samples.size() && imu.samples[next_imu].stamp_ns <= scan_end)
+      lio.AddImu(imu.samples[next_imu++]);
     const ScanEstimate e = lio.AddScan(frame.scan);
     ASSERT_TRUE(e.T_world_body.matrix().allFinite()) << "scan " << k;
     const sim::BodyState b = sim::Interpolate(truth, frame.true_stamp_ns);
@@ -120,7 +122,8 @@ TEST(Odometry, ALidarDropoutFallsBackOnTheImuWithoutNan) {
     sim::LidarFrame frame = lidar.Scan(truth, k);
     if (k >= 20 && k < 35) frame.scan.points.clear();  // 1.5 s without LiDAR returns
     const msgs::TimeNs scan_end = frame.scan.stamp_ns + 100'000'000;
-    while (next_imu < imu.samples.size() && imu.samples[next_imu].stamp_ns <= scan_end) lio.AddImu(imu.samples[next_imu++]);
+    while (next_imu < imu.samples.size() && imu.samples[next_imu].stamp_ns <= scan_end)
+      lio.AddImu(imu.samples[next_imu++]);
     msgs::ImuSample bad;
     bad.stamp_ns = scan_end + 1;
     bad.accel_mps2.x() = NAN;

@@ -4,12 +4,12 @@
 
 #include <algorithm>
 
-#include "tests/sim/test_forests.hpp"
-#include "scenes/generator.hpp"
 #include "random/rng.hpp"
+#include "scenes/generator.hpp"
 #include "sim/sensors/lidar.hpp"
 #include "system/lio/features.hpp"
 #include "system/lio/so3.hpp"
+#include "tests/sim/test_forests.hpp"
 
 namespace sylva::lio {
 namespace {
@@ -30,7 +30,9 @@ Eigen::Isometry3d At(const Eigen::Vector3d& p) {
 class ScanMatcherTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    world_ = new sim::World(scenes::GenerateForest(scenes::StandPreset("mixed_broadleaf"), 50, 50, 2), sim::testing::NoRender());
+    world_ =
+        new sim::World(scenes::GenerateForest(scenes::StandPreset("mixed_broadleaf"), 50, 50, 2),
+                       sim::testing::NoRender());
   }
   static void TearDownTestSuite() { delete world_; }
   static sim::World* world_;
@@ -52,7 +54,8 @@ TEST_F(ScanMatcherTest, ConvergesOnAForestScanFromHalfAMetreAndFiveDegreesOff) {
   const ScanFeatures scan = FeaturesAt(w, {0, 0, z});
   const Eigen::Isometry3d truth = At({0, 0, z});
   Eigen::Isometry3d guess = truth;
-  guess.linear() = Exp(Eigen::Vector3d(0.03, -0.02, 1.0).normalized() * (5 * M_PI / 180)) * guess.linear();
+  guess.linear() =
+      Exp(Eigen::Vector3d(0.03, -0.02, 1.0).normalized() * (5 * M_PI / 180)) * guess.linear();
   guess.translation() += Eigen::Vector3d(0.3, -0.3, 0.2).normalized() * 0.5;
   const MatchResult r = MatchScanToMap(scan.edges, scan.planes, edge_map, plane_map, guess);
   EXPECT_TRUE(r.converged) << r.iterations << " iterations";
@@ -70,7 +73,8 @@ TEST_F(ScanMatcherTest, ConvergesOnAForestScanFromHalfAMetreAndFiveDegreesOff) {
 double MeanHeightErrorOverTheCanopy(const sim::World& w, ResidualAnchor anchor) {
   sim::LidarConfig lc;
   lc.range_sigma_m = 0;  // geometry alone: the bias is not noise
-  lc.T_body_lidar.linear() = Eigen::AngleAxisd(30 * M_PI / 180, Eigen::Vector3d::UnitY()).toRotationMatrix();  // pitched down
+  lc.T_body_lidar.linear() = Eigen::AngleAxisd(30 * M_PI / 180, Eigen::Vector3d::UnitY())
+                                 .toRotationMatrix();  // pitched down
   const sim::LidarSimulator lidar(w, lc, 7);
   const Eigen::Vector3d p(0, 0, w.GroundHeight(0, 0) + 28);
   const sim::Trajectory hover = sim::testing::Hover(p, 1.0);
@@ -108,7 +112,7 @@ double MeanHeightErrorOverTheCanopy(const sim::World& w, ResidualAnchor anchor) 
 TEST_F(ScanMatcherTest, ACanopySeenFromAboveRegistersAtItsOwnHeight) {
   const double nearest = MeanHeightErrorOverTheCanopy(*world_, ResidualAnchor::kNearest);
   const double centroid = MeanHeightErrorOverTheCanopy(*world_, ResidualAnchor::kCentroid);
-  EXPECT_LT(std::abs(nearest), 0.005) << nearest;   // -0.2 cm
+  EXPECT_LT(std::abs(nearest), 0.005) << nearest;  // -0.2 cm
   EXPECT_LT(centroid, -0.01) << centroid;          // -1.6 cm: the bias the nearest anchor removes
 }
 
@@ -130,10 +134,13 @@ TEST(PointMap, NearestAgreesWithABruteForceSearch) {
         for (const auto& p : points) {
           if ((p - q).norm() <= radius) all.emplace_back((p - q).squaredNorm(), p);
         }
-        std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+        std::sort(all.begin(), all.end(),
+                  [](const auto& a, const auto& b) { return a.first < b.first; });
         const std::vector<Eigen::Vector3f> got = map.Nearest(q, k, radius);
-        ASSERT_EQ(got.size(), std::min<std::size_t>(k, all.size())) << "k " << k << " radius " << radius;
-        for (std::size_t i = 0; i < got.size(); ++i) ASSERT_FLOAT_EQ((got[i] - q).squaredNorm(), all[i].first) << i;
+        ASSERT_EQ(got.size(), std::min<std::size_t>(k, all.size()))
+            << "k " << k << " radius " << radius;
+        for (std::size_t i = 0; i < got.size(); ++i)
+          ASSERT_FLOAT_EQ((got[i] - q).squaredNorm(), all[i].first) << i;
       }
     }
   }
@@ -146,15 +153,17 @@ TEST(ScanMatcher, AFlatClearingIsDegenerateAndTheUpdateStaysOutOfItsFreeDirectio
   for (int i = -20; i <= 20; ++i) {
     for (int j = -20; j <= 20; ++j) {
       plane_map.Add(Eigen::Vector3f(0.5f * i, 0.5f * j, 0.0f));
-      if (std::abs(i) < 15 && std::abs(j) < 15 && (i + j) % 3 == 0) planes.push_back(Eigen::Vector3f(0.5f * i + 0.1f, 0.5f * j, -2.0f));
+      if (std::abs(i) < 15 && std::abs(j) < 15 && (i + j) % 3 == 0)
+        planes.push_back(Eigen::Vector3f(0.5f * i + 0.1f, 0.5f * j, -2.0f));
     }
   }
-  Eigen::Isometry3d guess = At({0.3, -0.2, 2.3});  // the sensor 2 m above the ground; 0.3 m too high
+  Eigen::Isometry3d guess =
+      At({0.3, -0.2, 2.3});  // the sensor 2 m above the ground; 0.3 m too high
   const MatchResult r = MatchScanToMap({}, planes, edges, plane_map, guess);
   EXPECT_TRUE(r.degenerate);
   EXPECT_LT(r.min_eigenvalue, 100);
-  EXPECT_NEAR(r.T_map_sensor.translation().z(), 2.0, 0.01);   // height is constrained: fixed
-  EXPECT_NEAR(r.T_map_sensor.translation().x(), 0.3, 1e-6);   // free: untouched, not wandering
+  EXPECT_NEAR(r.T_map_sensor.translation().z(), 2.0, 0.01);  // height is constrained: fixed
+  EXPECT_NEAR(r.T_map_sensor.translation().x(), 0.3, 1e-6);  // free: untouched, not wandering
   EXPECT_NEAR(r.T_map_sensor.translation().y(), -0.2, 1e-6);
   EXPECT_TRUE(r.T_map_sensor.matrix().allFinite());
 }
@@ -162,7 +171,8 @@ TEST(ScanMatcher, AFlatClearingIsDegenerateAndTheUpdateStaysOutOfItsFreeDirectio
 TEST(ScanMatcher, NothingToMatchKeepsTheInitialPose) {
   const PointMap empty;
   const Eigen::Isometry3d guess = At({1, 2, 3});
-  const MatchResult r = MatchScanToMap({Eigen::Vector3f(1, 0, 0)}, {Eigen::Vector3f(0, 1, 0)}, empty, empty, guess);
+  const MatchResult r =
+      MatchScanToMap({Eigen::Vector3f(1, 0, 0)}, {Eigen::Vector3f(0, 1, 0)}, empty, empty, guess);
   EXPECT_FALSE(r.converged);
   EXPECT_TRUE(r.T_map_sensor.isApprox(guess));
   EXPECT_EQ(r.edge_matches + r.plane_matches, 0);
