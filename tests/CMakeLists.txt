@@ -49,7 +49,7 @@ sylva_test_folder(eval/report LIBS sylva::report sylva::study sylva::drive)
 sylva_test_folder(eval/cli LIBS sylva::cli)
 target_link_libraries(eval_study_results_db_test PRIVATE SQLite::SQLite3)
 # These start real `sylva` processes.
-foreach(t eval_cli_main_test eval_study_sweep_runner_test)
+foreach(t eval_cli_main_test eval_study_sweep_runner_test eval_study_slurm_test eval_study_run_process_test)
   target_compile_definitions(${t} PRIVATE SYLVA_CLI="$<TARGET_FILE:sylva>")
   add_dependencies(${t} sylva)
 endforeach()

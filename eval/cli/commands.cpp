@@ -21,6 +21,7 @@
 #include "eval/study/gate.hpp"
 #include "eval/study/results_db.hpp"
 #include "eval/study/sweep.hpp"
+#include "eval/study/slurm.hpp"
 #include "eval/study/sweep_runner.hpp"
 #include "scenes/mjcf.hpp"
 #include "scenes/scene_file.hpp"

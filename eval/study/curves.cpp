@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <functional>
 #include <limits>
 #include <map>
 #include <set>
@@ -86,6 +87,161 @@ std::string VariantOf(const Sweep& sweep,
   return v.empty() ? std::string("all") : v;
 }
 
+namespace {
+
+using CellsByStep = std::map<std::size_t, Cell>;
+using Means =
+    std::map<std::string,
+             std::map<std::string, std::map<std::size_t, double>>>;  // variant, metric, step
+
+// The recorded runs of the sweep by variant and step of level axis L; `baseline_of` gets each
+// variant's baseline variant (the sweep's baseline labels on the other axes), when it has one.
+std::map<std::string, CellsByStep> GroupCells(const Sweep& sweep, const std::vector<SweepRun>& runs,
+                                              const std::map<std::string, const RunRecord*>& by_id,
+                                              std::size_t L, const std::vector<double>& level_of,
+                                              std::map<std::string, std::string>* baseline_of) {
+  const SweepAxis& axis = sweep.axes[L];
+  // A baseline on the level axis itself names no variant of this axis: no CE along it.
+  const bool baseline_here = std::any_of(sweep.baseline.begin(), sweep.baseline.end(),
+                                         [&](const auto& b) { return b.first != axis.name; });
+  std::map<std::string, CellsByStep> cells;
+  for (const SweepRun& r : runs) {
+    const auto it = by_id.find(r.id);
+    if (it == by_id.end()) continue;
+    const std::string v = VariantOf(sweep, r.params, L);
+    Cell& c = cells[v][r.steps[L]];
+    c.level = level_of[r.steps[L]];
+    c.label = axis.labels[r.steps[L]];
+    c.runs.push_back(it->second);
+    if (baseline_here) {
+      auto params = r.params;
+      for (auto& [axis_name, label] : params) {
+        for (const auto& [base_axis, base_label] : sweep.baseline) {
+          if (axis_name == base_axis && base_axis != axis.name) label = base_label;
+        }
+      }
+      (*baseline_of)[v] = VariantOf(sweep, params, L);
+    }
+  }
+  return cells;
+}
+
+// The curve points (mean and 95 % interval over the cell's runs) of every metric of a variant,
+// into `out`; their means into `means`.
+void AddPoints(const std::string& level_axis, const std::string& variant,
+               const CellsByStep& by_step, const std::vector<std::string>& metrics, Curves* out,
+               Means* means) {
+  for (const std::string& m : metrics) {
+    for (const auto& [step, cell] : by_step) {
+      std::vector<double> values;
+      for (const RunRecord* r : cell.runs) {
+        if (m == "success") {
+          values.push_back(Success(*r));
+          continue;
+        }
+        if (r->status != "ok") continue;
+        const auto mi = r->metrics.find(m);
+        if (mi != r->metrics.end() && std::isfinite(mi->second)) values.push_back(mi->second);
+      }
+      if (values.empty()) continue;
+      const auto [mean, half] = MeanInterval(values);
+      CurvePoint p;
+      p.metric = m, p.level_axis = level_axis, p.variant = variant, p.level = cell.label,
+      p.level_value = cell.level;
+      p.n = static_cast<int>(values.size());
+      p.mean = mean, p.ci_low = mean - half, p.ci_high = mean + half;
+      out->points.push_back(p);
+      (*means)[variant][m][step] = mean;
+    }
+  }
+}
+
+// Success-rate AUC, ETH3D's AUC and the first failing level of a variant's runs.
+void AddSuccessSummaries(
+    const CellsByStep& by_step, double tau_max,
+    const std::function<void(const std::string&, std::optional<double>)>& add) {
+  std::vector<std::pair<double, double>> rate;  // level, success rate
+  std::vector<double> ates;                     // every run; failed: infinite
+  std::optional<double> first_failure;
+  for (const auto& [step, cell] : by_step) {
+    double ok = 0;
+    for (const RunRecord* r : cell.runs) {
+      const double s = Success(*r);
+      ok += s;
+      if (s == 0 && (!first_failure || cell.level < *first_failure)) first_failure = cell.level;
+      const auto a = r->metrics.find("ate_rmse_m");
+      ates.push_back(r->status == "ok" && a != r->metrics.end() && std::isfinite(a->second)
+                         ? a->second
+                         : std::numeric_limits<double>::infinity());
+    }
+    rate.emplace_back(cell.level, ok / static_cast<double>(cell.runs.size()));
+  }
+  std::sort(rate.begin(), rate.end());
+  std::vector<double> xs, ys;
+  for (const auto& [x, y] : rate) xs.push_back(x), ys.push_back(y);
+  const double span = xs.back() - xs.front();
+  add("auc_success", span > 0 ? Trapezoid(xs, ys) / span : ys.front());
+  // ETH3D: share of runs with ATE under tau, integrated over tau in [0, threshold].
+  const int steps = 200;
+  std::vector<double> taus, shares;
+  for (int k = 0; k <= steps; ++k) {
+    const double tau = tau_max * k / steps;
+    const auto n = std::count_if(ates.begin(), ates.end(), [&](double a) { return a <= tau; });
+    taus.push_back(tau);
+    shares.push_back(static_cast<double>(n) / static_cast<double>(ates.size()));
+  }
+  add("eth3d_auc", Trapezoid(taus, shares) / tau_max);
+  // Nothing failed: no level fails, +inf (a gate's "min" then passes).
+  add("first_failure", first_failure.value_or(std::numeric_limits<double>::infinity()));
+}
+
+// Robo3D's relative robustness and corruption error of each error metric of a variant.
+void AddErrorSummaries(const std::string& variant, const std::vector<std::string>& metrics,
+                       const std::vector<double>& level_of,
+                       const std::map<std::string, std::string>& baseline_of, Means* means,
+                       const std::function<void(const std::string&, std::optional<double>)>& add) {
+  for (const std::string& m : metrics) {
+    if (!IsErrorMetric(m)) continue;
+    const auto& mine = (*means)[variant][m];
+    // Relative robustness: clean (lowest level) over the mean of the others.
+    if (mine.size() >= 2) {
+      std::size_t clean = mine.begin()->first;
+      for (const auto& [step, v] : mine) {
+        if (level_of[step] < level_of[clean]) clean = step;
+      }
+      double others = 0;
+      for (const auto& [step, v] : mine) others += step == clean ? 0 : v;
+      others /= static_cast<double>(mine.size() - 1);
+      add("rr:" + m, others > 0 ? std::optional<double>(mine.at(clean) / others) : std::nullopt);
+    }
+    // Corruption error against the baseline variant, on the levels both have.
+    if (const auto b = baseline_of.find(variant);
+        b != baseline_of.end() && means->count(b->second)) {
+      const auto& base = (*means)[b->second][m];
+      double num = 0, den = 0;
+      for (const auto& [step, v] : mine) {
+        if (const auto bi = base.find(step); bi != base.end()) num += v, den += bi->second;
+      }
+      if (den > 0) add("ce:" + m, num / den);
+    }
+  }
+}
+
+// The mean of a metric over a variant's finished runs, when any has it.
+std::optional<double> MeanOfRuns(const CellsByStep& by_step, const std::string& metric) {
+  std::vector<double> values;
+  for (const auto& [step, cell] : by_step) {
+    for (const RunRecord* r : cell.runs) {
+      if (auto x = r->metrics.find(metric); r->status == "ok" && x != r->metrics.end())
+        values.push_back(x->second);
+    }
+  }
+  if (values.empty()) return std::nullopt;
+  return MeanInterval(values).first;
+}
+
+}  // namespace
+
 Curves ComputeCurves(const Sweep& sweep, const std::vector<RunRecord>& records) {
   Curves out;
   std::map<std::string, const RunRecord*> by_id;
@@ -101,131 +257,21 @@ Curves ComputeCurves(const Sweep& sweep, const std::vector<RunRecord>& records) 
     const SweepAxis& axis = sweep.axes[L];
     std::vector<double> level_of;
     if (!IsLevelAxis(axis, &level_of)) continue;
-
-    // A baseline on the level axis itself names no variant of this axis: no CE along it.
-    const bool baseline_here = std::any_of(sweep.baseline.begin(), sweep.baseline.end(),
-                                           [&](const auto& b) { return b.first != axis.name; });
-    std::map<std::string, std::map<std::size_t, Cell>> cells;
     std::map<std::string, std::string> baseline_of;
-    for (const SweepRun& r : runs) {
-      const auto it = by_id.find(r.id);
-      if (it == by_id.end()) continue;
-      const std::string v = VariantOf(sweep, r.params, L);
-      Cell& c = cells[v][r.steps[L]];
-      c.level = level_of[r.steps[L]];
-      c.label = axis.labels[r.steps[L]];
-      c.runs.push_back(it->second);
-      if (baseline_here) {
-        auto params = r.params;
-        for (auto& [axis_name, label] : params) {
-          for (const auto& [base_axis, base_label] : sweep.baseline) {
-            if (axis_name == base_axis && base_axis != axis.name) label = base_label;
-          }
-        }
-        baseline_of[v] = VariantOf(sweep, params, L);
-      }
-    }
-
+    const std::map<std::string, CellsByStep> cells =
+        GroupCells(sweep, runs, by_id, L, level_of, &baseline_of);
     // Mean per metric per level, for the curves and for CE against the baseline.
-    std::map<std::string, std::map<std::string, std::map<std::size_t, double>>>
-        means;  // variant, metric, step
+    Means means;
+    for (const auto& [variant, by_step] : cells)
+      AddPoints(axis.name, variant, by_step, metrics, &out, &means);
     for (const auto& [variant, by_step] : cells) {
-      for (const std::string& m : metrics) {
-        for (const auto& [step, cell] : by_step) {
-          std::vector<double> values;
-          for (const RunRecord* r : cell.runs) {
-            if (m == "success") {
-              values.push_back(Success(*r));
-              continue;
-            }
-            if (r->status != "ok") continue;
-            const auto mi = r->metrics.find(m);
-            if (mi != r->metrics.end() && std::isfinite(mi->second)) values.push_back(mi->second);
-          }
-          if (values.empty()) continue;
-          const auto [mean, half] = MeanInterval(values);
-          CurvePoint p;
-          p.metric = m, p.level_axis = axis.name, p.variant = variant, p.level = cell.label,
-          p.level_value = cell.level;
-          p.n = static_cast<int>(values.size());
-          p.mean = mean, p.ci_low = mean - half, p.ci_high = mean + half;
-          out.points.push_back(p);
-          means[variant][m][step] = mean;
-        }
-      }
-    }
-
-    for (const auto& [variant, by_step] : cells) {
-      const auto add = [&](const std::string& name, std::optional<double> value) {
-        out.summaries.push_back({axis.name, variant, name, value});
+      const auto add = [&, v = variant](const std::string& name, std::optional<double> value) {
+        out.summaries.push_back({axis.name, v, name, value});
       };
-      std::vector<std::pair<double, double>> rate;  // level, success rate
-      std::vector<double> ates;                     // every run; failed: infinite
-      std::optional<double> first_failure;
-      std::vector<double> resilience, throughput;
-      for (const auto& [step, cell] : by_step) {
-        double ok = 0;
-        for (const RunRecord* r : cell.runs) {
-          const double s = Success(*r);
-          ok += s;
-          if (s == 0 && (!first_failure || cell.level < *first_failure)) first_failure = cell.level;
-          const auto a = r->metrics.find("ate_rmse_m");
-          ates.push_back(r->status == "ok" && a != r->metrics.end() && std::isfinite(a->second)
-                             ? a->second
-                             : std::numeric_limits<double>::infinity());
-          if (auto x = r->metrics.find("resilience"); r->status == "ok" && x != r->metrics.end())
-            resilience.push_back(x->second);
-          if (auto x = r->metrics.find("throughput"); r->status == "ok" && x != r->metrics.end())
-            throughput.push_back(x->second);
-        }
-        rate.emplace_back(cell.level, ok / static_cast<double>(cell.runs.size()));
-      }
-      std::sort(rate.begin(), rate.end());
-      std::vector<double> xs, ys;
-      for (const auto& [x, y] : rate) xs.push_back(x), ys.push_back(y);
-      const double span = xs.back() - xs.front();
-      add("auc_success", span > 0 ? Trapezoid(xs, ys) / span : ys.front());
-      // ETH3D: share of runs with ATE under tau, integrated over tau in [0, threshold].
-      const double tau_max = sweep.success_ate_max_m;
-      const int steps = 200;
-      std::vector<double> taus, shares;
-      for (int k = 0; k <= steps; ++k) {
-        const double tau = tau_max * k / steps;
-        const auto n = std::count_if(ates.begin(), ates.end(), [&](double a) { return a <= tau; });
-        taus.push_back(tau);
-        shares.push_back(static_cast<double>(n) / static_cast<double>(ates.size()));
-      }
-      add("eth3d_auc", Trapezoid(taus, shares) / tau_max);
-      // Nothing failed: no level fails, +inf (a gate's "min" then passes).
-      add("first_failure", first_failure.value_or(std::numeric_limits<double>::infinity()));
-      for (const std::string& m : metrics) {
-        if (!IsErrorMetric(m)) continue;
-        const auto& mine = means[variant][m];
-        // Relative robustness: clean (lowest level) over the mean of the others.
-        if (mine.size() >= 2) {
-          std::size_t clean = mine.begin()->first;
-          for (const auto& [step, v] : mine) {
-            if (level_of[step] < level_of[clean]) clean = step;
-          }
-          double others = 0;
-          for (const auto& [step, v] : mine) others += step == clean ? 0 : v;
-          others /= static_cast<double>(mine.size() - 1);
-          add("rr:" + m,
-              others > 0 ? std::optional<double>(mine.at(clean) / others) : std::nullopt);
-        }
-        // Corruption error against the baseline variant, on the levels both have.
-        if (const auto b = baseline_of.find(variant);
-            b != baseline_of.end() && means.count(b->second)) {
-          const auto& base = means[b->second][m];
-          double num = 0, den = 0;
-          for (const auto& [step, v] : mine) {
-            if (const auto bi = base.find(step); bi != base.end()) num += v, den += bi->second;
-          }
-          if (den > 0) add("ce:" + m, num / den);
-        }
-      }
-      if (!resilience.empty()) add("resilience", MeanInterval(resilience).first);
-      if (!throughput.empty()) add("throughput", MeanInterval(throughput).first);
+      AddSuccessSummaries(by_step, sweep.success_ate_max_m, add);
+      AddErrorSummaries(variant, metrics, level_of, baseline_of, &means, add);
+      if (const auto r = MeanOfRuns(by_step, "resilience")) add("resilience", r);
+      if (const auto t = MeanOfRuns(by_step, "throughput")) add("throughput", t);
     }
   }
   return out;
