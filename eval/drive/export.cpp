@@ -272,6 +272,86 @@ long ExportCameras(sim::Payload* payload, const sim::World& world, const fs::pat
   return static_cast<long>(shots.size());
 }
 
+// KITTI-style calib.txt: P2/P3 project into the left/right images (rectified pair, left camera
+// frame), Tr takes LiDAR points into the body (IMU) frame.
+std::string CalibTxt(const Scenario& s) {
+  const msgs::CameraIntrinsics k = sim::Intrinsics(s.sensors.cameras.stereo);
+  const double b = s.sensors.cameras.baseline_m;
+  const std::string p2 = fmt::format("{} 0 {} 0 0 {} {} 0 0 0 1 0", k.fx, k.cx, k.fy, k.cy);
+  const std::string p3 =
+      fmt::format("{} 0 {} {} 0 {} {} 0 0 0 1 0", k.fx, k.cx, -k.fx * b, k.fy, k.cy);
+  return "P2: " + p2 + "\nP3: " + p3 + "\nTr: " + Matrix34(s.sensors.lidar.T_body_lidar) + "\n";
+}
+
+// velodyne/, velodyne_pcd/, lidar_labels/ and times.txt, scans made in chunks on `threads`
+// threads and written in order; the numbers of scans and points into `sum`.
+void ExportLidar(sim::Payload* payload, const fs::path& dir, std::FILE* log_out, int threads,
+                 ExportSummary* sum) {
+  const int scans = payload->scan_count();
+  std::ofstream times(dir / "times.txt");
+  Progress bar("lidar", log_out);
+  const int chunk = 4 * threads;
+  int written = 0;
+  for (int first = 0; first < scans; first += chunk) {
+    for (const sim::PayloadScan& p : payload->Scans(first, chunk, threads)) {
+      if (p.dropped) continue;  // the sensor was silent: no scan
+      const sim::LidarFrame& f = p.frame;
+      const std::string stem = fmt::format("{:06d}", written++);
+      Write(dir / "velodyne" / (stem + ".bin"), KittiBin(f.scan));
+      Write(dir / "velodyne_pcd" / (stem + ".pcd"), Pcd(f.scan));
+      Write(dir / "lidar_labels" / (stem + ".bin"), Labels(f));
+      times << fmt::format("{:.9f}\n", msgs::NsToSeconds(f.scan.stamp_ns));
+      sum->points += static_cast<long>(f.scan.points.size());
+    }
+    bar.Update(static_cast<double>(std::min(first + chunk, scans)) / scans,
+               fmt::format("scan {}/{}", std::min(first + chunk, scans), scans));
+  }
+  bar.Done();
+  sum->scans = written;
+}
+
+// imu.csv: the IMU's samples as sent. Returns their number.
+long ExportImu(sim::Payload* payload, const fs::path& dir) {
+  const std::vector<msgs::ImuSample> imu = payload->Imu();
+  std::string csv = "t_ns,ax_mps2,ay_mps2,az_mps2,gx_radps,gy_radps,gz_radps\n";
+  for (const auto& m : imu) {
+    csv += fmt::format("{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", m.stamp_ns,
+                       m.accel_mps2.x(), m.accel_mps2.y(), m.accel_mps2.z(), m.gyro_radps.x(),
+                       m.gyro_radps.y(), m.gyro_radps.z());
+  }
+  Write(dir / "imu.csv", csv);
+  return static_cast<long>(imu.size());
+}
+
+// gnss.nmea, gnss.csv, pps.csv and sync_nmea.csv: the receiver, its PPS and the sync board, as
+// each computer stamped them. Returns the number of fixes.
+long ExportGnssAndTime(sim::Payload* payload, const fs::path& dir) {
+  std::string nmea,
+      fixes = "t_ns,lat_deg,lon_deg,alt_m,quality,satellites,hdop,sigma_e_m,sigma_n_m,sigma_u_m\n";
+  for (const auto& f : payload->GnssFixes()) {
+    nmea += f.nmea;
+    fixes += fmt::format("{},{:.9f},{:.9f},{:.4f},{},{},{:.2f},{:.3f},{:.3f},{:.3f}\n", f.stamp_ns,
+                         f.latitude_deg, f.longitude_deg, f.altitude_m, f.quality, f.satellites,
+                         f.hdop, f.sigma_enu_m.x(), f.sigma_enu_m.y(), f.sigma_enu_m.z());
+  }
+  std::string pps = "true_ns,nuc_ns,jetson_ns\n";  // the PPS edge as each computer latched it
+  for (const sim::PpsStamp& e : payload->Pps())
+    pps += fmt::format("{},{},{}\n", e.true_ns, e.nuc_ns, e.jetson_ns);
+  Write(dir / "gnss.nmea", nmea);
+  Write(dir / "gnss.csv", fixes);
+  Write(dir / "pps.csv", pps);
+  // The sync board's RMC after each edge, as each computer's serial port stamped its last byte.
+  std::string sync = "pps_true_ns,received_true_ns,nuc_ns,jetson_ns,sentence\n";
+  for (const sim::SyncStamp& m : payload->SyncNmea()) {
+    const std::string& sentence = m.message.sentence;
+    const std::string line = sentence.substr(0, sentence.find_last_not_of("\r\n") + 1);
+    sync += fmt::format("{},{},{},{},\"{}\"\n", m.message.pps_true_ns, m.message.received_ns,
+                        m.nuc_ns, m.jetson_ns, line);
+  }
+  Write(dir / "sync_nmea.csv", sync);
+  return static_cast<long>(payload->Gnss().fixes.size());
+}
+
 }  // namespace
 
 ExportSummary ExportDataset(const Scenario& s, const std::string& out_dir, std::FILE* log_out,
@@ -291,87 +371,22 @@ ExportSummary ExportDataset(const Scenario& s, const std::string& out_dir, std::
     if (stage == "world") Write(dir / "instances.csv", InstancesCsv(forest, s.perturb));
   };
   const FlownScenario flown = FlyScenario(s, s.sensors.cameras.enabled, stages);
-  const sim::World& world = *flown.world;
-  const sim::FlightResult& flight = flown.flight;
-  const sim::Trajectory& truth = flight.truth;
+  const sim::Trajectory& truth = flown.flight.truth;
 
   ExportSummary sum;
-  sum.flight_seconds = flight.stats.sim_seconds;
+  sum.flight_seconds = flown.flight.stats.sim_seconds;
   WriteTum(TruthPoses(truth, GtStride(s)), (dir / "gt.tum").string());
   Write(dir / "calib.yaml", CalibYaml(s));
-  {
-    // KITTI-style: P2/P3 project into the left/right images (rectified pair, left camera frame),
-    // Tr takes LiDAR points into the body (IMU) frame.
-    const msgs::CameraIntrinsics k = sim::Intrinsics(s.sensors.cameras.stereo);
-    const double b = s.sensors.cameras.baseline_m;
-    const std::string p2 = fmt::format("{} 0 {} 0 0 {} {} 0 0 0 1 0", k.fx, k.cx, k.fy, k.cy);
-    const std::string p3 =
-        fmt::format("{} 0 {} {} 0 {} {} 0 0 0 1 0", k.fx, k.cx, -k.fx * b, k.fy, k.cy);
-    Write(dir / "calib.txt",
-          "P2: " + p2 + "\nP3: " + p3 + "\nTr: " + Matrix34(s.sensors.lidar.T_body_lidar) + "\n");
-  }
+  Write(dir / "calib.txt", CalibTxt(s));
 
-  sim::Payload payload(s.sensors, s.perturb, s.seed, world, truth);
-  sum.scans = payload.scan_count();
-  std::ofstream times(dir / "times.txt");
-  Progress bar("lidar", log_out);
-  // Chunks of scans made in parallel, then written in order.
+  // The streams in this order: the Jetson's clock stamps the PPS, the sync board, then the cameras.
   threads = std::max(1, threads);
-  const int chunk = 4 * threads;
-  int written = 0;
-  for (int first = 0; first < sum.scans; first += chunk) {
-    for (const sim::PayloadScan& p : payload.Scans(first, chunk, threads)) {
-      if (p.dropped) continue;  // the sensor was silent: no scan
-      const sim::LidarFrame& f = p.frame;
-      const std::string stem = fmt::format("{:06d}", written++);
-      Write(dir / "velodyne" / (stem + ".bin"), KittiBin(f.scan));
-      Write(dir / "velodyne_pcd" / (stem + ".pcd"), Pcd(f.scan));
-      Write(dir / "lidar_labels" / (stem + ".bin"), Labels(f));
-      times << fmt::format("{:.9f}\n", msgs::NsToSeconds(f.scan.stamp_ns));
-      sum.points += static_cast<long>(f.scan.points.size());
-    }
-    bar.Update(static_cast<double>(std::min(first + chunk, sum.scans)) / sum.scans,
-               fmt::format("scan {}/{}", std::min(first + chunk, sum.scans), sum.scans));
-  }
-  bar.Done();
-  sum.scans = written;
-
-  const std::vector<msgs::ImuSample> imu = payload.Imu();
-  std::string csv = "t_ns,ax_mps2,ay_mps2,az_mps2,gx_radps,gy_radps,gz_radps\n";
-  for (const auto& m : imu) {
-    csv += fmt::format("{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", m.stamp_ns,
-                       m.accel_mps2.x(), m.accel_mps2.y(), m.accel_mps2.z(), m.gyro_radps.x(),
-                       m.gyro_radps.y(), m.gyro_radps.z());
-  }
-  Write(dir / "imu.csv", csv);
-  sum.imu_samples = static_cast<long>(imu.size());
-
-  std::string nmea,
-      fixes = "t_ns,lat_deg,lon_deg,alt_m,quality,satellites,hdop,sigma_e_m,sigma_n_m,sigma_u_m\n";
-  for (const auto& f : payload.GnssFixes()) {
-    nmea += f.nmea;
-    fixes += fmt::format("{},{:.9f},{:.9f},{:.4f},{},{},{:.2f},{:.3f},{:.3f},{:.3f}\n", f.stamp_ns,
-                         f.latitude_deg, f.longitude_deg, f.altitude_m, f.quality, f.satellites,
-                         f.hdop, f.sigma_enu_m.x(), f.sigma_enu_m.y(), f.sigma_enu_m.z());
-  }
-  std::string pps = "true_ns,nuc_ns,jetson_ns\n";  // the PPS edge as each computer latched it
-  for (const sim::PpsStamp& e : payload.Pps())
-    pps += fmt::format("{},{},{}\n", e.true_ns, e.nuc_ns, e.jetson_ns);
-  Write(dir / "gnss.nmea", nmea);
-  Write(dir / "gnss.csv", fixes);
-  Write(dir / "pps.csv", pps);
-  // The sync board's RMC after each edge, as each computer's serial port stamped its last byte.
-  std::string sync = "pps_true_ns,received_true_ns,nuc_ns,jetson_ns,sentence\n";
-  for (const sim::SyncStamp& m : payload.SyncNmea()) {
-    const std::string& sentence = m.message.sentence;
-    const std::string line = sentence.substr(0, sentence.find_last_not_of("\r\n") + 1);
-    sync += fmt::format("{},{},{},{},\"{}\"\n", m.message.pps_true_ns, m.message.received_ns,
-                        m.nuc_ns, m.jetson_ns, line);
-  }
-  Write(dir / "sync_nmea.csv", sync);
-  sum.gnss_fixes = static_cast<long>(payload.Gnss().fixes.size());
+  sim::Payload payload(s.sensors, s.perturb, s.seed, *flown.world, truth);
+  ExportLidar(&payload, dir, log_out, threads, &sum);
+  sum.imu_samples = ExportImu(&payload, dir);
+  sum.gnss_fixes = ExportGnssAndTime(&payload, dir);
   if (s.sensors.cameras.enabled)
-    sum.camera_frames = ExportCameras(&payload, world, dir, log_out, threads);
+    sum.camera_frames = ExportCameras(&payload, *flown.world, dir, log_out, threads);
   sum.perturbations = payload.stats();
   sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return sum;

@@ -74,16 +74,10 @@ nlohmann::json SummaryJson(const Scenario& s, const RunSummary& r) {
 
 }  // namespace
 
-RunSummary RunScenario(const Scenario& s, const std::string& out_dir, std::FILE* log_out) {
-  fs::create_directories(out_dir);
-  const fs::path dir(out_dir);
-  WriteText(dir / "scenario.yaml", ScenarioToYaml(s));
-  RunLog log((dir / "run.log").string(), log_out);
-  RunSummary r;
-  log.Line(fmt::format("sylva run: scenario '{}', seed {}, into {}", s.name, s.seed, out_dir));
+namespace {
 
-  // No render model: a run has no cameras (the stack is LiDAR-inertial; `sylva export` renders
-  // them).
+// The forest, world, plan and flight, each stage's line in the run log as it ends.
+FlownScenario FlyLogged(const Scenario& s, RunLog* log, std::FILE* log_out, RunSummary* r) {
   std::optional<Progress> bar;  // from the flight's start
   double duration = 0;
   FlightStages stages;
@@ -93,23 +87,23 @@ RunSummary RunScenario(const Scenario& s, const std::string& out_dir, std::FILE*
   stages.after_stage = [&](const std::string& stage, double seconds, const scenes::Forest& forest,
                            const FlownScenario& so_far) {
     if (stage == "scene") {
-      r.trees = forest.trees.size(), r.objects = forest.objects.size(),
-      r.parts = forest.PartCount();
-      log.Line(fmt::format("scene    {:7.2f} s  {} {:g} x {:g} m: {} trees, {} objects, {} parts",
-                           seconds, forest.stand, forest.size_x, forest.size_y, r.trees, r.objects,
-                           r.parts));
+      r->trees = forest.trees.size(), r->objects = forest.objects.size(),
+      r->parts = forest.PartCount();
+      log->Line(fmt::format("scene    {:7.2f} s  {} {:g} x {:g} m: {} trees, {} objects, {} parts",
+                            seconds, forest.stand, forest.size_x, forest.size_y, r->trees,
+                            r->objects, r->parts));
     } else if (stage == "world") {
       const auto& ws = so_far.world->build_stats();
-      log.Line(
+      log->Line(
           fmt::format("world    {:7.2f} s  Embree {:.2f} s ({} primitives, {} terrain triangles), "
                       "MuJoCo physics {:.3f} s",
                       seconds, ws.embree_seconds, ws.primitives, ws.terrain_triangles,
                       ws.physics_model_seconds));
     } else if (stage == "plan") {
       const sim::ReferenceTrajectory& ref = so_far.reference;
-      r.plan_length_m = ref.length_m(), r.plan_duration_s = ref.duration_s();
+      r->plan_length_m = ref.length_m(), r->plan_duration_s = ref.duration_s();
       duration = s.duration_s > 0 ? std::min(s.duration_s, ref.duration_s()) : ref.duration_s();
-      log.Line(
+      log->Line(
           fmt::format("plan     {:7.2f} s  {}: {:.0f} m, {:.1f} s of flight, clear of every "
                       "surface by {:.2f} m",
                       seconds, s.flight.plan, ref.length_m(), ref.duration_s(),
@@ -117,54 +111,74 @@ RunSummary RunScenario(const Scenario& s, const std::string& out_dir, std::FILE*
       bar.emplace("flight", log_out);
     }
   };
-  const FlownScenario flown = FlyScenario(s, false, stages);
-  const sim::World& world = *flown.world;
-  const sim::FlightResult& flight = flown.flight;
-  for (const auto& [stage, seconds] : flown.stage_seconds) r.stage_seconds[stage] = seconds;
-  r.flight = flight.stats;
+  // No render model: a run has no cameras (the stack is LiDAR-inertial; `sylva export` renders
+  // them).
+  FlownScenario flown = FlyScenario(s, false, stages);
+  for (const auto& [stage, seconds] : flown.stage_seconds) r->stage_seconds[stage] = seconds;
+  r->flight = flown.flight.stats;
   bar->Done();
-  const auto& fs_ = flight.stats;
-  log.Line(
+  const auto& fs_ = flown.flight.stats;
+  log->Line(
       fmt::format("flight   {:7.2f} s  {:.1f} s simulated at 1 kHz, {:.0f}x real time; tracking "
                   "RMS {:.3f} m, max {:.3f} m",
-                  r.stage_seconds["flight"], fs_.sim_seconds, fs_.realtime_factor,
+                  r->stage_seconds["flight"], fs_.sim_seconds, fs_.realtime_factor,
                   fs_.tracking_rms_m, fs_.tracking_max_m));
   if (fs_.proximity_violations)
-    log.Line("warning: UAV came closer than its radius to a surface " +
-             std::to_string(fs_.proximity_violations) + " times; first " + fs_.first_violation);
-  if (fs_.diverged) log.Line("warning: the flight diverged and stopped, " + fs_.divergence);
+    log->Line("warning: UAV came closer than its radius to a surface " +
+              std::to_string(fs_.proximity_violations) + " times; first " + fs_.first_violation);
+  if (fs_.diverged) log->Line("warning: the flight diverged and stopped, " + fs_.divergence);
   if (fs_.tilt_limited_steps || fs_.thrust_limited_steps)
-    log.Line(fmt::format("note: tilt limit active {} steps, thrust limit {} steps",
-                         fs_.tilt_limited_steps, fs_.thrust_limited_steps));
+    log->Line(fmt::format("note: tilt limit active {} steps, thrust limit {} steps",
+                          fs_.tilt_limited_steps, fs_.thrust_limited_steps));
+  return flown;
+}
 
-  const std::vector<TumPose> gt = TruthPoses(flight.truth, GtStride(s));
-  if (s.system.enabled && !flight.truth.empty()) {
-    // The stack in lockstep with the payload: scans simulated a few at a time (two threads), the
-    // IMU up to each scan's end delivered first, as the sensors would.
-    auto t0 = Clock::now();
-    sim::Payload payload(s.sensors, s.perturb, s.seed, world, flight.truth);
-    const std::vector<msgs::ImuSample> imu = payload.Imu();
-    graph::StackConfig config = s.system.stack;
-    config.front_end.scan_duration_s = 1.0 / s.sensors.lidar.rotation_hz;
-    // The receiver's fixes, when the stack uses them.
-    std::vector<msgs::GnssFix> gnss;
-    if (config.back_end.enabled && config.back_end.gps.enabled) gnss = payload.GnssFixes();
-    SlamRecorder stack(s.sensors.lidar.T_body_lidar, config);
-    std::size_t next_imu = 0, next_gnss = 0;
-    Progress sbar("stack", log_out);
-    for (int first = 0; first < payload.scan_count(); first += 8) {
-      for (const sim::PayloadScan& p : payload.Scans(first, 8, 2)) {
-        if (p.dropped) continue;
-        stack.AddScanInOrder(p.frame.scan, config.front_end.scan_duration_s, imu, &next_imu, gnss,
-                             &next_gnss);
-      }
-      sbar.Update(
-          static_cast<double>(std::min(first + 8, payload.scan_count())) / payload.scan_count(),
-          fmt::format("scan {}/{}", std::min(first + 8, payload.scan_count()),
-                      payload.scan_count()));
+// The stack in lockstep with the payload: scans simulated a few at a time (two threads), the
+// IMU and GNSS up to each scan's end delivered first, as the sensors would; its outputs written
+// into `out_dir` and scored against `gt`.
+SlamSummary RunStack(const Scenario& s, const FlownScenario& flown, const std::vector<TumPose>& gt,
+                     const std::string& out_dir, std::FILE* log_out) {
+  sim::Payload payload(s.sensors, s.perturb, s.seed, *flown.world, flown.flight.truth);
+  const std::vector<msgs::ImuSample> imu = payload.Imu();
+  graph::StackConfig config = s.system.stack;
+  config.front_end.scan_duration_s = 1.0 / s.sensors.lidar.rotation_hz;
+  // The receiver's fixes, when the stack uses them.
+  std::vector<msgs::GnssFix> gnss;
+  if (config.back_end.enabled && config.back_end.gps.enabled) gnss = payload.GnssFixes();
+  SlamRecorder stack(s.sensors.lidar.T_body_lidar, config);
+  std::size_t next_imu = 0, next_gnss = 0;
+  Progress sbar("stack", log_out);
+  const int scans = payload.scan_count();
+  for (int first = 0; first < scans; first += 8) {
+    for (const sim::PayloadScan& p : payload.Scans(first, 8, 2)) {
+      if (p.dropped) continue;
+      stack.AddScanInOrder(p.frame.scan, config.front_end.scan_duration_s, imu, &next_imu, gnss,
+                           &next_gnss);
     }
-    sbar.Done();
-    r.slam = stack.Finish(out_dir, &gt);
+    sbar.Update(static_cast<double>(std::min(first + 8, scans)) / scans,
+                fmt::format("scan {}/{}", std::min(first + 8, scans), scans));
+  }
+  sbar.Done();
+  return stack.Finish(out_dir, &gt);
+}
+
+}  // namespace
+
+RunSummary RunScenario(const Scenario& s, const std::string& out_dir, std::FILE* log_out) {
+  fs::create_directories(out_dir);
+  const fs::path dir(out_dir);
+  WriteText(dir / "scenario.yaml", ScenarioToYaml(s));
+  RunLog log((dir / "run.log").string(), log_out);
+  RunSummary r;
+  log.Line(fmt::format("sylva run: scenario '{}', seed {}, into {}", s.name, s.seed, out_dir));
+  const FlownScenario flown = FlyLogged(s, &log, log_out, &r);
+  const sim::World& world = *flown.world;
+  const sim::Trajectory& truth = flown.flight.truth;
+
+  const std::vector<TumPose> gt = TruthPoses(truth, GtStride(s));
+  if (s.system.enabled && !truth.empty()) {
+    const auto t0 = Clock::now();
+    r.slam = RunStack(s, flown, gt, out_dir, log_out);
     r.stack_ran = true;
     r.stage_seconds["stack"] = Since(t0);
     log.Line(fmt::format(
@@ -181,9 +195,8 @@ RunSummary RunScenario(const Scenario& s, const std::string& out_dir, std::FILE*
   const auto t0 = Clock::now();
   WriteTum(gt, (dir / "gt.tum").string());
   scenes::TopdownOptions opt;
-  for (std::size_t i = 0; i < flight.truth.size(); i += 100)
-    opt.path.push_back(flight.truth[i].p_world_body);
-  if (!flight.truth.empty()) opt.path.push_back(flight.truth.back().p_world_body);
+  for (std::size_t i = 0; i < truth.size(); i += 100) opt.path.push_back(truth[i].p_world_body);
+  if (!truth.empty()) opt.path.push_back(truth.back().p_world_body);
   opt.title =
       fmt::format("{}: {} over {} {:g} x {:g} m, seed {}", s.name, s.flight.plan,
                   world.forest().stand, world.forest().size_x, world.forest().size_y, s.seed);

@@ -139,6 +139,64 @@ double Throughput(const std::vector<msgs::TimeNs>& stamps, const std::vector<dou
   return static_cast<double>(n) / static_cast<double>(stamps.size());
 }
 
+namespace {
+
+// metrics.json's back_end: what the back end did, and which of its parts were on.
+nlohmann::json BackEndJson(const graph::BackendStats& b, const graph::StackConfig& cfg) {
+  return {{"enabled", cfg.back_end.enabled},
+          {"imu_factors", b.imu_factors},
+          {"odometry_factors", b.odometry_factors},
+          {"gps_factors", b.gps_factors},
+          {"gps_aligned", b.gps_aligned},
+          {"gnss_fixes", b.gnss_fixes},
+          {"gnss_rejected", b.gnss_rejected},
+          {"loop_closures", b.loop_closures},
+          {"loop_attempts", b.loop_attempts},
+          {"loop_rejected", b.loop_rejected},
+          {"window_solves", b.window_solves},
+          {"global_solves", b.global_solves},
+          {"failed_solves", b.failed_solves},
+          {"loop_closure_enabled", cfg.back_end.loop_closure.enabled},
+          {"gps_enabled", cfg.back_end.gps.enabled}};
+}
+
+// The scans' and keyframes' scores against the truth into `sum` and `m`; the stack's answer is
+// the optimised keyframes (with the back end on), else the scans. A trajectory that cannot be
+// scored (stamps that match no truth) is reported in `m`, not fatal.
+void Score(const std::vector<TumPose>& truth, const std::vector<TumPose>& scan_poses,
+           const std::vector<TumPose>& keyframes, bool back_end, SlamSummary* sum,
+           nlohmann::json* m) {
+  try {
+    const TrajectoryScore scans = ScoreTrajectory(truth, scan_poses);
+    (*m)["est_scans"] = nlohmann::json::parse(ScoreJson(scans));
+    TrajectoryScore primary = scans;
+    std::string scored = "est_scans";
+    if (keyframes.size() >= 3) {
+      const TrajectoryScore kf = ScoreTrajectory(truth, keyframes);
+      sum->keyframe_ate_rmse_m = kf.ate_trans_m.rmse;
+      (*m)["est_keyframes"] = nlohmann::json::parse(ScoreJson(kf));
+      if (back_end) primary = kf, scored = "est_keyframes";
+    }
+    sum->scored = true;
+    sum->scan_ate_rmse_m = scans.ate_trans_m.rmse;
+    sum->ate_rmse_m = primary.ate_trans_m.rmse;
+    sum->ate_rot_rmse_deg = primary.ate_rot_deg.rmse;
+    sum->rpe_trans_pct = primary.drift_pct;
+    // Lost: 5 m of ATE, or 10 degrees of it where a path of 10 m or more fixes the alignment's
+    // rotation (over a few centimetres of hover any rotation aligns the positions).
+    sum->diverged = sum->diverged || sum->ate_rmse_m > 5 || sum->scan_ate_rmse_m > 5 ||
+                    (primary.path_length_m >= 10 && sum->ate_rot_rmse_deg > 10);
+    (*m)["scored_trajectory"] = scored;
+    (*m)["ate_rmse_m"] = sum->ate_rmse_m;
+    (*m)["ate_rot_rmse_deg"] = sum->ate_rot_rmse_deg;
+    (*m)["rpe_trans_pct"] = sum->rpe_trans_pct;
+  } catch (const ConfigError& e) {
+    (*m)["score_error"] = e.what();
+  }
+}
+
+}  // namespace
+
 SlamSummary SlamRecorder::Finish(const std::string& out_dir, const std::vector<TumPose>* truth) {
   namespace fs = std::filesystem;
   const State& st = *state_;
@@ -180,57 +238,13 @@ SlamSummary SlamRecorder::Finish(const std::string& out_dir, const std::vector<T
                    {"loop_closures", sum.back_end.loop_closures},
                    {"degenerate_scans", sum.degenerate},
                    {"unregistered_scans", sum.unregistered}};
-  const graph::BackendStats& b = sum.back_end;
-  const graph::StackConfig& cfg = st.stack.config();
-  m["stack"] = cfg.back_end.enabled ? "lio front end + Ceres back end"
-                                    : "lio front end only (back end disabled)";
-  m["back_end"] = {{"enabled", cfg.back_end.enabled},
-                   {"imu_factors", b.imu_factors},
-                   {"odometry_factors", b.odometry_factors},
-                   {"gps_factors", b.gps_factors},
-                   {"gps_aligned", b.gps_aligned},
-                   {"gnss_fixes", b.gnss_fixes},
-                   {"gnss_rejected", b.gnss_rejected},
-                   {"loop_closures", b.loop_closures},
-                   {"loop_attempts", b.loop_attempts},
-                   {"loop_rejected", b.loop_rejected},
-                   {"window_solves", b.window_solves},
-                   {"global_solves", b.global_solves},
-                   {"failed_solves", b.failed_solves},
-                   {"loop_closure_enabled", cfg.back_end.loop_closure.enabled},
-                   {"gps_enabled", cfg.back_end.gps.enabled}};
+  m["stack"] = st.stack.config().back_end.enabled ? "lio front end + Ceres back end"
+                                                  : "lio front end only (back end disabled)";
+  m["back_end"] = BackEndJson(sum.back_end, st.stack.config());
   // Diverged: registration lost for over 2 s, or (with truth) an ATE beyond 5 m.
   sum.diverged = st.worst_run > 20;
   if (truth && st.scans.size() >= 3) {
-    try {
-      // The stack's answer is the optimised keyframes (the back end); every scan's front-end pose
-      // is scored as well. Without the back end the scans are the answer.
-      const TrajectoryScore scans = ScoreTrajectory(*truth, st.scans);
-      m["est_scans"] = nlohmann::json::parse(ScoreJson(scans));
-      TrajectoryScore primary = scans;
-      std::string scored = "est_scans";
-      if (keyframes.size() >= 3) {
-        const TrajectoryScore kf = ScoreTrajectory(*truth, keyframes);
-        sum.keyframe_ate_rmse_m = kf.ate_trans_m.rmse;
-        m["est_keyframes"] = nlohmann::json::parse(ScoreJson(kf));
-        if (st.stack.config().back_end.enabled) primary = kf, scored = "est_keyframes";
-      }
-      sum.scored = true;
-      sum.scan_ate_rmse_m = scans.ate_trans_m.rmse;
-      sum.ate_rmse_m = primary.ate_trans_m.rmse;
-      sum.ate_rot_rmse_deg = primary.ate_rot_deg.rmse;
-      sum.rpe_trans_pct = primary.drift_pct;
-      // Lost: 5 m of ATE, or 10 degrees of it where a path of 10 m or more fixes the alignment's
-      // rotation (over a few centimetres of hover any rotation aligns the positions).
-      sum.diverged = sum.diverged || sum.ate_rmse_m > 5 || sum.scan_ate_rmse_m > 5 ||
-                     (primary.path_length_m >= 10 && sum.ate_rot_rmse_deg > 10);
-      m["scored_trajectory"] = scored;
-      m["ate_rmse_m"] = sum.ate_rmse_m;
-      m["ate_rot_rmse_deg"] = sum.ate_rot_rmse_deg;
-      m["rpe_trans_pct"] = sum.rpe_trans_pct;
-    } catch (const ConfigError& e) {
-      m["score_error"] = e.what();  // e.g. stamps that match no truth: reported, not fatal
-    }
+    Score(*truth, st.scans, keyframes, st.stack.config().back_end.enabled, &sum, &m);
   }
   m["diverged"] = sum.diverged;
   std::ofstream(fs::path(out_dir) / "metrics.json") << m.dump(2) << "\n";

@@ -83,13 +83,11 @@ ErrorStats Stats(std::vector<double> v) {
   return s;
 }
 
-TrajectoryScore ScoreTrajectory(const std::vector<TumPose>& truth,
-                                const std::vector<TumPose>& estimate, const ScoreConfig& c) {
-  TrajectoryScore r;
-  r.estimated = static_cast<int>(estimate.size());
-  r.align = c.align;
-  // Association: each estimate pose with the truth pose nearest in time, within max_dt.
-  std::vector<Pose> gt, est;
+namespace {
+
+// Each estimate pose with the truth pose nearest in time, within max_dt: the pairs.
+void Associate(const std::vector<TumPose>& truth, const std::vector<TumPose>& estimate,
+               double max_dt_s, std::vector<Pose>* gt, std::vector<Pose>* est) {
   for (const TumPose& e : estimate) {
     const auto it = std::lower_bound(truth.begin(), truth.end(), e.t_s,
                                      [](const TumPose& p, double t) { return p.t_s < t; });
@@ -98,47 +96,41 @@ TrajectoryScore ScoreTrajectory(const std::vector<TumPose>& truth,
     if (it != truth.begin() &&
         (!best || std::abs(std::prev(it)->t_s - e.t_s) < std::abs(best->t_s - e.t_s)))
       best = &*std::prev(it);
-    if (!best || std::abs(best->t_s - e.t_s) > c.max_dt_s + 1e-9) continue;
-    gt.push_back({best->q.normalized().toRotationMatrix(), best->p});
-    est.push_back({e.q.normalized().toRotationMatrix(), e.p});
+    if (!best || std::abs(best->t_s - e.t_s) > max_dt_s + 1e-9) continue;
+    gt->push_back({best->q.normalized().toRotationMatrix(), best->p});
+    est->push_back({e.q.normalized().toRotationMatrix(), e.p});
   }
-  r.matched = static_cast<int>(gt.size());
-  if (r.matched < 3) {
-    throw ConfigError(fmt::format(
-        "only {} of {} estimated poses have a ground-truth pose within {} s: nothing to score",
-        r.matched, r.estimated, c.max_dt_s));
-  }
+}
 
-  // Alignment on positions: truth ~ scale R est + t.
-  const Eigen::Index n = r.matched;
+// The estimate aligned onto the truth by positions (truth ~ scale R est + t), in place.
+void Align(const std::vector<Pose>& gt, Alignment align, std::vector<Pose>* est,
+           TrajectoryScore* r) {
+  const Eigen::Index n = static_cast<Eigen::Index>(gt.size());
   Eigen::Matrix3Xd P(3, n), Q(3, n);
-  for (Eigen::Index i = 0; i < n; ++i) P.col(i) = est[i].p, Q.col(i) = gt[i].p;
-  if (c.align == Alignment::kSe3 || c.align == Alignment::kSim3) {
-    const Eigen::Matrix4d T = Eigen::umeyama(P, Q, c.align == Alignment::kSim3);
-    r.scale = T.block<3, 1>(0, 0).norm();
-    r.R_align = T.block<3, 3>(0, 0) / r.scale;
-    r.t_align = T.block<3, 1>(0, 3);
-  } else if (c.align == Alignment::kYaw) {
-    AlignYaw(P, Q, &r.R_align, &r.t_align);
+  for (Eigen::Index i = 0; i < n; ++i) P.col(i) = (*est)[i].p, Q.col(i) = gt[i].p;
+  if (align == Alignment::kSe3 || align == Alignment::kSim3) {
+    const Eigen::Matrix4d T = Eigen::umeyama(P, Q, align == Alignment::kSim3);
+    r->scale = T.block<3, 1>(0, 0).norm();
+    r->R_align = T.block<3, 3>(0, 0) / r->scale;
+    r->t_align = T.block<3, 1>(0, 3);
+  } else if (align == Alignment::kYaw) {
+    AlignYaw(P, Q, &r->R_align, &r->t_align);
   }
-  for (Pose& e : est) {
-    e.p = r.scale * r.R_align * e.p + r.t_align;
-    e.R = r.R_align * e.R;
+  for (Pose& e : *est) {
+    e.p = r->scale * r->R_align * e.p + r->t_align;
+    e.R = r->R_align * e.R;
   }
+}
 
-  // Absolute errors.
-  std::vector<double> trans(n), rot(n);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    trans[i] = (gt[i].p - est[i].p).norm();
-    rot[i] = AngleDeg(gt[i].R.transpose() * est[i].R);
-  }
-  r.ate_trans_m = Stats(trans);
-  r.ate_rot_deg = Stats(rot);
-
+// Relative errors along the truth's path: RPE over non-overlapping segments of each delta, and
+// KITTI-style drift over segments of every delta starting at every drift_step-th pose.
+void AddRelativeErrors(const std::vector<Pose>& gt, const std::vector<Pose>& est,
+                       const ScoreConfig& c, TrajectoryScore* r) {
+  const Eigen::Index n = static_cast<Eigen::Index>(gt.size());
   // Path length along the truth, cumulative.
   std::vector<double> path(n, 0.0);
   for (Eigen::Index i = 1; i < n; ++i) path[i] = path[i - 1] + (gt[i].p - gt[i - 1].p).norm();
-  r.path_length_m = path.back();
+  r->path_length_m = path.back();
   const auto end_of_segment = [&](Eigen::Index i, double delta) {
     const auto it = std::lower_bound(path.begin() + i, path.end(), path[i] + delta);
     return it == path.end() ? Eigen::Index(-1) : static_cast<Eigen::Index>(it - path.begin());
@@ -166,10 +158,10 @@ TrajectoryScore ScoreTrajectory(const std::vector<TumPose>& truth,
     s.trans_m = Stats(t_err);
     s.rot_deg = Stats(r_err);
     s.trans_pct = Stats(pct).mean;
-    r.rpe.push_back(s);
+    r->rpe.push_back(s);
   }
 
-  // KITTI-style drift: segments of every delta starting at every drift_step-th pose.
+  // KITTI-style drift.
   double pct_sum = 0, deg_sum = 0;
   long segments = 0;
   for (double delta : c.rpe_deltas_m) {
@@ -184,9 +176,37 @@ TrajectoryScore ScoreTrajectory(const std::vector<TumPose>& truth,
     }
   }
   if (segments > 0) {
-    r.drift_pct = pct_sum / segments;
-    r.drift_deg_per_m = deg_sum / segments;
+    r->drift_pct = pct_sum / segments;
+    r->drift_deg_per_m = deg_sum / segments;
   }
+}
+
+}  // namespace
+
+TrajectoryScore ScoreTrajectory(const std::vector<TumPose>& truth,
+                                const std::vector<TumPose>& estimate, const ScoreConfig& c) {
+  TrajectoryScore r;
+  r.estimated = static_cast<int>(estimate.size());
+  r.align = c.align;
+  std::vector<Pose> gt, est;
+  Associate(truth, estimate, c.max_dt_s, &gt, &est);
+  r.matched = static_cast<int>(gt.size());
+  if (r.matched < 3) {
+    throw ConfigError(fmt::format(
+        "only {} of {} estimated poses have a ground-truth pose within {} s: nothing to score",
+        r.matched, r.estimated, c.max_dt_s));
+  }
+  Align(gt, c.align, &est, &r);
+  // Absolute errors.
+  const std::size_t n = gt.size();
+  std::vector<double> trans(n), rot(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    trans[i] = (gt[i].p - est[i].p).norm();
+    rot[i] = AngleDeg(gt[i].R.transpose() * est[i].R);
+  }
+  r.ate_trans_m = Stats(trans);
+  r.ate_rot_deg = Stats(rot);
+  AddRelativeErrors(gt, est, c, &r);
   return r;
 }
 

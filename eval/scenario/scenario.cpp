@@ -122,20 +122,90 @@ void VisitAxis(V& v, sim::ImuAxisNoise& a) {
 }
 
 template <class V>
+void VisitLidar(V& v, sim::SensorsConfig& s) {
+  sim::LidarConfig& l = s.lidar;
+  v("rotation_hz", l.rotation_hz);
+  v("min_range_m", l.min_range_m);
+  v("max_range_m", l.max_range_m);
+  v("range_sigma_m", l.range_sigma_m);
+  v("intensity_half_range_m", l.intensity_half_range_m);
+  v("dropout_strength_scale", l.dropout_strength_scale);
+  v("dual_return", l.dual_return);
+  v("divergence_mrad", l.divergence_mrad);
+  v("position_m", s.lidar_position_m);
+  v("rpy_deg", s.lidar_rpy_deg);
+}
+
+template <class V>
+void VisitGnss(V& v, sim::SensorsConfig& s) {
+  sim::GnssConfig& g = s.gnss;
+  v("rate_hz", g.rate_hz);
+  v("origin_lat_deg", g.origin_lat_deg);
+  v("origin_lon_deg", g.origin_lon_deg);
+  v("origin_alt_m", g.origin_alt_m);
+  v("geoid_separation_m", g.geoid_separation_m);
+  v("start_utc", s.gnss_start_utc);
+  v("satellites", g.satellites);
+  v("elevation_mask_deg", g.elevation_mask_deg);
+  v("uere_m", g.uere_m);
+  v("foliage_uere_factor", g.foliage_uere_factor);
+  v("error_time_constant_s", g.error_time_constant_s);
+  v("multipath_bias_m", g.multipath_bias_m);
+  v("multipath_time_constant_s", g.multipath_time_constant_s);
+  v("pps_jitter_s", g.pps_jitter_s);
+  v("antenna_in_body", g.antenna_in_body);
+}
+
+template <class V>
+void VisitCamera(V& v, sim::CameraConfig& c) {
+  v("width", c.width);
+  v("height", c.height);
+  v("focal_mm", c.focal_mm);
+  v("sensor_width_mm", c.sensor_width_mm);
+  v("near_m", c.near_m);
+  v("max_distance_m", c.max_distance_m);
+  v("lod_pixel_error", c.lod_pixel_error);
+  v("distortion", c.distortion);
+  v("exposure", c.exposure);
+  v("exposure_time_s", c.exposure_time_s);
+  v("motion_blur_samples", c.motion_blur_samples);
+  v("rolling_shutter_s", c.rolling_shutter_s);
+  v("rolling_shutter_bands", c.rolling_shutter_bands);
+  v("gain", c.gain);
+  v("shot_noise", c.shot_noise);
+  v("read_noise_dn", c.read_noise_dn);
+}
+
+template <class V>
+void VisitCameras(V& v, sim::CamerasConfig& c) {
+  v("enabled", c.enabled);
+  v("stereo_rate_hz", c.stereo_rate_hz);
+  v("baseline_m", c.baseline_m);
+  v("multispectral_rate_hz", c.multispectral_rate_hz);
+  v.Section("stereo", [&](auto& x) { VisitCamera(x, c.stereo); });
+  v.Section("multispectral", [&](auto& x) { VisitCamera(x, c.multispectral); });
+}
+
+template <class V>
+void VisitClocks(V& v, sim::SensorsConfig& s) {
+  const std::pair<const char*, sim::ClockConfig*> clocks[] = {{"lidar", &s.lidar_clock},
+                                                              {"imu", &s.imu_clock},
+                                                              {"gnss", &s.gnss_clock},
+                                                              {"nuc", &s.nuc_clock},
+                                                              {"jetson", &s.jetson_clock}};
+  for (const auto& [name, clock] : clocks) {
+    v.Section(name, [&](auto& y) {
+      y("offset_s", clock->offset_s);
+      y("drift_ppm", clock->drift_ppm);
+      y("jitter_s", clock->jitter_s);
+      y("steps", clock->steps);
+    });
+  }
+}
+
+template <class V>
 void VisitSensors(V& v, sim::SensorsConfig& s) {
-  v.Section("lidar", [&](auto& x) {
-    sim::LidarConfig& l = s.lidar;
-    x("rotation_hz", l.rotation_hz);
-    x("min_range_m", l.min_range_m);
-    x("max_range_m", l.max_range_m);
-    x("range_sigma_m", l.range_sigma_m);
-    x("intensity_half_range_m", l.intensity_half_range_m);
-    x("dropout_strength_scale", l.dropout_strength_scale);
-    x("dual_return", l.dual_return);
-    x("divergence_mrad", l.divergence_mrad);
-    x("position_m", s.lidar_position_m);
-    x("rpy_deg", s.lidar_rpy_deg);
-  });
+  v.Section("lidar", [&](auto& x) { VisitLidar(x, s); });
   v.Section("imu", [&](auto& x) {
     x("rate_hz", s.imu.rate_hz);
     x.Section("accel", [&](auto& y) { VisitAxis(y, s.imu.accel); });
@@ -144,72 +214,13 @@ void VisitSensors(V& v, sim::SensorsConfig& s) {
     x("vibration_accel_mps2", s.imu.vibration_accel_mps2);
     x("vibration_gyro_radps", s.imu.vibration_gyro_radps);
   });
-  v.Section("gnss", [&](auto& x) {
-    sim::GnssConfig& g = s.gnss;
-    x("rate_hz", g.rate_hz);
-    x("origin_lat_deg", g.origin_lat_deg);
-    x("origin_lon_deg", g.origin_lon_deg);
-    x("origin_alt_m", g.origin_alt_m);
-    x("geoid_separation_m", g.geoid_separation_m);
-    x("start_utc", s.gnss_start_utc);
-    x("satellites", g.satellites);
-    x("elevation_mask_deg", g.elevation_mask_deg);
-    x("uere_m", g.uere_m);
-    x("foliage_uere_factor", g.foliage_uere_factor);
-    x("error_time_constant_s", g.error_time_constant_s);
-    x("multipath_bias_m", g.multipath_bias_m);
-    x("multipath_time_constant_s", g.multipath_time_constant_s);
-    x("pps_jitter_s", g.pps_jitter_s);
-    x("antenna_in_body", g.antenna_in_body);
-  });
-  v.Section("cameras", [&](auto& x) {
-    sim::CamerasConfig& c = s.cameras;
-    x("enabled", c.enabled);
-    x("stereo_rate_hz", c.stereo_rate_hz);
-    x("baseline_m", c.baseline_m);
-    x("multispectral_rate_hz", c.multispectral_rate_hz);
-    const std::pair<const char*, sim::CameraConfig*> cams[] = {{"stereo", &c.stereo},
-                                                               {"multispectral", &c.multispectral}};
-    for (const auto& [name, cam] : cams) {
-      x.Section(name, [&](auto& y) {
-        y("width", cam->width);
-        y("height", cam->height);
-        y("focal_mm", cam->focal_mm);
-        y("sensor_width_mm", cam->sensor_width_mm);
-        y("near_m", cam->near_m);
-        y("max_distance_m", cam->max_distance_m);
-        y("lod_pixel_error", cam->lod_pixel_error);
-        y("distortion", cam->distortion);
-        y("exposure", cam->exposure);
-        y("exposure_time_s", cam->exposure_time_s);
-        y("motion_blur_samples", cam->motion_blur_samples);
-        y("rolling_shutter_s", cam->rolling_shutter_s);
-        y("rolling_shutter_bands", cam->rolling_shutter_bands);
-        y("gain", cam->gain);
-        y("shot_noise", cam->shot_noise);
-        y("read_noise_dn", cam->read_noise_dn);
-      });
-    }
-  });
+  v.Section("gnss", [&](auto& x) { VisitGnss(x, s); });
+  v.Section("cameras", [&](auto& x) { VisitCameras(x, s.cameras); });
   v.Section("sync_board", [&](auto& x) {
     x("nmea_delay_s", s.sync_board.nmea_delay_s);
     x("baud", s.sync_board.baud);
   });
-  v.Section("clocks", [&](auto& x) {
-    const std::pair<const char*, sim::ClockConfig*> clocks[] = {{"lidar", &s.lidar_clock},
-                                                                {"imu", &s.imu_clock},
-                                                                {"gnss", &s.gnss_clock},
-                                                                {"nuc", &s.nuc_clock},
-                                                                {"jetson", &s.jetson_clock}};
-    for (const auto& [name, clock] : clocks) {
-      x.Section(name, [&](auto& y) {
-        y("offset_s", clock->offset_s);
-        y("drift_ppm", clock->drift_ppm);
-        y("jitter_s", clock->jitter_s);
-        y("steps", clock->steps);
-      });
-    }
-  });
+  v.Section("clocks", [&](auto& x) { VisitClocks(x, s); });
 }
 
 // "YYYY-MM-DDThh:mm:ss[.s]Z" -> UtcTime; false when malformed.

@@ -61,6 +61,66 @@ class FolderLock {
   int fd_ = -1;
 };
 
+// The runs still to run (the others counted as skipped in `o`): those without a record, and the
+// failed ones when retrying.
+std::vector<const SweepRun*> ToRun(const std::vector<SweepRun>& runs, ResultsDb& db,
+                                   bool retry_failed, SweepOutcome* o) {
+  std::map<std::string, std::string> finished;  // id -> status
+  for (const RunRecord& r : db.Records()) finished[r.id] = r.status;
+  std::vector<const SweepRun*> todo;
+  o->total = static_cast<int>(runs.size());
+  for (const SweepRun& r : runs) {
+    const auto it = finished.find(r.id);
+    if (it != finished.end() && (it->second == "ok" || !retry_failed)) {
+      ++o->skipped;
+      continue;
+    }
+    todo.push_back(&r);
+  }
+  return todo;
+}
+
+struct RunnerProgress {
+  int done;
+  std::size_t todo;
+  int failed;
+  std::size_t running;
+  double eta_s;
+};
+
+// A finished run's line (its metrics or why it failed), and on a terminal the bar under it.
+void LogRun(const Sweep& sweep, const SweepRun& r, const RunRecord& rec, double wall,
+            const RunnerProgress& p, std::FILE* log) {
+  std::string what;
+  if (rec.status == "ok") {
+    for (const auto& m : sweep.metrics) {
+      if (auto mi = rec.metrics.find(m); mi != rec.metrics.end()) {
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "  %s %.4g", m.c_str(), mi->second);
+        what += buf;
+      }
+    }
+  } else {
+    what = "  " + rec.reason;
+  }
+  std::string params;
+  for (const auto& [axis, label] : r.params) params += axis + "=" + label + " ";
+  const bool tty = isatty(fileno(log));
+  if (tty) std::fprintf(log, "\r\033[K");  // over the bar
+  std::fprintf(log, "[%d/%zu] %s %sseed=%llu: %s %.1f s%s  (%d failed, %zu running, ETA %s)\n",
+               p.done, p.todo, r.id.c_str(), params.c_str(),
+               static_cast<unsigned long long>(r.seed), rec.status.c_str(), wall, what.c_str(),
+               p.failed, p.running, Minutes(p.eta_s).c_str());
+  if (tty && static_cast<std::size_t>(p.done) < p.todo) {
+    // A bar under the lines on a terminal: done, failed, running, ETA.
+    const int width = 30, filled = static_cast<int>(width * p.done / static_cast<double>(p.todo));
+    std::fprintf(log, "sweep [%s%s] %d/%zu done, %d failed, %zu running, ETA %s",
+                 std::string(filled, '#').c_str(), std::string(width - filled, ' ').c_str(), p.done,
+                 p.todo, p.failed, p.running, Minutes(p.eta_s).c_str());
+  }
+  std::fflush(log);
+}
+
 }  // namespace
 
 std::string SweepFingerprint(const Sweep& sweep) {
@@ -102,20 +162,9 @@ SweepOutcome RunSweep(const Sweep& sweep, const SweepOptions& opt) {
   ResultsDb db((out / "results.sqlite").string());
   ClaimDatabase(db, sweep, opt.out);
 
-  const std::vector<SweepRun> runs = ExpandSweep(sweep);
-  std::map<std::string, std::string> finished;  // id -> status
-  for (const RunRecord& r : db.Records()) finished[r.id] = r.status;
-  std::vector<const SweepRun*> todo;
   SweepOutcome o;
-  o.total = static_cast<int>(runs.size());
-  for (const SweepRun& r : runs) {
-    const auto it = finished.find(r.id);
-    if (it != finished.end() && (it->second == "ok" || !opt.retry_failed)) {
-      ++o.skipped;
-      continue;
-    }
-    todo.push_back(&r);
-  }
+  const std::vector<SweepRun> runs = ExpandSweep(sweep);
+  const std::vector<const SweepRun*> todo = ToRun(runs, db, opt.retry_failed, &o);
   if (opt.log) {
     std::fprintf(opt.log, "sweep %s: %d runs, %d finished before, %zu to run, %d at a time -> %s\n",
                  sweep.name.c_str(), o.total, o.skipped, todo.size(), opt.jobs,
@@ -130,7 +179,6 @@ SweepOutcome RunSweep(const Sweep& sweep, const SweepOptions& opt) {
     Clock::time_point start;
   };
   std::map<pid_t, Running> running;
-  const bool tty = opt.log && isatty(fileno(opt.log));
   std::size_t next = 0;
   int done = 0;
   while (next < todo.size() || !running.empty()) {
@@ -160,34 +208,8 @@ SweepOutcome RunSweep(const Sweep& sweep, const SweepOptions& opt) {
     if (opt.log) {
       const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
       const double eta = elapsed / done * static_cast<double>(todo.size() - done);
-      std::string what;
-      if (rec.status == "ok") {
-        for (const auto& m : sweep.metrics) {
-          if (auto mi = rec.metrics.find(m); mi != rec.metrics.end()) {
-            char buf[64];
-            std::snprintf(buf, sizeof buf, "  %s %.4g", m.c_str(), mi->second);
-            what += buf;
-          }
-        }
-      } else {
-        what = "  " + rec.reason;
-      }
-      std::string params;
-      for (const auto& [axis, label] : r.params) params += axis + "=" + label + " ";
-      if (tty) std::fprintf(opt.log, "\r\033[K");  // over the bar
-      std::fprintf(
-          opt.log, "[%d/%zu] %s %sseed=%llu: %s %.1f s%s  (%d failed, %zu running, ETA %s)\n", done,
-          todo.size(), r.id.c_str(), params.c_str(), static_cast<unsigned long long>(r.seed),
-          rec.status.c_str(), wall, what.c_str(), o.failed, running.size(), Minutes(eta).c_str());
-      if (tty && static_cast<std::size_t>(done) < todo.size()) {
-        // A bar under the lines on a terminal: done, failed, running, ETA.
-        const int width = 30,
-                  filled = static_cast<int>(width * done / static_cast<double>(todo.size()));
-        std::fprintf(opt.log, "sweep [%s%s] %d/%zu done, %d failed, %zu running, ETA %s",
-                     std::string(filled, '#').c_str(), std::string(width - filled, ' ').c_str(),
-                     done, todo.size(), o.failed, running.size(), Minutes(eta).c_str());
-      }
-      std::fflush(opt.log);
+      LogRun(sweep, r, rec, wall, RunnerProgress{done, todo.size(), o.failed, running.size(), eta},
+             opt.log);
     }
   }
   // Curves and summaries over everything the database holds for this sweep.
