@@ -9,6 +9,6 @@ sylva_library(msgs
 # checks the includes).
 sylva_library(system
   SOURCES lio/so3.cpp lio/imu_preintegration.cpp lio/deskew.cpp lio/features.cpp lio/scan_matcher.cpp
-          lio/odometry.cpp graph/factors.cpp graph/backend.cpp graph/lio_sam.cpp
+          lio/odometry.cpp graph/factors.cpp graph/backend_config.cpp graph/backend.cpp graph/lio_sam.cpp
   LIBS sylva::msgs Eigen3::Eigen
   PRIVATE_LIBS Ceres::ceres GeographicLib::GeographicLib)

@@ -74,87 +74,6 @@ struct GnssPoint {
 
 }  // namespace
 
-bool ParseKernel(const std::string& name, Kernel* kind) {
-  if (name == "none")
-    *kind = Kernel::kNone;
-  else if (name == "huber")
-    *kind = Kernel::kHuber;
-  else if (name == "cauchy")
-    *kind = Kernel::kCauchy;
-  else
-    return false;
-  return true;
-}
-
-const char* KernelName(Kernel kind) {
-  switch (kind) {
-    case Kernel::kHuber:
-      return "huber";
-    case Kernel::kCauchy:
-      return "cauchy";
-    case Kernel::kNone:
-      break;
-  }
-  return "none";
-}
-
-namespace {
-
-// "key: must be a positive number" unless v is finite and > 0.
-std::string Positive(const char* key, double v) {
-  return v > 0 && std::isfinite(v) ? std::string()
-                                   : std::string(key) + ": must be a positive number";
-}
-
-// The first non-empty message, each prefixed with `section.`.
-std::string First(const std::string& section, std::initializer_list<std::string> errors) {
-  for (const std::string& e : errors) {
-    if (!e.empty()) return section.empty() ? e : section + "." + e;
-  }
-  return {};
-}
-
-}  // namespace
-
-std::string OdometryFactorConfig::Validate() const {
-  return First("", {Positive("sigma_rad", sigma_rad), Positive("sigma_m", sigma_m),
-                    degenerate_scale >= 1 ? "" : "degenerate_scale: must be at least 1",
-                    Positive("kernel_scale", kernel_scale)});
-}
-
-std::string ImuFactorConfig::Validate() const {
-  return First("", {Positive("min_sigma_rad", min_sigma_rad), Positive("min_sigma_v", min_sigma_v),
-                    Positive("min_sigma_m", min_sigma_m)});
-}
-
-std::string GpsConfig::Validate() const {
-  return First("",
-               {Positive("max_sigma_m", max_sigma_m), Positive("min_sigma_m", min_sigma_m),
-                Positive("align_spread_m", align_spread_m), Positive("kernel_scale", kernel_scale),
-                global_every >= 1 ? "" : "global_every: must be at least 1",
-                antenna_in_body.allFinite() ? "" : "antenna_in_body: must be finite"});
-}
-
-std::string LoopClosureConfig::Validate() const {
-  return First(
-      "", {Positive("search_radius_m", search_radius_m),
-           min_age_s >= 0 ? "" : "min_age_s: must be >= 0",
-           neighbours >= 0 ? "" : "neighbours: must be >= 0", Positive("fitness_m2", fitness_m2),
-           interval_s >= 0 ? "" : "interval_s: must be >= 0",
-           Positive("max_correction_m", max_correction_m), Positive("sigma_m", sigma_m),
-           Positive("sigma_rad", sigma_rad), Positive("kernel_scale", kernel_scale)});
-}
-
-std::string BackendConfig::Validate() const {
-  return First("", {First("back_end",
-                          {window_keyframes >= 2 ? "" : "window_keyframes: must be at least 2",
-                           window_iterations >= 1 ? "" : "window_iterations: must be at least 1",
-                           global_iterations >= 1 ? "" : "global_iterations: must be at least 1"}),
-                    First("odometry_factors", {odometry_factors.Validate()}),
-                    First("imu_factors", {imu_factors.Validate()}), First("gps", {gps.Validate()}),
-                    First("loop_closure", {loop_closure.Validate()})});
-}
-
 struct Backend::Impl {
   Impl(const Eigen::Isometry3d& T, const BackendConfig& c) : T_body_lidar(T), cfg(c) {}
 
@@ -331,6 +250,121 @@ struct Backend::Impl {
     return added;
   }
 
+  // The first keyframe: its pose and velocity as the front end gives them, anchored by a prior.
+  void AddFirst(std::unique_ptr<Node> node, const KeyframeInput& in) {
+    node->SetPose(in.T_world_body);
+    for (int i = 0; i < 3; ++i) node->v[i] = in.v_world[i];
+    nodes.push_back(std::move(node));
+    factors_of_node.emplace_back();
+    PriorFactor prior;
+    prior.q0 = Eigen::Quaterniond(in.T_world_body.linear());
+    prior.p0 = in.T_world_body.translation();
+    prior.v0 = in.v_world;
+    prior.sigma_v = cfg.imu_factors.prior_sigma_v;
+    prior.sigma_bg = cfg.imu_factors.prior_sigma_bg;
+    prior.sigma_ba = cfg.imu_factors.prior_sigma_ba;
+    AddFactor(FactorKind::kPrior, PriorFactor::Create(prior), nullptr,
+              {{0, 0}, {0, 1}, {0, 2}, {0, 3}, {0, 4}});
+  }
+
+  // A later keyframe: initialised from the previous state and the front end's step, tied to it by
+  // an odometry factor and an IMU factor (or a weak tie where no IMU came between them).
+  void AddNext(std::unique_ptr<Node> node, const KeyframeInput& in) {
+    const int k = static_cast<int>(nodes.size());
+    Node& prev = *nodes.back();
+    const Eigen::Isometry3d& T_i =
+        in.has_previous && in.T_previous.matrix().allFinite() ? in.T_previous : prev.T_frontend;
+    const Eigen::Isometry3d T_i_j = T_i.inverse() * in.T_world_body;  // T-Eq. 4.28
+    node->SetPose(prev.Pose() * T_i_j);
+    const Eigen::Vector3d bg(prev.bg), ba(prev.ba);
+    const lio::ImuPreintegration pre =
+        lio::PreintegrateHeld(imu, prev.stamp, in.stamp_ns, bg, ba, cfg.imu_factors.noise);
+    // Velocity: the IMU's prediction from the previous state where there is IMU, else the front
+    // end's.
+    Eigen::Vector3d v = in.v_world;
+    if (cfg.imu_factors.enabled && pre.samples() > 0) {
+      lio::NavState si;
+      si.R = prev.Pose().linear(), si.p = prev.Pose().translation(), si.v = Eigen::Vector3d(prev.v);
+      const lio::NavState sj = pre.Predict(si, bg, ba, lio::GravityVector());
+      if (sj.v.allFinite()) v = sj.v;
+    }
+    for (int i = 0; i < 3; ++i) node->v[i] = v[i], node->bg[i] = bg[i], node->ba[i] = ba[i];
+    nodes.push_back(std::move(node));
+    factors_of_node.emplace_back();
+    AddOdometry(k, T_i_j, in);
+    if (cfg.imu_factors.enabled && pre.samples() > 0 && pre.dt() > 1e-3) {
+      AddFactor(FactorKind::kImu,
+                ImuFactor::Create(pre, cfg.imu_factors.min_sigma_rad, cfg.imu_factors.min_sigma_v,
+                                  cfg.imu_factors.min_sigma_m),
+                nullptr,
+                {{k - 1, 0},
+                 {k - 1, 1},
+                 {k - 1, 2},
+                 {k - 1, 3},
+                 {k - 1, 4},
+                 {k, 0},
+                 {k, 1},
+                 {k, 2},
+                 {k, 3},
+                 {k, 4}});
+      ++stats.imu_factors;
+    } else {
+      // No IMU between them: the biases and velocity would float; tie them weakly.
+      PriorFactor tie;
+      tie.q0 = Eigen::Quaterniond(nodes[k]->Pose().linear());
+      tie.p0 = nodes[k]->Pose().translation();
+      tie.v0 = v, tie.bg0 = bg, tie.ba0 = ba;
+      tie.sigma_rad = 1e3, tie.sigma_m = 1e3, tie.sigma_v = 1.0, tie.sigma_bg = 1e-3,
+      tie.sigma_ba = 1e-2;
+      AddFactor(FactorKind::kPrior, PriorFactor::Create(tie), nullptr,
+                {{k, 0}, {k, 1}, {k, 2}, {k, 3}, {k, 4}});
+    }
+  }
+
+  // The odometry factor between keyframes k - 1 and k (the front end's step T_i_j), and the
+  // position variance it adds along the chain.
+  void AddOdometry(int k, const Eigen::Isometry3d& T_i_j, const KeyframeInput& in) {
+    const OdometryFactorConfig& c = cfg.odometry_factors;
+    const double s = in.degenerate ? c.degenerate_scale : 1.0;
+    Vector6d sigma;
+    sigma << Eigen::Vector3d::Constant(c.sigma_rad * s), Eigen::Vector3d::Constant(c.sigma_m * s);
+    ceres::CostFunction* odometry = nullptr;
+    if (c.from_registration && in.registration_hessian.allFinite() &&
+        !in.registration_hessian.isZero()) {
+      Vector6d floor;
+      floor << Eigen::Vector3d::Constant(c.sigma_rad), Eigen::Vector3d::Constant(c.sigma_m);
+      odometry = BetweenFactor::Create(
+          T_i_j, RegistrationSqrtInformation(in.registration_hessian, c.residual_sigma_m,
+                                             in.T_world_body.linear(), floor));
+    } else {
+      odometry = BetweenFactor::Create(T_i_j, sigma);
+    }
+    AddFactor(FactorKind::kOdometry, odometry, MakeLoss(c.kernel, c.kernel_scale),
+              {{k - 1, 0}, {k - 1, 1}, {k, 0}, {k, 1}});
+    ++stats.odometry_factors;
+    // Chain propagation: heading error accumulates, and moves later steps sideways.
+    heading_variance += std::pow(c.sigma_rad * s, 2);
+    position_variance +=
+        std::pow(c.sigma_m * s, 2) + heading_variance * T_i_j.translation().squaredNorm();
+  }
+
+  // GPS: pair keyframes with fixes, align once they spread, then add gated factors. True when the
+  // global graph is due.
+  bool GpsStep() {
+    bool global = false;
+    const std::size_t before = gps_pairs.size();
+    MatchGnss();
+    if (!stats.gps_aligned) {
+      if (TryAlign()) {
+        gps_since_global += AddGpsFactors(0, true);
+        global = true;
+      }
+    } else {
+      gps_since_global += AddGpsFactors(before, false);
+    }
+    return global || gps_since_global >= cfg.gps.global_every;
+  }
+
   bool TryLoop(int k, KeyframeUpdate* up) {
     const Node& cur = *nodes[k];
     if (!cur.features) return false;
@@ -458,112 +492,14 @@ KeyframeUpdate Backend::AddKeyframe(const KeyframeInput& in) {
   node->features = in.features;
   const int k = static_cast<int>(m.nodes.size());
   if (k == 0) {
-    node->SetPose(in.T_world_body);
-    for (int i = 0; i < 3; ++i) node->v[i] = in.v_world[i];
-    m.nodes.push_back(std::move(node));
-    m.factors_of_node.emplace_back();
-    PriorFactor prior;
-    prior.q0 = Eigen::Quaterniond(in.T_world_body.linear());
-    prior.p0 = in.T_world_body.translation();
-    prior.v0 = in.v_world;
-    prior.sigma_v = m.cfg.imu_factors.prior_sigma_v;
-    prior.sigma_bg = m.cfg.imu_factors.prior_sigma_bg;
-    prior.sigma_ba = m.cfg.imu_factors.prior_sigma_ba;
-    m.AddFactor(FactorKind::kPrior, PriorFactor::Create(prior), nullptr,
-                {{0, 0}, {0, 1}, {0, 2}, {0, 3}, {0, 4}});
+    m.AddFirst(std::move(node), in);
   } else {
-    Node& prev = *m.nodes.back();
-    const Eigen::Isometry3d& T_i =
-        in.has_previous && in.T_previous.matrix().allFinite() ? in.T_previous : prev.T_frontend;
-    const Eigen::Isometry3d T_i_j = T_i.inverse() * in.T_world_body;  // T-Eq. 4.28
-    node->SetPose(prev.Pose() * T_i_j);
-    const Eigen::Vector3d bg(prev.bg), ba(prev.ba);
-    const lio::ImuPreintegration pre =
-        lio::PreintegrateHeld(m.imu, prev.stamp, in.stamp_ns, bg, ba, m.cfg.imu_factors.noise);
-    // Velocity: the IMU's prediction from the previous state where there is IMU, else the front
-    // end's.
-    Eigen::Vector3d v = in.v_world;
-    if (m.cfg.imu_factors.enabled && pre.samples() > 0) {
-      lio::NavState si;
-      si.R = prev.Pose().linear(), si.p = prev.Pose().translation(), si.v = Eigen::Vector3d(prev.v);
-      const lio::NavState sj = pre.Predict(si, bg, ba, lio::GravityVector());
-      if (sj.v.allFinite()) v = sj.v;
-    }
-    for (int i = 0; i < 3; ++i) node->v[i] = v[i], node->bg[i] = bg[i], node->ba[i] = ba[i];
-    m.nodes.push_back(std::move(node));
-    m.factors_of_node.emplace_back();
-    const double s = in.degenerate ? m.cfg.odometry_factors.degenerate_scale : 1.0;
-    Vector6d sigma;
-    sigma << Eigen::Vector3d::Constant(m.cfg.odometry_factors.sigma_rad * s),
-        Eigen::Vector3d::Constant(m.cfg.odometry_factors.sigma_m * s);
-    ceres::CostFunction* odometry = nullptr;
-    if (m.cfg.odometry_factors.from_registration && in.registration_hessian.allFinite() &&
-        !in.registration_hessian.isZero()) {
-      Vector6d floor;
-      floor << Eigen::Vector3d::Constant(m.cfg.odometry_factors.sigma_rad),
-          Eigen::Vector3d::Constant(m.cfg.odometry_factors.sigma_m);
-      odometry = BetweenFactor::Create(
-          T_i_j, RegistrationSqrtInformation(in.registration_hessian,
-                                             m.cfg.odometry_factors.residual_sigma_m,
-                                             in.T_world_body.linear(), floor));
-    } else {
-      odometry = BetweenFactor::Create(T_i_j, sigma);
-    }
-    m.AddFactor(FactorKind::kOdometry, odometry,
-                MakeLoss(m.cfg.odometry_factors.kernel, m.cfg.odometry_factors.kernel_scale),
-                {{k - 1, 0}, {k - 1, 1}, {k, 0}, {k, 1}});
-    ++m.stats.odometry_factors;
-    // Chain propagation: heading error accumulates, and moves later steps sideways.
-    m.heading_variance += std::pow(m.cfg.odometry_factors.sigma_rad * s, 2);
-    m.position_variance += std::pow(m.cfg.odometry_factors.sigma_m * s, 2) +
-                           m.heading_variance * T_i_j.translation().squaredNorm();
-    if (m.cfg.imu_factors.enabled && pre.samples() > 0 && pre.dt() > 1e-3) {
-      m.AddFactor(FactorKind::kImu,
-                  ImuFactor::Create(pre, m.cfg.imu_factors.min_sigma_rad,
-                                    m.cfg.imu_factors.min_sigma_v, m.cfg.imu_factors.min_sigma_m),
-                  nullptr,
-                  {{k - 1, 0},
-                   {k - 1, 1},
-                   {k - 1, 2},
-                   {k - 1, 3},
-                   {k - 1, 4},
-                   {k, 0},
-                   {k, 1},
-                   {k, 2},
-                   {k, 3},
-                   {k, 4}});
-      ++m.stats.imu_factors;
-    } else {
-      // No IMU between them: the biases and velocity would float; tie them weakly.
-      PriorFactor tie;
-      tie.q0 = Eigen::Quaterniond(m.nodes[k]->Pose().linear());
-      tie.p0 = m.nodes[k]->Pose().translation();
-      tie.v0 = v, tie.bg0 = bg, tie.ba0 = ba;
-      tie.sigma_rad = 1e3, tie.sigma_m = 1e3, tie.sigma_v = 1.0, tie.sigma_bg = 1e-3,
-      tie.sigma_ba = 1e-2;
-      m.AddFactor(FactorKind::kPrior, PriorFactor::Create(tie), nullptr,
-                  {{k, 0}, {k, 1}, {k, 2}, {k, 3}, {k, 4}});
-    }
+    m.AddNext(std::move(node), in);
   }
   ++m.stats.keyframes;
   // IMU before the new keyframe is spent (keep the sample in force at its stamp).
   while (m.imu.size() > 1 && m.imu[1].stamp_ns <= in.stamp_ns) m.imu.pop_front();
-
-  // GPS: pair keyframes with fixes, align once they spread, then add gated factors.
-  bool global = false;
-  if (m.cfg.gps.enabled) {
-    const std::size_t before = m.gps_pairs.size();
-    m.MatchGnss();
-    if (!m.stats.gps_aligned) {
-      if (m.TryAlign()) {
-        m.gps_since_global += m.AddGpsFactors(0, true);
-        global = true;
-      }
-    } else {
-      m.gps_since_global += m.AddGpsFactors(before, false);
-    }
-    if (m.gps_since_global >= m.cfg.gps.global_every) global = true;
-  }
+  bool global = m.cfg.gps.enabled && m.GpsStep();
 
   // The sliding window, then a loop closure if one is found, then the global graph if needed.
   const int first = std::max(0, static_cast<int>(m.nodes.size()) - m.cfg.window_keyframes);

@@ -104,6 +104,50 @@ void LidarInertialOdometry::RebuildMap() {
   for (const auto& p : VoxelDownsample(planes, config_.plane_leaf_m)) plane_map_.Add(p);
 }
 
+// New state: the registered pose; velocity from the motion since the last state (the
+// prediction's where no time has passed).
+NavState LidarInertialOdometry::NextState(const NavState& predicted,
+                                          const Eigen::Isometry3d& T_world_body, bool registered,
+                                          double dt) const {
+  NavState next = predicted;
+  next.R = T_world_body.linear();
+  next.p = T_world_body.translation();
+  if (dt > 1e-3 && registered) {
+    // Smoothed finite difference of the registered positions (3 cm range noise over 0.1 s
+    // would otherwise make the velocity jitter by tenths of a m/s).
+    if (config_.use_accelerometer) {
+      // The IMU's velocity, nudged by the registration's correction of the predicted position
+      // (nothing in directions the registration left to the prediction).
+      next.v = predicted.v + (1 - config_.velocity_smoothing) * ((next.p - predicted.p) / dt);
+    } else {
+      next.v = (1 - config_.velocity_smoothing) * ((next.p - state_.p) / dt) +
+               config_.velocity_smoothing * state_.v;
+    }
+  }
+  if (!next.R.allFinite() || !next.p.allFinite() || !next.v.allFinite()) return predicted;
+  return next;
+}
+
+// Keyframe: first scan, or moved 1 m / turned 0.2 rad since the last keyframe.
+void LidarInertialOdometry::KeepIfKeyframe(ScanEstimate* e, ScanFeatures* f) {
+  bool keyframe = keyframes_.empty();
+  if (!keyframe) {
+    const Eigen::Isometry3d d = keyframes_.back().T_world_body.inverse() * e->T_world_body;
+    keyframe = d.translation().norm() >= config_.keyframe_m ||
+               Log(d.linear()).norm() >= config_.keyframe_rad;
+  }
+  if (!keyframe) return;
+  e->keyframe = true;
+  auto kf = std::make_shared<KeyframeFeatures>();
+  kf->edges = std::move(f->edges);
+  kf->planes = std::move(f->planes);
+  e->features = std::move(kf);
+  keyframes_.push_back(*e);
+  local_map_.push_back(keyframes_.size() - 1);
+  while (static_cast<int>(local_map_.size()) > config_.local_map_keyframes) local_map_.pop_front();
+  map_dirty_ = true;  // rebuilt before the next registration (after any back-end correction)
+}
+
 ScanEstimate LidarInertialOdometry::AddScan(const msgs::LidarScan& scan) {
   const auto t0 = std::chrono::steady_clock::now();
   ScanEstimate e;
@@ -147,50 +191,15 @@ ScanEstimate LidarInertialOdometry::AddScan(const msgs::LidarScan& scan) {
   }
   e.timing.match_ms = MsSince(t);
 
-  // New state: the registered pose; velocity from the motion since the last state (the
-  // prediction's where no time has passed).
-  NavState next = predicted;
-  next.R = T_world_body.linear();
-  next.p = T_world_body.translation();
-  const double dt = msgs::NsToSeconds(scan.stamp_ns - state_stamp_);
-  if (dt > 1e-3 && e.registered) {
-    // Smoothed finite difference of the registered positions (3 cm range noise over 0.1 s
-    // would otherwise make the velocity jitter by tenths of a m/s).
-    if (config_.use_accelerometer) {
-      // The IMU's velocity, nudged by the registration's correction of the predicted position
-      // (nothing in directions the registration left to the prediction).
-      next.v = predicted.v + (1 - config_.velocity_smoothing) * ((next.p - predicted.p) / dt);
-    } else {
-      next.v = (1 - config_.velocity_smoothing) * ((next.p - state_.p) / dt) +
-               config_.velocity_smoothing * state_.v;
-    }
-  }
-  if (!next.R.allFinite() || !next.p.allFinite() || !next.v.allFinite()) next = predicted;
+  const NavState next = NextState(predicted, T_world_body, e.registered,
+                                  msgs::NsToSeconds(scan.stamp_ns - state_stamp_));
   state_ = next;
   state_stamp_ = scan.stamp_ns;
   e.T_world_body = Pose(state_);
   e.v_world = state_.v;
 
-  // Keyframe: first scan, or moved 1 m / turned 0.2 rad since the last keyframe.
   t = std::chrono::steady_clock::now();
-  bool keyframe = keyframes_.empty();
-  if (!keyframe) {
-    const Eigen::Isometry3d d = keyframes_.back().T_world_body.inverse() * e.T_world_body;
-    keyframe = d.translation().norm() >= config_.keyframe_m ||
-               Log(d.linear()).norm() >= config_.keyframe_rad;
-  }
-  if (keyframe) {
-    e.keyframe = true;
-    auto kf = std::make_shared<KeyframeFeatures>();
-    kf->edges = std::move(f.edges);
-    kf->planes = std::move(f.planes);
-    e.features = std::move(kf);
-    keyframes_.push_back(e);
-    local_map_.push_back(keyframes_.size() - 1);
-    while (static_cast<int>(local_map_.size()) > config_.local_map_keyframes)
-      local_map_.pop_front();
-    map_dirty_ = true;  // rebuilt before the next registration (after any back-end correction)
-  }
+  KeepIfKeyframe(&e, &f);
   e.timing.map_ms += MsSince(t);
 
   // IMU samples before the new state's stamp are spent (keep the one in force there).

@@ -86,6 +86,11 @@ class LidarInertialOdometry {
   void Initialise(msgs::TimeNs stamp);
   NavState Predict(msgs::TimeNs to) const;
   void RebuildMap();
+  // The state after a scan registered (or not) at `T_world_body`, `dt` after the last state.
+  NavState NextState(const NavState& predicted, const Eigen::Isometry3d& T_world_body,
+                     bool registered, double dt) const;
+  // Makes `e` a keyframe (taking `f`'s features) when it moved or turned far enough.
+  void KeepIfKeyframe(ScanEstimate* e, ScanFeatures* f);
 
   Eigen::Isometry3d T_body_lidar_;
   OdometryConfig config_;

@@ -149,6 +149,77 @@ Neighbourhood Fit(const Eigen::Vector3f* pts, int count) {
 
 }  // namespace
 
+namespace {
+
+// The Gauss-Newton normal equations of the point-to-line and point-to-plane distances at a pose.
+struct NormalEquations {
+  Matrix6d H = Matrix6d::Zero();
+  Vector6d g = Vector6d::Zero();
+  double sum2 = 0;            // of the residuals
+  int edges = 0, planes = 0;  // matched
+};
+
+NormalEquations Linearise(const std::vector<Eigen::Vector3f>& edges,
+                          const std::vector<Eigen::Vector3f>& planes, const PointMap& edge_map,
+                          const PointMap& plane_map, const Eigen::Isometry3d& T_map_sensor,
+                          const MatcherConfig& cfg) {
+  NormalEquations ne;
+  Matrix6d& H = ne.H;
+  Vector6d& g = ne.g;
+  double& sum2 = ne.sum2;
+  int& n_edge = ne.edges;
+  int& n_plane = ne.planes;
+  const Eigen::Matrix3d R = T_map_sensor.linear();
+  const Eigen::Vector3d t = T_map_sensor.translation();
+  // Residual rows: dr/d(delta) for a rotation about the sensor's position, R <- Exp(dphi) R,
+  // t <- t + dt: dp = -[p - t]x dphi + dt. (About the world origin, far from it, the rotation
+  // columns would grow with that distance and the eigenvalues mix radians with metres.)
+  const auto add = [&](const Eigen::RowVector3d& direction, const Eigen::Vector3d& p,
+                       double residual) {
+    Eigen::Matrix<double, 1, 6> J;
+    J.head<3>() = -direction * Skew(p - t);
+    J.tail<3>() = direction;
+    // Down-weight large residuals (LOAM's 1 - 0.9 |d|), zero beyond 1.1 m.
+    const double w = std::max(0.0, 1.0 - 0.9 * std::abs(residual));
+    H += w * J.transpose() * J;
+    g += w * J.transpose() * residual;
+    sum2 += residual * residual;
+  };
+  Eigen::Vector3f nn[5];  // a feature's neighbours in the map, nearest first
+  const auto anchor = [&](const Neighbourhood& f) -> Eigen::Vector3d {
+    return cfg.residual_anchor == ResidualAnchor::kNearest ? nn[0].cast<double>() : f.mean;
+  };
+  for (const auto& e : edges) {
+    const Eigen::Vector3d p = R * e.cast<double>() + t;
+    if (edge_map.Nearest(p.cast<float>(), 5, cfg.max_neighbour_m, nn) < 5) continue;
+    const Neighbourhood f = Fit(nn, 5);
+    if (!(f.values[2] > 3 * f.values[1])) continue;  // not a line
+    const Eigen::Vector3d u = f.vectors.col(2);
+    // T-Eq. 4.25: distance to the line; its gradient direction is the perpendicular foot.
+    const Eigen::Vector3d off = (Eigen::Matrix3d::Identity() - u * u.transpose()) * (p - anchor(f));
+    const double d = off.norm();
+    if (d < 1e-9) continue;
+    add((off / d).transpose(), p, d);
+    ++n_edge;
+  }
+  for (const auto& q : planes) {
+    const Eigen::Vector3d p = R * q.cast<double>() + t;
+    if (plane_map.Nearest(p.cast<float>(), 5, cfg.max_neighbour_m, nn) < 5) continue;
+    const Neighbourhood f = Fit(nn, 5);
+    const Eigen::Vector3d n = f.vectors.col(0);
+    bool flat = true;
+    for (const auto& m : nn)
+      flat = flat && std::abs(n.dot(m.cast<double>() - f.mean)) < cfg.plane_fit_m;
+    if (!flat) continue;
+    // T-Eq. 4.26: signed distance to the plane.
+    add(n.transpose(), p, n.dot(p - anchor(f)));
+    ++n_plane;
+  }
+  return ne;
+}
+
+}  // namespace
+
 MatchResult MatchScanToMap(const std::vector<Eigen::Vector3f>& edges,
                            const std::vector<Eigen::Vector3f>& planes, const PointMap& edge_map,
                            const PointMap& plane_map, const Eigen::Isometry3d& initial,
@@ -158,62 +229,17 @@ MatchResult MatchScanToMap(const std::vector<Eigen::Vector3f>& edges,
   Matrix6d projection = Matrix6d::Identity();  // keeps updates out of degenerate directions
   double previous_rms = 0;
   for (int it = 0; it < cfg.max_iterations; ++it) {
-    Matrix6d H = Matrix6d::Zero();
-    Vector6d g = Vector6d::Zero();
-    double sum2 = 0;
-    int n_edge = 0, n_plane = 0;
     const Eigen::Matrix3d R = r.T_map_sensor.linear();
     const Eigen::Vector3d t = r.T_map_sensor.translation();
-    // Residual rows: dr/d(delta) for a rotation about the sensor's position, R <- Exp(dphi) R,
-    // t <- t + dt: dp = -[p - t]x dphi + dt. (About the world origin, far from it, the rotation
-    // columns would grow with that distance and the eigenvalues mix radians with metres.)
-    const auto add = [&](const Eigen::RowVector3d& direction, const Eigen::Vector3d& p,
-                         double residual) {
-      Eigen::Matrix<double, 1, 6> J;
-      J.head<3>() = -direction * Skew(p - t);
-      J.tail<3>() = direction;
-      // Down-weight large residuals (LOAM's 1 - 0.9 |d|), zero beyond 1.1 m.
-      const double w = std::max(0.0, 1.0 - 0.9 * std::abs(residual));
-      H += w * J.transpose() * J;
-      g += w * J.transpose() * residual;
-      sum2 += residual * residual;
-    };
-    Eigen::Vector3f nn[5];  // a feature's neighbours in the map, nearest first
-    const auto anchor = [&](const Neighbourhood& f) -> Eigen::Vector3d {
-      return cfg.residual_anchor == ResidualAnchor::kNearest ? nn[0].cast<double>() : f.mean;
-    };
-    for (const auto& e : edges) {
-      const Eigen::Vector3d p = R * e.cast<double>() + t;
-      if (edge_map.Nearest(p.cast<float>(), 5, cfg.max_neighbour_m, nn) < 5) continue;
-      const Neighbourhood f = Fit(nn, 5);
-      if (!(f.values[2] > 3 * f.values[1])) continue;  // not a line
-      const Eigen::Vector3d u = f.vectors.col(2);
-      // T-Eq. 4.25: distance to the line; its gradient direction is the perpendicular foot.
-      const Eigen::Vector3d off =
-          (Eigen::Matrix3d::Identity() - u * u.transpose()) * (p - anchor(f));
-      const double d = off.norm();
-      if (d < 1e-9) continue;
-      add((off / d).transpose(), p, d);
-      ++n_edge;
-    }
-    for (const auto& q : planes) {
-      const Eigen::Vector3d p = R * q.cast<double>() + t;
-      if (plane_map.Nearest(p.cast<float>(), 5, cfg.max_neighbour_m, nn) < 5) continue;
-      const Neighbourhood f = Fit(nn, 5);
-      const Eigen::Vector3d n = f.vectors.col(0);
-      bool flat = true;
-      for (const auto& m : nn)
-        flat = flat && std::abs(n.dot(m.cast<double>() - f.mean)) < cfg.plane_fit_m;
-      if (!flat) continue;
-      // T-Eq. 4.26: signed distance to the plane.
-      add(n.transpose(), p, n.dot(p - anchor(f)));
-      ++n_plane;
-    }
+    const NormalEquations ne = Linearise(edges, planes, edge_map, plane_map, r.T_map_sensor, cfg);
+    const Matrix6d& H = ne.H;
+    const Vector6d& g = ne.g;
+    const int n_edge = ne.edges, n_plane = ne.planes;
     r.edge_matches = n_edge;
     r.plane_matches = n_plane;
     r.iterations = it + 1;
     if (n_edge + n_plane < 10) break;  // nothing to register against: keep the pose
-    r.rms_m = std::sqrt(sum2 / (n_edge + n_plane));
+    r.rms_m = std::sqrt(ne.sum2 / (n_edge + n_plane));
     r.hessian = H;
     const Eigen::SelfAdjointEigenSolver<Matrix6d> es(H);
     r.min_eigenvalue = es.eigenvalues()[0];
