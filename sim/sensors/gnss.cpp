@@ -92,6 +92,98 @@ Eigen::Vector3d Dop(const std::vector<Eigen::Vector3d>& los) {
   return {std::sqrt(Q(0, 0) + Q(1, 1)), std::sqrt(Q(2, 2)), std::sqrt(Q(0, 0) + Q(1, 1) + Q(2, 2))};
 }
 
+namespace {
+
+// What the signal from `dir` passes through on its way down to `antenna` (the canopy is within
+// 100 m): wood, rock or ground block it; foliage attenuates it, and more than two crowns block it
+// too.
+SatelliteView::Sky SkyTowards(const World& world, const Eigen::Vector3d& antenna,
+                              const Eigen::Vector3d& dir) {
+  int crowns = 0;
+  bool blocked = false;
+  double from = 0.0;
+  for (int pass = 0; pass < 4 && !blocked; ++pass) {
+    const RayHit h = world.rays().Cast(antenna, dir, from, 100.0);
+    if (!h.hit) break;
+    const scenes::Object* o = world.forest().FindObject(h.object_id);
+    if (!o || o->cls != scenes::SemanticClass::kCanopy) blocked = true;
+    if (++crowns > 2) blocked = true;
+    from = h.distance + 1.0;  // past this clump (clumps are a metre or more across)
+  }
+  return blocked      ? SatelliteView::Sky::kBlocked
+         : crowns > 0 ? SatelliteView::Sky::kFoliage
+                      : SatelliteView::Sky::kClear;
+}
+
+// The satellites a fix uses: those not blocked.
+struct UsedSatellites {
+  std::vector<Eigen::Vector3d> dirs;  // line of sight, ENU
+  std::vector<int> prns;
+  double weight = 0;  // how many come through foliage
+};
+
+// Every satellite above the mask at t_s seen from tr->antenna_world: its view into tr->sky, its
+// sky counted in tr; returns those used.
+UsedSatellites TraceSky(const World& world, const GnssConfig& c, double t_s, GnssTruth* tr) {
+  UsedSatellites used;
+  for (const auto& [prn, dir] : SatelliteDirections(c, t_s)) {
+    SatelliteView v;
+    v.prn = prn;
+    v.azimuth_deg = std::atan2(dir.x(), dir.y()) / kDeg;
+    v.elevation_deg = std::asin(dir.z()) / kDeg;
+    v.sky = SkyTowards(world, tr->antenna_world, dir);
+    ++(v.sky == SatelliteView::Sky::kBlocked   ? tr->blocked
+       : v.sky == SatelliteView::Sky::kFoliage ? tr->foliage
+                                               : tr->clear);
+    if (v.sky != SatelliteView::Sky::kBlocked) {
+      used.dirs.push_back(dir);
+      used.prns.push_back(prn);
+      used.weight += v.sky == SatelliteView::Sky::kFoliage ? 1.0 : 0.0;
+    }
+    tr->sky.push_back(v);
+  }
+  return used;
+}
+
+// The receiver's message at t (t0: the first) for the antenna position `measured` (ENU around the
+// origin) moving at `velocity`: its fix, or without one an invalid fix, and its NMEA sentences.
+msgs::GnssFix FixMessage(const GnssConfig& c, const GeographicLib::LocalCartesian& enu,
+                         msgs::TimeNs t, msgs::TimeNs t0, bool fix, const UsedSatellites& used,
+                         const Eigen::Vector3d& dop, const Eigen::Vector3d& sigma, double uere,
+                         const Eigen::Vector3d& measured, const Eigen::Vector3d& velocity) {
+  msgs::GnssFix f;
+  f.stamp_ns = t;
+  double lat = 0, lon = 0, h = 0;
+  enu.Reverse(measured.x(), measured.y(), measured.z(), lat, lon, h);
+  NmeaFix n;
+  n.utc = AddSeconds(c.start_utc, msgs::NsToSeconds(t - t0));
+  n.quality = fix ? 1 : 0;
+  n.satellites = static_cast<int>(used.dirs.size());
+  n.prns = used.prns;
+  n.hdop = fix ? dop.x() : 99.9;
+  n.vdop = fix ? dop.y() : 99.9;
+  n.pdop = fix ? dop.z() : 99.9;
+  if (fix) {
+    f.latitude_deg = n.latitude_deg = lat;
+    f.longitude_deg = n.longitude_deg = lon;
+    f.altitude_m = h;
+    n.altitude_msl_m = h - c.geoid_separation_m;
+    n.geoid_separation_m = c.geoid_separation_m;
+    n.speed_mps = velocity.head<2>().norm();
+    n.course_deg = std::fmod(std::atan2(velocity.x(), velocity.y()) / kDeg + 360.0, 360.0);
+    n.sigma_lat_m = sigma.y(), n.sigma_lon_m = sigma.x(), n.sigma_alt_m = sigma.z(),
+    n.sigma_range_rms_m = uere;
+    f.sigma_enu_m = sigma;
+  }
+  f.quality = n.quality;
+  f.satellites = n.satellites;
+  f.hdop = n.hdop;
+  f.nmea = Gga(n) + Rmc(n) + Gsa(n) + Gst(n) + Zda(n);
+  return f;
+}
+
+}  // namespace
+
 GnssRecord SimulateGnss(const World& world, const Trajectory& truth, const GnssConfig& c,
                         std::uint64_t seed, const GnssConditionsAt& conditions) {
   if (std::string e = c.Validate(); !e.empty()) throw std::invalid_argument("gnss." + e);
@@ -116,41 +208,10 @@ GnssRecord SimulateGnss(const World& world, const Trajectory& truth, const GnssC
     GnssTruth tr;
     tr.t_ns = t;
     tr.antenna_world = s.p_world_body + s.q_world_body * c.antenna_in_body;
-    std::vector<Eigen::Vector3d> used;
-    std::vector<int> prns;
-    double weight = 0;
-    for (const auto& [prn, dir] : SatelliteDirections(c, msgs::NsToSeconds(t - t0))) {
-      SatelliteView v;
-      v.prn = prn;
-      v.azimuth_deg = std::atan2(dir.x(), dir.y()) / kDeg;
-      v.elevation_deg = std::asin(dir.z()) / kDeg;
-      // What the signal passes through on its way down (the canopy is within 100 m): wood, rock
-      // or ground block it; foliage attenuates it, and more than two crowns block it too.
-      int crowns = 0;
-      bool blocked = false;
-      double from = 0.0;
-      for (int pass = 0; pass < 4 && !blocked; ++pass) {
-        const RayHit h = world.rays().Cast(tr.antenna_world, dir, from, 100.0);
-        if (!h.hit) break;
-        const scenes::Object* o = world.forest().FindObject(h.object_id);
-        if (!o || o->cls != scenes::SemanticClass::kCanopy) blocked = true;
-        if (++crowns > 2) blocked = true;
-        from = h.distance + 1.0;  // past this clump (clumps are a metre or more across)
-      }
-      v.sky = blocked      ? SatelliteView::Sky::kBlocked
-              : crowns > 0 ? SatelliteView::Sky::kFoliage
-                           : SatelliteView::Sky::kClear;
-      ++(blocked ? tr.blocked : crowns > 0 ? tr.foliage : tr.clear);
-      if (v.sky != SatelliteView::Sky::kBlocked) {
-        used.push_back(dir);
-        prns.push_back(prn);
-        weight += v.sky == SatelliteView::Sky::kFoliage ? 1.0 : 0.0;
-      }
-      tr.sky.push_back(v);
-    }
-    const Eigen::Vector3d dop = Dop(used);
-    const bool fix = used.size() >= 4 && std::isfinite(dop.x()) && !now.denied;
-    const double foliage_share = used.empty() ? 1.0 : weight / used.size();
+    const UsedSatellites used = TraceSky(world, c, msgs::NsToSeconds(t - t0), &tr);
+    const Eigen::Vector3d dop = Dop(used.dirs);
+    const bool fix = used.dirs.size() >= 4 && std::isfinite(dop.x()) && !now.denied;
+    const double foliage_share = used.dirs.empty() ? 1.0 : used.weight / used.dirs.size();
     const double uere =
         c.uere_m * (1.0 + (c.foliage_uere_factor - 1.0) * foliage_share) * now.noise_scale;
     const Eigen::Vector3d sigma(uere * dop.x() / std::sqrt(2.0), uere * dop.x() / std::sqrt(2.0),
@@ -162,41 +223,11 @@ GnssRecord SimulateGnss(const World& world, const Trajectory& truth, const GnssC
     }
     tr.error_enu = fix ? Eigen::Vector3d(error.x + multipath.x) : Eigen::Vector3d::Zero();
     const Eigen::Vector3d measured = tr.antenna_world + tr.error_enu;
-
-    msgs::GnssFix f;
-    f.stamp_ns = t;
-    double lat = 0, lon = 0, h = 0;
-    enu.Reverse(measured.x(), measured.y(), measured.z(), lat, lon, h);
-    NmeaFix n;
-    n.utc = AddSeconds(c.start_utc, msgs::NsToSeconds(t - t0));
-    n.quality = fix ? 1 : 0;
-    n.satellites = static_cast<int>(used.size());
-    n.prns = prns;
-    n.hdop = fix ? dop.x() : 99.9;
-    n.vdop = fix ? dop.y() : 99.9;
-    n.pdop = fix ? dop.z() : 99.9;
-    if (fix) {
-      f.latitude_deg = n.latitude_deg = lat;
-      f.longitude_deg = n.longitude_deg = lon;
-      f.altitude_m = h;
-      n.altitude_msl_m = h - c.geoid_separation_m;
-      n.geoid_separation_m = c.geoid_separation_m;
-      const Eigen::Vector3d v =
-          k > 0 ? Eigen::Vector3d((measured - last_pos) / dt) : Eigen::Vector3d::Zero();
-      n.speed_mps = v.head<2>().norm();
-      n.course_deg = std::fmod(std::atan2(v.x(), v.y()) / kDeg + 360.0, 360.0);
-      n.sigma_lat_m = sigma.y(), n.sigma_lon_m = sigma.x(), n.sigma_alt_m = sigma.z(),
-      n.sigma_range_rms_m = uere;
-      f.sigma_enu_m = sigma;
-    } else {
-      ++rec.no_fix;
-    }
+    const Eigen::Vector3d velocity =
+        k > 0 ? Eigen::Vector3d((measured - last_pos) / dt) : Eigen::Vector3d::Zero();
+    if (!fix) ++rec.no_fix;
     last_pos = measured;
-    f.quality = n.quality;
-    f.satellites = n.satellites;
-    f.hdop = n.hdop;
-    f.nmea = Gga(n) + Rmc(n) + Gsa(n) + Gst(n) + Zda(n);
-    rec.fixes.push_back(f);
+    rec.fixes.push_back(FixMessage(c, enu, t, t0, fix, used, dop, sigma, uere, measured, velocity));
     rec.truth.push_back(tr);
   }
   // PPS: the rising edge at every whole second of true time, with jitter.
