@@ -117,6 +117,20 @@ void CastBlock(const RayCaster& rays, const LidarConfig& config, const Firing* f
                  /*coherent=*/true);
 }
 
+// A scan's frame stamped at the true time of its first firing, with room for the points of its
+// `rays` firings.
+LidarFrame StartFrame(msgs::TimeNs true_stamp_ns, std::size_t rays, bool dual_return) {
+  LidarFrame frame;
+  frame.true_stamp_ns = true_stamp_ns;
+  frame.scan.stamp_ns = frame.true_stamp_ns;  // the LiDAR's own clock is applied by sim/clocks
+  frame.scan.frame = "lidar";
+  frame.stats.rays = static_cast<long>(rays);
+  // At most one return per firing (two in dual mode): one allocation, not a chain of growths.
+  frame.scan.points.reserve(rays * (dual_return ? 2 : 1));
+  frame.truth.reserve(frame.scan.points.capacity());
+  return frame;
+}
+
 }  // namespace
 
 double RangeNoiseSigma(double sigma_m, double range_noise_pct, double range_m) {
@@ -199,6 +213,49 @@ void LidarSimulator::MergeEchoes(std::vector<Return>* returns, std::vector<Retur
   returns->swap(*merged);
 }
 
+void LidarSimulator::EmitFiring(const std::vector<Return>& returns,
+                                const Eigen::Vector3d& dir_sensor, int laser, double t_off,
+                                random::Rng* rng,
+                                std::vector<std::pair<const Return*, std::uint8_t>>* emit,
+                                LidarFrame* frame) const {
+  // Strongest return; in dual mode also the last (or, when they coincide, the second
+  // strongest).
+  emit->clear();
+  const Return* strongest =
+      &*std::max_element(returns.begin(), returns.end(),
+                         [](const Return& a, const Return& b) { return a.strength < b.strength; });
+  emit->push_back({strongest, config_.dual_return ? 1 : 0});
+  if (config_.dual_return && returns.size() > 1) {
+    const Return* last = &returns.back();
+    if (last == strongest) {
+      const Return* second = nullptr;
+      for (const Return& r : returns)
+        if (&r != strongest && (!second || r.strength > second->strength)) second = &r;
+      last = second;
+    }
+    emit->push_back({last, 2});
+  }
+  for (const auto& [r, kind] : *emit) {
+    const double s = r->strength * std::pow(100.0 / std::max(r->range, 1e-3), 2);
+    // Kept with probability 1 - exp(-s / scale). Beyond 40, exp is under half an ulp of 1, so
+    // the keep probability is exactly 1.0 and no uniform draw reaches it: the same outcome
+    // without exp's slow underflow path (the draw is still made, keeping the stream).
+    const double x = s / config_.dropout_strength_scale;
+    const double u = rng->Uniform();
+    if (x < 40 && u >= 1.0 - std::exp(-x)) {
+      ++frame->stats.dropped;
+      continue;
+    }
+    const double sigma = config_.range_sigma_m;
+    const double measured = std::max(0.0, r->range + rng->Normal(0.0, sigma));
+    if (measured < config_.min_range_m) {
+      ++frame->stats.out_of_range;
+      continue;
+    }
+    Emit(*r, measured, dir_sensor, laser, t_off, kind, frame);
+  }
+}
+
 LidarFrame LidarSimulator::Scan(const Trajectory& truth, int index,
                                 const std::vector<AgentSet>* agents) const {
   const double period = 1.0 / config_.rotation_hz;
@@ -207,19 +264,12 @@ LidarFrame LidarSimulator::Scan(const Trajectory& truth, int index,
   const double t0 = k0 * kSequenceS;
   const msgs::TimeNs origin_ns = truth.empty() ? 0 : truth.front().t_ns;
 
-  LidarFrame frame;
-  frame.true_stamp_ns = origin_ns + msgs::SecondsToNs(t0);
-  frame.scan.stamp_ns = frame.true_stamp_ns;  // the LiDAR's own clock is applied by sim/clocks
-  frame.scan.frame = "lidar";
-
+  LidarFrame frame =
+      StartFrame(origin_ns + msgs::SecondsToNs(t0),
+                 static_cast<std::size_t>(k1 - k0) * kVlp32cLasers, config_.dual_return);
   thread_local ScanScratch scratch;
   std::vector<Firing>& firings = scratch.firings;  // of one block
   const int sub = config_.dual_return ? kSubBeams : 1;
-  const std::size_t total = static_cast<std::size_t>(k1 - k0) * kVlp32cLasers;
-  frame.stats.rays = static_cast<long>(total);
-  // At most one return per firing (two in dual mode): one allocation, not a chain of growths.
-  frame.scan.points.reserve(total * (config_.dual_return ? 2 : 1));
-  frame.truth.reserve(frame.scan.points.capacity());
 
   random::Rng rng(seed_, "sim.lidar.scan." + std::to_string(index));
   static const std::vector<AgentSet> kNoAgents;
@@ -273,42 +323,7 @@ LidarFrame LidarSimulator::Scan(const Trajectory& truth, int index,
         continue;
       }
       if (sub > 1) MergeEchoes(&returns, &merged);
-      // Strongest return; in dual mode also the last (or, when they coincide, the second
-      // strongest).
-      emit.clear();
-      const Return* strongest = &*std::max_element(
-          returns.begin(), returns.end(),
-          [](const Return& a, const Return& b) { return a.strength < b.strength; });
-      emit.push_back({strongest, config_.dual_return ? 1 : 0});
-      if (config_.dual_return && returns.size() > 1) {
-        const Return* last = &returns.back();
-        if (last == strongest) {
-          const Return* second = nullptr;
-          for (const Return& r : returns)
-            if (&r != strongest && (!second || r.strength > second->strength)) second = &r;
-          last = second;
-        }
-        emit.push_back({last, 2});
-      }
-      for (const auto& [r, kind] : emit) {
-        const double s = r->strength * std::pow(100.0 / std::max(r->range, 1e-3), 2);
-        // Kept with probability 1 - exp(-s / scale). Beyond 40, exp is under half an ulp of 1, so
-        // the keep probability is exactly 1.0 and no uniform draw reaches it: the same outcome
-        // without exp's slow underflow path (the draw is still made, keeping the stream).
-        const double x = s / config_.dropout_strength_scale;
-        const double u = rng.Uniform();
-        if (x < 40 && u >= 1.0 - std::exp(-x)) {
-          ++frame.stats.dropped;
-          continue;
-        }
-        const double sigma = config_.range_sigma_m;
-        const double measured = std::max(0.0, r->range + rng.Normal(0.0, sigma));
-        if (measured < config_.min_range_m) {
-          ++frame.stats.out_of_range;
-          continue;
-        }
-        Emit(*r, measured, f.dir_sensor, f.laser, f.t_s - t0, kind, &frame);
-      }
+      EmitFiring(returns, f.dir_sensor, f.laser, f.t_s - t0, &rng, &emit, &frame);
     }
   }
   return frame;

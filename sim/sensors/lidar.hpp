@@ -13,8 +13,10 @@
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "random/rng.hpp"
 #include "scenes/forest.hpp"
 #include "sim/flight/ground_truth.hpp"
 #include "sim/world/agents.hpp"
@@ -92,6 +94,13 @@ class LidarSimulator {
   static void MergeEchoes(std::vector<Return>* returns, std::vector<Return>* merged);
   void Emit(const Return& r, double measured, const Eigen::Vector3d& dir, int laser, double t_off,
             std::uint8_t kind, LidarFrame* frame) const;
+  // The points of one firing from its returns (merged and sorted by range in dual mode): the
+  // strongest, in dual mode also the last, each kept or dropped by its strength and its range
+  // measured with noise, from `rng`; `emit` is a buffer kept between firings.
+  void EmitFiring(const std::vector<Return>& returns, const Eigen::Vector3d& dir_sensor, int laser,
+                  double t_off, random::Rng* rng,
+                  std::vector<std::pair<const Return*, std::uint8_t>>* emit,
+                  LidarFrame* frame) const;
 
   const World& world_;
   LidarConfig config_;
