@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "scenes/mjcf.hpp"
+#include "sim/world/terrain_tiles.hpp"
 
 namespace sylva::sim {
 namespace {
@@ -232,96 +233,17 @@ std::uint8_t Unit8(double v) {
   return static_cast<std::uint8_t>(std::lround(255.0 * std::clamp(v, 0.0, 1.0)));
 }
 
-// The terrain as mesh geoms of `tile_m` squares (cells by their centre), drawn at every distance
-// (each a level-of-detail group of one level, for its box):
-// the grid's own vertices and its two triangles per cell as the LiDAR sees them
-// (TessellateTerrain), with the terrain's own normals (Terrain::Normal, so that shading runs on
-// across tiles), on the surface `ground`. Each tile is closed by walls down to a base 1 m under its
-// lowest point and a bottom, as MuJoCo's heightfield is: MuJoCo places a mesh by its volume, and a
-// sheet has none. The walls stand under the neighbouring tiles' ground, so only those at the
-// terrain's edge show.
+// The terrain as mesh geoms of `tile_m` squares (terrain_tiles.hpp), drawn at every distance
+// (each a level-of-detail group of one level, for its box), on the surface `ground`.
 void AppendTerrainTiles(const scenes::Terrain& t, double tile_m, std::uint32_t ground,
                         const std::vector<Texcoord>& texcoords, std::string* assets,
                         std::string* geoms, RenderMjcf* r) {
-  const auto height = [&](int ix, int iy) {
-    return t.heights[static_cast<std::size_t>(iy) * t.nx + ix];
-  };
-  const auto normal = [&](int ix, int iy) { return t.Normal(t.x0 + ix * t.dx, t.y0 + iy * t.dy); };
-  // Each tile's cells, a rectangle of the grid: [lo, hi) cells in x and y.
-  using Tile = std::pair<long, long>;
-  struct Cells {
-    int x_lo = 1 << 30, x_hi = -1, y_lo = 1 << 30, y_hi = -1;
-  };
-  std::map<Tile, Cells> tiles;
-  for (int iy = 0; iy + 1 < t.ny; ++iy) {
-    for (int ix = 0; ix + 1 < t.nx; ++ix) {
-      const double cx = t.x0 + (ix + 0.5) * t.dx, cy = t.y0 + (iy + 0.5) * t.dy;
-      Cells& c = tiles[{static_cast<long>(std::floor(cx / tile_m)),
-                        static_cast<long>(std::floor(cy / tile_m))}];
-      c.x_lo = std::min(c.x_lo, ix), c.x_hi = std::max(c.x_hi, ix + 1);
-      c.y_lo = std::min(c.y_lo, iy), c.y_hi = std::max(c.y_hi, iy + 1);
-    }
-  }
-  for (const auto& [tile, c] : tiles) {
-    TriangleMesh mesh;
-    std::vector<float> normals;
-    const auto add = [&](const Eigen::Vector3d& p, const Eigen::Vector3d& n) {
-      mesh.vertices.insert(
-          mesh.vertices.end(),
-          {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())});
-      normals.insert(normals.end(), {static_cast<float>(n.x()), static_cast<float>(n.y()),
-                                     static_cast<float>(n.z())});
-      return static_cast<std::uint32_t>(mesh.num_vertices() - 1);
-    };
-    const auto point = [&](int ix, int iy, double z) {
-      return Eigen::Vector3d(t.x0 + ix * t.dx, t.y0 + iy * t.dy, z);
-    };
-    const int w = c.x_hi - c.x_lo + 1;  // vertices per row
-    double base = std::numeric_limits<double>::infinity();
-    for (int iy = c.y_lo; iy <= c.y_hi; ++iy) {
-      for (int ix = c.x_lo; ix <= c.x_hi; ++ix) {
-        add(point(ix, iy, height(ix, iy)), normal(ix, iy));
-        base = std::min(base, height(ix, iy));
-      }
-    }
-    base -= 1.0;
-    for (int iy = c.y_lo; iy < c.y_hi; ++iy) {
-      for (int ix = c.x_lo; ix < c.x_hi; ++ix) {
-        const auto a = static_cast<std::uint32_t>((iy - c.y_lo) * w + (ix - c.x_lo)), b = a + 1,
-                   cc = a + w, d = cc + 1;
-        mesh.indices.insert(mesh.indices.end(), {a, b, d, a, d, cc});
-      }
-    }
-    // Walls, side by side counter-clockwise seen from above (each seen from outside: counter-
-    // clockwise too), each a fan from its first bottom corner.
-    const std::array<std::pair<Eigen::Vector2i, Eigen::Vector2i>, 4> sides = {
-        {{{c.x_lo, c.y_lo}, {1, 0}},
-         {{c.x_hi, c.y_lo}, {0, 1}},
-         {{c.x_hi, c.y_hi}, {-1, 0}},
-         {{c.x_lo, c.y_hi}, {0, -1}}}};
-    for (const auto& [from, step] : sides) {
-      const int n = step.x() != 0 ? c.x_hi - c.x_lo : c.y_hi - c.y_lo;
-      const Eigen::Vector3d out(step.y(), -step.x(), 0);  // outward: the step turned clockwise
-      std::vector<std::uint32_t> top;
-      for (int i = 0; i <= n; ++i) {
-        const Eigen::Vector2i g = from + i * step;
-        top.push_back(add(point(g.x(), g.y(), height(g.x(), g.y())), out));
-      }
-      const Eigen::Vector2i end = from + n * step;
-      const std::uint32_t b0 = add(point(from.x(), from.y(), base), out),
-                          bn = add(point(end.x(), end.y(), base), out);
-      mesh.indices.insert(mesh.indices.end(), {b0, bn, top[n]});
-      for (int i = n; i > 0; --i) mesh.indices.insert(mesh.indices.end(), {b0, top[i], top[i - 1]});
-    }
-    const Eigen::Vector3d down(0, 0, -1);
-    const std::uint32_t b00 = add(point(c.x_lo, c.y_lo, base), down),
-                        b10 = add(point(c.x_hi, c.y_lo, base), down),
-                        b11 = add(point(c.x_hi, c.y_hi, base), down),
-                        b01 = add(point(c.x_lo, c.y_hi, base), down);
-    mesh.indices.insert(mesh.indices.end(), {b00, b11, b10, b00, b01, b11});
+  for (const auto& [tile, c] : TerrainTiles(t, tile_m)) {
+    const TerrainTileMesh tile_mesh = TessellateTerrainTile(t, c);
+    const TriangleMesh& mesh = tile_mesh.mesh;
     const std::string name = fmt::format("ground{}_{}", tile.first, tile.second);
     AddMeshAsset(name, mesh, std::vector<std::uint32_t>(mesh.num_vertices(), ground), texcoords,
-                 assets, r, normals);
+                 assets, r, tile_mesh.normals);
     fmt::format_to(std::back_inserter(*geoms),
                    "    <geom type=\"mesh\" mesh=\"{}\" material=\"surfaces\" group=\"0\" "
                    "contype=\"0\" conaffinity=\"0\"/>\n",
@@ -340,163 +262,193 @@ void AppendTerrainTiles(const scenes::Terrain& t, double tile_m, std::uint32_t g
   }
 }
 
+// The forest's tiles, in x-y order; each is a level-of-detail group whose bounds grow with what it
+// holds.
+using Tile = std::pair<long, long>;
+struct TileMesh {
+  std::pair<Eigen::Vector3d, Eigen::Vector3d> bounds;
+  std::vector<TriangleMesh> mesh;                   // per level
+  std::vector<std::vector<std::uint32_t>> surface;  // per level, per vertex: its surface
+};
+using TileMeshes = std::map<Tile, TileMesh>;
+
+Tile TileOf(const Eigen::Vector3d& p, double tile_m) {
+  return Tile{static_cast<long>(std::floor(p.x() / tile_m)),
+              static_cast<long>(std::floor(p.y() / tile_m))};
+}
+
+// Tile `t` of `tiles`, made with `levels` levels or its bounds grown, to hold part `p`.
+TileMesh& TileFor(const Tile& t, const scenes::Part& p, std::size_t levels, TileMeshes* tiles) {
+  const auto [lo, hi] = scenes::PartBounds(p);
+  auto [it, fresh] = tiles->try_emplace(t);
+  TileMesh& m = it->second;
+  if (fresh) {
+    m.bounds = {lo, hi};
+    m.mesh.resize(levels);
+    m.surface.resize(levels);
+  } else {
+    m.bounds = {m.bounds.first.cwiseMin(lo), m.bounds.second.cwiseMax(hi)};
+  }
+  return m;
+}
+
+// Appends `mesh` to level `level` of tile `m`, its vertices on surface `surface`.
+void AppendToLevel(TileMesh* m, int level, const TriangleMesh& mesh, std::uint32_t surface) {
+  AppendMesh(mesh, &m->mesh[level]);
+  m->surface[level].insert(m->surface[level].end(), mesh.num_vertices(), surface);
+}
+
+// The surface of (object, material), numbered in order of first appearance in r->surfaces.
+class SurfaceNumbers {
+ public:
+  explicit SurfaceNumbers(RenderMjcf* r) : r_(r) {}
+  std::uint32_t operator()(std::uint32_t object, std::uint16_t material) {
+    auto [it, fresh] =
+        index_.try_emplace({object, material}, static_cast<std::uint32_t>(r_->surfaces.size()));
+    if (fresh) r_->surfaces.push_back({object, material});
+    return it->second;
+  }
+
+ private:
+  RenderMjcf* r_;
+  std::map<std::pair<std::uint32_t, std::uint16_t>, std::uint32_t> index_;
+};
+
+// Tessellates object `o` of forest `f` at every level into its tiles.
+void TessellateObject(const scenes::Forest& f, const scenes::Object& o,
+                      const RenderModelConfig& config, SurfaceNumbers* surface, TileMeshes* tiles) {
+  const std::vector<TessellationConfig>& levels = config.levels;
+  const int n_levels = static_cast<int>(levels.size());
+  if (o.parts.empty()) return;
+  if (o.cls == scenes::SemanticClass::kFuel || o.cls == scenes::SemanticClass::kRock) {
+    // Small objects (shrubs, grass, logs, rocks): many, so their parts go to the tile of each
+    // part's own centre, tessellated as they are.
+    for (const scenes::Part& p : o.parts) {
+      const auto [lo, hi] = scenes::PartBounds(p);
+      TileMesh& m = TileFor(TileOf(0.5 * (lo + hi), config.tile_m), p, levels.size(), tiles);
+      const std::uint32_t s = (*surface)(o.id, p.material);
+      for (int level = 0; level < n_levels; ++level) {
+        if (TooThin(p, levels, level, config.detail_fraction)) continue;
+        TriangleMesh mesh;
+        TessellatePart(p, levels[level], &mesh);
+        AppendToLevel(&m, level, mesh, s);
+      }
+    }
+    return;
+  }
+  // An object belongs to the tile of its bounds' centre (a tree's crown may reach beyond it),
+  // without the triangles hidden inside its own other parts.
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (const scenes::Part& p : o.parts) {
+    const auto [plo, phi] = scenes::PartBounds(p);
+    lo = lo.cwiseMin(plo);
+    hi = hi.cwiseMax(phi);
+  }
+  const Tile t = TileOf(0.5 * (lo + hi), config.tile_m);
+  TileMesh* m = nullptr;
+  for (const scenes::Part& p : o.parts) m = &TileFor(t, p, levels.size(), tiles);
+  for (std::size_t p = 0; p < o.parts.size(); ++p) {
+    const std::uint32_t s = (*surface)(o.id, o.parts[p].material);
+    for (int level = 0; level < n_levels; ++level) {
+      if (TooThin(o.parts[p], levels, level, config.detail_fraction)) continue;
+      TriangleMesh mesh;
+      TessellateVisible(o.parts, p, f.terrain, levels, level, config.detail_fraction, &mesh);
+      AppendToLevel(m, level, mesh, s);
+    }
+  }
+}
+
+// The three surface textures, one texel per surface, and the plain one, as r's files and assets;
+// returns each surface's texture coordinates. At least 2 texels wide, so that kPlainTexture (the
+// fourth) is the one 1 texel wide.
+std::vector<Texcoord> AddSurfaceTextures(const scenes::Forest& f, RenderMjcf* r,
+                                         std::string* assets) {
+  const std::size_t n = std::max<std::size_t>(r->surfaces.size(), 1);
+  r->texture_width = std::max(2, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n)))));
+  const int height = static_cast<int>((n + r->texture_width - 1) / r->texture_width);
+  double brightest = 0;
+  for (const scenes::Material& mat : f.materials) {
+    brightest = std::max({brightest, mat.rgb[0], mat.rgb[1], mat.rgb[2], mat.nir});
+  }
+  r->albedo_scale = std::clamp(brightest, 1.0 / 64, 1.0);
+  const std::size_t texels = static_cast<std::size_t>(r->texture_width) * height;
+  std::vector<std::array<std::uint8_t, 3>> rgb(texels, {0, 0, 0}), rgn(texels, {0, 0, 0}),
+      id(texels, {0, 0, 0});
+  std::vector<Texcoord> texcoords(r->surfaces.size());
+  for (std::size_t i = 0; i < r->surfaces.size(); ++i) {
+    const scenes::Material& mat = f.materials.at(r->surfaces[i].material);
+    const double k = 1.0 / r->albedo_scale;
+    rgb[i] = {Unit8(k * mat.rgb[0]), Unit8(k * mat.rgb[1]), Unit8(k * mat.rgb[2])};
+    rgn[i] = {Unit8(k * mat.rgb[0]), Unit8(k * mat.rgb[1]), Unit8(k * mat.nir)};
+    id[i] = EncodeSurface(i);
+    const int col = static_cast<int>(i % r->texture_width),
+              row = static_cast<int>(i / r->texture_width);
+    texcoords[i] = {static_cast<float>((col + 0.5) / r->texture_width),
+                    static_cast<float>((row + 0.5) / height)};
+  }
+  const std::string grey =
+      fmt::format("{:.9g} {:.9g} {:.9g} 1", r->albedo_scale, r->albedo_scale, r->albedo_scale);
+  for (const char* name : {kColourTexture, kRgnTexture, kTruthTexture}) {
+    fmt::format_to(std::back_inserter(*assets),
+                   "    <texture name=\"{}\" type=\"2d\" file=\"{}.tex\"/>\n", name, name);
+  }
+  // Matte as the terrain's material; its rgba, not the geom's, sets the tiles' colour.
+  fmt::format_to(std::back_inserter(*assets),
+                 "    <material name=\"surfaces\" texture=\"{}\" rgba=\"{}\" specular=\"0.05\" "
+                 "shininess=\"0.1\"/>\n",
+                 kColourTexture, grey);
+  r->files.emplace_back(std::string(kColourTexture) + ".tex",
+                        TextureFile(r->texture_width, height, rgb));
+  r->files.emplace_back(std::string(kRgnTexture) + ".tex",
+                        TextureFile(r->texture_width, height, rgn));
+  r->files.emplace_back(std::string(kTruthTexture) + ".tex",
+                        TextureFile(r->texture_width, height, id));
+  fmt::format_to(std::back_inserter(*assets),
+                 "    <texture name=\"{}\" type=\"2d\" file=\"{}.tex\"/>\n", kPlainTexture,
+                 kPlainTexture);
+  r->files.emplace_back(std::string(kPlainTexture) + ".tex", TextureFile(1, 1, {{255, 255, 255}}));
+  return texcoords;
+}
+
+// The forest's tiles as mesh geoms, one per level that has triangles, each tile a group.
+void AppendForestTiles(const TileMeshes& tiles, const std::vector<Texcoord>& texcoords,
+                       std::string* assets, std::string* geoms, RenderMjcf* r) {
+  for (const auto& [t, m] : tiles) {
+    const int group = static_cast<int>(r->groups.size());
+    r->groups.push_back({m.bounds.first, m.bounds.second});
+    for (int level = 0; level < static_cast<int>(m.mesh.size()); ++level) {
+      const TriangleMesh& mesh = m.mesh[level];
+      if (mesh.num_triangles() == 0)
+        continue;  // wholly hidden (buried): nothing to draw, and MuJoCo wants faces
+      r->triangles += mesh.num_triangles();
+      const std::string name = fmt::format("t{}_{}l{}", t.first, t.second, level);
+      AddMeshAsset(name, mesh, m.surface[level], texcoords, assets, r);
+      fmt::format_to(std::back_inserter(*geoms),
+                     "    <geom type=\"mesh\" mesh=\"{}\" material=\"surfaces\" group=\"0\" "
+                     "contype=\"0\" conaffinity=\"0\"/>\n",
+                     name);
+      r->geoms.push_back({level, group});
+    }
+  }
+}
+
 }  // namespace
 
 RenderMjcf BuildRenderMjcf(const scenes::Forest& f, const std::string& extra_worldbody,
                            const RenderModelConfig& config) {
   if (std::string e = config.Validate(); !e.empty()) throw std::invalid_argument("render." + e);
   RenderMjcf r;
-  const std::vector<TessellationConfig>& levels = config.levels;
-  const int n_levels = static_cast<int>(levels.size());
-
-  // Tiles, in x-y order; each is a level-of-detail group whose bounds grow with what it holds.
-  using Tile = std::pair<long, long>;
-  struct TileMesh {
-    std::pair<Eigen::Vector3d, Eigen::Vector3d> bounds;
-    std::vector<TriangleMesh> mesh;                   // per level
-    std::vector<std::vector<std::uint32_t>> surface;  // per level, per vertex: its surface
-  };
-  std::map<Tile, TileMesh> tiles;
-  const auto tile_of = [&](const Eigen::Vector3d& p) {
-    return Tile{static_cast<long>(std::floor(p.x() / config.tile_m)),
-                static_cast<long>(std::floor(p.y() / config.tile_m))};
-  };
-  const auto tile = [&](const Tile& t, const scenes::Part& p) -> TileMesh& {
-    const auto [lo, hi] = scenes::PartBounds(p);
-    auto [it, fresh] = tiles.try_emplace(t);
-    TileMesh& m = it->second;
-    if (fresh) {
-      m.bounds = {lo, hi};
-      m.mesh.resize(levels.size());
-      m.surface.resize(levels.size());
-    } else {
-      m.bounds = {m.bounds.first.cwiseMin(lo), m.bounds.second.cwiseMax(hi)};
-    }
-    return m;
-  };
-  // Appends `mesh` to level `level` of tile `m`, its vertices on surface `surface`.
-  const auto append = [](TileMesh* m, int level, const TriangleMesh& mesh, std::uint32_t surface) {
-    AppendMesh(mesh, &m->mesh[level]);
-    m->surface[level].insert(m->surface[level].end(), mesh.num_vertices(), surface);
-  };
-  // The surface of (object, material), numbered in order of first appearance.
-  std::map<std::pair<std::uint32_t, std::uint16_t>, std::uint32_t> surface_of;
-  const auto surface = [&](std::uint32_t object, std::uint16_t material) {
-    auto [it, fresh] =
-        surface_of.try_emplace({object, material}, static_cast<std::uint32_t>(r.surfaces.size()));
-    if (fresh) r.surfaces.push_back({object, material});
-    return it->second;
-  };
+  TileMeshes tiles;
+  SurfaceNumbers surface(&r);
   const std::uint32_t ground = surface(0, f.terrain.material);  // the terrain: instance 0
-  for (const scenes::Object& o : f.objects) {
-    if (o.parts.empty()) continue;
-    if (o.cls == scenes::SemanticClass::kFuel || o.cls == scenes::SemanticClass::kRock) {
-      // Small objects (shrubs, grass, logs, rocks): many, so their parts go to the tile of each
-      // part's own centre, tessellated as they are.
-      for (const scenes::Part& p : o.parts) {
-        const auto [lo, hi] = scenes::PartBounds(p);
-        TileMesh& m = tile(tile_of(0.5 * (lo + hi)), p);
-        const std::uint32_t s = surface(o.id, p.material);
-        for (int level = 0; level < n_levels; ++level) {
-          if (TooThin(p, levels, level, config.detail_fraction)) continue;
-          TriangleMesh mesh;
-          TessellatePart(p, levels[level], &mesh);
-          append(&m, level, mesh, s);
-        }
-      }
-      continue;
-    }
-    // An object belongs to the tile of its bounds' centre (a tree's crown may reach beyond it),
-    // without the triangles hidden inside its own other parts.
-    Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()),
-                    hi = -lo;
-    for (const scenes::Part& p : o.parts) {
-      const auto [plo, phi] = scenes::PartBounds(p);
-      lo = lo.cwiseMin(plo);
-      hi = hi.cwiseMax(phi);
-    }
-    const Tile t = tile_of(0.5 * (lo + hi));
-    TileMesh* m = nullptr;
-    for (const scenes::Part& p : o.parts) m = &tile(t, p);
-    for (std::size_t p = 0; p < o.parts.size(); ++p) {
-      const std::uint32_t s = surface(o.id, o.parts[p].material);
-      for (int level = 0; level < n_levels; ++level) {
-        if (TooThin(o.parts[p], levels, level, config.detail_fraction)) continue;
-        TriangleMesh mesh;
-        TessellateVisible(o.parts, p, f.terrain, levels, level, config.detail_fraction, &mesh);
-        append(m, level, mesh, s);
-      }
-    }
-  }
+  for (const scenes::Object& o : f.objects) TessellateObject(f, o, config, &surface, &tiles);
 
-  // The three surface textures, one texel per surface, and each surface's texture coordinates as
-  // text; at least 2 texels wide, so that kPlainTexture (the fourth) is the one 1 texel wide.
-  const std::size_t n = std::max<std::size_t>(r.surfaces.size(), 1);
-  r.texture_width = std::max(2, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n)))));
-  const int height = static_cast<int>((n + r.texture_width - 1) / r.texture_width);
-  double brightest = 0;
-  for (const scenes::Material& mat : f.materials) {
-    brightest = std::max({brightest, mat.rgb[0], mat.rgb[1], mat.rgb[2], mat.nir});
-  }
-  r.albedo_scale = std::clamp(brightest, 1.0 / 64, 1.0);
-  const std::size_t texels = static_cast<std::size_t>(r.texture_width) * height;
-  std::vector<std::array<std::uint8_t, 3>> rgb(texels, {0, 0, 0}), rgn(texels, {0, 0, 0}),
-      id(texels, {0, 0, 0});
-  std::vector<Texcoord> texcoords(r.surfaces.size());
-  for (std::size_t i = 0; i < r.surfaces.size(); ++i) {
-    const scenes::Material& mat = f.materials.at(r.surfaces[i].material);
-    const double k = 1.0 / r.albedo_scale;
-    rgb[i] = {Unit8(k * mat.rgb[0]), Unit8(k * mat.rgb[1]), Unit8(k * mat.rgb[2])};
-    rgn[i] = {Unit8(k * mat.rgb[0]), Unit8(k * mat.rgb[1]), Unit8(k * mat.nir)};
-    id[i] = EncodeSurface(i);
-    const int col = static_cast<int>(i % r.texture_width),
-              row = static_cast<int>(i / r.texture_width);
-    texcoords[i] = {static_cast<float>((col + 0.5) / r.texture_width),
-                    static_cast<float>((row + 0.5) / height)};
-  }
   scenes::MjcfOptions opt;
   opt.include_parts = false;
   opt.include_terrain = false;
-  const std::string grey =
-      fmt::format("{:.9g} {:.9g} {:.9g} 1", r.albedo_scale, r.albedo_scale, r.albedo_scale);
-  for (const char* name : {kColourTexture, kRgnTexture, kTruthTexture}) {
-    fmt::format_to(std::back_inserter(opt.extra_assets),
-                   "    <texture name=\"{}\" type=\"2d\" file=\"{}.tex\"/>\n", name, name);
-  }
-  // Matte as the terrain's material; its rgba, not the geom's, sets the tiles' colour.
-  fmt::format_to(std::back_inserter(opt.extra_assets),
-                 "    <material name=\"surfaces\" texture=\"{}\" rgba=\"{}\" specular=\"0.05\" "
-                 "shininess=\"0.1\"/>\n",
-                 kColourTexture, grey);
-  r.files.emplace_back(std::string(kColourTexture) + ".tex",
-                       TextureFile(r.texture_width, height, rgb));
-  r.files.emplace_back(std::string(kRgnTexture) + ".tex",
-                       TextureFile(r.texture_width, height, rgn));
-  r.files.emplace_back(std::string(kTruthTexture) + ".tex",
-                       TextureFile(r.texture_width, height, id));
-  fmt::format_to(std::back_inserter(opt.extra_assets),
-                 "    <texture name=\"{}\" type=\"2d\" file=\"{}.tex\"/>\n", kPlainTexture,
-                 kPlainTexture);
-  r.files.emplace_back(std::string(kPlainTexture) + ".tex", TextureFile(1, 1, {{255, 255, 255}}));
-
+  const std::vector<Texcoord> texcoords = AddSurfaceTextures(f, &r, &opt.extra_assets);
   std::string geoms;
-  for (const auto& [t, m] : tiles) {
-    const int group = static_cast<int>(r.groups.size());
-    r.groups.push_back({m.bounds.first, m.bounds.second});
-    for (int level = 0; level < n_levels; ++level) {
-      const TriangleMesh& mesh = m.mesh[level];
-      if (mesh.num_triangles() == 0)
-        continue;  // wholly hidden (buried): nothing to draw, and MuJoCo wants faces
-      r.triangles += mesh.num_triangles();
-      const std::string name = fmt::format("t{}_{}l{}", t.first, t.second, level);
-      AddMeshAsset(name, mesh, m.surface[level], texcoords, &opt.extra_assets, &r);
-      fmt::format_to(std::back_inserter(geoms),
-                     "    <geom type=\"mesh\" mesh=\"{}\" material=\"surfaces\" group=\"0\" "
-                     "contype=\"0\" conaffinity=\"0\"/>\n",
-                     name);
-      r.geoms.push_back({level, group});
-    }
-  }
+  AppendForestTiles(tiles, texcoords, &opt.extra_assets, &geoms, &r);
   AppendTerrainTiles(f.terrain, config.terrain_tile_m, ground, texcoords, &opt.extra_assets, &geoms,
                      &r);
   opt.extra_worldbody = geoms + extra_worldbody;
