@@ -1,6 +1,7 @@
 #include "sim/sensors/camera.hpp"
 
-#include "scenes/mjcf.hpp"
+#include "sim/sensors/camera_cull.hpp"
+#include "sim/sensors/camera_image.hpp"
 #include "sim/sensors/camera_shading.hpp"
 
 #define GL_GLEXT_PROTOTYPES
@@ -15,16 +16,6 @@
 #include <thread>
 
 namespace sylva::sim {
-
-// Where each pixel of a distorted image comes from in the pinhole image rendered for it.
-struct CameraRenderer::Remap {
-  int width = 0, height = 0;
-  double fx = 0;
-  std::array<double, 5> distortion{};
-  double render_fx = 0;  // the pinhole's focal length (shorter: a wider view)
-  std::vector<float>
-      src;  // per output pixel: x, y in the pinhole image (pixel units, centres at .5)
-};
 
 struct CameraRenderer::Gl {
   MjDataPtr data;
@@ -44,7 +35,7 @@ struct CameraRenderer::Gl {
   GLuint ids_buffer = 0;  // the offscreen framebuffer's second colour buffer: the surface ids
 
   std::vector<mjvGeom> sorted;
-  Remap remap;
+  CameraRemap remap;
   std::vector<unsigned char> rgba, rgb, ids;
   std::vector<float> depth;  // of the Truth sub-exposure
   struct DrawnAgent {
@@ -55,37 +46,6 @@ struct CameraRenderer::Gl {
   std::vector<std::int8_t>
       group_level;  // per level-of-detail group: the level drawn (< 0: undecided, or none)
 };
-
-void CameraRenderer::PrepareRemap(const CameraConfig& c, Remap* map) {
-  const msgs::CameraIntrinsics k = Intrinsics(c);
-  if (map->width == c.width && map->height == c.height && map->fx == k.fx &&
-      map->distortion == c.distortion)
-    return;
-  map->width = c.width;
-  map->height = c.height;
-  map->fx = k.fx;
-  map->distortion = c.distortion;
-  // Normalised undistorted coordinates of every output pixel; the widest along the border sets
-  // the pinhole's focal length (with two pixels to spare for the bilinear footprint).
-  const std::size_t n = static_cast<std::size_t>(c.width) * c.height;
-  std::vector<Eigen::Vector2d> rays(n);
-  double scale = 1;
-  for (int y = 0; y < c.height; ++y) {
-    for (int x = 0; x < c.width; ++x) {
-      const Eigen::Vector2d u =
-          Undistort(c.distortion, {(x + 0.5 - k.cx) / k.fx, (y + 0.5 - k.cy) / k.fy});
-      rays[static_cast<std::size_t>(y) * c.width + x] = u;
-      scale = std::max(
-          {scale, std::abs(u.x()) * k.fx / (k.cx - 2), std::abs(u.y()) * k.fy / (k.cy - 2)});
-    }
-  }
-  map->render_fx = k.fx / scale;
-  map->src.resize(2 * n);
-  for (std::size_t i = 0; i < n; ++i) {
-    map->src[2 * i] = static_cast<float>(k.cx + map->render_fx * rays[i].x());
-    map->src[2 * i + 1] = static_cast<float>(k.cy + map->render_fx * rays[i].y());
-  }
-}
 
 namespace {
 
@@ -192,6 +152,32 @@ unsigned CameraRenderer::Program(const mjvScene& scn, bool ids) {
   return gl_->programs.back().id;
 }
 
+namespace {
+
+constexpr std::int8_t kUndecided = -1;  // Gl::group_level: no level chosen yet
+
+// The GL camera: MuJoCo looks along `forward` with `up`; OpenCV's z forward, y down. The
+// frustum of image rows [row0, row1) (the whole image, or a rolling shutter's band).
+void SetGlCamera(const Eigen::Isometry3d& T_world_cam, const CameraConfig& c,
+                 const msgs::CameraIntrinsics& k, int row0, int row1, mjvScene* scn) {
+  const Eigen::Vector3d eye = T_world_cam.translation(), forward = T_world_cam.linear().col(2),
+                        up = -T_world_cam.linear().col(1);
+  for (mjvGLCamera& cam : scn->camera) {
+    for (int i = 0; i < 3; ++i) {
+      cam.pos[i] = static_cast<float>(eye[i]);
+      cam.forward[i] = static_cast<float>(forward[i]);
+      cam.up[i] = static_cast<float>(up[i]);
+    }
+    cam.frustum_near = static_cast<float>(c.near_m);
+    cam.frustum_far = static_cast<float>(c.max_distance_m);
+    cam.frustum_center = 0;
+    cam.frustum_top = static_cast<float>(c.near_m * (k.cy - row0) / k.fy);
+    cam.frustum_bottom = static_cast<float>(c.near_m * (k.cy - row1) / k.fy);
+  }
+}
+
+}  // namespace
+
 void CameraRenderer::Prepare(const Eigen::Isometry3d& T_world_cam, msgs::TimeNs t_ns,
                              const CameraConfig& c, const msgs::CameraIntrinsics& k, int row0,
                              int row1, const std::vector<AgentSet>* agents, bool truth_pass,
@@ -206,25 +192,9 @@ void CameraRenderer::Prepare(const Eigen::Isometry3d& T_world_cam, msgs::TimeNs 
   // rows [row0, row1): inside the cone round its corners, and not wholly outside one of its four
   // side planes. The level of detail is chosen per group (tile), from the least depth
   // of the group's box inside the image's side planes.
-  const Eigen::Vector3d eye = T_world_cam.translation(), axis = T_world_cam.linear().col(2);
-  const Eigen::Matrix3d R_cam_world = T_world_cam.linear().transpose();
-  const double half_diag = std::atan(
-      std::hypot(std::max(k.cx, c.width - k.cx), std::max(k.cy - row0, row1 - k.cy)) / k.fx);
-  const auto side_planes = [&](int top_row, int bottom_row) {
-    return std::array<Eigen::Vector3d, 4>{
-        Eigen::Vector3d(k.fx, 0, k.cx).normalized(),                 // left edge
-        Eigen::Vector3d(-k.fx, 0, c.width - k.cx).normalized(),      // right
-        Eigen::Vector3d(0, k.fy, k.cy - top_row).normalized(),       // top
-        Eigen::Vector3d(0, -k.fy, bottom_row - k.cy).normalized()};  // bottom
-  };
-  // Culled by the rows' view; levels chosen in the whole image's, so that every band of a rolling
-  // shutter draws a tile at the same level.
-  const std::array<Eigen::Vector3d, 4> planes = side_planes(row0, row1),
-                                       image_planes = side_planes(0, c.height);
+  const CullView view = MakeCullView(T_world_cam, c, k, row0, row1);
   const std::vector<TessellationConfig>& levels = world_.config().render.levels;
-  const double pixel_error = c.lod_pixel_error;
   const std::vector<LodGroup>& groups = world_.render_groups();
-  constexpr std::int8_t kUndecided = -1, kOutOfView = -2;
   gl_->group_level.assign(groups.size(), kUndecided);
   int kept = 0, coarse = 0;
   long triangles = 0;
@@ -234,33 +204,14 @@ void CameraRenderer::Prepare(const Eigen::Isometry3d& T_world_cam, msgs::TimeNs 
     bool keep = true;
     if (info && info->group >= 0) {
       std::int8_t& level = gl_->group_level[info->group];
-      if (level == kUndecided) {
-        // The coarsest level whose chord error, at the least depth of the group's box in view,
-        // stays in budget; none when no point of the box is in view (its bounding sphere, tested
-        // below, can reach into the view when the box does not).
-        const double near = groups[info->group].NearestDepthInView(eye, R_cam_world, image_planes);
-        level = std::isinf(near) ? kOutOfView : 0;
-        for (int l = static_cast<int>(levels.size()) - 1; l > 0 && level == 0; --l) {
-          if (levels[l].max_error_m * k.fx <= pixel_error * near)
-            level = static_cast<std::int8_t>(l);
-        }
-      }
+      if (level == kUndecided)
+        level = GroupLevel(groups[info->group], view, levels, k.fx, c.lod_pixel_error);
       keep =
           info->lod < 0 ? level != kOutOfView : info->lod == level;  // a terrain tile: every level
     }
-    if (keep && g.objtype == mjOBJ_GEOM) {
-      const Eigen::Vector3d to = Eigen::Vector3d(g.pos[0], g.pos[1], g.pos[2]) - eye;
-      const double r = m->geom_rbound[g.objid], d = to.norm();
-      keep = d - r <= c.max_distance_m;
-      if (keep && d > r) {
-        // The planes pass spheres off the frustum's corners, the cone round the image's corners
-        // those off its edges: both must keep it.
-        const double angle = std::acos(std::clamp(to.dot(axis) / d, -1.0, 1.0));
-        keep = angle - std::asin(std::min(1.0, r / d)) <= half_diag;
-        const Eigen::Vector3d in_cam = R_cam_world * to;
-        for (const Eigen::Vector3d& n : planes) keep = keep && n.dot(in_cam) >= -r;
-      }
-    }
+    if (keep && g.objtype == mjOBJ_GEOM)
+      keep = InView(view, Eigen::Vector3d(g.pos[0], g.pos[1], g.pos[2]), m->geom_rbound[g.objid],
+                    c.max_distance_m);
     // Every geom of the render model has a surface texel; one without a texture (MuJoCo's decor,
     // none with these options) would take the previous geom's texel in the program.
     if (!keep || g.texid < 0) continue;
@@ -281,6 +232,21 @@ void CameraRenderer::Prepare(const Eigen::Isometry3d& T_world_cam, msgs::TimeNs 
     }
     scn.geoms[kept++] = g;
   }
+  SortFrontToBack(view.eye, kept);
+  kept = AddAgents(agents, t_ns, truth_pass, record_agents, bands, kept);
+  if (stats) {
+    stats->geoms_drawn += kept;
+    stats->geoms_culled += scn.ngeom - kept;
+    stats->geoms_coarse += coarse;
+    stats->triangles_drawn += triangles;
+  }
+  scn.ngeom = kept;
+  SetGlCamera(T_world_cam, c, k, row0, row1, &scn);
+}
+
+void CameraRenderer::SortFrontToBack(const Eigen::Vector3d& eye, int kept) {
+  const mjModel* m = world_.render_model();
+  mjvScene& scn = gl_->scene;
   // Front to back, so that the depth test rejects hidden fragments before they are shaded (the
   // canopy overdraws itself many times); the terrain tiles, larger, behind the forest's of the
   // same distance.
@@ -295,6 +261,11 @@ void CameraRenderer::Prepare(const Eigen::Isometry3d& T_world_cam, msgs::TimeNs 
   std::sort(order.begin(), order.end());
   gl_->sorted.assign(scn.geoms, scn.geoms + kept);
   for (int i = 0; i < kept; ++i) scn.geoms[i] = gl_->sorted[order[i].second];
+}
+
+int CameraRenderer::AddAgents(const std::vector<AgentSet>* agents, msgs::TimeNs t_ns,
+                              bool truth_pass, bool record_agents, Bands bands, int kept) {
+  mjvScene& scn = gl_->scene;
   // Dynamic agents: upright capsules; in the Truth all in one flat colour, told apart
   // afterwards by where the pixel's point lies (gl_->agents: those of every band).
   float agent_rgba[4] = {
@@ -327,28 +298,47 @@ void CameraRenderer::Prepare(const Eigen::Isometry3d& T_world_cam, msgs::TimeNs 
       }
     }
   }
-  if (stats) {
-    stats->geoms_drawn += kept;
-    stats->geoms_culled += scn.ngeom - kept;
-    stats->geoms_coarse += coarse;
-    stats->triangles_drawn += triangles;
-  }
-  scn.ngeom = kept;
+  return kept;
+}
 
-  // The GL camera: MuJoCo looks along `forward` with `up`; OpenCV's z forward, y down. The
-  // frustum of image rows [row0, row1) (the whole image, or a rolling shutter's band).
-  const Eigen::Vector3d forward = axis, up = -T_world_cam.linear().col(1);
-  for (mjvGLCamera& cam : scn.camera) {
-    for (int i = 0; i < 3; ++i) {
-      cam.pos[i] = static_cast<float>(eye[i]);
-      cam.forward[i] = static_cast<float>(forward[i]);
-      cam.up[i] = static_cast<float>(up[i]);
+void CameraRenderer::Draw(const CameraConfig& c, int row0, int row1, bool with_truth) {
+  const bool program = shading_ == Shading::kProgram;
+  const GLenum both[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+  const mjrRect viewport = {0, c.height - row1, c.width, row1 - row0};
+  if (program) {
+    glUseProgram(Program(gl_->scene, with_truth));
+    if (with_truth) {
+      glActiveTexture(GL_TEXTURE1);
+      glBindTexture(GL_TEXTURE_2D, gl_->context.texture[gl_->tex_truth]);
+      glActiveTexture(GL_TEXTURE0);
+      glDrawBuffers(2, both);
     }
-    cam.frustum_near = static_cast<float>(c.near_m);
-    cam.frustum_far = static_cast<float>(c.max_distance_m);
-    cam.frustum_center = 0;
-    cam.frustum_top = static_cast<float>(c.near_m * (k.cy - row0) / k.fy);
-    cam.frustum_bottom = static_cast<float>(c.near_m * (k.cy - row1) / k.fy);
+  }
+  mjr_render(viewport, &gl_->scene, &gl_->context);
+  if (program) {
+    glUseProgram(0);
+    if (with_truth) glDrawBuffers(1, both);
+  }
+}
+
+void CameraRenderer::ReadColour(const CameraConfig& c, const msgs::CameraIntrinsics& k,
+                                const std::vector<Eigen::Isometry3d>& sample_pose, bool with_truth,
+                                Bands bands) {
+  const std::size_t n = static_cast<std::size_t>(c.width) * c.height;
+  // The colour with its alpha, 0 where nothing was drawn (MuJoCo clears to 0 0 0 0, every
+  // geom is opaque): the sky goes there. The depth for Truth (the middle sub-exposure's).
+  gl_->rgba.resize(4 * n);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, gl_->context.offFBO);
+  glReadBuffer(GL_COLOR_ATTACHMENT0);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, c.width, c.height, GL_RGBA, GL_UNSIGNED_BYTE, gl_->rgba.data());
+  if (with_truth)
+    glReadPixels(0, 0, c.width, c.height, GL_DEPTH_COMPONENT, GL_FLOAT, gl_->depth.data());
+  PaintSky(gl_->rgba, sample_pose, k, bands, &gl_->rgb);
+  if (shading_ == Shading::kProgram && with_truth) {  // the surface ids, from the second buffer
+    glReadBuffer(GL_COLOR_ATTACHMENT1);
+    glReadPixels(0, 0, c.width, c.height, GL_RGB, GL_UNSIGNED_BYTE, gl_->ids.data());
+    glReadBuffer(GL_COLOR_ATTACHMENT0);
   }
 }
 
@@ -356,7 +346,6 @@ CameraFrame CameraRenderer::Render(const PoseAt& pose_at, msgs::TimeNs t_ns, con
                                    bool truth, const std::vector<AgentSet>* agents, Bands bands) {
   if (std::string e = c.Validate(); !e.empty()) throw std::invalid_argument("camera." + e);
   egl_.MakeCurrent();
-  mjvScene& scn = gl_->scene;
   const bool distorted =
       std::any_of(c.distortion.begin(), c.distortion.end(), [](double d) { return d != 0; });
   if (distorted) PrepareRemap(c, &gl_->remap);
@@ -370,11 +359,9 @@ CameraFrame CameraRenderer::Render(const PoseAt& pose_at, msgs::TimeNs t_ns, con
   const std::size_t n = static_cast<std::size_t>(c.width) * c.height;
   // GL read-back buffers, kept between frames.
   std::vector<unsigned char>& rgb = gl_->rgb;
-  std::vector<unsigned char>& ids = gl_->ids;
-  std::vector<float>& depth = gl_->depth;
   rgb.resize(3 * n);
-  ids.resize(3 * n);
-  depth.resize(n);
+  gl_->ids.resize(3 * n);
+  gl_->depth.resize(n);
   std::vector<std::uint32_t> sum(samples > 1 ? 3 * n : 0, 0);
   std::vector<Eigen::Isometry3d> row_pose(c.height);     // of the middle sub-exposure
   std::vector<Eigen::Isometry3d> sample_pose(c.height);  // of the sub-exposure being rendered
@@ -383,7 +370,6 @@ CameraFrame CameraRenderer::Render(const PoseAt& pose_at, msgs::TimeNs t_ns, con
   // The program writes the Truth's surface ids in the colour pass (a second colour buffer); the
   // fixed pipeline draws a Truth pass of its own (segment 1) with the surface-id texture.
   const bool program = shading_ == Shading::kProgram;
-  const GLenum both[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
   for (int sample = 0; sample < samples; ++sample) {
     const msgs::TimeNs ts =
         t_ns + msgs::SecondsToNs(c.exposure_time_s * ((sample + 0.5) / samples - 0.5));
@@ -398,41 +384,13 @@ CameraFrame CameraRenderer::Render(const PoseAt& pose_at, msgs::TimeNs t_ns, con
                 sample == middle && segment == 0 ? &f : nullptr);
         std::fill(sample_pose.begin() + row0, sample_pose.begin() + row1, T);
         if (sample == middle) std::fill(row_pose.begin() + row0, row_pose.begin() + row1, T);
-        const mjrRect viewport = {0, c.height - row1, c.width, row1 - row0};
-        if (program) {
-          glUseProgram(Program(scn, with_truth));
-          if (with_truth) {
-            glActiveTexture(GL_TEXTURE1);
-            glBindTexture(GL_TEXTURE_2D, gl_->context.texture[gl_->tex_truth]);
-            glActiveTexture(GL_TEXTURE0);
-            glDrawBuffers(2, both);
-          }
-        }
-        mjr_render(viewport, &scn, &gl_->context);
-        if (program) {
-          glUseProgram(0);
-          if (with_truth) glDrawBuffers(1, both);
-        }
+        Draw(c, row0, row1, with_truth);
       }
       if (segment == 0) {
-        // The colour with its alpha, 0 where nothing was drawn (MuJoCo clears to 0 0 0 0, every
-        // geom is opaque): the sky goes there. The depth for Truth (the middle sub-exposure's).
-        gl_->rgba.resize(4 * n);
-        glBindFramebuffer(GL_READ_FRAMEBUFFER, gl_->context.offFBO);
-        glReadBuffer(GL_COLOR_ATTACHMENT0);
-        glPixelStorei(GL_PACK_ALIGNMENT, 1);
-        glReadPixels(0, 0, c.width, c.height, GL_RGBA, GL_UNSIGNED_BYTE, gl_->rgba.data());
-        if (with_truth)
-          glReadPixels(0, 0, c.width, c.height, GL_DEPTH_COMPONENT, GL_FLOAT, depth.data());
-        PaintSky(gl_->rgba, sample_pose, k, bands, &rgb);
-        if (program && with_truth) {  // the surface ids, from the second colour buffer
-          glReadBuffer(GL_COLOR_ATTACHMENT1);
-          glReadPixels(0, 0, c.width, c.height, GL_RGB, GL_UNSIGNED_BYTE, ids.data());
-          glReadBuffer(GL_COLOR_ATTACHMENT0);
-        }
+        ReadColour(c, k, sample_pose, with_truth, bands);
       } else {
         const mjrRect whole = {0, 0, c.width, c.height};
-        mjr_readPixels(ids.data(), nullptr, whole, &gl_->context);
+        mjr_readPixels(gl_->ids.data(), nullptr, whole, &gl_->context);
       }
     }
     for (std::size_t i = 0; i < sum.size(); ++i) sum[i] += rgb[i];
@@ -450,7 +408,17 @@ CameraFrame CameraRenderer::Render(const PoseAt& pose_at, msgs::TimeNs t_ns, con
     std::copy_n(&rgb[3 * static_cast<std::size_t>(c.height - 1 - y) * c.width], 3 * c.width,
                 &f.rgb[3 * static_cast<std::size_t>(y) * c.width]);
   }
-  if (!truth) return distorted ? Resample(f, gl_->remap) : f;
+  if (truth) DecodeTruth(c, k, row_pose, &f);
+  return distorted ? Resample(f, gl_->remap) : f;
+}
+
+void CameraRenderer::DecodeTruth(const CameraConfig& c, const msgs::CameraIntrinsics& k,
+                                 const std::vector<Eigen::Isometry3d>& row_pose,
+                                 CameraFrame* frame) const {
+  CameraFrame& f = *frame;
+  const std::vector<unsigned char>& ids = gl_->ids;
+  const std::vector<float>& depth = gl_->depth;
+  const std::size_t n = static_cast<std::size_t>(c.width) * c.height;
   f.depth_m.resize(n);
   f.instance.resize(n);
   f.material.resize(n);
@@ -491,81 +459,6 @@ CameraFrame CameraRenderer::Render(const PoseAt& pose_at, msgs::TimeNs t_ns, con
       f.depth_m[t] = static_cast<float>(z);
     }
   }
-  return distorted ? Resample(f, gl_->remap) : f;
-}
-
-void CameraRenderer::PaintSky(const std::vector<unsigned char>& rgba,
-                              const std::vector<Eigen::Isometry3d>& row_pose,
-                              const msgs::CameraIntrinsics& k, Bands bands,
-                              std::vector<unsigned char>* rgb) {
-  // A gradient from the horizon to the zenith by the sine of the ray's elevation (the horizon
-  // colour below it); the multispectral camera's NIR of the sky is the mean of its R and G.
-  const int width = k.width, height = k.height;
-  double horizon[3], rise[3];  // in DN, the horizon's with 0.5 added for the rounding
-  for (int ch = 0; ch < 3; ++ch) {
-    horizon[ch] = 255.0 * scenes::kSkyHorizonRgb[ch] + 0.5;
-    rise[ch] = 255.0 * (scenes::kSkyZenithRgb[ch] - scenes::kSkyHorizonRgb[ch]);
-  }
-  for (int y_gl = 0; y_gl < height; ++y_gl) {
-    const int y = height - 1 - y_gl;  // OpenGL rows run bottom-up
-    const std::size_t row = static_cast<std::size_t>(y_gl) * width;
-    const Eigen::Matrix3d& R = row_pose[y].linear();
-    const Eigen::Vector3d base = R * Eigen::Vector3d(-k.cx / k.fx, (y + 0.5 - k.cy) / k.fy, 1.0),
-                          step = R.col(0) / k.fx;
-    for (int x = 0; x < width; ++x) {
-      const unsigned char* drawn = &rgba[4 * (row + x)];
-      unsigned char* px = &(*rgb)[3 * (row + x)];
-      if (drawn[3] != 0) {
-        std::copy_n(drawn, 3, px);
-        continue;
-      }
-      const Eigen::Vector3d ray = base + (x + 0.5) * step;
-      const double t = std::max(0.0, ray.z() / ray.norm());
-      for (int ch = 0; ch < 3; ++ch)
-        px[ch] =
-            static_cast<unsigned char>(horizon[ch] + t * rise[ch]);  // positive: truncation rounds
-      if (bands == Bands::kRgn) px[2] = static_cast<unsigned char>((px[0] + px[1] + 1) / 2);
-    }
-  }
-}
-
-CameraFrame CameraRenderer::Resample(const CameraFrame& p, const Remap& map) const {
-  CameraFrame f;
-  f.width = p.width;
-  f.height = p.height;
-  f.geoms_drawn = p.geoms_drawn;
-  f.geoms_culled = p.geoms_culled;
-  f.geoms_coarse = p.geoms_coarse;
-  f.triangles_drawn = p.triangles_drawn;
-  const std::size_t n = static_cast<std::size_t>(f.width) * f.height;
-  const bool truth = !p.depth_m.empty();
-  f.rgb.assign(3 * n, 0);
-  if (truth) {
-    f.depth_m.assign(n, 0.0f);
-    f.instance.assign(n, kSkyId);
-    f.material.assign(n, -1);
-  }
-  for (std::size_t i = 0; i < n; ++i) {
-    // Bilinear for the picture; nearest for Truth (ids and depths must not blend).
-    const double x = map.src[2 * i] - 0.5, y = map.src[2 * i + 1] - 0.5;
-    const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
-    if (x0 < 0 || y0 < 0 || x0 + 1 >= p.width || y0 + 1 >= p.height) continue;
-    const double ax = x - x0, ay = y - y0;
-    const std::size_t a = static_cast<std::size_t>(y0) * p.width + x0, b = a + 1, c = a + p.width,
-                      d = c + 1;
-    for (int ch = 0; ch < 3; ++ch) {
-      const double v = (1 - ay) * ((1 - ax) * p.rgb[3 * a + ch] + ax * p.rgb[3 * b + ch]) +
-                       ay * ((1 - ax) * p.rgb[3 * c + ch] + ax * p.rgb[3 * d + ch]);
-      f.rgb[3 * i + ch] = static_cast<std::uint8_t>(std::lround(v));
-    }
-    if (truth) {
-      const std::size_t near = (ay < 0.5 ? (ax < 0.5 ? a : b) : (ax < 0.5 ? c : d));
-      f.depth_m[i] = p.depth_m[near];
-      f.instance[i] = p.instance[near];
-      f.material[i] = p.material[near];
-    }
-  }
-  return f;
 }
 
 }  // namespace sylva::sim

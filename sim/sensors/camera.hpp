@@ -84,11 +84,6 @@ class CameraRenderer {
 
  private:
   struct Gl;
-  struct Remap;
-  // The remap of a distorted camera (kept while the config's intrinsics stay the same): a pinhole
-  // focal length short enough that every distorted pixel's ray falls inside the pinhole image,
-  // and each pixel's source in it.
-  static void PrepareRemap(const CameraConfig& config, Remap* map);
   // The scene of one pass seen from T_world_cam at t_ns (culled, levels of detail chosen, front to
   // back, agents added, colours for `bands`) with the GL camera's frustum on rows [row0, row1);
   // adds its counts to stats. truth_pass: the fixed pipeline's Truth pass (surface-id textures,
@@ -97,17 +92,27 @@ class CameraRenderer {
                const msgs::CameraIntrinsics& k, int row0, int row1,
                const std::vector<AgentSet>* agents, bool truth_pass, bool record_agents,
                Bands bands, CameraFrame* stats);
+  // Sorts the scene's first `kept` geoms front to back from `eye` (see camera.cpp).
+  void SortFrontToBack(const Eigen::Vector3d& eye, int kept);
+  // Adds the agents present at t_ns to the scene after its first `kept` geoms (at most
+  // kMaxDrawnAgents, within the scene's capacity), coloured as Prepare's pass; returns the geoms
+  // kept with them. record_agents: keeps their axes in Gl::agents.
+  int AddAgents(const std::vector<AgentSet>* agents, msgs::TimeNs t_ns, bool truth_pass,
+                bool record_agents, Bands bands, int kept);
+  // Draws the scene prepared on image rows [row0, row1); with the program, writing the surface ids
+  // too when with_truth.
+  void Draw(const CameraConfig& config, int row0, int row1, bool with_truth);
+  // Reads a colour pass back into Gl::rgb, the sky painted (PaintSky, with each row's pose of the
+  // sub-exposure); with_truth: also the depth and, with the program, the surface ids.
+  void ReadColour(const CameraConfig& config, const msgs::CameraIntrinsics& k,
+                  const std::vector<Eigen::Isometry3d>& sample_pose, bool with_truth, Bands bands);
+  // The Truth of the frame's pixels (depth, instance, material) from the read-back depth and
+  // surface ids, `row_pose` each image row's camera pose of the Truth's sub-exposure.
+  void DecodeTruth(const CameraConfig& config, const msgs::CameraIntrinsics& k,
+                   const std::vector<Eigen::Isometry3d>& row_pose, CameraFrame* frame) const;
   // The GL program of a pass of the scene, writing the surface ids too or not (compiled on first
   // use; see camera.cpp).
   unsigned Program(const struct mjvScene_& scn, bool ids);
-  CameraFrame Resample(const CameraFrame& pinhole, const Remap& map) const;
-  // A colour pass's picture from its read-back `rgba`, in OpenGL's row order: the colour where
-  // something was drawn (alpha not 0), else the sky; `row_pose` is the camera pose of each image
-  // row (top first), `k` the intrinsics rendered.
-  static void PaintSky(const std::vector<unsigned char>& rgba,
-                       const std::vector<Eigen::Isometry3d>& row_pose,
-                       const msgs::CameraIntrinsics& k, Bands bands,
-                       std::vector<unsigned char>* rgb);
   const World& world_;
   Shading shading_;
   EglContext egl_;
