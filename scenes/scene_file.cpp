@@ -137,6 +137,68 @@ std::string SceneToJson(const Forest& f) {
   return j.dump() + "\n";
 }
 
+namespace {
+
+Terrain TerrainFromJson(const json& t) {
+  Terrain terrain;
+  terrain.nx = At(t, "nx", "terrain.").get<int>();
+  terrain.ny = At(t, "ny", "terrain.").get<int>();
+  terrain.x0 = At(t, "x0", "terrain.").get<double>();
+  terrain.y0 = At(t, "y0", "terrain.").get<double>();
+  terrain.dx = At(t, "dx", "terrain.").get<double>();
+  terrain.dy = At(t, "dy", "terrain.").get<double>();
+  terrain.material = At(t, "material", "terrain.").get<std::uint16_t>();
+  terrain.heights = At(t, "heights", "terrain.").get<std::vector<double>>();
+  if (terrain.nx < 2 || terrain.ny < 2 ||
+      terrain.heights.size() != static_cast<std::size_t>(terrain.nx) * terrain.ny)
+    throw std::invalid_argument("'terrain.heights' must hold nx * ny >= 4 values");
+  return terrain;
+}
+
+Tree TreeFromJson(const json& tr) {
+  Tree rec;
+  rec.trunk_id = At(tr, "trunk_id", "trees[].").get<std::uint32_t>();
+  rec.crown_id = At(tr, "crown_id", "trees[].").get<std::uint32_t>();
+  rec.species = At(tr, "species", "trees[].").get<std::string>();
+  rec.base = Vec3(At(tr, "base", "trees[]."));
+  rec.dbh_m = At(tr, "dbh_m", "trees[].").get<double>();
+  rec.height_m = At(tr, "height_m", "trees[].").get<double>();
+  rec.crown_base_m = At(tr, "crown_base_m", "trees[].").get<double>();
+  rec.crown_radius_m = At(tr, "crown_radius_m", "trees[].").get<double>();
+  rec.dead = At(tr, "dead", "trees[].").get<bool>();
+  return rec;
+}
+
+// The objects, ids increasing; `where` names the one being read, for the error message.
+std::vector<Object> ObjectsFromJson(const json& objects, std::size_t materials,
+                                    std::string* where) {
+  std::vector<Object> out;
+  std::uint32_t last_id = 0;
+  for (std::size_t i = 0; i < objects.size(); ++i) {
+    *where = " (objects[" + std::to_string(i) + "])";
+    const json& o = objects[i];
+    Object obj;
+    obj.id = At(o, "id", "objects[].").get<std::uint32_t>();
+    if (obj.id <= last_id) throw std::invalid_argument("object ids must be increasing and > 0");
+    last_id = obj.id;
+    const std::string cls = At(o, "class", "objects[].").get<std::string>();
+    const auto parsed = ParseClass(cls);
+    if (!parsed) throw std::invalid_argument("unknown class '" + cls + "'");
+    obj.cls = *parsed;
+    obj.kind = At(o, "kind", "objects[].").get<std::string>();
+    obj.tree = At(o, "tree", "objects[].").get<std::int32_t>();
+    for (const auto& p : At(o, "parts", "objects[].")) {
+      obj.parts.push_back(PartFromJson(p));
+      if (obj.parts.back().material >= materials)
+        throw std::invalid_argument("part material index out of range");
+    }
+    out.push_back(std::move(obj));
+  }
+  return out;
+}
+
+}  // namespace
+
 Forest SceneFromJson(const std::string& text, const std::string& source) {
   json j;
   try {
@@ -165,53 +227,9 @@ Forest SceneFromJson(const std::string& text, const std::string& source) {
       mat.lidar_903 = At(m, "lidar_903", "materials[].").get<double>();
       f.materials.push_back(mat);
     }
-    const json& t = At(j, "terrain", "");
-    f.terrain.nx = At(t, "nx", "terrain.").get<int>();
-    f.terrain.ny = At(t, "ny", "terrain.").get<int>();
-    f.terrain.x0 = At(t, "x0", "terrain.").get<double>();
-    f.terrain.y0 = At(t, "y0", "terrain.").get<double>();
-    f.terrain.dx = At(t, "dx", "terrain.").get<double>();
-    f.terrain.dy = At(t, "dy", "terrain.").get<double>();
-    f.terrain.material = At(t, "material", "terrain.").get<std::uint16_t>();
-    f.terrain.heights = At(t, "heights", "terrain.").get<std::vector<double>>();
-    if (f.terrain.nx < 2 || f.terrain.ny < 2 ||
-        f.terrain.heights.size() != static_cast<std::size_t>(f.terrain.nx) * f.terrain.ny)
-      throw std::invalid_argument("'terrain.heights' must hold nx * ny >= 4 values");
-    for (const auto& tr : At(j, "trees", "")) {
-      Tree rec;
-      rec.trunk_id = At(tr, "trunk_id", "trees[].").get<std::uint32_t>();
-      rec.crown_id = At(tr, "crown_id", "trees[].").get<std::uint32_t>();
-      rec.species = At(tr, "species", "trees[].").get<std::string>();
-      rec.base = Vec3(At(tr, "base", "trees[]."));
-      rec.dbh_m = At(tr, "dbh_m", "trees[].").get<double>();
-      rec.height_m = At(tr, "height_m", "trees[].").get<double>();
-      rec.crown_base_m = At(tr, "crown_base_m", "trees[].").get<double>();
-      rec.crown_radius_m = At(tr, "crown_radius_m", "trees[].").get<double>();
-      rec.dead = At(tr, "dead", "trees[].").get<bool>();
-      f.trees.push_back(rec);
-    }
-    std::uint32_t last_id = 0;
-    const json& objects = At(j, "objects", "");
-    for (std::size_t i = 0; i < objects.size(); ++i) {
-      where = " (objects[" + std::to_string(i) + "])";
-      const json& o = objects[i];
-      Object obj;
-      obj.id = At(o, "id", "objects[].").get<std::uint32_t>();
-      if (obj.id <= last_id) throw std::invalid_argument("object ids must be increasing and > 0");
-      last_id = obj.id;
-      const std::string cls = At(o, "class", "objects[].").get<std::string>();
-      const auto parsed = ParseClass(cls);
-      if (!parsed) throw std::invalid_argument("unknown class '" + cls + "'");
-      obj.cls = *parsed;
-      obj.kind = At(o, "kind", "objects[].").get<std::string>();
-      obj.tree = At(o, "tree", "objects[].").get<std::int32_t>();
-      for (const auto& p : At(o, "parts", "objects[].")) {
-        obj.parts.push_back(PartFromJson(p));
-        if (obj.parts.back().material >= f.materials.size())
-          throw std::invalid_argument("part material index out of range");
-      }
-      f.objects.push_back(std::move(obj));
-    }
+    f.terrain = TerrainFromJson(At(j, "terrain", ""));
+    for (const auto& tr : At(j, "trees", "")) f.trees.push_back(TreeFromJson(tr));
+    f.objects = ObjectsFromJson(At(j, "objects", ""), f.materials.size(), &where);
     where.clear();
     CheckForest(f);
     return f;

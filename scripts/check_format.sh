@@ -1,7 +1,6 @@
 #!/usr/bin/env bash
-# Style checks CI runs before the tests:
-#   clang-format (.clang-format) on every C++ file of the tree: nothing to change;
-#   clang-tidy (.clang-tidy) on system/, the stack, when SYLVA_TIDY=1 (needs build/compile_commands.json).
+# CI's style check before the tests: clang-format (.clang-format) on every tracked C++ file has
+# nothing to change. (scripts/check_tidy.sh, after the build, runs clang-tidy on the stack.)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 mapfile -t files < <(git ls-files '*.cpp' '*.hpp')
@@ -13,8 +12,3 @@ if ! clang-format --dry-run -Werror "${files[@]}" 2> format.log; then
 fi
 rm -f format.log
 echo "check_format: ${#files[@]} files formatted"
-if [[ "${SYLVA_TIDY:-0}" == 1 ]]; then
-  mapfile -t stack < <(git ls-files 'system/*.cpp')
-  clang-tidy -p build --quiet --warnings-as-errors='*' "${stack[@]}" 2>/dev/null
-  echo "check_format: clang-tidy clean on ${#stack[@]} files of system/"
-fi

@@ -6,7 +6,7 @@
 //   topdown.png    the forest with the flown path
 //   run.log        what ran, with timings;  run.json  the same as data
 //   est_scans.tum, est_keyframes.tum, timing.csv, metrics.json   the stack's estimates and their
-//                  score (system.enabled; see eval/slam_run.hpp)
+//                  score (system.enabled; see eval/drive/slam_run.hpp)
 
 #include <cstdio>
 #include <map>

@@ -25,7 +25,8 @@ struct SceneSource {
 };
 
 struct PayloadConfig {
-  double mount_pitch_deg = 30;  // SPEC.md: payload pitched 30 degrees (brackets in 15 deg steps)
+  double mount_pitch_deg =
+      30;  // docs/sensors.md: payload pitched 30 degrees (brackets in 15 deg steps)
 };
 
 // The system under test, as `sylva run` drives it.

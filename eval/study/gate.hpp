@@ -4,7 +4,7 @@
 //   name: ci
 //   sweep: ../sweeps/ci-quick.yaml          # the study (relative to the gate file)
 //   criteria:
-//     - name: noise robustness              # a curve summary (eval/curves.hpp)
+//     - name: noise robustness              # a curve summary (eval/study/curves.hpp)
 //       summary: auc_success
 //       level_axis: perturb.noise.range_noise_pct   # default: the sweep's only level axis
 //       variant: all                        # default: all (the sweep has no other axis)

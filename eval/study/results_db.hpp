@@ -10,7 +10,7 @@
 //        every number and true/false leaf of the run's metrics.json, dotted
 //        (est_scans.ate_trans_m.rmse), plus success and wall_s
 //   curves(metric, level_axis, variant, level, level_value, n, mean, ci_low, ci_high)
-//   summaries(level_axis, variant, name, value)        see eval/curves.hpp
+//   summaries(level_axis, variant, name, value)        see eval/study/curves.hpp
 
 #include <cstdint>
 #include <map>
@@ -38,7 +38,7 @@ struct RunRecord {
   std::map<std::string, double> metrics;
 };
 
-// A robustness-curve point and a curve summary (eval/curves.hpp computes them).
+// A robustness-curve point and a curve summary (eval/study/curves.hpp computes them).
 struct CurvePoint {
   std::string metric, level_axis, variant, level;
   double level_value = 0;

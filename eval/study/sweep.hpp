@@ -45,7 +45,7 @@ struct Sweep {
   std::vector<std::uint64_t> seeds;
   std::vector<std::string> metrics;
   double success_ate_max_m = 1.0;
-  // The reference variant for corruption errors (eval/curves.hpp): axis name -> label.
+  // The reference variant for corruption errors (eval/study/curves.hpp): axis name -> label.
   std::vector<std::pair<std::string, std::string>> baseline;
 };
 

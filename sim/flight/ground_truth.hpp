@@ -1,7 +1,7 @@
 #pragma once
 // Ground truth of a rigid frame moving with the UAV, sampled at the physics rate (1 kHz): the
-// airframe (the MuJoCo body the controller flies) or the body frame of SPEC.md, which is the
-// IMU's, at the payload's centre of mass, pitched with the payload. Truth only: never handed to
+// airframe (the MuJoCo body the controller flies) or the body frame of docs/sensors.md, which is
+// the IMU's, at the payload's centre of mass, pitched with the payload. Truth only: never handed to
 // system/.
 
 #include <Eigen/Geometry>

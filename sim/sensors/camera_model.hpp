@@ -1,7 +1,7 @@
 #pragma once
 // What a camera is, apart from how it is rendered: its configuration (lens, sensor, exposure,
 // shutter, noise), the intrinsics and lens distortion of the calibration message, and the
-// sensor's imaging noise applied to a rendered image. sim/camera.hpp renders through it.
+// sensor's imaging noise applied to a rendered image. sim/sensors/camera.hpp renders through it.
 
 #include <Eigen/Core>
 #include <array>
@@ -14,7 +14,7 @@
 namespace sylva::sim {
 
 struct CameraConfig {
-  int width = 640, height = 480;  // reduced from the Alvium's 5496 x 3672 (SPEC.md)
+  int width = 640, height = 480;  // reduced from the Alvium 1800 U-2040c's 5496 x 3672
   double focal_mm = 8.5;          // lens
   double sensor_width_mm = 14.1;  // Alvium 1800 U-2040c
   // Lens distortion, OpenCV radial-tangential: k1 k2 p1 p2 k3 (all 0: a pinhole). The image is

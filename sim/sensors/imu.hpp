@@ -1,9 +1,9 @@
 #pragma once
 // The VN-200 IMU: the true specific force and angular rate of the body (the IMU sits at the
-// payload's centre of mass, which is the body frame: SPEC.md) plus the Kalibr continuous-time
-// noise model: white noise of density sigma (per sample sigma / sqrt(dt)) and a bias random walk
-// of density sigma_b (per step sigma_b * sqrt(dt)), a turn-on bias, scale factor and
-// misalignment, rotor vibration and saturation.
+// payload's centre of mass, which is the body frame: docs/sensors.md) plus the Kalibr
+// continuous-time noise model: white noise of density sigma (per sample sigma / sqrt(dt)) and a
+// bias random walk of density sigma_b (per step sigma_b * sqrt(dt)), a turn-on bias, scale factor
+// and misalignment, rotor vibration and saturation.
 
 #include <Eigen/Core>
 #include <string>
@@ -26,7 +26,8 @@ struct ImuAxisNoise {
 
 struct ImuConfig {
   double rate_hz = 400;
-  // VN-200 (SPEC.md): accel 0.14 mg/sqrt(Hz), bias random walk ~5e-5 m/s^3/sqrt(Hz), +-16 g.
+  // VN-200 (docs/sensors.md): accel 0.14 mg/sqrt(Hz), bias random walk ~5e-5 m/s^3/sqrt(Hz), +-16
+  // g.
   ImuAxisNoise accel{1.372e-3, 5e-5, 0.02, 500, 1e-3, 16 * 9.80665};
   // Gyro 0.0035 deg/s/sqrt(Hz); in-run bias stability < 10 deg/h read as a random walk of
   // 2e-5 rad/s^2/sqrt(Hz); +-2000 deg/s.

@@ -1,5 +1,5 @@
 #pragma once
-// Velodyne VLP-32C geometry and timing (user manual 63-9325 Rev C; SPEC.md): the beam table
+// Velodyne VLP-32C geometry and timing (user manual 63-9325 Rev C; docs/sensors.md): the beam table
 // (elevation and azimuth offset per laser id) and the firing schedule (pairs every 2.304 us, 16
 // firings + recharge = one 55.296 us sequence = one data block).
 
@@ -16,7 +16,7 @@ constexpr int kVlp32cLasers = 32;
 constexpr double kFiringSequenceUs = 55.296;  // one data block
 constexpr double kFiringPairUs = 2.304;       // between consecutive firings of a sequence
 
-// Laser id -> beam, as in SPEC.md.
+// Laser id -> beam, as in docs/sensors.md.
 const std::array<LaserBeam, kVlp32cLasers>& Vlp32cBeams();
 
 // Time of laser `laser` in firing sequence `sequence` after the first firing of sequence 0 (us):

@@ -1,8 +1,8 @@
 #pragma once
 // The forest as an Embree BVH: ray casts for LiDAR and GNSS lines of sight, and nearest-surface
-// queries for flight-plan clearance. The parts are their exact shapes (sim/primitives.hpp), the
-// terrain its heightfield's triangles (TessellateTerrain). Immutable after construction; queries
-// are thread-safe.
+// queries for flight-plan clearance. The parts are their exact shapes (sim/world/primitives.hpp),
+// the terrain its heightfield's triangles (TessellateTerrain). Immutable after construction;
+// queries are thread-safe.
 
 #include <Eigen/Core>
 #include <cstdint>

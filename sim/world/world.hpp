@@ -16,7 +16,7 @@ namespace sylva::sim {
 struct WorldConfig {
   UavConfig uav;
   double physics_dt_s = 0.001;     // 1 kHz physics and ground truth
-  double payload_pitch_deg = 30;   // SPEC.md: payload pitched 30 degrees for all flights
+  double payload_pitch_deg = 30;   // docs/sensors.md: payload pitched 30 degrees for all flights
   bool build_render_model = true;  // the MuJoCo forest model (needed by cameras)
   RenderModelConfig render;
 };

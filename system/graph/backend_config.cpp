@@ -6,14 +6,15 @@
 namespace sylva::graph {
 
 bool ParseKernel(const std::string& name, Kernel* kind) {
-  if (name == "none")
+  if (name == "none") {
     *kind = Kernel::kNone;
-  else if (name == "huber")
+  } else if (name == "huber") {
     *kind = Kernel::kHuber;
-  else if (name == "cauchy")
+  } else if (name == "cauchy") {
     *kind = Kernel::kCauchy;
-  else
+  } else {
     return false;
+  }
   return true;
 }
 
@@ -40,7 +41,12 @@ std::string Positive(const char* key, double v) {
 // The first non-empty message, each prefixed with `section.`.
 std::string First(const std::string& section, std::initializer_list<std::string> errors) {
   for (const std::string& e : errors) {
-    if (!e.empty()) return section.empty() ? e : section + "." + e;
+    if (e.empty()) continue;
+    if (section.empty()) return e;
+    std::string key = section;
+    key += '.';
+    key += e;
+    return key;
   }
   return {};
 }

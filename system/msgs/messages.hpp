@@ -1,6 +1,7 @@
 #pragma once
 // The contract between a payload (simulated or real) and the stack. Messages carry only what the
-// real sensor sends: no ground truth ever travels here (see DESIGN.md, "ground-truth firewall").
+// real sensor sends: no ground truth ever travels here (docs/design.md, "The ground-truth
+// firewall").
 
 #include <Eigen/Geometry>
 #include <array>

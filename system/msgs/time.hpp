@@ -1,5 +1,5 @@
 #pragma once
-// Time on the payload: signed 64-bit nanoseconds in some device's clock (DESIGN.md).
+// Time on the payload: signed 64-bit nanoseconds in some device's clock (docs/design.md).
 
 #include <cstdint>
 

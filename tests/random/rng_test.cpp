@@ -1,4 +1,4 @@
-// Tests of scenes/rng.cpp: deterministic named streams (xoshiro256** seeded by SplitMix64).
+// Tests of random/rng.cpp: deterministic named streams (xoshiro256** seeded by SplitMix64).
 //
 // Statistical checks draw 100k numbers from fixed seeds, so they are deterministic; each
 // tolerance is 4 standard errors of the statistic, so a correct generator passes for all but

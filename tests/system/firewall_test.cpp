@@ -44,7 +44,7 @@ TEST(Firewall, TheCheckCatchesAForbiddenInclude) {
   const fs::path tmp = fs::temp_directory_path() / "sylva_firewall_probe";
   fs::create_directories(tmp / "system");
   std::ofstream(tmp / "system" / "bad.cpp")
-      << "#include \"sim/world.hpp\"\n#include \"../../eval/run.hpp\"\n"
+      << "#include \"sim/world/world.hpp\"\n#include \"../../eval/run.hpp\"\n"
       << "#include \"system/msgs/time.hpp\"\n";
   EXPECT_EQ(ForbiddenIncludes(tmp).size(), 2u);
   fs::remove_all(tmp);

@@ -9,7 +9,8 @@ namespace {
 
 TEST(Vlp32c, BeamTableMatchesTheManual) {
   const auto& b = Vlp32cBeams();
-  // Spot checks against SPEC.md's table (laser id: elevation / azimuth offset).
+  // Spot checks against the manual's table (docs/sensors.md) (laser id: elevation / azimuth
+  // offset).
   EXPECT_DOUBLE_EQ(b[0].elevation_deg, -25.0);
   EXPECT_DOUBLE_EQ(b[0].azimuth_offset_deg, 1.4);
   EXPECT_DOUBLE_EQ(b[3].elevation_deg, -15.639);
@@ -36,7 +37,7 @@ TEST(Vlp32c, FiringScheduleMatchesTheManual) {
   EXPECT_DOUBLE_EQ(FiringTimeUs(0, 31), 15 * 2.304);
   EXPECT_DOUBLE_EQ(FiringTimeUs(1, 0), 55.296);  // 16 firings + 18.432 us recharge
   EXPECT_DOUBLE_EQ(16 * kFiringPairUs + 18.432, kFiringSequenceUs);
-  // 1507 packets/s of 12 blocks: 578,704 points/s in single return mode (SPEC.md).
+  // 1507 packets/s of 12 blocks: 578,704 points/s in single return mode (docs/sensors.md).
   EXPECT_NEAR(32 / (kFiringSequenceUs * 1e-6), 578'704, 1);
 }
 
