@@ -72,4 +72,14 @@ inline Trajectory Hover(const Eigen::Vector3d& p, double seconds) {
   return Straight(p, Eigen::Vector3d::Zero(), seconds);
 }
 
+// A camera at `position` looking along +x: OpenCV axes x right = -y, y down = -z, z forward = +x.
+inline Eigen::Isometry3d LookingEast(const Eigen::Vector3d& position = Eigen::Vector3d(0, 0, 2)) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear().col(0) = Eigen::Vector3d(0, -1, 0);
+  T.linear().col(1) = Eigen::Vector3d(0, 0, -1);
+  T.linear().col(2) = Eigen::Vector3d(1, 0, 0);
+  T.translation() = position;
+  return T;
+}
+
 }  // namespace sylva::sim::testing

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "tests/sim/perturb/windows.hpp"
 #include "tests/sim/test_forests.hpp"
 
 namespace sylva::sim {
@@ -11,14 +12,7 @@ namespace {
 
 Trajectory Hover(double seconds) { return testing::Hover({0, 0, 10}, seconds); }
 
-template <class Kind>
-Perturbation Window(Kind kind, double start, double end) {
-  Perturbation p;
-  p.kind = kind;
-  p.start_s = start;
-  p.end_s = end;
-  return p;
-}
+using testing::Window;
 
 class PerturbationTest : public ::testing::Test {
  protected:

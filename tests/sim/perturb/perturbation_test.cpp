@@ -5,17 +5,12 @@
 #include <string>
 #include <vector>
 
+#include "tests/sim/perturb/windows.hpp"
+
 namespace sylva::sim {
 namespace {
 
-template <class Kind>
-Perturbation Window(Kind kind, double start, double end) {
-  Perturbation p;
-  p.kind = kind;
-  p.start_s = start;
-  p.end_s = end;
-  return p;
-}
+using testing::Window;
 
 TEST(Perturbation, EveryKindIsMadeByItsNameAndSaysIt) {
   const std::vector<std::string> expected = {"noise",     "occlusion", "outliers",

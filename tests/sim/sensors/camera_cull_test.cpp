@@ -2,23 +2,15 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/sim/test_forests.hpp"
+
 namespace sylva::sim {
 namespace {
-
-// A camera at (0, 0, 2) looking along +x: OpenCV axes x right = -y, y down = -z, z forward = +x.
-Eigen::Isometry3d LookingEast() {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear().col(0) = Eigen::Vector3d(0, -1, 0);
-  T.linear().col(1) = Eigen::Vector3d(0, 0, -1);
-  T.linear().col(2) = Eigen::Vector3d(1, 0, 0);
-  T.translation() = Eigen::Vector3d(0, 0, 2);
-  return T;
-}
 
 TEST(CameraCull, SpheresInTheViewOfTheRowsAndWithinTheFarDistanceAreKept) {
   const CameraConfig c;  // 640 x 480, 80 m
   const msgs::CameraIntrinsics k = Intrinsics(c);
-  const CullView image = MakeCullView(LookingEast(), c, k, 0, c.height);
+  const CullView image = MakeCullView(testing::LookingEast(), c, k, 0, c.height);
   EXPECT_TRUE(InView(image, {10, 0, 2}, 0.5, c.max_distance_m));    // ahead
   EXPECT_FALSE(InView(image, {-10, 0, 2}, 0.5, c.max_distance_m));  // behind
   EXPECT_FALSE(InView(image, {100, 0, 2}, 0.5, c.max_distance_m));  // beyond the far distance
@@ -27,7 +19,7 @@ TEST(CameraCull, SpheresInTheViewOfTheRowsAndWithinTheFarDistanceAreKept) {
   EXPECT_TRUE(InView(image, {0.5, 0, 2}, 1.0, c.max_distance_m));   // round the eye
   EXPECT_TRUE(InView(image, {10, 0, -3}, 0.1, c.max_distance_m));   // 5 m under the axis
   // The top half of the image sees nothing under the axis.
-  const CullView top = MakeCullView(LookingEast(), c, k, 0, c.height / 2);
+  const CullView top = MakeCullView(testing::LookingEast(), c, k, 0, c.height / 2);
   EXPECT_FALSE(InView(top, {10, 0, -3}, 0.1, c.max_distance_m));
   EXPECT_TRUE(InView(top, {10, 0, 7}, 0.1, c.max_distance_m));
 }
@@ -35,7 +27,7 @@ TEST(CameraCull, SpheresInTheViewOfTheRowsAndWithinTheFarDistanceAreKept) {
 TEST(CameraCull, GroupsAreDrawnAtTheCoarsestLevelInBudgetAtTheirNearestDepth) {
   const CameraConfig c;  // 3 pixels of chord error
   const msgs::CameraIntrinsics k = Intrinsics(c);
-  const CullView v = MakeCullView(LookingEast(), c, k, 0, c.height);
+  const CullView v = MakeCullView(testing::LookingEast(), c, k, 0, c.height);
   const std::vector<TessellationConfig> levels = RenderModelConfig{}.levels;
   const auto level = [&](double x_lo) {
     LodGroup g;

@@ -5,18 +5,10 @@
 #include <cmath>
 
 #include "scenes/mjcf.hpp"
+#include "tests/sim/test_forests.hpp"
 
 namespace sylva::sim {
 namespace {
-
-// A camera looking along +x: OpenCV axes x right = -y, y down = -z, z forward = +x.
-Eigen::Isometry3d LookingEast() {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear().col(0) = Eigen::Vector3d(0, -1, 0);
-  T.linear().col(1) = Eigen::Vector3d(0, 0, -1);
-  T.linear().col(2) = Eigen::Vector3d(1, 0, 0);
-  return T;
-}
 
 msgs::CameraIntrinsics ThreeByThree() {
   msgs::CameraIntrinsics k;
@@ -32,7 +24,8 @@ TEST(CameraImage, TheSkyIsPaintedWhereNothingWasDrawn) {
   const unsigned char drawn[4] = {10, 20, 30, 255};
   std::copy_n(drawn, 4, &rgba[0]);  // GL's first pixel: the image's bottom left
   // Looking at the horizon: the middle row's rays are level.
-  PaintSky(rgba, std::vector<Eigen::Isometry3d>(3, LookingEast()), k, Bands::kRgb, &rgb);
+  PaintSky(rgba, std::vector<Eigen::Isometry3d>(3, testing::LookingEast(Eigen::Vector3d::Zero())),
+           k, Bands::kRgb, &rgb);
   EXPECT_EQ(rgb[0], 10);
   EXPECT_EQ(rgb[1], 20);
   EXPECT_EQ(rgb[2], 30);

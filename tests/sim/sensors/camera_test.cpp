@@ -12,16 +12,6 @@
 namespace sylva::sim {
 namespace {
 
-// A camera at (0, 0, 2) looking along +x: OpenCV axes x right = -y, y down = -z, z forward = +x.
-Eigen::Isometry3d LookingEast() {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear().col(0) = Eigen::Vector3d(0, -1, 0);
-  T.linear().col(1) = Eigen::Vector3d(0, 0, -1);
-  T.linear().col(2) = Eigen::Vector3d(1, 0, 0);
-  T.translation() = Eigen::Vector3d(0, 0, 2);
-  return T;
-}
-
 class CameraTest : public ::testing::Test {
  protected:
   CameraTest() : forest_(testing::FlatForest(100)) {
@@ -46,7 +36,7 @@ class CameraTest : public ::testing::Test {
 
 TEST_F(CameraTest, DepthAndInstancesAreExactTruth) {
   const CameraConfig c;
-  const CameraFrame f = renderer_->Render(LookingEast(), c);
+  const CameraFrame f = renderer_->Render(testing::LookingEast(), c);
   ASSERT_EQ(f.width, 640);
   ASSERT_EQ(f.rgb.size(), 640u * 480 * 3);
   const auto at = [&](int x, int y) { return static_cast<std::size_t>(y) * f.width + x; };
@@ -77,9 +67,9 @@ TEST(CameraNir, FoliageIsBrightInNirAndDarkInRed) {
       scenes::SegmentPart(scenes::Shape::kCylinder, {10, -2.5, 2}, {10.5, -2.5, 2}, 2.4, ash));
   const World w(f, WorldConfig{});
   CameraRenderer r(w);
-  const CameraFrame frame = r.Render(LookingEast(), CameraConfig{});
+  const CameraFrame frame = r.Render(testing::LookingEast(), CameraConfig{});
   const std::vector<std::uint8_t> rgn =
-      r.Render(LookingEast(), CameraConfig{}, false, nullptr, 0, Bands::kRgn).rgb;
+      r.Render(testing::LookingEast(), CameraConfig{}, false, nullptr, 0, Bands::kRgn).rgb;
   // Image left is world +y: the foliage disc; image right: the ash disc.
   const std::size_t leaf_px = 240 * 640 + 200, ash_px = 240 * 640 + 440, sky_px = 320;
   ASSERT_EQ(frame.instance[leaf_px], crown);
@@ -102,13 +92,13 @@ TEST(CameraSky, SkyIsAGradientFromTheHorizonToTheZenith) {
   };
   // Level, looking east from 2 m: the image centre row is the horizon (the flat forest is 100 m
   // wide and its far side beyond the far plane), the top row is 32 deg up.
-  const CameraFrame level = r.Render(LookingEast(), CameraConfig{});
+  const CameraFrame level = r.Render(testing::LookingEast(), CameraConfig{});
   const msgs::CameraIntrinsics k = Intrinsics(CameraConfig{});
   const double up = std::atan((k.cy - 0.5) / k.fy);
   for (int ch = 0; ch < 3; ++ch)
     EXPECT_NEAR(level.rgb[3 * 320 + ch], colour(std::sin(up), ch), 1) << ch;
   // Straight up: the zenith's colour in the middle of the image.
-  Eigen::Isometry3d T = LookingEast();
+  Eigen::Isometry3d T = testing::LookingEast();
   T.linear() =
       Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix() * T.linear();
   const CameraFrame zenith = r.Render(T, CameraConfig{});
@@ -118,7 +108,7 @@ TEST(CameraSky, SkyIsAGradientFromTheHorizonToTheZenith) {
 }
 
 TEST_F(CameraTest, ObjectsMergedIntoATileKeepTheirOwnInstancesAndMaterials) {
-  const CameraFrame f = renderer_->Render(LookingEast(), CameraConfig{});
+  const CameraFrame f = renderer_->Render(testing::LookingEast(), CameraConfig{});
   const msgs::CameraIntrinsics k = Intrinsics(CameraConfig{});
   // The rocks' near faces at 5.6 m depth, 2.6 m and 1.4 m to the left, 1 m below the camera.
   const auto pixel = [&](double y_world) {
@@ -143,11 +133,12 @@ TEST_F(CameraTest, ObjectsMergedIntoATileKeepTheirOwnInstancesAndMaterials) {
 }
 
 TEST_F(CameraTest, RightStereoImageNeedsNoTruthPass) {
-  const CameraFrame f = renderer_->Render(LookingEast(), CameraConfig{}, false);
+  const CameraFrame f = renderer_->Render(testing::LookingEast(), CameraConfig{}, false);
   EXPECT_EQ(f.rgb.size(), 640u * 480 * 3);
   EXPECT_TRUE(f.depth_m.empty());
   EXPECT_TRUE(f.instance.empty());
-  EXPECT_EQ(f.rgb, renderer_->Render(LookingEast(), CameraConfig{}).rgb);  // the same picture
+  EXPECT_EQ(f.rgb,
+            renderer_->Render(testing::LookingEast(), CameraConfig{}).rgb);  // the same picture
 }
 
 TEST(CameraAgents, WalkersAreDrawnInsideTheirWindowWithTheirOwnInstances) {
@@ -227,7 +218,7 @@ CameraFrame ExpectShadedAsTheFixedPipeline(const World& world,
 TEST_F(CameraTest, TheProgramShadesAsTheFixedPipeline) {
   const CameraConfig c;
   const CameraFrame f = ExpectShadedAsTheFixedPipeline(
-      *world_, [](msgs::TimeNs) { return LookingEast(); }, 0, c, nullptr, 240 * 640 + 320);
+      *world_, [](msgs::TimeNs) { return testing::LookingEast(); }, 0, c, nullptr, 240 * 640 + 320);
   EXPECT_EQ(f.instance[240 * 640 + 320], wall_);
 }
 
@@ -239,7 +230,7 @@ TEST_F(CameraTest, TheProgramShadesAsTheFixedPipelineWithMotionBlurAndARollingSh
   c.motion_blur_samples = 3;
   c.exposure_time_s = 0.01;
   const auto moving = [](msgs::TimeNs t) {
-    Eigen::Isometry3d T = LookingEast();
+    Eigen::Isometry3d T = testing::LookingEast();
     T.translation().y() += 20 * msgs::NsToSeconds(t);
     return T;
   };
@@ -253,7 +244,7 @@ TEST(CameraAgents, TheProgramShadesTheAgentsAsTheFixedPipeline) {
   const World world(forest, WorldConfig{});
   const std::vector<AgentSet> agents = {AgentSet(forest, 1, 0.0, 1.0, 2.0, 5)};
   const msgs::TimeNs t = msgs::SecondsToNs(1.5);
-  Eigen::Isometry3d T = LookingEast();
+  Eigen::Isometry3d T = testing::LookingEast();
   T.translation() = agents[0].Position(0, t) + Eigen::Vector3d(-5, 0, 0.85);
   // The agent at the centre, textured white by the program as the fixed pipeline leaves it.
   const std::size_t centre = 240 * 640 + 320;
@@ -266,7 +257,7 @@ TEST(CameraAgents, TheProgramShadesTheAgentsAsTheFixedPipeline) {
 TEST_F(CameraTest, DistortedImagesFollowTheLensModel) {
   CameraConfig c;
   c.distortion = {-0.25, 0.05, 0, 0, 0};  // barrel, as a wide lens
-  const CameraFrame f = renderer_->Render(LookingEast(), c);
+  const CameraFrame f = renderer_->Render(testing::LookingEast(), c);
   const msgs::CameraIntrinsics k = Intrinsics(c);
   EXPECT_EQ(k.distortion, c.distortion);
   // The optical axis is unmoved: the wall, 10 m ahead.
@@ -287,7 +278,7 @@ TEST_F(CameraTest, DistortedImagesFollowTheLensModel) {
   EXPECT_EQ(checked, 4);
   // A pinhole with the same focal length sees less: its corner ray is nearer the axis, so the
   // ground it sees there is farther than the barrel lens's.
-  const CameraFrame pin = renderer_->Render(LookingEast(), CameraConfig{});
+  const CameraFrame pin = renderer_->Render(testing::LookingEast(), CameraConfig{});
   EXPECT_GT(pin.depth_m[475 * 640 + 630], 1.1 * f.depth_m[475 * 640 + 630]);
 }
 
@@ -305,8 +296,9 @@ double WallMiddle(const CameraFrame& f, std::uint32_t wall, int row) {
 TEST_F(CameraTest, RollingShutterSkewsAMovingViewAndLeavesAStillOneAlone) {
   CameraConfig c;
   c.rolling_shutter_s = 0.03;
-  const CameraFrame global = renderer_->Render(LookingEast(), CameraConfig{});
-  const CameraFrame still = renderer_->Render(LookingEast(), c);  // bands from the same pose
+  const CameraFrame global = renderer_->Render(testing::LookingEast(), CameraConfig{});
+  const CameraFrame still =
+      renderer_->Render(testing::LookingEast(), c);  // bands from the same pose
   int same = 0;
   for (std::size_t i = 0; i < still.instance.size(); ++i)
     same += still.instance[i] == global.instance[i];
@@ -316,7 +308,7 @@ TEST_F(CameraTest, RollingShutterSkewsAMovingViewAndLeavesAStillOneAlone) {
   // fx v dt / depth, dt between the middle rows of their bands (75 and 225 of 16 x 30 rows).
   const double v = 20;
   const CameraRenderer::PoseAt moving = [&](msgs::TimeNs t) {
-    Eigen::Isometry3d T = LookingEast();
+    Eigen::Isometry3d T = testing::LookingEast();
     T.translation().y() += v * msgs::NsToSeconds(t);
     return T;
   };
@@ -331,7 +323,7 @@ TEST_F(CameraTest, MotionBlurSmearsEdgesAlongTheMotion) {
   c.exposure_time_s = 0.02;
   c.motion_blur_samples = 8;
   const CameraRenderer::PoseAt moving = [&](msgs::TimeNs t) {
-    Eigen::Isometry3d T = LookingEast();
+    Eigen::Isometry3d T = testing::LookingEast();
     T.translation().y() += 20 * msgs::NsToSeconds(t);  // 0.4 m during the exposure: ~15 px at 10 m
     return T;
   };
@@ -362,11 +354,11 @@ TEST_F(CameraTest, MotionBlurSmearsEdgesAlongTheMotion) {
 
 TEST_F(CameraTest, CullsWhatIsOutOfViewOrFar) {
   CameraConfig c;
-  const CameraFrame f = renderer_->Render(LookingEast(), c);
+  const CameraFrame f = renderer_->Render(testing::LookingEast(), c);
   EXPECT_GE(f.geoms_culled, 1);  // the ellipsoid behind the camera
   c.max_distance_m =
       2.5;  // the wall mesh's bounding sphere (MuJoCo's, around its box) starts 3.2 m away
-  const CameraFrame near = renderer_->Render(LookingEast(), c);
+  const CameraFrame near = renderer_->Render(testing::LookingEast(), c);
   EXPECT_NE(near.instance[240 * 640 + 320], wall_);
   EXPECT_GT(near.geoms_culled, f.geoms_culled);
 }
@@ -381,11 +373,11 @@ TEST(CameraCulling, AGeomAboveTheViewIsCulledThoughInsideTheCornersCone) {
     testing::AddEllipsoid(&f, {x, 2.5, z}, {0.3, 0.3, 0.3});
     const World w(f, WorldConfig{});
     CameraRenderer r(w);
-    return r.Render(LookingEast(), CameraConfig{}, false).geoms_drawn;
+    return r.Render(testing::LookingEast(), CameraConfig{}, false).geoms_drawn;
   };
   const World bare(testing::FlatForest(100), WorldConfig{});
   const int terrain_only =
-      CameraRenderer(bare).Render(LookingEast(), CameraConfig{}, false).geoms_drawn;
+      CameraRenderer(bare).Render(testing::LookingEast(), CameraConfig{}, false).geoms_drawn;
   EXPECT_EQ(drawn(25), terrain_only + 1);
   EXPECT_EQ(drawn(40), terrain_only);
 }
@@ -401,11 +393,11 @@ TEST(CameraCulling, ATileWhoseBoxIsOutOfViewIsCulledThoughItsBoundingSphereReach
         scenes::SegmentPart(scenes::Shape::kCylinder, {2, 30, 0.3}, {far_end_m, 30, 0.3}, 0.3, 0));
     const World w(f, WorldConfig{});
     CameraRenderer r(w);
-    return r.Render(LookingEast(), CameraConfig{}, false).geoms_drawn;
+    return r.Render(testing::LookingEast(), CameraConfig{}, false).geoms_drawn;
   };
   const World bare(testing::FlatForest(100), WorldConfig{});
   const int terrain_only =
-      CameraRenderer(bare).Render(LookingEast(), CameraConfig{}, false).geoms_drawn;
+      CameraRenderer(bare).Render(testing::LookingEast(), CameraConfig{}, false).geoms_drawn;
   EXPECT_EQ(drawn(30), terrain_only);
   EXPECT_EQ(drawn(45), terrain_only + 1);  // its far end in view (beyond 36 m ahead)
 }
@@ -421,7 +413,7 @@ TEST(CameraLevels, ATileIsDrawnAtTheLevelOfItsPartInView) {
       scenes::SegmentPart(scenes::Shape::kCylinder, {0.5, 0, 0.3}, {60, 0, 0.3}, 0.3, 0));
   const World w(f, WorldConfig{});
   CameraRenderer r(w);
-  Eigen::Isometry3d T = LookingEast();
+  Eigen::Isometry3d T = testing::LookingEast();
   T.translation().z() = 3;
   T.linear() =
       Eigen::AngleAxisd(-28 * M_PI / 180, Eigen::Vector3d::UnitY()).toRotationMatrix() * T.linear();
