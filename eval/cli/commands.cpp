@@ -167,16 +167,7 @@ int Slam(const SlamArgs& a) {
   }
   graph::StackConfig config = DefaultScenario(a.overrides).system.stack;
   const Dataset d = OpenDataset(a.dataset);
-  // The LiDAR's revolution from the scan stamps (median spacing).
-  std::vector<msgs::TimeNs> gaps;
-  for (std::size_t k = 1; k < d.scan_stamps_ns.size(); ++k)
-    gaps.push_back(d.scan_stamps_ns[k] - d.scan_stamps_ns[k - 1]);
-  if (!gaps.empty()) {
-    std::nth_element(gaps.begin(), gaps.begin() + gaps.size() / 2, gaps.end());
-    const double period = msgs::NsToSeconds(gaps[gaps.size() / 2]);
-    if (period >= 0.04 && period <= 0.25)
-      config.front_end.scan_duration_s = period;  // 5-20 Hz, else the default
-  }
+  if (d.scan_period_s > 0) config.front_end.scan_duration_s = d.scan_period_s;  // else the default
   MakeOutputDir(a.out);
   const SlamSummary s = RunSlamOnDataset(d, config, a.out, a.quiet ? nullptr : stderr);
   std::printf(

@@ -98,6 +98,19 @@ std::vector<std::string> Lines(const fs::path& path) {
 
 }  // namespace
 
+namespace {
+
+double ScanPeriod(const std::vector<msgs::TimeNs>& stamps) {
+  std::vector<msgs::TimeNs> gaps;
+  for (std::size_t k = 1; k < stamps.size(); ++k) gaps.push_back(stamps[k] - stamps[k - 1]);
+  if (gaps.empty()) return 0;
+  std::nth_element(gaps.begin(), gaps.begin() + gaps.size() / 2, gaps.end());
+  const double period = msgs::NsToSeconds(gaps[gaps.size() / 2]);
+  return period >= 0.04 && period <= 0.25 ? period : 0;
+}
+
+}  // namespace
+
 Dataset OpenDataset(const std::string& dir) {
   Dataset d;
   d.dir = dir;
@@ -124,6 +137,7 @@ Dataset OpenDataset(const std::string& dir) {
                       std::to_string(d.scan_stamps_ns.size()) + " stamps for " +
                       std::to_string(d.scan_files.size()) + " scans in velodyne_pcd/");
   }
+  d.scan_period_s = ScanPeriod(d.scan_stamps_ns);
   const std::vector<std::string> imu = Lines(root / "imu.csv");
   for (std::size_t i = 1; i < imu.size(); ++i) {  // a header line first
     msgs::ImuSample s;

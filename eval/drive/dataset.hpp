@@ -22,6 +22,9 @@ struct Dataset {
   std::string dir;
   std::vector<std::string> scan_files;       // sorted
   std::vector<msgs::TimeNs> scan_stamps_ns;  // times.txt, one per scan file
+  // The LiDAR's revolution from the scan stamps (their median spacing); 0 when there are fewer
+  // than two scans or it is outside 0.04-0.25 s.
+  double scan_period_s = 0;
   std::vector<msgs::ImuSample> imu;
   std::vector<msgs::GnssFix> gnss;  // gnss.csv when present (fixes, receiver clock)
   Eigen::Isometry3d T_body_lidar = Eigen::Isometry3d::Identity();

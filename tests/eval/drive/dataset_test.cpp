@@ -42,6 +42,8 @@ TEST(Dataset, ReadsWhatTheExportWrote) {
   const Dataset d = OpenDataset(Exported().string());
   ASSERT_EQ(d.scan_files.size(), 20u);
   EXPECT_EQ(d.scan_stamps_ns.size(), 20u);
+  EXPECT_NEAR(d.scan_period_s, 0.1,
+              1e-4);              // 10 Hz, read off the stamps (the LiDAR clock's jitter aside)
   EXPECT_EQ(d.imu.size(), 801u);  // 400 Hz for 2 s, both ends
   EXPECT_NEAR(d.T_body_lidar.translation().z(), 0.1, 1e-12);
   ASSERT_TRUE(d.ground_truth.has_value());
