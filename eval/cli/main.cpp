@@ -27,15 +27,19 @@ std::string OneLine(std::string s) {
 
 using namespace sylva::eval::cli;
 
+// --set key.path=value, repeatable, each value its own (never swallowing the positional file).
+void AddSetOption(CLI::App* cmd, std::vector<std::string>* overrides, const std::string& help) {
+  cmd->add_option("--set", *overrides, help)
+      ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+}
+
 CLI::App* AddRun(CLI::App* app, RunArgs* run) {
   auto* run_cmd = app->add_subcommand(
       "run", "Run a scenario end to end into a run folder (no file: the built-in default)");
   run_cmd->add_option("scenario", run->scenario, "Scenario YAML file")->check(CLI::ExistingFile);
   run_cmd->add_option("--out,-o", run->out, "Run folder (default: runs/<scenario name>)");
-  run_cmd
-      ->add_option("--set", run->overrides, "Override a scenario key: key.path=value (repeatable)")
-      ->allow_extra_args(false)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  AddSetOption(run_cmd, &run->overrides, "Override a scenario key: key.path=value (repeatable)");
   run_cmd->add_flag("--quiet,-q", run->quiet, "No progress or log on stderr");
   run_cmd->add_flag("!--no-report", run->report, "Do not write OUT/report/index.html");
   return run_cmd;
@@ -49,11 +53,8 @@ CLI::App* AddScene(CLI::App* app, SceneArgs* scene) {
   scene_cmd->add_option("--size", scene->size, "Size WxH in metres (default 100x100)");
   scene_cmd->add_option("--seed", scene->seed, "Random seed (a non-negative integer)");
   scene_cmd->add_option("--out,-o", scene->out, "Output folder")->required();
-  scene_cmd
-      ->add_option("--set", scene->overrides,
-                   "Override a stand parameter: scene.params.KEY=value (repeatable)")
-      ->allow_extra_args(false)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  AddSetOption(scene_cmd, &scene->overrides,
+               "Override a stand parameter: scene.params.KEY=value (repeatable)");
   return scene_cmd;
 }
 
@@ -62,10 +63,7 @@ CLI::App* AddExport(CLI::App* app, ExportArgs* exp) {
       "export", "Write a scenario's payload as a dataset (KITTI .bin, PCD, imu.csv, NMEA, TUM)");
   export_cmd->add_option("scenario", exp->scenario, "Scenario YAML file")->check(CLI::ExistingFile);
   export_cmd->add_option("--out,-o", exp->out, "Dataset folder")->required();
-  export_cmd
-      ->add_option("--set", exp->overrides, "Override a scenario key: key.path=value (repeatable)")
-      ->allow_extra_args(false)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  AddSetOption(export_cmd, &exp->overrides, "Override a scenario key: key.path=value (repeatable)");
   export_cmd->add_flag("--quiet,-q", exp->quiet, "No progress on stderr");
   export_cmd->add_option("-j,--threads", exp->threads,
                          "Threads for the LiDAR (output identical for any count)");
@@ -96,11 +94,8 @@ CLI::App* AddSlam(CLI::App* app, SlamArgs* slam) {
       "slam", "Run the SLAM stack on a dataset folder (as sylva export writes it)");
   slam_cmd->add_option("--dataset", slam->dataset, "Dataset folder")->required();
   slam_cmd->add_option("--out,-o", slam->out, "Output folder")->required();
-  slam_cmd
-      ->add_option("--set", slam->overrides,
-                   "Override a stack key: system.key.path=value (repeatable)")
-      ->allow_extra_args(false)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  AddSetOption(slam_cmd, &slam->overrides,
+               "Override a stack key: system.key.path=value (repeatable)");
   slam_cmd->add_flag("--quiet,-q", slam->quiet, "No progress on stderr");
   return slam_cmd;
 }
